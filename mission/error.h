@@ -1,0 +1,21 @@
+#pragma once
+#include <stdexcept>
+#include <string>
+
+namespace fleetmap {
+
+/// The one exception fleetmap throws for bad input or failed I/O. The message
+/// names the module and the offending value; `exit_code` is what the CLI
+/// returns (2 = bad input/config, 3 = I/O failure, 4 = a stage failed).
+class Error : public std::runtime_error {
+ public:
+  Error(const std::string& module, const std::string& message,
+        int exit_code = 2)
+      : std::runtime_error(module + ": " + message), exit_code_(exit_code) {}
+  int exit_code() const { return exit_code_; }
+
+ private:
+  int exit_code_;
+};
+
+}  // namespace fleetmap

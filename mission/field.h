@@ -1,0 +1,46 @@
+#pragma once
+#include <string>
+#include <vector>
+
+#include "mission/geo_frame.h"
+#include "mission/polygon.h"
+
+namespace fleetmap::mission {
+
+/// A named take-off / landing place.
+struct Site {
+  std::string name;
+  LatLon position;
+  Utm utm{0, 0};
+};
+
+/// An area nobody may fly over (well, irrigation pivot, building).
+struct NoFlyZone {
+  std::string name;
+  Ring ring;
+};
+
+/// The surveyed crop field in UTM metres: an outer ring, no-fly zones and the
+/// sites vehicles can take off from and land at.
+struct Field {
+  std::string name;
+  Ring boundary;
+  std::vector<NoFlyZone> no_fly;
+  std::vector<Site> sites;
+
+  /// Area inside the boundary, no-fly zones included, m^2.
+  double GrossAreaM2() const;
+  /// The boundary minus every no-fly zone (GEOS), possibly several pieces.
+  std::vector<Polygon> Flyable() const;
+  /// Area of Flyable(), m^2.
+  double NetAreaM2() const;
+  /// Length of the boundary, m.
+  double PerimeterM() const;
+  Box Bounds() const { return BoundsOf(boundary); }
+  /// Geometry problems, one sentence each; empty when the field is usable.
+  std::vector<std::string> Problems() const;
+  /// The site with this name, or nullptr.
+  const Site* FindSite(const std::string& site_name) const;
+};
+
+}  // namespace fleetmap::mission

@@ -1,0 +1,45 @@
+#include "mission/flight_plan.h"
+
+#include <Eigen/Core>
+
+#include "mission/error.h"
+
+namespace fleetmap::mission {
+
+std::string ToString(WaypointAction action) {
+  switch (action) {
+    case WaypointAction::kTakeoff: return "takeoff";
+    case WaypointAction::kFly: return "fly";
+    case WaypointAction::kPhoto: return "photo";
+    case WaypointAction::kLand: return "land";
+  }
+  return "fly";
+}
+
+WaypointAction WaypointActionFromString(const std::string& text) {
+  for (auto a : {WaypointAction::kTakeoff, WaypointAction::kFly,
+                 WaypointAction::kPhoto, WaypointAction::kLand}) {
+    if (ToString(a) == text) return a;
+  }
+  throw Error("mission", "unknown waypoint action '" + text +
+                             "' (expected takeoff, fly, photo or land)");
+}
+
+double FlightPlan::LengthM() const {
+  double len = 0.0;
+  for (size_t i = 1; i < waypoints.size(); ++i) {
+    const Waypoint &a = waypoints[i - 1], &b = waypoints[i];
+    Eigen::Vector3d d(b.utm.x() - a.utm.x(), b.utm.y() - a.utm.y(),
+                      b.altitude_m - a.altitude_m);
+    len += d.norm();
+  }
+  return len;
+}
+
+int FlightPlan::PhotoCount() const {
+  int n = 0;
+  for (const Waypoint& w : waypoints) n += w.action == WaypointAction::kPhoto;
+  return n;
+}
+
+}  // namespace fleetmap::mission

@@ -1,0 +1,62 @@
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "mission/geo_frame.h"
+
+class OGRGeometry;
+
+namespace fleetmap::mission {
+
+/// A closed ring of UTM vertices, stored open (the first vertex is not
+/// repeated at the end).
+using Ring = std::vector<Utm>;
+
+/// A polygon in UTM metres: one outer ring and any number of holes.
+struct Polygon {
+  Ring outer;
+  std::vector<Ring> holes;
+
+  /// Area of the outer ring minus the holes, m^2.
+  double AreaM2() const;
+  /// Length of every ring, m.
+  double PerimeterM() const;
+};
+
+/// Axis-aligned bounds in UTM metres.
+struct Box {
+  Utm min{0, 0};
+  Utm max{0, 0};
+  double WidthM() const { return max.x() - min.x(); }
+  double HeightM() const { return max.y() - min.y(); }
+};
+
+/// Shoelace area; positive when counter-clockwise, m^2.
+double SignedAreaM2(const Ring& ring);
+/// Closed length of the ring, m.
+double RingLengthM(const Ring& ring);
+/// Bounds of a ring (empty ring -> zero box).
+Box BoundsOf(const Ring& ring);
+
+/// Why a ring cannot be a polygon boundary ("" when it can): fewer than 3
+/// distinct vertices, non-finite coordinates, zero area, self-intersection.
+std::string RingProblem(const Ring& ring);
+
+/// Conversions to and from OGR geometry (GEOS does the boolean operations).
+std::unique_ptr<OGRGeometry> ToOgr(const Polygon& polygon);
+std::unique_ptr<OGRGeometry> ToOgr(const std::vector<Polygon>& polygons);
+/// Every polygon of a (multi)polygon or collection; other types are ignored.
+std::vector<Polygon> PolygonsOf(const OGRGeometry& geometry);
+
+/// Boolean operations on polygon sets, through GEOS.
+std::vector<Polygon> Intersection(const std::vector<Polygon>& a,
+                                  const std::vector<Polygon>& b);
+std::vector<Polygon> Difference(const std::vector<Polygon>& a,
+                                const std::vector<Polygon>& b);
+std::vector<Polygon> Union(const std::vector<Polygon>& a,
+                           const std::vector<Polygon>& b);
+/// Total area of a polygon set, m^2.
+double AreaM2(const std::vector<Polygon>& polygons);
+
+}  // namespace fleetmap::mission

@@ -1,0 +1,16 @@
+add_library(fleetmap_pipeline
+  cli.cc
+  config_loader.cc
+  diagnostics.cc
+  field_file.cc
+  mission_summary.cc
+  yaml_reader.cc
+)
+target_link_libraries(fleetmap_pipeline
+  PUBLIC fleetmap_mission fleetmap_planning fleetmap_control_sim
+         fleetmap_imaging fleetmap_reports
+  PRIVATE yaml-cpp CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+add_executable(fleetmap main.cc)
+target_link_libraries(fleetmap PRIVATE fleetmap_pipeline)
+set_target_properties(fleetmap PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -1,0 +1,77 @@
+#include "pipeline/cli.h"
+
+#include <CLI/CLI.hpp>
+
+#include "mission/error.h"
+#include "mission/version.h"
+#include "pipeline/config.h"
+#include "pipeline/mission_summary.h"
+
+namespace fleetmap::pipeline {
+
+int RunCli(int argc, const char* const* argv, std::ostream& out,
+           std::ostream& err) {
+  CLI::App app{
+      "fleetmap: plan, simulate and map crop-field surveys flown by a fleet "
+      "of quadrotors",
+      "fleetmap"};
+  app.set_version_flag("--version", std::string("fleetmap ") + kVersion);
+  app.require_subcommand(1);
+
+  std::string mission_path;
+  std::string out_dir = "out";
+
+  CLI::App* validate = app.add_subcommand(
+      "validate", "Check a mission file and print its summary");
+  validate->add_option("mission", mission_path, "mission.yaml")->required();
+
+  struct Stage {
+    const char* name;
+    const char* help;
+  };
+  const Stage stages[] = {
+      {"plan", "Negotiate the partition and plan coverage paths"},
+      {"simulate", "Fly every plan in simulation under wind"},
+      {"capture", "Render the photos each vehicle takes"},
+      {"mosaic", "Stitch the photos into a GeoTIFF field map"},
+      {"report", "Write the HTML report and CSV tables"},
+      {"run", "All stages, field to map"},
+  };
+  std::vector<CLI::App*> stage_commands;
+  for (const Stage& s : stages) {
+    CLI::App* c = app.add_subcommand(s.name, s.help);
+    c->add_option("mission", mission_path, "mission.yaml")->required();
+    c->add_option("-o,--out", out_dir, "output directory")
+        ->capture_default_str();
+    stage_commands.push_back(c);
+  }
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // CLI11 prints help/version to the first stream, errors to the second.
+    return app.exit(e, out, err) == 0 ? 0 : 1;
+  }
+
+  try {
+    if (validate->parsed()) {
+      Config config = LoadConfig(mission_path);
+      PrintMissionSummary(config, out);
+      out << "ok: " << mission_path << " is valid\n";
+      return 0;
+    }
+    for (CLI::App* c : stage_commands) {
+      if (!c->parsed()) continue;
+      LoadConfig(mission_path);  // bad input is reported before anything else
+      err << "fleetmap " << c->get_name()
+          << ": this stage is not built yet; nothing was written\n";
+      return 5;
+    }
+  } catch (const Error& e) {
+    err << "error: " << e.what() << "\n";
+    return e.exit_code();
+  }
+  return 1;
+}
+
+}  // namespace fleetmap::pipeline

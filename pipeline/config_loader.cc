@@ -1,0 +1,556 @@
+#include <cerrno>
+#include <cmath>
+#include <numbers>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "mission/error.h"
+#include "pipeline/config.h"
+#include "pipeline/field_file.h"
+#include "pipeline/yaml_reader.h"
+
+namespace fleetmap::pipeline {
+namespace {
+
+using mission::LatLon;
+
+/// A ring read from YAML, remembering where it was for later messages.
+struct RingInput {
+  LatLonRing ring;
+  YAML::Node node;
+  std::string path;
+  std::string name;
+};
+
+struct SiteInput {
+  std::string name;
+  LatLon position;
+};
+
+struct FieldInput {
+  std::string name;
+  RingInput boundary;
+  std::vector<RingInput> no_fly;
+  std::vector<SiteInput> sites;
+  YAML::Node node;
+};
+
+std::optional<LatLon> ReadLatLon(const YAML::Node& n, const std::string& path,
+                                 YamlContext* ctx) {
+  if (!n.IsSequence() || n.size() != 2) {
+    ctx->Add(n, path, "expected a [lat, lon] pair in degrees");
+    return std::nullopt;
+  }
+  auto lat = YamlMap::NumberOf(n[0], path + "[0] (lat)", {-90, 90}, ctx);
+  auto lon = YamlMap::NumberOf(n[1], path + "[1] (lon)", {-180, 180}, ctx);
+  if (!lat || !lon) return std::nullopt;
+  return LatLon{*lat, *lon};
+}
+
+LatLonRing ReadRing(const YAML::Node& n, const std::string& path,
+                    YamlContext* ctx) {
+  LatLonRing ring;
+  if (!n.IsSequence()) {
+    ctx->Add(n, path, "expected a list of [lat, lon] vertices");
+    return ring;
+  }
+  for (size_t i = 0; i < n.size(); ++i) {
+    auto p = ReadLatLon(n[i], path + "[" + std::to_string(i) + "]", ctx);
+    if (p) ring.push_back(*p);
+  }
+  return ring;
+}
+
+FieldInput ReadField(YamlMap field, const std::filesystem::path& base_dir,
+                     YamlContext* ctx) {
+  FieldInput in;
+  in.node = field.node();
+  in.name = field.String("name", "field");
+  const std::string file = field.String("file", "");
+  const std::string layer = field.String("layer", "");
+  in.boundary.path = field.PathOf(file.empty() ? "boundary" : "file");
+  if (!file.empty()) {
+    std::filesystem::path p = file;
+    if (p.is_relative()) p = base_dir / p;
+    in.boundary.node = field.Raw("file");
+    try {
+      FieldFileContents c = ReadFieldFile(p, layer);
+      in.boundary.ring = c.boundary;
+      if (!field.Has("name") && !c.name.empty()) in.name = c.name;
+      for (auto& z : c.no_fly) {
+        in.no_fly.push_back({z.ring, in.boundary.node, in.boundary.path, z.name});
+      }
+      for (auto& s : c.sites) in.sites.push_back({s.name, s.position});
+    } catch (const Error& e) {
+      std::string msg = e.what();
+      if (msg.rfind("config: ", 0) == 0) msg = msg.substr(8);
+      ctx->Add(in.boundary.node, in.boundary.path, msg);
+    }
+    if (field.Has("boundary")) {
+      ctx->Add(field.Raw("boundary"), field.PathOf("boundary"),
+               "give either 'file' or 'boundary', not both");
+    }
+  } else if (field.Has("boundary")) {
+    in.boundary.node = field.Raw("boundary");
+    in.boundary.ring = ReadRing(in.boundary.node, in.boundary.path, ctx);
+  } else if (field.valid()) {
+    field.Raw("boundary");
+    ctx->Add(field.node(), field.PathOf("boundary"),
+             "required: the field as 'boundary' ([lat, lon] vertices) or "
+             "'file' (GeoJSON, KML or GeoPackage)");
+  }
+  YAML::Node zones = field.Raw("no_fly");
+  if (zones.IsDefined()) {
+    if (!zones.IsSequence()) {
+      ctx->Add(zones, field.PathOf("no_fly"), "expected a list of zones");
+    } else {
+      for (size_t i = 0; i < zones.size(); ++i) {
+        const std::string path = field.PathOf("no_fly[" + std::to_string(i) + "]");
+        YamlMap z(zones[i], path, ctx);
+        RingInput r;
+        r.name = z.String("name", "zone " + std::to_string(i + 1));
+        r.path = z.PathOf("boundary");
+        r.node = z.Raw("boundary");
+        if (!r.node.IsDefined()) {
+          if (z.valid()) ctx->Add(zones[i], r.path, "required key is missing");
+        } else {
+          r.ring = ReadRing(r.node, r.path, ctx);
+        }
+        z.Finish();
+        in.no_fly.push_back(std::move(r));
+      }
+    }
+  }
+  YAML::Node sites = field.Raw("sites");
+  if (sites.IsDefined()) {
+    if (!sites.IsSequence()) {
+      ctx->Add(sites, field.PathOf("sites"), "expected a list of sites");
+    } else {
+      for (size_t i = 0; i < sites.size(); ++i) {
+        const std::string path = field.PathOf("sites[" + std::to_string(i) + "]");
+        YamlMap s(sites[i], path, ctx);
+        SiteInput site;
+        site.name = s.RequiredString("name");
+        YAML::Node pos = s.Raw("position");
+        if (!pos.IsDefined()) {
+          if (s.valid()) ctx->Add(sites[i], s.PathOf("position"), "required key is missing ([lat, lon])");
+        } else if (auto p = ReadLatLon(pos, s.PathOf("position"), ctx)) {
+          site.position = *p;
+        }
+        s.Finish();
+        in.sites.push_back(site);
+      }
+    }
+  }
+  field.Finish();
+  return in;
+}
+
+void ReadPhysics(YamlMap m, mission::PlatformPhysics* p, YamlContext* ctx) {
+  p->mass_kg = m.Number("mass_kg", p->mass_kg, Range::Positive());
+  YAML::Node inertia = m.Raw("inertia_kgm2");
+  if (inertia.IsDefined()) {
+    if (!inertia.IsSequence() || inertia.size() != 3) {
+      ctx->Add(inertia, m.PathOf("inertia_kgm2"), "expected [Ixx, Iyy, Izz] in kg m^2");
+    } else {
+      for (int i = 0; i < 3; ++i) {
+        auto v = YamlMap::NumberOf(inertia[i], m.PathOf("inertia_kgm2"),
+                                   Range::Positive(), ctx);
+        if (v) p->inertia_kgm2[i] = *v;
+      }
+    }
+  }
+  p->arm_m = m.Number("arm_m", p->arm_m, Range::Positive());
+  p->thrust_coeff = m.Number("thrust_coeff", p->thrust_coeff, Range::Positive());
+  p->moment_coeff = m.Number("moment_coeff", p->moment_coeff, Range::Positive());
+  p->max_rotor_speed_radps =
+      m.Number("max_rotor_speed_radps", p->max_rotor_speed_radps, Range::Positive());
+  p->motor_time_up_s = m.Number("motor_time_up_s", p->motor_time_up_s, Range::Positive());
+  p->motor_time_down_s =
+      m.Number("motor_time_down_s", p->motor_time_down_s, Range::Positive());
+  p->drag_coeff_nspm = m.Number("drag_coeff_nspm", p->drag_coeff_nspm, Range::NonNegative());
+  p->battery_wh = m.Number("battery_wh", p->battery_wh, Range::Positive());
+  m.Finish();
+}
+
+std::map<std::string, mission::Platform> ReadPlatforms(YamlMap m, YamlContext* ctx) {
+  auto platforms = mission::BuiltinPlatforms();
+  if (!m.valid() || !m.node().IsMap()) return platforms;
+  std::vector<std::string> names;
+  for (auto it = m.node().begin(); it != m.node().end(); ++it) {
+    names.push_back(it->first.Scalar());
+  }
+  for (const std::string& name : names) {
+    YamlMap p = m.Map(name);
+    std::string base = p.String("base", platforms.count(name) ? name : "");
+    mission::Platform plat;
+    if (platforms.count(base)) {
+      plat = platforms[base];
+    } else {
+      ctx->Add(p.node(), p.PathOf("base"),
+               base.empty() ? "a new platform needs 'base: hummingbird' or "
+                              "'base: ar100' to start from"
+                            : "unknown base platform '" + base + "'");
+    }
+    plat.name = name;
+    plat.diameter_m = p.Number("diameter_m", plat.diameter_m, Range::Positive());
+    plat.mass_kg = p.Number("mass_kg", plat.mass_kg, Range::Positive());
+    plat.payload_kg = p.Number("payload_kg", plat.payload_kg, Range::NonNegative());
+    plat.autonomy_min = p.Number("autonomy_min", plat.autonomy_min, {0, 600, true});
+    plat.wind_load_mps = p.Number("wind_load_mps", plat.wind_load_mps, Range::NonNegative());
+    plat.max_speed_mps = p.Number("max_speed_mps", plat.max_speed_mps, {0, 100, true});
+    ReadPhysics(p.Map("physics"), &plat.physics, ctx);
+    p.Finish();
+    const std::string why = plat.Problem();
+    if (!why.empty()) ctx->Add(p.node(), m.PathOf(name), why);
+    platforms[name] = plat;
+  }
+  return platforms;
+}
+
+void ReadPair(YamlMap& m, const std::string& key, double* a, double* b,
+              Range range, YamlContext* ctx) {
+  YAML::Node n = m.Raw(key);
+  if (!n.IsDefined()) return;
+  if (!n.IsSequence() || n.size() != 2) {
+    ctx->Add(n, m.PathOf(key), "expected a [width, height] pair");
+    return;
+  }
+  auto x = YamlMap::NumberOf(n[0], m.PathOf(key) + "[0]", range, ctx);
+  auto y = YamlMap::NumberOf(n[1], m.PathOf(key) + "[1]", range, ctx);
+  if (x) *a = *x;
+  if (y) *b = *y;
+}
+
+std::map<std::string, mission::Camera> ReadCameras(YamlMap m, YamlContext* ctx) {
+  std::map<std::string, mission::Camera> cameras{{"default", mission::Camera{}}};
+  if (!m.valid() || !m.node().IsMap()) return cameras;
+  std::vector<std::string> names;
+  for (auto it = m.node().begin(); it != m.node().end(); ++it) {
+    names.push_back(it->first.Scalar());
+  }
+  for (const std::string& name : names) {
+    YamlMap c = m.Map(name);
+    mission::Camera cam;
+    cam.name = name;
+    cam.make = c.String("make", cam.make);
+    cam.model = c.String("model", cam.model);
+    double w = cam.width_px, h = cam.height_px;
+    ReadPair(c, "resolution_px", &w, &h, {16, 20000}, ctx);
+    cam.width_px = static_cast<int>(w);
+    cam.height_px = static_cast<int>(h);
+    cam.focal_length_mm = c.Number("focal_length_mm", cam.focal_length_mm, {0, 1000, true});
+    ReadPair(c, "sensor_size_mm", &cam.sensor_width_mm, &cam.sensor_height_mm,
+             {0, 100, true}, ctx);
+    if (auto hfov = c.OptionalNumber("hfov_deg", {0, 180, true, true})) {
+      if (c.Has("sensor_size_mm")) {
+        ctx->Add(c.Raw("hfov_deg"), c.PathOf("hfov_deg"),
+                 "give either hfov_deg or sensor_size_mm, not both");
+      }
+      cam.sensor_width_mm =
+          2.0 * cam.focal_length_mm * std::tan(*hfov * std::numbers::pi / 360.0);
+      cam.sensor_height_mm = cam.sensor_width_mm * cam.height_px / cam.width_px;
+    }
+    c.Finish();
+    const std::string why = cam.Problem();
+    if (!why.empty()) ctx->Add(c.node(), m.PathOf(name), why);
+    cameras[name] = cam;
+  }
+  return cameras;
+}
+
+struct VehicleInput {
+  mission::Vehicle vehicle;
+  std::string takeoff_site, landing_site;
+  std::optional<LatLon> takeoff_pos, landing_pos;
+  YAML::Node node;
+  std::string path;
+};
+
+void ReadSiteRef(YamlMap& v, const std::string& key, std::string* site,
+                 std::optional<LatLon>* pos, YamlContext* ctx) {
+  YAML::Node n = v.Raw(key);
+  if (!n.IsDefined()) return;
+  if (n.IsScalar()) {
+    *site = n.Scalar();
+  } else {
+    *pos = ReadLatLon(n, v.PathOf(key), ctx);
+  }
+}
+
+std::vector<VehicleInput> ReadFleet(const YAML::Node& fleet,
+                                    const std::map<std::string, mission::Platform>& platforms,
+                                    const std::map<std::string, mission::Camera>& cameras,
+                                    YamlContext* ctx) {
+  std::vector<VehicleInput> out;
+  if (!fleet.IsDefined()) {
+    ctx->diagnostics.push_back({ctx->file, 0, "fleet",
+                                "required key is missing (a list of vehicles)"});
+    return out;
+  }
+  if (!fleet.IsSequence() || fleet.size() == 0) {
+    ctx->Add(fleet, "fleet", "expected a non-empty list of vehicles");
+    return out;
+  }
+  std::vector<std::string> platform_names, camera_names;
+  for (auto& [k, p] : platforms) platform_names.push_back(k);
+  for (auto& [k, c] : cameras) camera_names.push_back(k);
+  std::map<std::string, int> seen;
+  for (size_t i = 0; i < fleet.size(); ++i) {
+    VehicleInput in;
+    in.path = "fleet[" + std::to_string(i) + "]";
+    in.node = fleet[i];
+    YamlMap v(fleet[i], in.path, ctx);
+    mission::Vehicle& veh = in.vehicle;
+    veh.id = v.RequiredString("id");
+    if (!veh.id.empty() && seen[veh.id]++) {
+      ctx->Add(v.Raw("id"), v.PathOf("id"), "duplicate vehicle id '" + veh.id + "'");
+    }
+    const std::string platform = v.Choice("platform", "hummingbird", platform_names);
+    if (v.valid() && !v.Has("platform")) {
+      ctx->Add(fleet[i], v.PathOf("platform"), "required key is missing (one of hummingbird, ar100 or a platform defined under 'platforms')");
+    }
+    veh.platform = platforms.at(platform);
+    veh.camera = cameras.at(v.Choice("camera", "default", camera_names));
+    veh.altitude_m = v.Number("altitude_m", veh.altitude_m, {0, 500, true, false});
+    veh.speed_mps = v.Number("speed_mps", veh.speed_mps, {0, 100, true, false});
+    if (veh.speed_mps > veh.platform.max_speed_mps + 1e-9) {
+      ctx->Add(v.Raw("speed_mps"), v.PathOf("speed_mps"),
+               "speed " + std::to_string(veh.speed_mps) +
+                   " m/s exceeds the " + veh.platform.name + "'s maximum of " +
+                   std::to_string(veh.platform.max_speed_mps) + " m/s");
+    }
+    ReadSiteRef(v, "takeoff", &in.takeoff_site, &in.takeoff_pos, ctx);
+    ReadSiteRef(v, "landing", &in.landing_site, &in.landing_pos, ctx);
+    if (v.valid() && !v.Has("takeoff")) {
+      ctx->Add(fleet[i], v.PathOf("takeoff"),
+               "required key is missing (a site name from field.sites or "
+               "[lat, lon])");
+    }
+    v.Finish();
+    out.push_back(std::move(in));
+  }
+  return out;
+}
+
+planning::GridOptions ReadGrid(YamlMap g, YamlContext* ctx) {
+  planning::GridOptions o;
+  o.mode = g.Choice("mode", "footprint", {"footprint", "fixed"}) == "fixed"
+               ? planning::GridMode::kFixed
+               : planning::GridMode::kFootprint;
+  o.rows = g.Integer("rows", o.rows, {1, 100000});
+  o.cols = g.Integer("cols", o.cols, {1, 100000});
+  o.front_overlap = g.Number("front_overlap", o.front_overlap, Range::Fraction());
+  o.side_overlap = g.Number("side_overlap", o.side_overlap, Range::Fraction());
+  YAML::Node angle = g.Raw("angle_deg");
+  if (angle.IsDefined()) {
+    if (angle.IsScalar() && angle.Scalar() == "auto") {
+      o.optimise_angle = true;
+    } else if (auto a = YamlMap::NumberOf(angle, g.PathOf("angle_deg"), {-360, 360}, ctx)) {
+      o.optimise_angle = false;
+      o.angle_deg = *a;
+    }
+  }
+  o.separation = g.Choice("separation", "strips", {"strips", "altitude"}) == "altitude"
+                     ? planning::Separation::kAltitude
+                     : planning::Separation::kStrips;
+  o.min_separation_m = g.Number("min_separation_m", o.min_separation_m, Range::NonNegative());
+  o.layer_spacing_m = g.Number("layer_spacing_m", o.layer_spacing_m, Range::Positive());
+  o.max_cells = g.Integer("max_cells", o.max_cells, {1, 1e9});
+  g.Finish();
+  std::string why;
+  if (!o.IsValid(&why)) ctx->Add(g.node(), "grid", why);
+  return o;
+}
+
+planning::NegotiationOptions ReadNegotiation(YamlMap n, YamlContext* ctx) {
+  planning::NegotiationOptions o;
+  o.alpha = n.Number("alpha", o.alpha, Range::Positive());
+  o.beta = n.Number("beta", o.beta, Range::NonNegative());
+  o.gamma = n.Number("gamma", o.gamma, Range::NonNegative());
+  o.phi = n.Number("phi", o.phi, Range::NonNegative());
+  o.discount = n.Number("discount", o.discount, {0, 1, true, true});
+  o.reserve_fraction = n.Number("reserve_fraction", o.reserve_fraction, Range::Fraction());
+  o.max_rounds = n.Integer("max_rounds", o.max_rounds, {1, 100000});
+  o.max_restarts = n.Integer("max_restarts", o.max_restarts, {0, 100});
+  o.timeout_s = n.Number("timeout_s", o.timeout_s, Range::Positive());
+  n.Finish();
+  std::string why;
+  if (!o.IsValid(&why)) ctx->Add(n.node(), "negotiation", why);
+  return o;
+}
+
+control_sim::SimulationOptions ReadSimulation(YamlMap s, YamlContext* ctx) {
+  control_sim::SimulationOptions o;
+  o.controller = s.Choice("controller", o.controller, {"pid", "backstepping_fst"});
+  o.physics_rate_hz = s.Number("physics_rate_hz", o.physics_rate_hz, {400, 100000});
+  o.control_rate_hz = s.Number("control_rate_hz", o.control_rate_hz, {0, 10000, true});
+  o.imu_rate_hz = s.Number("imu_rate_hz", o.imu_rate_hz, {0, 10000, true});
+  o.gps_rate_hz = s.Number("gps_rate_hz", o.gps_rate_hz, {0, 100, true});
+  o.gps_sigma_m = s.Number("gps_sigma_m", o.gps_sigma_m, Range::NonNegative());
+  o.setup_time_s = s.Number("setup_time_s", o.setup_time_s, Range::NonNegative());
+  YamlMap w = s.Map("wind");
+  o.wind.speed_mps = w.Number("speed_mps", o.wind.speed_mps, {0, 60});
+  o.wind.direction_deg = w.Number("direction_deg", o.wind.direction_deg, {-360, 360});
+  o.wind.turbulence = w.Bool("turbulence", o.wind.turbulence);
+  o.wind.gust_mps = w.Number("gust_mps", o.wind.gust_mps, {0, 60});
+  w.Finish();
+  s.Finish();
+  std::string why;
+  if (!o.IsValid(&why)) ctx->Add(s.node(), "simulation", why);
+  return o;
+}
+
+imaging::CaptureOptions ReadImaging(YamlMap m, YamlContext* ctx) {
+  imaging::CaptureOptions o;
+  o.truth_gsd_m = m.Number("truth_gsd_m", o.truth_gsd_m, {0.001, 1});
+  o.row_spacing_m = m.Number("row_spacing_m", o.row_spacing_m, {0.5, 20});
+  o.row_angle_deg = m.Number("row_angle_deg", o.row_angle_deg, {-360, 360});
+  o.jpeg_quality = m.Integer("jpeg_quality", o.jpeg_quality, {1, 100});
+  m.Finish();
+  std::string why;
+  if (!o.IsValid(&why)) ctx->Add(m.node(), "imaging", why);
+  return o;
+}
+
+imaging::MosaicOptions ReadMosaic(YamlMap m, YamlContext* ctx) {
+  imaging::MosaicOptions o;
+  o.gsd_m = m.Number("gsd_m", o.gsd_m, {0, 10});
+  o.neighbours = m.Integer("neighbours", o.neighbours, {1, 100});
+  o.features = m.Choice("features", o.features, {"sift", "orb", "akaze"});
+  m.Finish();
+  std::string why;
+  if (!o.IsValid(&why)) ctx->Add(m.node(), "mosaic", why);
+  return o;
+}
+
+mission::Ring ToUtmRing(const LatLonRing& ring, const mission::GeoFrame& f) {
+  mission::Ring out;
+  for (const LatLon& p : ring) out.push_back(f.ToUtm(p));
+  return out;
+}
+
+mission::Site MakeSite(const std::string& name, const LatLon& p,
+                       const mission::GeoFrame& f) {
+  return {name, p, f.ToUtm(p)};
+}
+
+/// Geometry checks that need the projection: field validity and sites.
+void BuildGeometry(const FieldInput& in, std::vector<VehicleInput>& vehicles,
+                   Config* cfg, YamlContext* ctx) {
+  if (in.boundary.ring.empty()) return;
+  double lat = 0, lon = 0;
+  for (const LatLon& p : in.boundary.ring) {
+    lat += p.lat_deg;
+    lon += p.lon_deg;
+  }
+  const double n = static_cast<double>(in.boundary.ring.size());
+  mission::Mission& m = cfg->mission;
+  m.frame = mission::GeoFrame::ForCentroid({lat / n, lon / n});
+  mission::Field& field = m.field;
+  field.name = in.name;
+  field.boundary = ToUtmRing(in.boundary.ring, m.frame);
+  const std::string why = mission::RingProblem(field.boundary);
+  if (!why.empty()) {
+    ctx->Add(in.boundary.node, in.boundary.path, "the field boundary " + why);
+    return;
+  }
+  for (const RingInput& z : in.no_fly) {
+    mission::NoFlyZone zone{z.name, ToUtmRing(z.ring, m.frame)};
+    const std::string zwhy = mission::RingProblem(zone.ring);
+    if (!zwhy.empty()) {
+      ctx->Add(z.node, z.path, "no-fly zone '" + z.name + "' " + zwhy);
+      continue;
+    }
+    field.no_fly.push_back(zone);
+  }
+  for (const std::string& p : field.Problems()) ctx->Add(in.node, "field", p);
+  for (const SiteInput& s : in.sites) {
+    field.sites.push_back(MakeSite(s.name, s.position, m.frame));
+  }
+  std::vector<std::string> site_names;
+  for (const auto& s : field.sites) site_names.push_back(s.name);
+  for (VehicleInput& v : vehicles) {
+    auto resolve = [&](const std::string& key, const std::string& site,
+                       const std::optional<LatLon>& pos,
+                       mission::Site* out) -> bool {
+      if (pos) {
+        *out = MakeSite(v.vehicle.id + "_" + key, *pos, m.frame);
+        return true;
+      }
+      if (site.empty()) return false;
+      if (const mission::Site* s = field.FindSite(site)) {
+        *out = *s;
+        return true;
+      }
+      const std::string hint = DidYouMean(site, site_names);
+      ctx->Add(v.node, v.path + "." + key,
+               "no site named '" + site + "' in field.sites" +
+                   (hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
+      return false;
+    };
+    if (resolve("takeoff", v.takeoff_site, v.takeoff_pos, &v.vehicle.takeoff) &&
+        !resolve("landing", v.landing_site, v.landing_pos, &v.vehicle.landing)) {
+      if (v.landing_site.empty() && !v.landing_pos) v.vehicle.landing = v.vehicle.takeoff;
+    }
+    m.fleet.push_back(v.vehicle);
+  }
+}
+
+}  // namespace
+
+Config LoadConfigFromString(const std::string& yaml, const std::string& file_name,
+                            const std::filesystem::path& base_dir) {
+  YamlContext ctx{file_name, {}};
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::ParserException& e) {
+    ctx.diagnostics.push_back({file_name, e.mark.line + 1, "", "malformed YAML: " + e.msg});
+    ctx.ThrowIfAny();
+  }
+  if (!root.IsDefined() || root.IsNull()) {
+    ctx.diagnostics.push_back({file_name, 0, "", "the file is empty; expected a mission mapping (see README.md)"});
+    ctx.ThrowIfAny();
+  }
+  YamlMap top(root, "", &ctx);
+  ctx.ThrowIfAny();
+  Config cfg;
+  cfg.mission.source = base_dir / std::filesystem::path(file_name).filename();
+  cfg.mission.name = top.String("name", std::filesystem::path(file_name).stem().string());
+  cfg.mission.seed = static_cast<std::uint64_t>(top.Integer("seed", 1, {0, 9007199254740991.0}));
+  FieldInput field = ReadField(top.Map("field"), base_dir, &ctx);
+  auto platforms = ReadPlatforms(top.Map("platforms"), &ctx);
+  auto cameras = ReadCameras(top.Map("cameras"), &ctx);
+  auto vehicles = ReadFleet(top.Raw("fleet"), platforms, cameras, &ctx);
+  cfg.grid = ReadGrid(top.Map("grid"), &ctx);
+  cfg.negotiation = ReadNegotiation(top.Map("negotiation"), &ctx);
+  cfg.simulation = ReadSimulation(top.Map("simulation"), &ctx);
+  cfg.imaging = ReadImaging(top.Map("imaging"), &ctx);
+  cfg.mosaic = ReadMosaic(top.Map("mosaic"), &ctx);
+  top.Finish();
+  if (!top.Has("field") && ctx.diagnostics.empty()) {
+    ctx.diagnostics.push_back({file_name, 0, "field", "required key is missing"});
+  }
+  ctx.ThrowIfAny();
+  BuildGeometry(field, vehicles, &cfg, &ctx);
+  ctx.ThrowIfAny();
+  return cfg;
+}
+
+Config LoadConfig(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw Error("config", path.string() + ": cannot open the mission file (" +
+                              std::strerror(errno) + ")");
+  }
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::filesystem::path base =
+      path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+  return LoadConfigFromString(text.str(), path.string(), base);
+}
+
+}  // namespace fleetmap::pipeline

@@ -1,0 +1,129 @@
+#include "pipeline/field_file.h"
+
+#include <gdal_priv.h>
+#include <ogrsf_frmts.h>
+
+#include <memory>
+
+#include "mission/error.h"
+
+namespace fleetmap::pipeline {
+namespace {
+
+LatLonRing RingOf(const OGRLinearRing& r) {
+  LatLonRing ring;
+  for (int i = 0; i < r.getNumPoints(); ++i) {
+    ring.push_back({r.getY(i), r.getX(i)});
+  }
+  if (ring.size() > 1 && ring.front().lat_deg == ring.back().lat_deg &&
+      ring.front().lon_deg == ring.back().lon_deg) {
+    ring.pop_back();
+  }
+  return ring;
+}
+
+std::string FieldOr(OGRFeature& f, const char* name, const std::string& dflt) {
+  const int i = f.GetFieldIndex(name);
+  if (i < 0 || !f.IsFieldSetAndNotNull(i)) return dflt;
+  return f.GetFieldAsString(i);
+}
+
+struct RawPolygon {
+  std::string name;
+  std::string role;
+  const OGRPolygon* polygon;
+};
+
+}  // namespace
+
+FieldFileContents ReadFieldFile(const std::filesystem::path& path,
+                                const std::string& layer) {
+  GDALAllRegister();
+  const std::string file = path.string();
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) {
+    throw Error("config", file + ": field file does not exist");
+  }
+  std::unique_ptr<GDALDataset> ds(static_cast<GDALDataset*>(
+      GDALOpenEx(file.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, nullptr,
+                 nullptr, nullptr)));
+  if (!ds) {
+    throw Error("config", file +
+                              ": not a vector file OGR can read (expected "
+                              "GeoJSON, KML or GeoPackage): " +
+                              CPLGetLastErrorMsg());
+  }
+  OGRSpatialReference wgs84;
+  wgs84.importFromEPSG(4326);
+  wgs84.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+
+  FieldFileContents out;
+  // Owns the reprojected geometries the raw polygons point into.
+  std::vector<std::unique_ptr<OGRGeometry>> keep;
+  std::vector<RawPolygon> polygons;
+  int layers_seen = 0;
+  for (OGRLayer* l : ds->GetLayers()) {
+    if (!layer.empty() && layer != l->GetName()) continue;
+    ++layers_seen;
+    for (auto& feature : *l) {
+      OGRGeometry* g = feature->GetGeometryRef();
+      if (!g) continue;
+      std::unique_ptr<OGRGeometry> geom(g->clone());
+      const OGRSpatialReference* srs = geom->getSpatialReference();
+      if (srs && !srs->IsSame(&wgs84)) {
+        if (geom->transformTo(&wgs84) != OGRERR_NONE) {
+          throw Error("config", file + ": cannot reproject a feature of layer '" +
+                                    l->GetName() + "' to WGS84");
+        }
+      }
+      const std::string name = FieldOr(*feature, "name", "");
+      std::string role = FieldOr(*feature, "role", "");
+      if (role.empty() && FieldOr(*feature, "no_fly", "") == "1") role = "no_fly";
+      const auto type = wkbFlatten(geom->getGeometryType());
+      if (type == wkbPoint) {
+        const OGRPoint* p = geom->toPoint();
+        out.sites.push_back(
+            {name.empty() ? "site" + std::to_string(out.sites.size() + 1) : name,
+             {p->getY(), p->getX()}});
+      } else if (type == wkbPolygon) {
+        polygons.push_back({name, role, geom->toPolygon()});
+      } else if (type == wkbMultiPolygon) {
+        const OGRMultiPolygon* m = geom->toMultiPolygon();
+        for (int i = 0; i < m->getNumGeometries(); ++i) {
+          polygons.push_back({name, role, m->getGeometryRef(i)});
+        }
+      }
+      keep.push_back(std::move(geom));
+    }
+  }
+  if (!layer.empty() && layers_seen == 0) {
+    throw Error("config", file + ": has no layer named '" + layer + "'");
+  }
+  const RawPolygon* boundary = nullptr;
+  for (const RawPolygon& p : polygons) {
+    if (p.role == "boundary") boundary = &p;
+  }
+  for (const RawPolygon& p : polygons) {
+    if (!boundary && p.role != "no_fly") boundary = &p;
+  }
+  if (!boundary) {
+    throw Error("config", file + ": holds no polygon to use as the field "
+                                 "boundary");
+  }
+  out.name = boundary->name;
+  out.boundary = RingOf(*boundary->polygon->getExteriorRing());
+  for (int i = 0; i < boundary->polygon->getNumInteriorRings(); ++i) {
+    out.no_fly.push_back({"hole " + std::to_string(i + 1),
+                          RingOf(*boundary->polygon->getInteriorRing(i))});
+  }
+  int unnamed = 0;
+  for (const RawPolygon& p : polygons) {
+    if (&p == boundary) continue;
+    out.no_fly.push_back(
+        {p.name.empty() ? "zone " + std::to_string(++unnamed) : p.name,
+         RingOf(*p.polygon->getExteriorRing())});
+  }
+  return out;
+}
+
+}  // namespace fleetmap::pipeline

@@ -1,0 +1,12 @@
+#pragma once
+#include <ostream>
+
+#include "pipeline/config.h"
+
+namespace fleetmap::pipeline {
+
+/// Prints what `fleetmap validate` shows: field area, UTM zone and EPSG code,
+/// bounding box, and each vehicle with platform, altitude, footprint and GSD.
+void PrintMissionSummary(const Config& config, std::ostream& out);
+
+}  // namespace fleetmap::pipeline

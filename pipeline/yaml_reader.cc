@@ -1,0 +1,209 @@
+#include "pipeline/yaml_reader.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace fleetmap::pipeline {
+namespace {
+
+std::string Describe(const YAML::Node& n) {
+  if (n.IsScalar()) return "'" + n.Scalar() + "'";
+  if (n.IsSequence()) return "a list";
+  if (n.IsMap()) return "a mapping";
+  return "nothing";
+}
+
+std::string FormatNumber(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+void YamlContext::Add(const YAML::Node& at, const std::string& key,
+                      const std::string& message) {
+  int line = 0;
+  if (at.IsDefined() && at.Mark().line >= 0) line = at.Mark().line + 1;
+  diagnostics.push_back({file, line, key, message});
+}
+
+void YamlContext::ThrowIfAny() const {
+  if (!diagnostics.empty()) throw ConfigError(diagnostics);
+}
+
+bool Range::Contains(double v) const {
+  if (min_open ? !(v > min) : !(v >= min)) return false;
+  if (max_open ? !(v < max) : !(v <= max)) return false;
+  return true;
+}
+
+std::string Range::ToString() const {
+  const bool has_min = min > -1e299, has_max = max < 1e299;
+  if (has_min && has_max) {
+    return std::string(min_open ? "(" : "[") + FormatNumber(min) + ", " +
+           FormatNumber(max) + (max_open ? ")" : "]");
+  }
+  if (has_min) return std::string(min_open ? "> " : ">= ") + FormatNumber(min);
+  if (has_max) return std::string(max_open ? "< " : "<= ") + FormatNumber(max);
+  return "any finite number";
+}
+
+YamlMap::YamlMap(const YAML::Node& node, std::string path,
+                 YamlContext* context)
+    : node_(node), path_(std::move(path)), context_(context) {
+  if (node_.IsDefined() && !node_.IsNull() && !node_.IsMap()) {
+    context_->Add(node_, path_.empty() ? "(top level)" : path_,
+                  "expected a mapping of keys, got " + Describe(node_));
+    valid_ = false;
+  }
+}
+
+bool YamlMap::Has(const std::string& key) const {
+  return valid_ && node_.IsMap() && node_[key].IsDefined() &&
+         !node_[key].IsNull();
+}
+
+std::string YamlMap::PathOf(const std::string& key) const {
+  return path_.empty() ? key : path_ + "." + key;
+}
+
+YAML::Node YamlMap::Lookup(const std::string& key) {
+  known_.insert(key);
+  if (!Has(key)) return YAML::Node(YAML::NodeType::Undefined);
+  return node_[key];
+}
+
+std::optional<double> YamlMap::NumberOf(const YAML::Node& n,
+                                        const std::string& path, Range range,
+                                        YamlContext* context) {
+  if (!n.IsScalar()) {
+    context->Add(n, path, "expected a number, got " + Describe(n));
+    return std::nullopt;
+  }
+  double v = 0.0;
+  const std::string& text = n.Scalar();
+  // yaml-cpp reads ".nan"/".inf"; plain "nan"/"inf" go through strtod.
+  char* end = nullptr;
+  v = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size()) {
+    try {
+      v = n.as<double>();
+    } catch (const YAML::Exception&) {
+      context->Add(n, path, "expected a number, got " + Describe(n));
+      return std::nullopt;
+    }
+  }
+  if (!std::isfinite(v)) {
+    context->Add(n, path, "expected a finite number, got " + Describe(n));
+    return std::nullopt;
+  }
+  if (!range.Contains(v)) {
+    context->Add(n, path,
+                 "expected a number " + range.ToString() + ", got " + text);
+    return std::nullopt;
+  }
+  return v;
+}
+
+std::optional<double> YamlMap::OptionalNumber(const std::string& key,
+                                              Range range) {
+  YAML::Node n = Lookup(key);
+  if (!n.IsDefined()) return std::nullopt;
+  return NumberOf(n, PathOf(key), range, context_);
+}
+
+double YamlMap::Number(const std::string& key, double fallback, Range range) {
+  return OptionalNumber(key, range).value_or(fallback);
+}
+
+double YamlMap::RequiredNumber(const std::string& key, Range range) {
+  if (!Has(key)) {
+    known_.insert(key);
+    context_->Add(node_, PathOf(key),
+                  "required key is missing (a number " + range.ToString() + ")");
+    return range.min > -1e299 ? range.min : 0.0;
+  }
+  return Number(key, 0.0, range);
+}
+
+long YamlMap::Integer(const std::string& key, long fallback, Range range) {
+  YAML::Node n = Lookup(key);
+  if (!n.IsDefined()) return fallback;
+  auto v = NumberOf(n, PathOf(key), range, context_);
+  if (!v) return fallback;
+  if (std::floor(*v) != *v) {
+    context_->Add(n, PathOf(key), "expected a whole number, got " + n.Scalar());
+    return fallback;
+  }
+  return static_cast<long>(*v);
+}
+
+bool YamlMap::Bool(const std::string& key, bool fallback) {
+  YAML::Node n = Lookup(key);
+  if (!n.IsDefined()) return fallback;
+  try {
+    if (n.IsScalar()) return n.as<bool>();
+  } catch (const YAML::Exception&) {
+  }
+  context_->Add(n, PathOf(key), "expected true or false, got " + Describe(n));
+  return fallback;
+}
+
+std::string YamlMap::String(const std::string& key,
+                            const std::string& fallback) {
+  YAML::Node n = Lookup(key);
+  if (!n.IsDefined()) return fallback;
+  if (!n.IsScalar()) {
+    context_->Add(n, PathOf(key), "expected text, got " + Describe(n));
+    return fallback;
+  }
+  return n.Scalar();
+}
+
+std::string YamlMap::RequiredString(const std::string& key) {
+  if (!Has(key)) {
+    known_.insert(key);
+    context_->Add(node_, PathOf(key), "required key is missing (text)");
+    return "";
+  }
+  return String(key, "");
+}
+
+std::string YamlMap::Choice(const std::string& key, const std::string& fallback,
+                            const std::vector<std::string>& choices) {
+  YAML::Node n = Lookup(key);
+  const std::string v = String(key, fallback);
+  for (const std::string& c : choices) {
+    if (c == v) return v;
+  }
+  std::string list;
+  for (const std::string& c : choices) list += (list.empty() ? "" : ", ") + c;
+  std::string hint = DidYouMean(v, choices);
+  context_->Add(n, PathOf(key),
+                "expected one of " + list + ", got '" + v + "'" +
+                    (hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
+  return fallback;
+}
+
+YamlMap YamlMap::Map(const std::string& key) {
+  return YamlMap(Lookup(key), PathOf(key), context_);
+}
+
+YAML::Node YamlMap::Raw(const std::string& key) { return Lookup(key); }
+
+void YamlMap::Finish() {
+  if (!valid_ || !node_.IsMap()) return;
+  std::vector<std::string> known(known_.begin(), known_.end());
+  for (auto it = node_.begin(); it != node_.end(); ++it) {
+    const std::string key = it->first.Scalar();
+    if (known_.count(key)) continue;
+    const std::string hint = DidYouMean(key, known);
+    context_->Add(it->first, PathOf(key),
+                  "unknown key" +
+                      (hint.empty() ? std::string(" (not used by fleetmap)")
+                                    : " (did you mean '" + hint + "'?)"));
+  }
+}
+
+}  // namespace fleetmap::pipeline

@@ -1,0 +1,21 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(fleetmap_tests
+  mission/geo_frame_test.cc
+  mission/field_test.cc
+  mission/camera_test.cc
+  pipeline/config_test.cc
+  pipeline/cli_test.cc
+)
+target_link_libraries(fleetmap_tests PRIVATE fleetmap_pipeline GTest::gtest_main GTest::gmock)
+target_compile_definitions(fleetmap_tests PRIVATE
+  FLEETMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  FLEETMAP_BINARY="$<TARGET_FILE:fleetmap>")
+gtest_discover_tests(fleetmap_tests DISCOVERY_TIMEOUT 60)
+
+# The real binary on the shipped datasets, as a user runs it.
+foreach(ds belmonte mendoza_pivots lamancha_large)
+  add_test(NAME e2e.validate.${ds}
+    COMMAND fleetmap validate ${CMAKE_SOURCE_DIR}/datasets/${ds}/mission.yaml)
+endforeach()

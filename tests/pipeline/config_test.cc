@@ -1,0 +1,263 @@
+#include <gdal_priv.h>
+#include <gtest/gtest.h>
+#include <ogrsf_frmts.h>
+
+#include <regex>
+
+#include "pipeline/config.h"
+#include "pipeline/diagnostics.h"
+#include "tests/test_util.h"
+
+namespace fleetmap::pipeline {
+namespace {
+
+using testing_util::FreshDir;
+using testing_util::RunFleetmap;
+using testing_util::WriteFile;
+
+// A small valid mission; each test breaks one thing in it.
+const char* kValid = R"(name: square
+field:
+  boundary:
+    - [40.1890, -3.4840]
+    - [40.1890, -3.4800]
+    - [40.1910, -3.4800]
+    - [40.1910, -3.4840]
+  no_fly:
+    - name: well
+      boundary: [[40.1900, -3.4830], [40.1900, -3.4829], [40.1901, -3.4829]]
+  sites:
+    - {name: base, position: [40.1889, -3.4841]}
+fleet:
+  - id: a
+    platform: hummingbird
+    altitude_m: 20
+    speed_mps: 5
+    takeoff: base
+grid:
+  front_overlap: 0.6
+  side_overlap: 0.4
+)";
+
+std::string Replace(std::string text, const std::string& from,
+                    const std::string& to) {
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << "fixture has no '" << from << "'";
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+/// Runs `fleetmap validate` on `yaml` and checks exit code 2 and that stderr
+/// names the file, the line and contains `expected`.
+::testing::AssertionResult FailsWith(const std::string& yaml,
+                                     const std::string& expected, int line) {
+  const auto dir = FreshDir("config");
+  const auto file = WriteFile(dir / "mission.yaml", yaml);
+  auto r = RunFleetmap({"validate", file.string()});
+  if (r.exit_code != 2) {
+    return ::testing::AssertionFailure()
+           << "exit code " << r.exit_code << ", stderr: " << r.err;
+  }
+  if (r.err.find(expected) == std::string::npos) {
+    return ::testing::AssertionFailure()
+           << "stderr lacks '" << expected << "': " << r.err;
+  }
+  const std::string where = file.string() + ":" + std::to_string(line) + ":";
+  if (line > 0 && r.err.find(where) == std::string::npos) {
+    return ::testing::AssertionFailure()
+           << "stderr lacks '" << where << "': " << r.err;
+  }
+  if (!r.out.empty()) {
+    return ::testing::AssertionFailure() << "wrote to stdout: " << r.out;
+  }
+  return ::testing::AssertionSuccess();
+}
+
+TEST(Config, ValidMissionLoads) {
+  const auto dir = FreshDir("valid");
+  Config c = LoadConfig(WriteFile(dir / "m.yaml", kValid));
+  EXPECT_EQ(c.mission.name, "square");
+  ASSERT_EQ(c.mission.fleet.size(), 1u);
+  EXPECT_EQ(c.mission.fleet[0].takeoff.name, "base");
+  EXPECT_EQ(c.mission.fleet[0].landing.name, "base");
+  EXPECT_EQ(c.mission.frame.epsg(), 32630);
+  EXPECT_EQ(c.mission.field.no_fly.size(), 1u);
+  // 0.004 deg lon x 0.002 deg lat at 40.19 N: about 340.7 x 222.1 m.
+  EXPECT_NEAR(c.mission.field.GrossAreaM2(), 340.7 * 222.1, 400.0);
+  EXPECT_DOUBLE_EQ(c.grid.front_overlap, 0.6);
+}
+
+TEST(Config, UnknownKeySuggestsTheRightOne) {
+  EXPECT_TRUE(FailsWith(Replace(kValid, "altitude_m: 20", "altitud_m: 20"),
+                        "fleet[0].altitud_m: unknown key (did you mean "
+                        "'altitude_m'?)",
+                        16));
+}
+
+TEST(Config, WrongTypeIsReported) {
+  EXPECT_TRUE(FailsWith(Replace(kValid, "speed_mps: 5", "speed_mps: fast"),
+                        "fleet[0].speed_mps: expected a number, got 'fast'",
+                        17));
+}
+
+TEST(Config, MissingRequiredKeyIsReported) {
+  EXPECT_TRUE(FailsWith(Replace(kValid, "  - id: a\n", "  - name: a\n"),
+                        "fleet[0].id: required key is missing", 0));
+}
+
+TEST(Config, NegativeAltitudeIsReported) {
+  EXPECT_TRUE(FailsWith(Replace(kValid, "altitude_m: 20", "altitude_m: -5"),
+                        "fleet[0].altitude_m: expected a number (0, 500], got -5",
+                        16));
+}
+
+TEST(Config, FieldOfViewOf180DegreesIsReported) {
+  const std::string yaml =
+      std::string(kValid) +
+      "cameras:\n  wide:\n    focal_length_mm: 4\n    hfov_deg: 180\n";
+  EXPECT_TRUE(FailsWith(yaml, "cameras.wide.hfov_deg: expected a number (0, 180), got 180", 25));
+}
+
+TEST(Config, OverlapOfOneIsReported) {
+  EXPECT_TRUE(FailsWith(Replace(kValid, "side_overlap: 0.4", "side_overlap: 1"),
+                        "grid.side_overlap: expected a number [0, 1), got 1",
+                        21));
+}
+
+TEST(Config, NanIsReported) {
+  EXPECT_TRUE(FailsWith(Replace(kValid, "front_overlap: 0.6", "front_overlap: .nan"),
+                        "grid.front_overlap: expected a finite number, got '.nan'",
+                        20));
+}
+
+TEST(Config, PolygonWithTwoVerticesIsReported) {
+  std::string yaml = Replace(kValid, "    - [40.1910, -3.4800]\n", "");
+  yaml = Replace(yaml, "    - [40.1910, -3.4840]\n", "");
+  EXPECT_TRUE(FailsWith(yaml, "field.boundary: the field boundary has 2 distinct "
+                              "vertices; a polygon needs at least 3",
+                        4));
+}
+
+TEST(Config, SelfIntersectingPolygonIsReported) {
+  // Swap two vertices: the ring becomes a bow tie.
+  std::string yaml = Replace(kValid, "    - [40.1910, -3.4800]\n    - [40.1910, -3.4840]\n",
+                             "    - [40.1910, -3.4840]\n    - [40.1910, -3.4800]\n");
+  EXPECT_TRUE(FailsWith(yaml, "the field boundary is self-intersecting", 4));
+}
+
+TEST(Config, ZeroAreaPolygonIsReported) {
+  std::string yaml = Replace(kValid, "    - [40.1910, -3.4800]\n    - [40.1910, -3.4840]\n",
+                             "    - [40.1890, -3.4820]\n");
+  EXPECT_TRUE(FailsWith(yaml, "the field boundary has zero area", 4));
+}
+
+TEST(Config, NoFlyZoneOutsideTheFieldIsReported) {
+  std::string yaml = Replace(kValid, "[[40.1900, -3.4830], [40.1900, -3.4829], [40.1901, -3.4829]]",
+                             "[[40.2000, -3.4830], [40.2000, -3.4829], [40.2001, -3.4829]]");
+  EXPECT_TRUE(FailsWith(yaml, "no-fly zone 'well' lies outside the field boundary", 3));
+}
+
+TEST(Config, MissingFieldFileIsReported) {
+  std::string yaml = Replace(kValid, "  boundary:\n    - [40.1890, -3.4840]\n    - [40.1890, -3.4800]\n"
+                                     "    - [40.1910, -3.4800]\n    - [40.1910, -3.4840]\n",
+                             "  file: nowhere.geojson\n");
+  EXPECT_TRUE(FailsWith(yaml, "nowhere.geojson: field file does not exist", 3));
+}
+
+TEST(Config, FieldFileWithoutPolygonIsReported) {
+  const auto dir = FreshDir("nopoly");
+  WriteFile(dir / "points.geojson",
+            R"({"type":"FeatureCollection","features":[{"type":"Feature",
+               "properties":{"name":"x"},"geometry":{"type":"Point",
+               "coordinates":[-3.48,40.19]}}]})");
+  std::string yaml = Replace(kValid, "  boundary:\n    - [40.1890, -3.4840]\n    - [40.1890, -3.4800]\n"
+                                     "    - [40.1910, -3.4800]\n    - [40.1910, -3.4840]\n",
+                             "  file: " + (dir / "points.geojson").string() + "\n");
+  EXPECT_TRUE(FailsWith(yaml, "points.geojson: holds no polygon", 3));
+}
+
+TEST(Config, MalformedYamlIsReported) {
+  EXPECT_TRUE(FailsWith(Replace(kValid, "grid:\n", "grid: [\n"), "malformed YAML", 0));
+}
+
+TEST(Config, UnknownSiteSuggestsTheRightOne) {
+  EXPECT_TRUE(FailsWith(Replace(kValid, "takeoff: base", "takeoff: bse"),
+                        "no site named 'bse' in field.sites (did you mean 'base'?)", 0));
+}
+
+TEST(Config, SpeedAboveThePlatformMaximumIsReported) {
+  EXPECT_TRUE(FailsWith(Replace(kValid, "speed_mps: 5", "speed_mps: 20"),
+                        "exceeds the hummingbird's maximum", 17));
+}
+
+TEST(Config, ReportsEveryProblemInOnePass) {
+  std::string yaml = Replace(kValid, "speed_mps: 5", "speed_mps: -1");
+  yaml = Replace(yaml, "side_overlap: 0.4", "side_overlap: 2");
+  const auto dir = FreshDir("multi");
+  try {
+    LoadConfig(WriteFile(dir / "m.yaml", yaml));
+    FAIL() << "expected a ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.diagnostics().size(), 2u) << e.what();
+    EXPECT_EQ(e.exit_code(), 2);
+  }
+}
+
+TEST(Config, ReadsGeoPackageFields) {
+  GDALAllRegister();
+  const auto dir = FreshDir("gpkg");
+  const std::string path = (dir / "field.gpkg").string();
+  {
+    GDALDriver* drv = GetGDALDriverManager()->GetDriverByName("GPKG");
+    ASSERT_NE(drv, nullptr);
+    std::unique_ptr<GDALDataset> ds(
+        drv->Create(path.c_str(), 0, 0, 0, GDT_Unknown, nullptr));
+    OGRSpatialReference wgs84;
+    wgs84.importFromEPSG(4326);
+    OGRLayer* l = ds->CreateLayer("field", &wgs84, wkbPolygon, nullptr);
+    OGRFieldDefn name("name", OFTString);
+    l->CreateField(&name);
+    OGRFeature f(l->GetLayerDefn());
+    f.SetField("name", "plot");
+    OGRGeometry* g = nullptr;
+    OGRGeometryFactory::createFromWkt(
+        "POLYGON((-3.484 40.189,-3.480 40.189,-3.480 40.191,-3.484 40.191,"
+        "-3.484 40.189),(-3.483 40.190,-3.4829 40.190,-3.4829 40.1901,"
+        "-3.483 40.190))",
+        &wgs84, &g);
+    f.SetGeometryDirectly(g);
+    ASSERT_EQ(l->CreateFeature(&f), OGRERR_NONE);
+  }
+  std::string yaml = Replace(kValid, "  boundary:\n    - [40.1890, -3.4840]\n    - [40.1890, -3.4800]\n"
+                                     "    - [40.1910, -3.4800]\n    - [40.1910, -3.4840]\n",
+                             "  file: field.gpkg\n");
+  Config c = LoadConfig(WriteFile(dir / "m.yaml", yaml));
+  EXPECT_NEAR(c.mission.field.GrossAreaM2(), 340.7 * 222.1, 400.0);
+  // The polygon's hole plus the YAML's well.
+  EXPECT_EQ(c.mission.field.no_fly.size(), 2u);
+}
+
+TEST(Config, ShippedDatasetsLoad) {
+  Config b = LoadConfig(testing_util::SourcePath("datasets/belmonte/mission.yaml"));
+  EXPECT_EQ(b.mission.fleet.size(), 3u);
+  EXPECT_EQ(b.mission.frame.epsg(), 32630);
+  const mission::Box box = b.mission.field.Bounds();
+  EXPECT_NEAR(box.WidthM(), 327.0, 3.0);
+  EXPECT_NEAR(box.HeightM(), 195.0, 3.0);
+  const double fill = b.mission.field.GrossAreaM2() / (box.WidthM() * box.HeightM());
+  EXPECT_NEAR(fill, 0.65, 0.05);
+  EXPECT_EQ(b.grid.mode, planning::GridMode::kFixed);
+
+  Config m = LoadConfig(testing_util::SourcePath("datasets/mendoza_pivots/mission.yaml"));
+  EXPECT_EQ(m.mission.frame.epsg(), 32719);  // southern hemisphere
+  EXPECT_EQ(m.mission.field.no_fly.size(), 2u);
+  EXPECT_EQ(m.mission.field.sites.size(), 2u);
+
+  Config l = LoadConfig(testing_util::SourcePath("datasets/lamancha_large/mission.yaml"));
+  EXPECT_GE(l.mission.field.NetAreaM2(), 50e4);
+  EXPECT_EQ(l.mission.field.no_fly.size(), 1u);
+  EXPECT_DOUBLE_EQ(l.mission.fleet[0].platform.autonomy_min, 30.0);
+}
+
+}  // namespace
+}  // namespace fleetmap::pipeline

@@ -1,0 +1,49 @@
+#pragma once
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "pipeline/cli.h"
+
+namespace fleetmap::testing_util {
+
+/// A fresh directory under the test temp dir, removed first if it exists.
+inline std::filesystem::path FreshDir(const std::string& name) {
+  const std::filesystem::path d =
+      std::filesystem::path(::testing::TempDir()) / ("fleetmap_" + name);
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+inline std::filesystem::path WriteFile(const std::filesystem::path& path,
+                                       const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+inline std::string SourcePath(const std::string& relative) {
+  return std::string(FLEETMAP_SOURCE_DIR) + "/" + relative;
+}
+
+/// Result of running the CLI in-process.
+struct CliResult {
+  int exit_code;
+  std::string out;
+  std::string err;
+};
+
+inline CliResult RunFleetmap(const std::vector<std::string>& args) {
+  std::vector<const char*> argv{"fleetmap"};
+  for (const std::string& a : args) argv.push_back(a.c_str());
+  std::ostringstream out, err;
+  const int code = pipeline::RunCli(static_cast<int>(argv.size()), argv.data(),
+                                    out, err);
+  return {code, out.str(), err.str()};
+}
+
+}  // namespace fleetmap::testing_util
