@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <unistd.h>
 #include <vector>
 
 #include "pipeline/cli.h"
@@ -12,9 +13,15 @@
 namespace fleetmap::testing_util {
 
 /// A fresh directory under the test temp dir, removed first if it exists.
+/// Named after the running test and the process, so that ctest -j can run
+/// tests side by side.
 inline std::filesystem::path FreshDir(const std::string& name) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::string test =
+      info ? std::string(info->test_suite_name()) + "." + info->name() : "";
   const std::filesystem::path d =
-      std::filesystem::path(::testing::TempDir()) / ("fleetmap_" + name);
+      std::filesystem::path(::testing::TempDir()) /
+      ("fleetmap_" + test + "_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d;
