@@ -213,6 +213,14 @@ std::vector<Polygon> Union(const std::vector<Polygon>& a,
       "union");
 }
 
+std::vector<Polygon> UnionAll(const std::vector<Polygon>& polygons) {
+  if (polygons.empty()) return {};
+  auto all = ToOgr(polygons);  // a multipolygon, possibly touching parts
+  std::unique_ptr<OGRGeometry> u(all->UnionCascaded());
+  if (!u) throw Error("mission", "polygon union failed (is GDAL built with GEOS?)", 4);
+  return PolygonsOf(*u);
+}
+
 double AreaM2(const std::vector<Polygon>& polygons) {
   double a = 0.0;
   for (const Polygon& p : polygons) a += p.AreaM2();

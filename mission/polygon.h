@@ -56,6 +56,9 @@ std::vector<Polygon> Difference(const std::vector<Polygon>& a,
                                 const std::vector<Polygon>& b);
 std::vector<Polygon> Union(const std::vector<Polygon>& a,
                            const std::vector<Polygon>& b);
+/// Union of every polygon of the set (GEOS unary union), valid even when the
+/// inputs touch or overlap.
+std::vector<Polygon> UnionAll(const std::vector<Polygon>& polygons);
 /// Total area of a polygon set, m^2.
 double AreaM2(const std::vector<Polygon>& polygons);
 

@@ -4,6 +4,7 @@ add_library(fleetmap_pipeline
   diagnostics.cc
   field_file.cc
   mission_summary.cc
+  plan_stage.cc
   yaml_reader.cc
 )
 target_link_libraries(fleetmap_pipeline

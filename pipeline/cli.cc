@@ -6,6 +6,7 @@
 #include "mission/version.h"
 #include "pipeline/config.h"
 #include "pipeline/mission_summary.h"
+#include "pipeline/plan_stage.h"
 
 namespace fleetmap::pipeline {
 
@@ -62,7 +63,13 @@ int RunCli(int argc, const char* const* argv, std::ostream& out,
     }
     for (CLI::App* c : stage_commands) {
       if (!c->parsed()) continue;
-      LoadConfig(mission_path);  // bad input is reported before anything else
+      Config config = LoadConfig(mission_path);  // bad input first
+      if (c->get_name() == "plan") {
+        RunPlanStage(config, out_dir, out);
+        out << "plan written to " << out_dir << "/plan, summary in " << out_dir
+            << "/summary.json\n";
+        return 0;
+      }
       err << "fleetmap " << c->get_name()
           << ": this stage is not built yet; nothing was written\n";
       return 5;

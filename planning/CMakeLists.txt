@@ -1,4 +1,10 @@
 add_library(fleetmap_planning
+  message_bus.cc
+  negotiation.cc
+  negotiation_agent.cc
+  negotiation_messages.cc
   options.cc
+  plan_export.cc
+  slab_geometry.cc
 )
-target_link_libraries(fleetmap_planning PUBLIC fleetmap_mission)
+target_link_libraries(fleetmap_planning PUBLIC fleetmap_mission PRIVATE nlohmann_json::nlohmann_json)

@@ -1,4 +1,5 @@
-# fleetmap_reports: built by a later issue; an interface target keeps the
-# dependency graph in place until then.
-add_library(fleetmap_reports INTERFACE)
-target_link_libraries(fleetmap_reports INTERFACE fleetmap_mission)
+add_library(fleetmap_reports
+  summary_json.cc
+)
+target_link_libraries(fleetmap_reports
+  PUBLIC fleetmap_mission fleetmap_planning nlohmann_json::nlohmann_json)

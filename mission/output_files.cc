@@ -1,0 +1,68 @@
+#include "mission/output_files.h"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+
+#include "mission/error.h"
+
+namespace fleetmap {
+namespace {
+
+[[noreturn]] void IoError(const std::filesystem::path& path,
+                          const std::string& what) {
+  throw Error("io", "cannot write " + path.string() + ": " + what, 3);
+}
+
+}  // namespace
+
+void WriteFileAtomic(const std::filesystem::path& path,
+                     const std::string& content) {
+  std::error_code ec;
+  if (path.has_parent_path()) {
+    std::filesystem::create_directories(path.parent_path(), ec);
+    if (ec) IoError(path, ec.message());
+  }
+  const std::filesystem::path tmp = path.string() + ".partial";
+  FILE* f = std::fopen(tmp.c_str(), "wb");
+  if (!f) IoError(path, std::strerror(errno));
+  const size_t written = std::fwrite(content.data(), 1, content.size(), f);
+  const int err = written == content.size() ? 0 : errno;
+  if (std::fflush(f) != 0 || err != 0 || std::fclose(f) != 0) {
+    const std::string why = std::strerror(err ? err : errno);
+    std::filesystem::remove(tmp, ec);
+    IoError(path, why);
+  }
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    IoError(path, ec.message());
+  }
+}
+
+StagedDir::StagedDir(const std::filesystem::path& out_root,
+                     const std::string& name)
+    : final_(out_root / name), partial_(out_root / ("." + name + ".partial")) {
+  std::error_code ec;
+  std::filesystem::remove_all(partial_, ec);
+  std::filesystem::create_directories(partial_, ec);
+  if (ec) IoError(partial_, ec.message());
+}
+
+StagedDir::~StagedDir() {
+  if (committed_) return;
+  std::error_code ec;
+  std::filesystem::remove_all(partial_, ec);
+}
+
+void StagedDir::Commit() {
+  std::error_code ec;
+  std::filesystem::remove_all(final_, ec);
+  if (ec) IoError(final_, ec.message());
+  std::filesystem::rename(partial_, final_, ec);
+  if (ec) IoError(final_, ec.message());
+  committed_ = true;
+}
+
+}  // namespace fleetmap

@@ -1,0 +1,35 @@
+#pragma once
+#include <filesystem>
+#include <string>
+
+namespace fleetmap {
+
+/// Writes `content` to `path` atomically: a temporary file beside it, then a
+/// rename, so a reader never sees half a file. Throws fleetmap::Error (exit
+/// code 3) naming the path and the system error, e.g. a full disk.
+void WriteFileAtomic(const std::filesystem::path& path,
+                     const std::string& content);
+
+/// A stage's output folder, built as OUT/.<name>.partial and renamed to
+/// OUT/<name> by Commit(). Dropped without Commit() (an error, an exception),
+/// it removes the partial folder, so a failed run leaves nothing that looks
+/// complete.
+class StagedDir {
+ public:
+  StagedDir(const std::filesystem::path& out_root, const std::string& name);
+  ~StagedDir();
+  StagedDir(const StagedDir&) = delete;
+  StagedDir& operator=(const StagedDir&) = delete;
+
+  /// Where to write the stage's files until Commit().
+  const std::filesystem::path& path() const { return partial_; }
+  /// Replaces OUT/<name> with the staged folder.
+  void Commit();
+
+ private:
+  std::filesystem::path final_;
+  std::filesystem::path partial_;
+  bool committed_ = false;
+};
+
+}  // namespace fleetmap

@@ -1,0 +1,125 @@
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "mission/vehicle.h"
+#include "planning/grid_options.h"
+#include "planning/message_bus.h"
+#include "planning/negotiation_options.h"
+#include "planning/slab_geometry.h"
+
+namespace fleetmap::planning {
+
+/// What an agent knows of itself, and all it knows: no teammate's state.
+struct AgentSelf {
+  std::string id;
+  mission::Utm start{0, 0};
+  double capacity_m2 = 0.0;  ///< area it can survey within its endurance
+  double usable_time_s = 0.0;
+  std::string cannot_fly;    ///< non-empty: why it cannot take part
+};
+
+/// Capacity from the vehicle's own figures: usable endurance (autonomy less
+/// the reserve, the transit to and from the field, climb and descent) times
+/// the survey rate (speed x photo swath x an efficiency for turns and photo
+/// stops).
+AgentSelf DescribeSelf(const mission::Vehicle& vehicle,
+                       const SlabGeometry& field, const GridOptions& grid,
+                       const NegotiationOptions& options);
+
+/// Fraction of the straight-line survey rate left after turns and hovering
+/// for photos.
+inline constexpr double kSurveyEfficiency = 0.8;
+
+/// One vehicle's negotiating agent (seed §2, Figure 2). It knows its own
+/// AgentSelf and the task T0 (the field, common to all) and talks only
+/// through the bus. Sub-areas are slabs of the field along a common axis, so
+/// a bargain between chain neighbours is over the position of the cut
+/// between them: Rubinstein alternate offers on a shared clock t, each claim
+/// discount^t x capacity, with a search for the cut that realises a claim.
+class NegotiationAgent : public Endpoint {
+ public:
+  NegotiationAgent(std::uint8_t index, AgentSelf self, const SlabGeometry* field,
+                   const NegotiationOptions& options);
+
+  void Receive(const Message& m, MessageBus& bus) override;
+  void Timeout(std::uint32_t token, MessageBus& bus) override;
+
+  const AgentSelf& self() const { return self_; }
+
+ private:
+  enum Side { kUp = 0, kDown = 1 };  // kUp: the cut towards chain index + 1
+  struct Bargain {
+    bool active = false;
+    bool outward = false;   // the partner is nearer the round's starter
+    std::uint8_t changed_in = 0;
+    std::uint16_t round = 0;
+    int direction = 0;      // 0: the round propagates to higher indices
+    int clock = 0;          // last agreed clock, resumed next round
+    double cut_before = 0.0;
+    std::uint32_t timer = 0;
+  };
+
+  void Reset(std::uint16_t session, MessageBus& bus);
+  void OnStart(const Message& m, MessageBus& bus);
+  void OnCall(const Message& m, MessageBus& bus);
+  void OnReply(const Message& m, MessageBus& bus);
+  void FinishConnection(MessageBus& bus);
+  void OnParticipants(const Message& m, MessageBus& bus);
+  void BeginRound(std::uint16_t round, MessageBus& bus);
+  void StartBargain(Side side, int direction, std::uint16_t round,
+                    std::uint8_t changed, MessageBus& bus);
+  void SendClaim(Side side, int clock, bool first, MessageBus& bus);
+  void OnOffer(const Message& m, MessageBus& bus);
+  void OnAccept(const Message& m, MessageBus& bus);
+  void Conclude(Side side, MessageBus& bus);
+  void OnRoundDone(const Message& m, MessageBus& bus);
+  void DirectionDone(int direction, bool changed, MessageBus& bus);
+  void OnAgreement(std::uint16_t round, MessageBus& bus);
+  void Abort(const std::string& why, MessageBus& bus);
+  void Send(Message m, MessageBus& bus);
+  void KickWatchdog(MessageBus& bus);
+
+  int PartnerPos(Side side) const { return pos_ + (side == kUp ? 1 : -1); }
+  bool HasPartner(Side side) const;
+  double& Cut(Side side) { return side == kUp ? hi_ : lo_; }
+  double OtherCut(Side side) const { return side == kUp ? lo_ : hi_; }
+  double ShareArea(Side side, double cut) const;
+  double CutForShare(Side side, double area_m2) const;
+  std::vector<mission::Polygon> SharePolygons(Side side, double cut) const;
+  double Claim(int clock) const;
+  /// Seed eq. 2 for a candidate share, bounded by what the vehicle can fly.
+  double Utility(const std::vector<mission::Polygon>& share,
+                 const std::vector<mission::Polygon>& others) const;
+  double RoundTimeoutS() const;
+
+  std::uint8_t index_;
+  AgentSelf self_;
+  const SlabGeometry* field_;
+  NegotiationOptions options_;
+  double tolerance_m_;
+
+  std::uint16_t session_ = 0;
+  bool in_session_ = false;
+  // Connection phase (as starter).
+  std::vector<std::uint8_t> roster_;
+  std::vector<std::pair<double, std::uint8_t>> joined_;
+  std::vector<std::uint8_t> answered_;
+  std::uint32_t connect_timer_ = 0;
+  bool connecting_ = false;
+  // Bargaining.
+  std::vector<std::uint8_t> chain_;
+  int pos_ = -1;
+  double lo_ = 0.0, hi_ = 0.0;
+  Bargain bargain_[2];
+  // Round starter.
+  std::uint16_t round_ = 0;
+  bool leading_ = false;
+  bool done_[2] = {false, false};
+  bool changed_ = false;
+  std::uint32_t round_timer_ = 0;
+  std::uint32_t watchdog_ = 0;
+};
+
+}  // namespace fleetmap::planning

@@ -1,0 +1,152 @@
+#include "planning/negotiation_messages.h"
+
+#include <cstring>
+
+#include "mission/error.h"
+
+namespace fleetmap::planning {
+namespace {
+
+class Writer {
+ public:
+  void U8(std::uint8_t v) { out_.push_back(v); }
+  void U16(std::uint16_t v) {
+    U8(v & 0xff);
+    U8(v >> 8);
+  }
+  void F32(float v) {
+    std::uint32_t u;
+    std::memcpy(&u, &v, 4);
+    for (int i = 0; i < 4; ++i) U8((u >> (8 * i)) & 0xff);
+  }
+  std::vector<std::uint8_t> Take() { return std::move(out_); }
+
+ private:
+  std::vector<std::uint8_t> out_;
+};
+
+class Reader {
+ public:
+  explicit Reader(const std::vector<std::uint8_t>& in) : in_(in) {}
+  std::uint8_t U8() {
+    if (pos_ >= in_.size()) {
+      throw Error("planning", "truncated negotiation message (" +
+                                  std::to_string(in_.size()) + " bytes)");
+    }
+    return in_[pos_++];
+  }
+  std::uint16_t U16() {
+    const std::uint16_t lo = U8();
+    return static_cast<std::uint16_t>(lo | (U8() << 8));
+  }
+  float F32() {
+    std::uint32_t u = 0;
+    for (int i = 0; i < 4; ++i) u |= static_cast<std::uint32_t>(U8()) << (8 * i);
+    float v;
+    std::memcpy(&v, &u, 4);
+    return v;
+  }
+  bool done() const { return pos_ == in_.size(); }
+
+ private:
+  const std::vector<std::uint8_t>& in_;
+  size_t pos_ = 0;
+};
+
+}  // namespace
+
+std::string ToString(MessageType type) {
+  switch (type) {
+    case MessageType::kStart: return "start";
+    case MessageType::kCall: return "call";
+    case MessageType::kParticipate: return "participate";
+    case MessageType::kDecline: return "decline";
+    case MessageType::kParticipants: return "participants";
+    case MessageType::kInvite: return "invite";
+    case MessageType::kOffer: return "offer";
+    case MessageType::kAccept: return "accept";
+    case MessageType::kRoundDone: return "round_done";
+    case MessageType::kNextRound: return "next_round";
+    case MessageType::kAgreement: return "agreement";
+    case MessageType::kAbort: return "abort";
+    case MessageType::kReport: return "report";
+  }
+  return "unknown";
+}
+
+std::vector<std::uint8_t> Encode(const Message& m, const mission::Utm& origin) {
+  Writer w;
+  w.U8(static_cast<std::uint8_t>(m.type));
+  w.U8(m.from);
+  w.U8(m.to);
+  w.U16(m.session);
+  w.U16(m.round);
+  w.U16(m.clock);
+  w.U8(static_cast<std::uint8_t>(m.direction | (m.flag << 1)));
+  w.U8(static_cast<std::uint8_t>(m.ids.size()));
+  for (std::uint8_t id : m.ids) w.U8(id);
+  w.U8(static_cast<std::uint8_t>(m.values.size()));
+  for (float v : m.values) w.F32(v);
+  w.U8(static_cast<std::uint8_t>(m.polygons.size()));
+  for (const mission::Polygon& p : m.polygons) {
+    w.U8(static_cast<std::uint8_t>(1 + p.holes.size()));
+    auto ring = [&](const mission::Ring& r) {
+      w.U16(static_cast<std::uint16_t>(r.size()));
+      for (const mission::Utm& q : r) {
+        w.F32(static_cast<float>(q.x() - origin.x()));
+        w.F32(static_cast<float>(q.y() - origin.y()));
+      }
+    };
+    ring(p.outer);
+    for (const mission::Ring& h : p.holes) ring(h);
+  }
+  w.U8(static_cast<std::uint8_t>(std::min<size_t>(m.text.size(), 255)));
+  for (size_t i = 0; i < m.text.size() && i < 255; ++i) w.U8(m.text[i]);
+  return w.Take();
+}
+
+Message Decode(const std::vector<std::uint8_t>& bytes,
+               const mission::Utm& origin) {
+  Reader r(bytes);
+  Message m;
+  const std::uint8_t type = r.U8();
+  if (type < 1 || type > static_cast<std::uint8_t>(MessageType::kReport)) {
+    throw Error("planning", "negotiation message of unknown type " +
+                                std::to_string(type));
+  }
+  m.type = static_cast<MessageType>(type);
+  m.from = r.U8();
+  m.to = r.U8();
+  m.session = r.U16();
+  m.round = r.U16();
+  m.clock = r.U16();
+  const std::uint8_t bits = r.U8();
+  m.direction = bits & 1;
+  m.flag = (bits >> 1) & 1;
+  m.ids.resize(r.U8());
+  for (auto& id : m.ids) id = r.U8();
+  m.values.resize(r.U8());
+  for (auto& v : m.values) v = r.F32();
+  m.polygons.resize(r.U8());
+  for (mission::Polygon& p : m.polygons) {
+    const int rings = r.U8();
+    for (int k = 0; k < rings; ++k) {
+      mission::Ring ring(r.U16());
+      for (auto& q : ring) {
+        const double x = r.F32();
+        q = mission::Utm(x + origin.x(), r.F32() + origin.y());
+      }
+      if (k == 0) {
+        p.outer = std::move(ring);
+      } else {
+        p.holes.push_back(std::move(ring));
+      }
+    }
+  }
+  m.text.resize(r.U8());
+  for (auto& c : m.text) c = static_cast<char>(r.U8());
+  if (!r.done()) throw Error("planning", "negotiation message has trailing bytes");
+  return m;
+}
+
+}  // namespace fleetmap::planning
