@@ -145,6 +145,21 @@ void NegotiationAgent::Receive(const Message& m, MessageBus& bus) {
 void NegotiationAgent::Timeout(std::uint32_t token, MessageBus& bus) {
   if (token == connect_timer_) {
     connect_timer_ = 0;
+    if (!call_retried_) {
+      // A radio loses packets: call the silent ones once more.
+      call_retried_ = true;
+      for (std::uint8_t id : roster_) {
+        if (std::find(answered_.begin(), answered_.end(), id) != answered_.end()) {
+          continue;
+        }
+        Message call;
+        call.type = MessageType::kCall;
+        call.to = id;
+        Send(call, bus);
+      }
+      connect_timer_ = bus.SetTimer(index_, options_.timeout_s);
+      return;
+    }
     return FinishConnection(bus);
   }
   if (token == watchdog_ || token == round_timer_ ||
@@ -177,8 +192,15 @@ void NegotiationAgent::OnStart(const Message& m, MessageBus& bus) {
   connecting_ = true;
   if (self_.cannot_fly.empty()) {
     joined_.push_back({field_->Project(self_.start), index_});
+  } else {
+    Message decline;
+    decline.type = MessageType::kDecline;
+    decline.to = Message::kGroundStation;
+    decline.text = self_.cannot_fly;
+    Send(decline, bus);
   }
   answered_.push_back(index_);
+  call_retried_ = false;
   for (std::uint8_t id : roster_) {
     if (id == index_) continue;
     Message call;

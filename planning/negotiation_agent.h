@@ -108,6 +108,7 @@ class NegotiationAgent : public Endpoint {
   std::vector<std::uint8_t> answered_;
   std::uint32_t connect_timer_ = 0;
   bool connecting_ = false;
+  bool call_retried_ = false;
   // Bargaining.
   std::vector<std::uint8_t> chain_;
   int pos_ = -1;

@@ -1,14 +1,20 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Generated fields shared by the tests and bench/.
+add_library(fleetmap_testsupport support/generated_fields.cc)
+target_link_libraries(fleetmap_testsupport PUBLIC fleetmap_mission)
+
 add_executable(fleetmap_tests
   mission/geo_frame_test.cc
   mission/field_test.cc
   mission/camera_test.cc
   pipeline/config_test.cc
   pipeline/cli_test.cc
+  planning/negotiation_test.cc
 )
-target_link_libraries(fleetmap_tests PRIVATE fleetmap_pipeline GTest::gtest_main GTest::gmock)
+target_link_libraries(fleetmap_tests PRIVATE fleetmap_pipeline fleetmap_testsupport nlohmann_json::nlohmann_json
+  GTest::gtest_main GTest::gmock)
 target_compile_definitions(fleetmap_tests PRIVATE
   FLEETMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   FLEETMAP_BINARY="$<TARGET_FILE:fleetmap>")

@@ -1,5 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+
 #include "mission/version.h"
 #include "tests/test_util.h"
 
@@ -38,6 +42,70 @@ TEST(Cli, MissingMissionFileIsAnError) {
 TEST(Cli, UnknownSubcommandIsAUsageError) {
   auto r = RunFleetmap({"fly"});
   EXPECT_EQ(r.exit_code, 1);
+}
+
+}  // namespace
+}  // namespace fleetmap::pipeline
+
+namespace fleetmap::pipeline {
+namespace {
+
+TEST(CliPlan, WritesThePartitionAndSummary) {
+  const auto out = testing_util::FreshDir("plan");
+  auto r = testing_util::RunFleetmap(
+      {"plan", testing_util::SourcePath("datasets/belmonte/mission.yaml"), "-o",
+       out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream geo(out / "plan" / "partition.geojson");
+  ASSERT_TRUE(geo.good());
+  const auto partition = nlohmann::json::parse(geo);
+  ASSERT_EQ(partition["features"].size(), 3u);
+  double share = 0.0;
+  for (const auto& f : partition["features"]) {
+    EXPECT_TRUE(f["properties"].contains("vehicle"));
+    EXPECT_GT(f["properties"]["area_m2"].get<double>(), 0.0);
+    share += f["properties"]["share"].get<double>();
+  }
+  EXPECT_NEAR(share, 1.0, 1e-4);
+  std::ifstream sum(out / "summary.json");
+  const auto summary = nlohmann::json::parse(sum);
+  const auto& neg = summary["planning"]["negotiation"];
+  for (const char* key : {"rounds", "messages", "bytes", "time_s"}) {
+    EXPECT_TRUE(neg.contains(key)) << key;
+  }
+  EXPECT_EQ(summary["planning"]["vehicles"].size(), 3u);
+  EXPECT_EQ(summary["mission"]["epsg"], 32630);
+  EXPECT_FALSE(std::filesystem::exists(out / ".plan.partial"));
+}
+
+TEST(CliPlan, FleetThatCannotFlyItsShareIsAnErrorAndWritesNothing) {
+  const auto dir = testing_util::FreshDir("smallfleet");
+  std::ifstream in(testing_util::SourcePath("datasets/lamancha_large/mission.yaml"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  // Keep only the first vehicle for 69 ha.
+  const size_t first = yaml.find("  - {id: u2");
+  const size_t grid = yaml.find("\ngrid:");
+  yaml.erase(first, grid - first + 1);
+  yaml = std::regex_replace(yaml, std::regex("field\\.kml"),
+                            testing_util::SourcePath("datasets/lamancha_large/field.kml"));
+  testing_util::WriteFile(dir / "mission.yaml", yaml);
+  const auto out = dir / "out";
+  auto r = testing_util::RunFleetmap({"plan", (dir / "mission.yaml").string(), "-o", out.string()});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("u1: its share of"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("the fleet can survey about"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out / "plan"));
+  EXPECT_FALSE(std::filesystem::exists(out / "summary.json"));
+}
+
+TEST(CliPlan, LaterStagesSayTheyAreNotBuiltYet) {
+  auto r = testing_util::RunFleetmap(
+      {"simulate", testing_util::SourcePath("datasets/belmonte/mission.yaml"), "-o",
+       testing_util::FreshDir("sim").string()});
+  EXPECT_EQ(r.exit_code, 5);
+  EXPECT_NE(r.err.find("not built yet"), std::string::npos);
 }
 
 }  // namespace

@@ -1,0 +1,2 @@
+add_executable(bench_negotiation bench_negotiation.cc)
+target_link_libraries(bench_negotiation PRIVATE fleetmap_pipeline fleetmap_testsupport)
