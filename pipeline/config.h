@@ -4,6 +4,7 @@
 #include "control_sim/simulation_options.h"
 #include "imaging/imaging_options.h"
 #include "mission/mission.h"
+#include "planning/coverage.h"
 #include "planning/grid_options.h"
 #include "planning/negotiation_options.h"
 
@@ -13,6 +14,7 @@ namespace fleetmap::pipeline {
 struct Config {
   mission::Mission mission;
   planning::GridOptions grid;
+  planning::CoverageOptions coverage;
   planning::NegotiationOptions negotiation;
   control_sim::SimulationOptions simulation;
   imaging::CaptureOptions imaging;

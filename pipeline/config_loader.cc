@@ -365,6 +365,18 @@ planning::GridOptions ReadGrid(YamlMap g, YamlContext* ctx) {
   return o;
 }
 
+planning::CoverageOptions ReadCoverage(YamlMap c, YamlContext* ctx) {
+  planning::CoverageOptions o;
+  o.planner = c.Choice("planner", o.planner, {"auto", "wavefront", "sweep"});
+  o.node_budget = c.Integer("node_budget", o.node_budget, {1, 1e12});
+  o.turn_time_s = c.Number("turn_time_s", o.turn_time_s, Range::NonNegative());
+  o.photo_hold_s = c.Number("photo_hold_s", o.photo_hold_s, Range::NonNegative());
+  c.Finish();
+  std::string why;
+  if (!o.IsValid(&why)) ctx->Add(c.node(), "coverage", why);
+  return o;
+}
+
 planning::NegotiationOptions ReadNegotiation(YamlMap n, YamlContext* ctx) {
   planning::NegotiationOptions o;
   o.alpha = n.Number("alpha", o.alpha, Range::Positive());
@@ -526,6 +538,7 @@ Config LoadConfigFromString(const std::string& yaml, const std::string& file_nam
   auto cameras = ReadCameras(top.Map("cameras"), &ctx);
   auto vehicles = ReadFleet(top.Raw("fleet"), platforms, cameras, &ctx);
   cfg.grid = ReadGrid(top.Map("grid"), &ctx);
+  cfg.coverage = ReadCoverage(top.Map("coverage"), &ctx);
   cfg.negotiation = ReadNegotiation(top.Map("negotiation"), &ctx);
   cfg.simulation = ReadSimulation(top.Map("simulation"), &ctx);
   cfg.imaging = ReadImaging(top.Map("imaging"), &ctx);

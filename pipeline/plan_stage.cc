@@ -9,9 +9,8 @@
 
 namespace fleetmap::pipeline {
 
-planning::NegotiationResult RunPlanStage(const Config& config,
-                                         const std::filesystem::path& out,
-                                         std::ostream& log) {
+PlanOutcome RunPlanStage(const Config& config, const std::filesystem::path& out,
+                         std::ostream& log) {
   const mission::Mission& m = config.mission;
   planning::NegotiationResult neg =
       planning::Negotiate(m, config.grid, config.negotiation);
@@ -31,14 +30,40 @@ planning::NegotiationResult RunPlanStage(const Config& config,
   }
   log.unsetf(std::ios::fixed);
 
+  planning::SurveyPlan survey = planning::PlanSurvey(
+      m, neg, config.grid, config.coverage, config.negotiation.reserve_fraction);
+  for (const std::string& w : survey.warnings) log << "warning: " << w << "\n";
+  log << "coverage: grid " << survey.grid.rows << " x " << survey.grid.cols << " cells of "
+      << std::fixed << std::setprecision(1) << survey.grid.cell_w_m << " x "
+      << survey.grid.cell_h_m << " m, " << survey.target_cells << " target, "
+      << survey.security_cells << " security; QoS " << survey.qos * 100 << " %, "
+      << survey.total_turns << " turns, " << std::setprecision(4) << survey.planning_time_s
+      << " s\n";
+  for (const planning::VehiclePlan& v : survey.vehicles) {
+    log << "  " << std::left << std::setw(10) << v.id << std::right << std::setw(5) << v.cells
+        << " cells " << std::setw(4) << v.turns << " turns " << std::setw(3) << v.revisits
+        << " revisits " << std::setprecision(0) << std::setw(6) << v.path_length_m << " m  "
+        << std::setprecision(1) << v.flight_time_s / 60 << " min  " << v.planner << "\n";
+  }
+  log.unsetf(std::ios::fixed);
+
   StagedDir plan(out, "plan");
   WriteFileAtomic(plan.path() / "partition.geojson",
                   planning::PartitionGeoJson(neg, m.frame));
+  WriteFileAtomic(plan.path() / "paths.geojson", planning::PathsGeoJson(survey));
+  WriteFileAtomic(plan.path() / "waypoints.csv", planning::WaypointsCsv(survey));
+  WriteFileAtomic(plan.path() / "mission.kml", planning::MissionKml(neg, survey, m.frame));
+  for (const planning::VehiclePlan& v : survey.vehicles) {
+    WriteFileAtomic(plan.path() / (v.id + ".plan"),
+                    planning::QgcPlan(v, v.flight.speed_mps));
+  }
+  nlohmann::json planning_json = reports::NegotiationSummary(neg);
+  reports::AddSurveySummary(survey, &planning_json);
   nlohmann::json summary = {{"mission", reports::MissionSummary(m)},
-                            {"planning", reports::NegotiationSummary(neg)}};
+                            {"planning", planning_json}};
   plan.Commit();
   WriteFileAtomic(out / "summary.json", summary.dump(2) + "\n");
-  return neg;
+  return {std::move(neg), std::move(survey)};
 }
 
 }  // namespace fleetmap::pipeline

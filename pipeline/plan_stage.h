@@ -4,14 +4,21 @@
 
 #include "pipeline/config.h"
 #include "planning/negotiation.h"
+#include "planning/survey_plan.h"
 
 namespace fleetmap::pipeline {
 
-/// `fleetmap plan`: negotiates the partition and writes OUT/plan/ and
-/// OUT/summary.json. Throws fleetmap::Error when no usable partition exists;
-/// then nothing is written.
-planning::NegotiationResult RunPlanStage(const Config& config,
-                                         const std::filesystem::path& out,
-                                         std::ostream& log);
+/// What the plan stage produced.
+struct PlanOutcome {
+  planning::NegotiationResult negotiation;
+  planning::SurveyPlan survey;
+};
+
+/// `fleetmap plan`: negotiates the partition, plans every vehicle's coverage
+/// and writes OUT/plan/ (partition.geojson, paths.geojson, waypoints.csv,
+/// <vehicle>.plan, mission.kml) and OUT/summary.json. Throws fleetmap::Error
+/// when no usable plan exists; then nothing is written.
+PlanOutcome RunPlanStage(const Config& config, const std::filesystem::path& out,
+                         std::ostream& log);
 
 }  // namespace fleetmap::pipeline

@@ -1,4 +1,6 @@
 add_library(fleetmap_planning
+  coverage.cc
+  grid.cc
   message_bus.cc
   negotiation.cc
   negotiation_agent.cc
@@ -6,5 +8,6 @@ add_library(fleetmap_planning
   options.cc
   plan_export.cc
   slab_geometry.cc
+  survey_plan.cc
 )
 target_link_libraries(fleetmap_planning PUBLIC fleetmap_mission PRIVATE nlohmann_json::nlohmann_json)

@@ -1,6 +1,8 @@
 #include "planning/plan_export.h"
 
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 namespace fleetmap::planning {
@@ -21,7 +23,174 @@ json RingJson(const mission::Ring& ring, const mission::GeoFrame& frame) {
   return coords;
 }
 
+json Coordinate(const mission::Waypoint& w) {
+  return {Round(w.position.lon_deg, 1e7), Round(w.position.lat_deg, 1e7),
+          Round(w.altitude_m, 100)};
+}
+
+json QgcItem(int id, int command, int frame, const json& params,
+             const mission::Waypoint* w) {
+  json item = {{"autoContinue", true}, {"command", command}, {"doJumpId", id},
+               {"frame", frame},       {"params", params},   {"type", "SimpleItem"}};
+  if (w) {
+    item["AMSLAltAboveTerrain"] = nullptr;
+    item["Altitude"] = Round(w->altitude_m, 100);
+    item["AltitudeMode"] = 1;
+  }
+  return item;
+}
+
+std::string KmlCoordinates(const mission::Ring& ring, const mission::GeoFrame& frame) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(7);
+  for (size_t i = 0; i <= ring.size(); ++i) {
+    const mission::LatLon ll = frame.ToLatLon(ring[i % ring.size()]);
+    s << ll.lon_deg << "," << ll.lat_deg << ",0 ";
+  }
+  return s.str();
+}
+
+std::string XmlEscape(const std::string& in) {
+  std::string out;
+  for (char c : in) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
 }  // namespace
+
+std::string PathsGeoJson(const SurveyPlan& plan) {
+  json features = json::array();
+  for (const VehiclePlan& v : plan.vehicles) {
+    json coords = json::array();
+    for (const mission::Waypoint& w : v.flight.waypoints) coords.push_back(Coordinate(w));
+    features.push_back(
+        {{"type", "Feature"},
+         {"properties",
+          {{"vehicle", v.id},
+           {"planner", v.planner},
+           {"altitude_m", Round(v.altitude_m, 100)},
+           {"cells", v.cells},
+           {"turns", v.turns},
+           {"revisits", v.revisits},
+           {"path_length_m", Round(v.path_length_m, 100)}}},
+         {"geometry", {{"type", "LineString"}, {"coordinates", coords}}}});
+  }
+  json doc = {{"type", "FeatureCollection"}, {"name", "paths"}, {"features", features}};
+  return doc.dump(1) + "\n";
+}
+
+std::string WaypointsCsv(const SurveyPlan& plan) {
+  std::ostringstream s;
+  s << "vehicle,seq,lat,lon,alt_m,action,hold_s\n";
+  for (const VehiclePlan& v : plan.vehicles) {
+    int seq = 0;
+    for (const mission::Waypoint& w : v.flight.waypoints) {
+      s << v.id << "," << seq++ << "," << std::fixed << std::setprecision(7)
+        << w.position.lat_deg << "," << w.position.lon_deg << "," << std::setprecision(2)
+        << w.altitude_m << "," << mission::ToString(w.action) << "," << w.hold_s << "\n";
+    }
+  }
+  return s.str();
+}
+
+std::string QgcPlan(const VehiclePlan& plan, double cruise_speed_mps) {
+  // MAVLink: NAV_TAKEOFF 22, NAV_WAYPOINT 16, NAV_LAND 21,
+  // IMAGE_START_CAPTURE 2000; frames: 3 = global, relative altitude,
+  // 2 = mission (no position).
+  json items = json::array();
+  int id = 1;
+  const auto& wps = plan.flight.waypoints;
+  for (const mission::Waypoint& w : wps) {
+    const double lat = Round(w.position.lat_deg, 1e7), lon = Round(w.position.lon_deg, 1e7);
+    const double alt = Round(w.altitude_m, 100);
+    switch (w.action) {
+      case mission::WaypointAction::kTakeoff:
+        items.push_back(QgcItem(id++, 22, 3, {0, 0, 0, nullptr, lat, lon, alt}, &w));
+        break;
+      case mission::WaypointAction::kFly:
+        items.push_back(QgcItem(id++, 16, 3, {0, 0, 0, nullptr, lat, lon, alt}, &w));
+        break;
+      case mission::WaypointAction::kPhoto:
+        items.push_back(QgcItem(id++, 16, 3, {Round(w.hold_s, 100), 0, 0, nullptr, lat, lon, alt}, &w));
+        items.push_back(QgcItem(id++, 2000, 2, {0, 0, 1, 0, 0, 0, 0}, nullptr));
+        break;
+      case mission::WaypointAction::kLand:
+        items.push_back(QgcItem(id++, 21, 3, {0, 0, 0, nullptr, lat, lon, 0}, &w));
+        break;
+    }
+  }
+  json home = json::array();
+  if (!wps.empty()) {
+    home = {Round(wps.front().position.lat_deg, 1e7), Round(wps.front().position.lon_deg, 1e7), 0};
+  }
+  json doc = {{"fileType", "Plan"},
+              {"geoFence", {{"circles", json::array()}, {"polygons", json::array()}, {"version", 2}}},
+              {"groundStation", "QGroundControl"},
+              {"mission",
+               {{"cruiseSpeed", Round(cruise_speed_mps, 100)},
+                {"firmwareType", 12},
+                {"globalPlanAltitudeMode", 1},
+                {"hoverSpeed", Round(cruise_speed_mps, 100)},
+                {"items", items},
+                {"plannedHomePosition", home},
+                {"vehicleType", 2},
+                {"version", 2}}},
+              {"rallyPoints", {{"points", json::array()}, {"version", 2}}},
+              {"version", 1}};
+  return doc.dump(4) + "\n";
+}
+
+std::string MissionKml(const NegotiationResult& negotiation, const SurveyPlan& plan,
+                       const mission::GeoFrame& frame) {
+  static const char* kColours[] = {"ff0000ff", "ff00aa00", "ffff0000", "ff00ffff",
+                                   "ffff00ff", "ffffff00", "ff0080ff"};
+  std::ostringstream s;
+  s << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+    << "<kml xmlns=\"http://www.opengis.net/kml/2.2\">\n<Document>\n"
+    << "  <name>fleetmap mission</name>\n";
+  for (size_t i = 0; i < 7; ++i) {
+    s << "  <Style id=\"v" << i << "\"><LineStyle><color>" << kColours[i]
+      << "</color><width>2</width></LineStyle><PolyStyle><color>40"
+      << std::string(kColours[i]).substr(2) << "</color></PolyStyle></Style>\n";
+  }
+  s << "  <Folder><name>partition</name>\n";
+  for (size_t i = 0; i < negotiation.shares.size(); ++i) {
+    const VehicleShare& sh = negotiation.shares[i];
+    for (const mission::Polygon& p : sh.area) {
+      s << "    <Placemark><name>" << XmlEscape(sh.id) << "</name><styleUrl>#v" << i % 7
+        << "</styleUrl><Polygon><outerBoundaryIs><LinearRing><coordinates>"
+        << KmlCoordinates(p.outer, frame) << "</coordinates></LinearRing></outerBoundaryIs>";
+      for (const mission::Ring& h : p.holes) {
+        s << "<innerBoundaryIs><LinearRing><coordinates>" << KmlCoordinates(h, frame)
+          << "</coordinates></LinearRing></innerBoundaryIs>";
+      }
+      s << "</Polygon></Placemark>\n";
+    }
+  }
+  s << "  </Folder>\n  <Folder><name>paths</name>\n";
+  for (size_t i = 0; i < plan.vehicles.size(); ++i) {
+    const VehiclePlan& v = plan.vehicles[i];
+    s << "    <Placemark><name>" << XmlEscape(v.id) << " path</name><styleUrl>#v" << i % 7
+      << "</styleUrl><LineString><altitudeMode>relativeToGround</altitudeMode><coordinates>"
+      << std::fixed << std::setprecision(7);
+    for (const mission::Waypoint& w : v.flight.waypoints) {
+      s << w.position.lon_deg << "," << w.position.lat_deg << "," << std::setprecision(2)
+        << w.altitude_m << std::setprecision(7) << " ";
+    }
+    s << "</coordinates></LineString></Placemark>\n";
+    s.unsetf(std::ios::fixed);
+  }
+  s << "  </Folder>\n</Document>\n</kml>\n";
+  return s.str();
+}
 
 std::string PartitionGeoJson(const NegotiationResult& result,
                              const mission::GeoFrame& frame) {

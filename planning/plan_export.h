@@ -3,6 +3,7 @@
 
 #include "mission/geo_frame.h"
 #include "planning/negotiation.h"
+#include "planning/survey_plan.h"
 
 namespace fleetmap::planning {
 
@@ -11,5 +12,22 @@ namespace fleetmap::planning {
 /// `note`.
 std::string PartitionGeoJson(const NegotiationResult& result,
                              const mission::GeoFrame& frame);
+
+/// Each vehicle's flight as a GeoJSON LineString (lon, lat, altitude m) with
+/// `vehicle`, `planner`, `cells`, `turns`, `revisits`, `path_length_m`.
+std::string PathsGeoJson(const SurveyPlan& plan);
+
+/// waypoints.csv: vehicle,seq,lat,lon,alt_m,action,hold_s.
+std::string WaypointsCsv(const SurveyPlan& plan);
+
+/// A QGroundControl .plan (JSON, file version 1, mission version 2):
+/// take-off, a waypoint with a camera trigger (MAV_CMD_IMAGE_START_CAPTURE)
+/// at each photo cell, plain waypoints for revisits, land; the home position
+/// is the take-off site.
+std::string QgcPlan(const VehiclePlan& plan, double cruise_speed_mps);
+
+/// KML for Google Earth / QGIS: the partition and every flight path.
+std::string MissionKml(const NegotiationResult& negotiation,
+                       const SurveyPlan& plan, const mission::GeoFrame& frame);
 
 }  // namespace fleetmap::planning

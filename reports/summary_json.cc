@@ -58,4 +58,42 @@ json NegotiationSummary(const planning::NegotiationResult& r) {
           {"vehicles", vehicles}};
 }
 
+void AddSurveySummary(const planning::SurveyPlan& plan, json* planning) {
+  const planning::Grid& g = plan.grid;
+  json& p = *planning;
+  p["qos"] = R(plan.qos, 6);
+  p["grid"] = {{"rows", g.rows},
+               {"cols", g.cols},
+               {"cell_w_m", R(g.cell_w_m, 3)},
+               {"cell_h_m", R(g.cell_h_m, 3)},
+               {"angle_deg", R(g.angle_rad * 180.0 / 3.14159265358979323846, 3)},
+               {"target_cells", plan.target_cells},
+               {"sampled_cells", plan.sampled_cells},
+               {"security_cells", plan.security_cells},
+               {"no_fly_cells", plan.no_fly_cells}};
+  p["total_turns"] = plan.total_turns;
+  p["planning_time_s"] = R(plan.planning_time_s, 4);
+  p["min_separation_m"] = R(plan.min_separation_m, 2);
+  p["warnings"] = plan.warnings;
+  for (json& v : p["vehicles"]) {
+    for (const planning::VehiclePlan& vp : plan.vehicles) {
+      if (vp.id != v["id"]) continue;
+      std::string reasons;
+      for (const std::string& r : vp.reasons) reasons += (reasons.empty() ? "" : "; ") + r;
+      v["altitude_m"] = R(vp.altitude_m, 2);
+      v["cells"] = vp.cells;
+      v["turns"] = vp.turns;
+      v["revisits"] = vp.revisits;
+      v["path_length_m"] = R(vp.path_length_m, 2);
+      v["planner"] = vp.planner;
+      v["planner_reason"] = reasons;
+      v["search_complete"] = vp.search_complete;
+      v["planning_time_s"] = R(vp.planning_time_s, 4);
+      v["flight_time_s"] = R(vp.flight_time_s, 1);
+      v["endurance_s"] = R(vp.endurance_s, 1);
+      v["waypoints"] = vp.flight.waypoints.size();
+    }
+  }
+}
+
 }  // namespace fleetmap::reports

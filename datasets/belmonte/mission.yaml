@@ -36,6 +36,7 @@ grid:                  # the paper's 10 x 10 sampling with security strips
   mode: fixed
   rows: 10
   cols: 10
+  angle_deg: 0         # axis-aligned, as in the paper
   separation: strips
 
 simulation:

@@ -1,0 +1,333 @@
+#include "planning/survey_plan.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+#include "planning/slab_geometry.h"
+
+namespace fleetmap::planning {
+namespace {
+
+using mission::Utm;
+using mission::Waypoint;
+using mission::WaypointAction;
+
+constexpr double kVerticalSpeedMps = 2.0;
+
+std::string Fixed(double v, int decimals) {
+  std::ostringstream s;
+  s.precision(decimals);
+  s << std::fixed << v;
+  return s.str();
+}
+
+/// Maximal runs of same-owner target cells along rows: a boustrophedon needs
+/// about two turns per run, so fewer runs means fewer turns.
+long RowRuns(const Grid& g) {
+  long runs = 0;
+  for (int r = 0; r < g.rows; ++r) {
+    int prev = -2;
+    for (int c = 0; c < g.cols; ++c) {
+      const int i = g.Index(r, c);
+      const int owner = g.state[i] == CellState::kTarget ? g.owner[i] : -2;
+      if (owner != -2 && owner != prev) ++runs;
+      prev = owner;
+    }
+  }
+  return runs;
+}
+
+std::vector<double> CandidateAngles(const mission::Field& field,
+                                    const std::vector<mission::Polygon>& flyable) {
+  std::vector<double> angles{0.0, LongAxisAngle(flyable)};
+  const double perimeter = field.PerimeterM();
+  for (size_t i = 0; i < field.boundary.size(); ++i) {
+    const Utm e = field.boundary[(i + 1) % field.boundary.size()] - field.boundary[i];
+    if (e.norm() > 0.1 * perimeter) angles.push_back(std::atan2(e.y(), e.x()));
+  }
+  // Fold into [0, pi/2): a grid looks the same every quarter turn.
+  for (double& a : angles) {
+    a = std::fmod(a, std::numbers::pi / 2);
+    if (a < 0) a += std::numbers::pi / 2;
+  }
+  std::sort(angles.begin(), angles.end());
+  angles.erase(std::unique(angles.begin(), angles.end(),
+                           [](double a, double b) { return std::abs(a - b) < 1e-3; }),
+               angles.end());
+  return angles;
+}
+
+Waypoint MakeWaypoint(const mission::GeoFrame& frame, const Utm& p, double alt,
+                      WaypointAction action, double hold) {
+  Waypoint w;
+  w.utm = p;
+  w.position = frame.ToLatLon(p);
+  w.altitude_m = alt;
+  w.action = action;
+  w.hold_s = hold;
+  return w;
+}
+
+/// Nearest cell of `cells` to `p`.
+int NearestCell(const Grid& g, const std::vector<int>& cells, const Utm& p) {
+  int best = cells.front();
+  double d = std::numeric_limits<double>::infinity();
+  for (int c : cells) {
+    const double dc = (g.Center(c) - p).squaredNorm();
+    if (dc < d) {
+      d = dc;
+      best = c;
+    }
+  }
+  return best;
+}
+
+std::string CellList(const Grid& g, const std::vector<int>& cells) {
+  std::string s;
+  for (size_t i = 0; i < cells.size() && i < 4; ++i) s += (i ? "," : "") + g.CellName(cells[i]);
+  if (cells.size() > 4) s += ",... (" + std::to_string(cells.size()) + " cells)";
+  return s;
+}
+
+double MinSeparation(const std::vector<VehiclePlan>& plans, std::string* where) {
+  double best = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < plans.size(); ++i) {
+    for (size_t j = i + 1; j < plans.size(); ++j) {
+      const double end = std::min(PlannedDurationS(plans[i].flight),
+                                  PlannedDurationS(plans[j].flight));
+      for (double t = 0; t <= end; t += 0.5) {
+        const Eigen::Vector3d a = PlannedPosition(plans[i].flight, t);
+        const Eigen::Vector3d b = PlannedPosition(plans[j].flight, t);
+        // Both on the ground at the same site is not a conflict.
+        if (a.z() < 0.5 && b.z() < 0.5) continue;
+        const double d = (a - b).norm();
+        if (d < best) {
+          best = d;
+          *where = plans[i].id + " and " + plans[j].id + " at t = " + Fixed(t, 1) + " s";
+        }
+      }
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+double PlannedDurationS(const mission::FlightPlan& plan) {
+  double t = 0.0;
+  for (size_t i = 1; i < plan.waypoints.size(); ++i) {
+    const Waypoint &a = plan.waypoints[i - 1], &b = plan.waypoints[i];
+    t += (b.utm - a.utm).norm() / plan.speed_mps +
+         std::abs(b.altitude_m - a.altitude_m) / kVerticalSpeedMps + b.hold_s;
+  }
+  return t;
+}
+
+Eigen::Vector3d PlannedPosition(const mission::FlightPlan& plan, double t_s) {
+  const auto& w = plan.waypoints;
+  if (w.empty()) return Eigen::Vector3d::Zero();
+  // The vehicle starts on the ground below the first waypoint.
+  Eigen::Vector3d prev(w[0].utm.x(), w[0].utm.y(), 0.0);
+  double t = 0.0;
+  for (size_t i = 0; i < w.size(); ++i) {
+    const Eigen::Vector3d next(w[i].utm.x(), w[i].utm.y(), w[i].altitude_m);
+    const double leg = (next.head<2>() - prev.head<2>()).norm() / plan.speed_mps +
+                       std::abs(next.z() - prev.z()) / kVerticalSpeedMps;
+    if (t_s <= t + leg) {
+      const double f = leg > 0 ? (t_s - t) / leg : 1.0;
+      return prev + f * (next - prev);
+    }
+    t += leg;
+    if (t_s <= t + w[i].hold_s) return next;
+    t += w[i].hold_s;
+    prev = next;
+  }
+  return prev;
+}
+
+SurveyPlan PlanSurvey(const mission::Mission& mission,
+                      const NegotiationResult& negotiation,
+                      const GridOptions& options, const CoverageOptions& coverage,
+                      double reserve_fraction) {
+  const auto t0 = std::chrono::steady_clock::now();
+  SurveyPlan out;
+  const std::vector<mission::Polygon> flyable = mission.field.Flyable();
+
+  // Participants, in fleet order; their footprints set the cell size.
+  std::vector<int> members;
+  GridInputs in;
+  in.flyable = flyable;
+  for (const auto& z : mission.field.no_fly) in.no_fly.push_back(z.ring);
+  in.strips = options.separation == Separation::kStrips;
+  in.max_cells = options.max_cells;
+  in.cell_w_m = in.cell_h_m = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < negotiation.shares.size(); ++i) {
+    if (!negotiation.shares[i].participated) continue;
+    members.push_back(static_cast<int>(i));
+    in.shares.push_back(negotiation.shares[i].area);
+    const mission::Footprint f = mission.fleet[i].FootprintM();
+    in.cell_w_m = std::min(in.cell_w_m, f.width_m * (1.0 - options.side_overlap));
+    in.cell_h_m = std::min(in.cell_h_m, f.height_m * (1.0 - options.front_overlap));
+  }
+  if (options.mode == GridMode::kFixed) {
+    in.fixed_rows = options.rows;
+    in.fixed_cols = options.cols;
+  }
+  if (options.optimise_angle && options.mode == GridMode::kFootprint) {
+    long best_runs = std::numeric_limits<long>::max();
+    for (double a : CandidateAngles(mission.field, flyable)) {
+      in.angle_rad = a;
+      const Grid g = BuildGrid(in);
+      const long runs = RowRuns(g);
+      if (runs < best_runs) {
+        best_runs = runs;
+        out.grid = g;
+      }
+    }
+  } else {
+    in.angle_rad = options.optimise_angle && options.mode == GridMode::kFixed
+                       ? 0.0
+                       : options.angle_deg * std::numbers::pi / 180.0;
+    out.grid = BuildGrid(in);
+  }
+  const Grid& g = out.grid;
+  out.security_cells = g.Count(CellState::kSecurity);
+  out.no_fly_cells = g.Count(CellState::kNoFly);
+  out.target_cells = g.Count(CellState::kTarget) + out.security_cells;
+
+  // Altitude layers.
+  std::vector<double> altitude(mission.fleet.size());
+  for (size_t i = 0; i < mission.fleet.size(); ++i) altitude[i] = mission.fleet[i].altitude_m;
+  if (options.separation == Separation::kAltitude) {
+    std::vector<int> order = members;
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+      return mission.fleet[a].altitude_m < mission.fleet[b].altitude_m;
+    });
+    const double step = std::max(options.layer_spacing_m, options.min_separation_m);
+    for (size_t k = 1; k < order.size(); ++k) {
+      const double need = altitude[order[k - 1]] + step;
+      if (altitude[order[k]] < need) {
+        out.warnings.push_back(mission.fleet[order[k]].id + " flies at " + Fixed(need, 1) +
+                               " m instead of " + Fixed(altitude[order[k]], 1) +
+                               " m to keep its own altitude layer " + Fixed(step, 1) +
+                               " m from the next");
+        altitude[order[k]] = need;
+      }
+    }
+  }
+
+  for (size_t m = 0; m < members.size(); ++m) {
+    const auto tv = std::chrono::steady_clock::now();
+    const int vi = members[m];
+    const mission::Vehicle& v = mission.fleet[vi];
+    VehiclePlan plan;
+    plan.id = v.id;
+    plan.altitude_m = altitude[vi];
+    plan.endurance_s = v.EnduranceS(reserve_fraction);
+    std::vector<std::vector<int>> parts = FloodFill(g, [&](int i) {
+      return g.state[i] == CellState::kTarget && g.owner[i] == static_cast<int>(m);
+    });
+    if (parts.empty()) {
+      out.warnings.push_back(v.id + " has no cell to photograph in its share");
+    }
+    if (parts.size() > 1) {
+      std::string list;
+      for (size_t p = 0; p < parts.size(); ++p) {
+        list += (p ? "; " : "") + CellList(g, parts[p]);
+      }
+      out.warnings.push_back(v.id + ": its sub-area is in " + std::to_string(parts.size()) +
+                             " parts that cannot be reached from each other (" + list +
+                             "); they are joined by transit flights");
+    }
+    // Visit the parts nearest first, from the take-off site.
+    Utm pos = v.takeoff.utm;
+    mission::FlightPlan& f = plan.flight;
+    f.vehicle_id = v.id;
+    f.speed_mps = v.speed_mps;
+    f.waypoints.push_back(MakeWaypoint(mission.frame, v.takeoff.utm, plan.altitude_m,
+                                       WaypointAction::kTakeoff, 0.0));
+    std::vector<char> done(parts.size(), 0);
+    for (size_t k = 0; k < parts.size(); ++k) {
+      size_t next = 0;
+      double best = std::numeric_limits<double>::infinity();
+      for (size_t p = 0; p < parts.size(); ++p) {
+        if (done[p]) continue;
+        const double d = (g.Center(NearestCell(g, parts[p], pos)) - pos).norm();
+        if (d < best) {
+          best = d;
+          next = p;
+        }
+      }
+      done[next] = 1;
+      // The goal is where the vehicle goes afterwards.
+      Utm exit = v.landing.utm;
+      double exit_d = std::numeric_limits<double>::infinity();
+      for (size_t p = 0; p < parts.size(); ++p) {
+        if (done[p]) continue;
+        const Utm c = g.Center(NearestCell(g, parts[p], g.Center(parts[next].front())));
+        const double d = (c - g.Center(parts[next].front())).norm();
+        if (d < exit_d) {
+          exit_d = d;
+          exit = c;
+        }
+      }
+      CoverageProblem problem{&g, parts[next], pos, exit, v.speed_mps};
+      std::string why;
+      CellPath path = PlanCoverage(problem, coverage, &why);
+      std::vector<char> shot(g.state.size(), 0);
+      for (int c : path.cells) {
+        const bool first = !shot[c];
+        shot[c] = 1;
+        f.waypoints.push_back(MakeWaypoint(mission.frame, g.Center(c), plan.altitude_m,
+                                           first ? WaypointAction::kPhoto : WaypointAction::kFly,
+                                           first ? coverage.photo_hold_s : 0.0));
+      }
+      pos = g.Center(path.cells.back());
+      plan.cells += static_cast<int>(parts[next].size());
+      plan.turns += path.turns;
+      plan.revisits += path.revisits;
+      plan.reasons.push_back(why);
+      plan.parts.push_back(std::move(path));
+    }
+    f.waypoints.push_back(MakeWaypoint(mission.frame, v.landing.utm, 0.0,
+                                       WaypointAction::kLand, 0.0));
+    plan.search_complete = !plan.parts.empty();
+    for (const CellPath& p : plan.parts) plan.search_complete = plan.search_complete && p.search_complete;
+    std::string planners;
+    for (const CellPath& p : plan.parts) {
+      if (planners.find(p.planner) == std::string::npos) {
+        planners += (planners.empty() ? "" : "+") + p.planner;
+      }
+    }
+    plan.planner = planners.empty() ? "none" : planners;
+    plan.path_length_m = f.LengthM();
+    plan.flight_time_s = PlannedDurationS(f) + plan.turns * coverage.turn_time_s;
+    if (plan.flight_time_s > plan.endurance_s) {
+      out.warnings.push_back(v.id + ": the plan takes " + Fixed(plan.flight_time_s / 60, 1) +
+                             " min, more than the " + Fixed(plan.endurance_s / 60, 1) +
+                             " min it can fly keeping its reserve; it will return home early");
+    }
+    plan.planning_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - tv).count();
+    out.sampled_cells += plan.cells;
+    out.total_turns += plan.turns;
+    out.vehicles.push_back(std::move(plan));
+  }
+  out.qos = out.target_cells > 0 ? static_cast<double>(out.sampled_cells) / out.target_cells : 0.0;
+  std::string where;
+  out.min_separation_m = out.vehicles.size() > 1 ? MinSeparation(out.vehicles, &where) : 0.0;
+  if (out.vehicles.size() > 1 && out.min_separation_m < options.min_separation_m) {
+    out.warnings.push_back("planned flights come within " + Fixed(out.min_separation_m, 1) +
+                           " m of each other (" + where + "), closer than grid.min_separation_m = " +
+                           Fixed(options.min_separation_m, 1) + " m");
+  }
+  out.planning_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace fleetmap::planning
