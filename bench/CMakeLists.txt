@@ -1,2 +1,4 @@
 add_executable(bench_negotiation bench_negotiation.cc)
 target_link_libraries(bench_negotiation PRIVATE fleetmap_pipeline fleetmap_testsupport)
+add_executable(bench_coverage bench_coverage.cc)
+target_link_libraries(bench_coverage PRIVATE fleetmap_pipeline)

@@ -26,6 +26,7 @@ struct Waypoint {
 struct FlightPlan {
   std::string vehicle_id;
   double speed_mps = 5.0;
+  double start_delay_s = 0.0;  ///< wait on the ground after the fleet's start
   std::vector<Waypoint> waypoints;
 
   /// 3-D length of the polyline through all waypoints, m.

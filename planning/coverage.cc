@@ -11,6 +11,8 @@
 namespace fleetmap::planning {
 namespace {
 
+using mission::Utm;
+
 /// The problem's cells with local numbering and local adjacency.
 struct Local {
   const Grid* grid;
@@ -333,79 +335,145 @@ class WavefrontPlanner : public CoveragePlanner {
   }
 };
 
+/// Boustrophedon cellular decomposition of the problem along rows (or
+/// columns): blocks of consecutive lines with one run each, runs overlapping
+/// one to one from line to line; each block is swept as a snake.
 class SweepPlanner : public CoveragePlanner {
  public:
   std::string name() const override { return "sweep"; }
   CellPath Plan(const CoverageProblem& p, const CoverageOptions& o) const override {
     const Local l(p);
-    PathFinder finder(l);
-    const Grid& g = *p.grid;
     CellPath best;
     bool have = false;
     for (int by_cols = 0; by_cols < 2; ++by_cols) {
-      // Lines of the sweep: rows (by_cols = 0) or columns.
-      std::map<int, std::vector<int>> lines;
-      for (int i = 0; i < l.size(); ++i) {
-        const int c = l.cells[i];
-        lines[by_cols ? g.Col(c) : g.Row(c)].push_back(i);
+      CellPath path = Sweep(p, l, by_cols != 0);
+      Score(p, o, &path);
+      if (!have || path.time_s < best.time_s - 1e-9) {
+        best = std::move(path);
+        have = true;
       }
-      for (auto& [k, v] : lines) {
-        std::sort(v.begin(), v.end(), [&](int a, int b) {
-          return by_cols ? g.Row(l.cells[a]) < g.Row(l.cells[b])
-                         : g.Col(l.cells[a]) < g.Col(l.cells[b]);
-        });
+    }
+    return best;
+  }
+
+ private:
+  struct Run {
+    int line, lo, hi;  // cells (line, lo..hi) along the line
+  };
+  struct Block {
+    std::vector<Run> runs;  // consecutive lines
+  };
+
+  static CellPath Sweep(const CoverageProblem& p, const Local& l, bool by_cols) {
+    const Grid& g = *p.grid;
+    auto line_of = [&](int c) { return by_cols ? g.Col(c) : g.Row(c); };
+    auto pos_of = [&](int c) { return by_cols ? g.Row(c) : g.Col(c); };
+    auto cell_at = [&](int line, int pos) {
+      return by_cols ? g.Index(pos, line) : g.Index(line, pos);
+    };
+    // Runs per line.
+    std::map<int, std::vector<int>> by_line;
+    for (int c : l.cells) by_line[line_of(c)].push_back(pos_of(c));
+    std::map<int, std::vector<Run>> runs;
+    for (auto& [line, v] : by_line) {
+      std::sort(v.begin(), v.end());
+      for (size_t i = 0; i < v.size();) {
+        size_t j = i;
+        while (j + 1 < v.size() && v[j + 1] == v[j] + 1) ++j;
+        runs[line].push_back({line, v[i], v[j]});
+        i = j + 1;
       }
-      for (int reverse_lines = 0; reverse_lines < 2; ++reverse_lines) {
-        for (int first_backward = 0; first_backward < 2; ++first_backward) {
-          std::vector<int> order;
-          bool backward = first_backward;
-          auto visit_line = [&](const std::vector<int>& v) {
-            if (backward) {
-              order.insert(order.end(), v.rbegin(), v.rend());
-            } else {
-              order.insert(order.end(), v.begin(), v.end());
+    }
+    // Blocks: extend while the runs of consecutive lines overlap one to one.
+    std::vector<Block> blocks;
+    std::map<std::pair<int, int>, int> block_of;  // (line, lo) -> block
+    auto overlaps = [](const Run& a, const Run& b) { return a.lo <= b.hi && b.lo <= a.hi; };
+    for (auto& [line, rs] : runs) {
+      auto prev = runs.find(line - 1);
+      for (const Run& r : rs) {
+        int extend = -1;
+        if (prev != runs.end()) {
+          int count = 0;
+          const Run* only = nullptr;
+          for (const Run& q : prev->second) {
+            if (overlaps(q, r)) {
+              ++count;
+              only = &q;
             }
-            backward = !backward;
-          };
-          if (reverse_lines) {
-            for (auto it = lines.rbegin(); it != lines.rend(); ++it) visit_line(it->second);
-          } else {
-            for (auto& [k, v] : lines) visit_line(v);
           }
-          CellPath path;
-          path.planner = name();
-          path.cells.push_back(l.cells[order[0]]);
-          std::vector<char> target(l.size(), 0);
-          for (size_t i = 1; i < order.size(); ++i) {
-            const int a = order[i - 1], b = order[i];
-            bool adjacent = false;
-            for (int w : l.nb[a]) adjacent = adjacent || w == b;
-            if (adjacent) {
-              path.cells.push_back(l.cells[b]);
-              continue;
-            }
-            target[b] = 1;
-            for (int c : finder.Path(a, target)) path.cells.push_back(l.cells[c]);
-            target[b] = 0;
+          if (count == 1) {
+            int back = 0;
+            for (const Run& q : rs) back += overlaps(*only, q);
+            if (back == 1) extend = block_of.at({only->line, only->lo});
           }
-          Score(p, o, &path);
-          // Add the approach from the entry so that the corner matters.
-          const double approach_s = (g.Center(path.cells.front()) - p.entry).norm() / p.speed_mps +
-                                    (g.Center(path.cells.back()) - p.exit).norm() / p.speed_mps;
-          path.time_s += approach_s;
-          if (!have || path.time_s < best.time_s - 1e-9) {
-            best = path;
-            have = true;
+        }
+        if (extend < 0) {
+          extend = static_cast<int>(blocks.size());
+          blocks.emplace_back();
+        }
+        blocks[extend].runs.push_back(r);
+        block_of[{r.line, r.lo}] = extend;
+      }
+    }
+    // Visit blocks nearest first, each from its nearest corner.
+    CellPath path;
+    path.planner = "sweep";
+    PathFinder finder(l);
+    std::vector<char> target(l.size(), 0);
+    std::vector<char> done(blocks.size(), 0);
+    Utm here = p.entry;
+    auto go_to = [&](int cell) {
+      if (path.cells.empty()) {
+        path.cells.push_back(cell);
+        return;
+      }
+      const int from = l.local_of.at(path.cells.back());
+      const int to = l.local_of.at(cell);
+      if (from == to) return;
+      bool adjacent = false;
+      for (int w : l.nb[from]) adjacent = adjacent || w == to;
+      if (adjacent) {
+        path.cells.push_back(cell);
+        return;
+      }
+      target[to] = 1;
+      for (int c : finder.Path(from, target)) path.cells.push_back(l.cells[c]);
+      target[to] = 0;
+    };
+    for (size_t k = 0; k < blocks.size(); ++k) {
+      int pick = -1, corner = 0;
+      double best = std::numeric_limits<double>::infinity();
+      for (size_t b = 0; b < blocks.size(); ++b) {
+        if (done[b]) continue;
+        const auto& rs = blocks[b].runs;
+        const int corners[4] = {cell_at(rs.front().line, rs.front().lo),
+                                cell_at(rs.front().line, rs.front().hi),
+                                cell_at(rs.back().line, rs.back().lo),
+                                cell_at(rs.back().line, rs.back().hi)};
+        for (int q = 0; q < 4; ++q) {
+          const double d = (g.Center(corners[q]) - here).squaredNorm();
+          if (d < best) {
+            best = d;
+            pick = static_cast<int>(b);
+            corner = q;
           }
         }
       }
+      done[pick] = 1;
+      std::vector<Run> rs = blocks[pick].runs;
+      if (corner >= 2) std::reverse(rs.begin(), rs.end());
+      bool forward = corner % 2 == 0;
+      for (const Run& r : rs) {
+        if (forward) {
+          for (int q = r.lo; q <= r.hi; ++q) go_to(cell_at(r.line, q));
+        } else {
+          for (int q = r.hi; q >= r.lo; --q) go_to(cell_at(r.line, q));
+        }
+        forward = !forward;
+      }
+      here = g.Center(path.cells.back());
     }
-    // Report the time without the approach, as for the other planner.
-    const double approach_s = (g.Center(best.cells.front()) - p.entry).norm() / p.speed_mps +
-                              (g.Center(best.cells.back()) - p.exit).norm() / p.speed_mps;
-    best.time_s -= approach_s;
-    best.search_complete = false;
-    return best;
+    return path;
   }
 };
 
@@ -492,7 +560,13 @@ CellPath PlanCoverage(const CoverageProblem& problem,
   for (size_t i = 1; i < paths.size(); ++i) {
     if (paths[i].time_s < paths[best].time_s - 1e-9) best = i;
   }
-  if (getenv("FLEETMAP_DEBUG")) for (auto& c : paths) fprintf(stderr, "%s nodes=%ld complete=%d cells=%zu\n", c.planner.c_str(), c.nodes, c.search_complete, problem.cells.size());
+  // The winner reports whether the min-turn search, if it ran, finished.
+  for (const CellPath& c : paths) {
+    if (c.planner == "wavefront") {
+      paths[best].search_complete = c.search_complete;
+      paths[best].nodes = c.nodes;
+    }
+  }
   if (why) {
     std::ostringstream s;
     s.precision(0);

@@ -89,13 +89,16 @@ std::string PathsGeoJson(const SurveyPlan& plan) {
 
 std::string WaypointsCsv(const SurveyPlan& plan) {
   std::ostringstream s;
-  s << "vehicle,seq,lat,lon,alt_m,action,hold_s\n";
+  s << "vehicle,seq,lat,lon,alt_m,action,hold_s,time_s\n";
   for (const VehiclePlan& v : plan.vehicles) {
+    const std::vector<double> times = WaypointTimesS(v.flight);
     int seq = 0;
     for (const mission::Waypoint& w : v.flight.waypoints) {
-      s << v.id << "," << seq++ << "," << std::fixed << std::setprecision(7)
+      s << v.id << "," << seq << "," << std::fixed << std::setprecision(7)
         << w.position.lat_deg << "," << w.position.lon_deg << "," << std::setprecision(2)
-        << w.altitude_m << "," << mission::ToString(w.action) << "," << w.hold_s << "\n";
+        << w.altitude_m << "," << mission::ToString(w.action) << "," << w.hold_s << ","
+        << std::setprecision(1) << times[seq] << "\n";
+      ++seq;
     }
   }
   return s.str();

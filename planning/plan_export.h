@@ -17,7 +17,8 @@ std::string PartitionGeoJson(const NegotiationResult& result,
 /// `vehicle`, `planner`, `cells`, `turns`, `revisits`, `path_length_m`.
 std::string PathsGeoJson(const SurveyPlan& plan);
 
-/// waypoints.csv: vehicle,seq,lat,lon,alt_m,action,hold_s.
+/// waypoints.csv: vehicle,seq,lat,lon,alt_m,action,hold_s,time_s (planned
+/// arrival after the fleet's start, take-off delays included).
 std::string WaypointsCsv(const SurveyPlan& plan);
 
 /// A QGroundControl .plan (JSON, file version 1, mission version 2):

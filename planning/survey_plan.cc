@@ -93,22 +93,49 @@ std::string CellList(const Grid& g, const std::vector<int>& cells) {
   return s;
 }
 
-double MinSeparation(const std::vector<VehiclePlan>& plans, std::string* where) {
+/// Closest approach of two planned flights; parked vehicles (on the ground)
+/// do not count.
+double PairSeparation(const mission::FlightPlan& a, const mission::FlightPlan& b,
+                      double* at_s) {
+  double best = std::numeric_limits<double>::infinity();
+  const double end = std::min(PlannedDurationS(a) + a.start_delay_s,
+                              PlannedDurationS(b) + b.start_delay_s);
+  for (double t = 0; t <= end; t += 0.5) {
+    const Eigen::Vector3d pa = PlannedPosition(a, t), pb = PlannedPosition(b, t);
+    if (pa.z() < 0.5 || pb.z() < 0.5) continue;
+    const double d = (pa - pb).norm();
+    if (d < best) {
+      best = d;
+      *at_s = t;
+    }
+  }
+  return best;
+}
+
+/// Delays take-offs, in fleet order and in steps of 5 s, until every pair of
+/// flights keeps `min_m` apart (vehicles sharing a site take off in turn).
+/// Returns the closest approach that remains.
+double Deconflict(std::vector<VehiclePlan>& plans, double min_m, std::string* where) {
+  constexpr double kStepS = 5.0, kMaxDelayS = 1800.0;
+  for (size_t i = 1; i < plans.size(); ++i) {
+    for (double delay = 0.0; delay <= kMaxDelayS; delay += kStepS) {
+      plans[i].flight.start_delay_s = delay;
+      bool clear = true;
+      for (size_t j = 0; j < i && clear; ++j) {
+        double t = 0;
+        clear = PairSeparation(plans[i].flight, plans[j].flight, &t) >= min_m;
+      }
+      if (clear) break;
+    }
+  }
   double best = std::numeric_limits<double>::infinity();
   for (size_t i = 0; i < plans.size(); ++i) {
     for (size_t j = i + 1; j < plans.size(); ++j) {
-      const double end = std::min(PlannedDurationS(plans[i].flight),
-                                  PlannedDurationS(plans[j].flight));
-      for (double t = 0; t <= end; t += 0.5) {
-        const Eigen::Vector3d a = PlannedPosition(plans[i].flight, t);
-        const Eigen::Vector3d b = PlannedPosition(plans[j].flight, t);
-        // Both on the ground at the same site is not a conflict.
-        if (a.z() < 0.5 && b.z() < 0.5) continue;
-        const double d = (a - b).norm();
-        if (d < best) {
-          best = d;
-          *where = plans[i].id + " and " + plans[j].id + " at t = " + Fixed(t, 1) + " s";
-        }
+      double t = 0;
+      const double d = PairSeparation(plans[i].flight, plans[j].flight, &t);
+      if (d < best) {
+        best = d;
+        *where = plans[i].id + " and " + plans[j].id + " at t = " + Fixed(t, 1) + " s";
       }
     }
   }
@@ -117,22 +144,32 @@ double MinSeparation(const std::vector<VehiclePlan>& plans, std::string* where) 
 
 }  // namespace
 
-double PlannedDurationS(const mission::FlightPlan& plan) {
-  double t = 0.0;
-  for (size_t i = 1; i < plan.waypoints.size(); ++i) {
-    const Waypoint &a = plan.waypoints[i - 1], &b = plan.waypoints[i];
-    t += (b.utm - a.utm).norm() / plan.speed_mps +
-         std::abs(b.altitude_m - a.altitude_m) / kVerticalSpeedMps + b.hold_s;
+std::vector<double> WaypointTimesS(const mission::FlightPlan& plan) {
+  std::vector<double> times;
+  const auto& w = plan.waypoints;
+  if (w.empty()) return times;
+  double t = plan.start_delay_s + w[0].altitude_m / kVerticalSpeedMps;
+  times.push_back(t);
+  for (size_t i = 1; i < w.size(); ++i) {
+    t += w[i - 1].hold_s + (w[i].utm - w[i - 1].utm).norm() / plan.speed_mps +
+         std::abs(w[i].altitude_m - w[i - 1].altitude_m) / kVerticalSpeedMps;
+    times.push_back(t);
   }
-  return t;
+  return times;
+}
+
+double PlannedDurationS(const mission::FlightPlan& plan) {
+  const std::vector<double> t = WaypointTimesS(plan);
+  return t.empty() ? 0.0 : t.back() + plan.waypoints.back().hold_s - plan.start_delay_s;
 }
 
 Eigen::Vector3d PlannedPosition(const mission::FlightPlan& plan, double t_s) {
   const auto& w = plan.waypoints;
   if (w.empty()) return Eigen::Vector3d::Zero();
-  // The vehicle starts on the ground below the first waypoint.
+  // The vehicle waits on the ground below the first waypoint.
   Eigen::Vector3d prev(w[0].utm.x(), w[0].utm.y(), 0.0);
-  double t = 0.0;
+  double t = plan.start_delay_s;
+  if (t_s <= t) return prev;
   for (size_t i = 0; i < w.size(); ++i) {
     const Eigen::Vector3d next(w[i].utm.x(), w[i].utm.y(), w[i].altitude_m);
     const double leg = (next.head<2>() - prev.head<2>()).norm() / plan.speed_mps +
@@ -319,7 +356,15 @@ SurveyPlan PlanSurvey(const mission::Mission& mission,
   }
   out.qos = out.target_cells > 0 ? static_cast<double>(out.sampled_cells) / out.target_cells : 0.0;
   std::string where;
-  out.min_separation_m = out.vehicles.size() > 1 ? MinSeparation(out.vehicles, &where) : 0.0;
+  out.min_separation_m = out.vehicles.size() > 1
+                             ? Deconflict(out.vehicles, options.min_separation_m, &where)
+                             : 0.0;
+  for (const VehiclePlan& v : out.vehicles) {
+    if (v.flight.start_delay_s > 0) {
+      out.warnings.push_back(v.id + " takes off " + Fixed(v.flight.start_delay_s, 0) +
+                             " s after the fleet's start to keep clear of the others");
+    }
+  }
   if (out.vehicles.size() > 1 && out.min_separation_m < options.min_separation_m) {
     out.warnings.push_back("planned flights come within " + Fixed(out.min_separation_m, 1) +
                            " m of each other (" + where + "), closer than grid.min_separation_m = " +

@@ -55,7 +55,10 @@ SurveyPlan PlanSurvey(const mission::Mission& mission,
 /// Position of a flight plan at time t, flown at its speed (vertical legs at
 /// 2 m/s, holds at photo waypoints); UTM x, y and altitude.
 Eigen::Vector3d PlannedPosition(const mission::FlightPlan& plan, double t_s);
-/// Planned duration of a flight plan, s.
+/// Planned arrival time at each waypoint after the fleet's start (start
+/// delay included, holds excluded), s.
+std::vector<double> WaypointTimesS(const mission::FlightPlan& plan);
+/// Planned duration of a flight plan from its own take-off, s.
 double PlannedDurationS(const mission::FlightPlan& plan);
 
 }  // namespace fleetmap::planning

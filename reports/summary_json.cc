@@ -92,6 +92,7 @@ void AddSurveySummary(const planning::SurveyPlan& plan, json* planning) {
       v["flight_time_s"] = R(vp.flight_time_s, 1);
       v["endurance_s"] = R(vp.endurance_s, 1);
       v["waypoints"] = vp.flight.waypoints.size();
+      v["start_delay_s"] = R(vp.flight.start_delay_s, 1);
     }
   }
 }

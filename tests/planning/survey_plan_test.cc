@@ -1,0 +1,171 @@
+#include "planning/survey_plan.h"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "mission/error.h"
+#include "pipeline/config.h"
+#include "planning/plan_export.h"
+#include "planning/slab_geometry.h"
+#include "tests/support/generated_fields.h"
+#include "tests/test_util.h"
+
+namespace fleetmap::planning {
+namespace {
+
+using mission::Utm;
+using testing_support::kCentre;
+using testing_support::MakeMission;
+using testing_support::MakeVehicle;
+using testing_support::Rect;
+
+struct Planned {
+  pipeline::Config config;
+  NegotiationResult negotiation;
+  SurveyPlan survey;
+};
+
+Planned PlanBelmonte(Separation separation) {
+  Planned p{pipeline::LoadConfig(testing_util::SourcePath("datasets/belmonte/mission.yaml")),
+            {}, {}};
+  p.config.grid.separation = separation;
+  p.negotiation = Negotiate(p.config.mission, p.config.grid, p.config.negotiation);
+  p.survey = PlanSurvey(p.config.mission, p.negotiation, p.config.grid, p.config.coverage,
+                        p.config.negotiation.reserve_fraction);
+  return p;
+}
+
+TEST(SurveyPlan, BelmonteOnThePapersGridMatchesOrBeatsTablesIIAndVI) {
+  const Planned p = PlanBelmonte(Separation::kStrips);
+  const SurveyPlan& s = p.survey;
+  EXPECT_EQ(s.grid.rows, 10);
+  EXPECT_EQ(s.grid.cols, 10);
+  EXPECT_NEAR(s.grid.cell_w_m, 32.7, 0.5);  // seed §5.3.1: 32.7 x 20 m
+  EXPECT_NEAR(s.grid.cell_h_m, 20.0, 1.0);
+  EXPECT_NEAR(s.target_cells, 65, 5);       // seed: 65 target cells
+  EXPECT_NEAR(s.security_cells, 12, 6);     // seed: 12 security cells
+  EXPECT_GE(s.qos, 0.72);                   // seed Table II: 72 %
+  EXPECT_LE(s.total_turns, 37);             // seed Table II: 37 turns
+  ASSERT_EQ(s.vehicles.size(), 3u);
+  for (const VehiclePlan& v : s.vehicles) {
+    EXPECT_GT(v.cells, 0) << v.id;
+    EXPECT_TRUE(v.search_complete) << v.id;
+    EXPECT_LE(v.flight_time_s, v.endurance_s) << v.id;
+  }
+  EXPECT_GE(s.min_separation_m, p.config.grid.min_separation_m);
+}
+
+TEST(SurveyPlan, PhotosStayInsideTheVehiclesOwnShare) {
+  const Planned p = PlanBelmonte(Separation::kStrips);
+  for (size_t i = 0; i < p.survey.vehicles.size(); ++i) {
+    const VehiclePlan& v = p.survey.vehicles[i];
+    for (const mission::Waypoint& w : v.flight.waypoints) {
+      if (w.action != mission::WaypointAction::kPhoto) continue;
+      EXPECT_EQ(DistanceToPolygons(w.utm, p.negotiation.shares[i].area), 0.0) << v.id;
+    }
+    EXPECT_EQ(v.flight.waypoints.front().action, mission::WaypointAction::kTakeoff);
+    EXPECT_EQ(v.flight.waypoints.back().action, mission::WaypointAction::kLand);
+    EXPECT_EQ(v.flight.PhotoCount(), v.cells);
+  }
+}
+
+TEST(SurveyPlan, AltitudeSeparationSamplesNearlyEverything) {
+  const Planned p = PlanBelmonte(Separation::kAltitude);
+  EXPECT_EQ(p.survey.security_cells, 0);
+  EXPECT_GE(p.survey.qos, 0.99);
+  EXPECT_GE(p.survey.min_separation_m, p.config.grid.min_separation_m);
+  // Distinct layers at least min_separation_m apart.
+  std::vector<double> alts;
+  for (const VehiclePlan& v : p.survey.vehicles) alts.push_back(v.altitude_m);
+  std::sort(alts.begin(), alts.end());
+  for (size_t i = 1; i < alts.size(); ++i) {
+    EXPECT_GE(alts[i] - alts[i - 1], p.config.grid.min_separation_m - 1e-9);
+  }
+}
+
+TEST(SurveyPlan, VehiclesSharingASiteTakeOffInTurn) {
+  mission::Mission m = MakeMission(Rect(300, 200));
+  const Utm site = kCentre + Utm(-180, 0);
+  m.fleet.push_back(MakeVehicle("a", "hummingbird", site, m.frame));
+  m.fleet.push_back(MakeVehicle("b", "hummingbird", site, m.frame));
+  GridOptions grid;
+  const NegotiationResult n = Negotiate(m, grid, NegotiationOptions{});
+  ASSERT_TRUE(n.ok()) << n.message;
+  const SurveyPlan s = PlanSurvey(m, n, grid, CoverageOptions{}, 0.2);
+  EXPECT_GT(s.vehicles[1].flight.start_delay_s, 0.0);
+  EXPECT_GE(s.min_separation_m, grid.min_separation_m);
+}
+
+TEST(SurveyPlan, DisconnectedSubAreaIsJoinedAndNamedInAWarning) {
+  // A no-fly band across the whole field splits it in two.
+  mission::Mission m = MakeMission(Rect(300, 200));
+  m.field.no_fly.push_back({"canal", Rect(320, 20)});
+  m.fleet.push_back(MakeVehicle("a", "hummingbird", kCentre + Utm(-180, 0), m.frame));
+  GridOptions grid;
+  const NegotiationResult n = Negotiate(m, grid, NegotiationOptions{});
+  ASSERT_TRUE(n.ok()) << n.message;
+  const SurveyPlan s = PlanSurvey(m, n, grid, CoverageOptions{}, 0.2);
+  ASSERT_EQ(s.vehicles.size(), 1u);
+  EXPECT_EQ(s.vehicles[0].parts.size(), 2u);
+  bool warned = false;
+  for (const std::string& w : s.warnings) {
+    warned = warned || (w.find("a: its sub-area is in 2 parts") != std::string::npos &&
+                        w.find("r0c") != std::string::npos);
+  }
+  EXPECT_TRUE(warned);
+  EXPECT_GT(s.no_fly_cells, 0);
+  // No photo over the canal.
+  for (const mission::Waypoint& w : s.vehicles[0].flight.waypoints) {
+    if (w.action == mission::WaypointAction::kPhoto) {
+      EXPECT_GT(std::abs(w.utm.y() - kCentre.y()), 10.0);
+    }
+  }
+}
+
+TEST(SurveyPlan, GridBeyondTheCellLimitIsAClearError) {
+  mission::Mission m = MakeMission(Rect(300, 200));
+  m.fleet.push_back(MakeVehicle("a", "hummingbird", kCentre + Utm(-180, 0), m.frame));
+  GridOptions grid;
+  grid.max_cells = 100;
+  const NegotiationResult n = Negotiate(m, grid, NegotiationOptions{});
+  try {
+    PlanSurvey(m, n, grid, CoverageOptions{}, 0.2);
+    FAIL() << "expected an error";
+  } catch (const fleetmap::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("exceeds grid.max_cells = 100"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(PlanExport, QgcPlanHasTakeoffCameraTriggersAndLanding) {
+  const Planned p = PlanBelmonte(Separation::kStrips);
+  const VehiclePlan& v = p.survey.vehicles[0];
+  const auto plan = nlohmann::json::parse(QgcPlan(v, 5.0));
+  EXPECT_EQ(plan["fileType"], "Plan");
+  EXPECT_EQ(plan["version"], 1);
+  const auto& items = plan["mission"]["items"];
+  EXPECT_EQ(items.front()["command"], 22);
+  EXPECT_EQ(items.back()["command"], 21);
+  int triggers = 0, id = 0;
+  for (const auto& it : items) {
+    EXPECT_EQ(it["doJumpId"], ++id);
+    EXPECT_EQ(it["params"].size(), 7u);
+    triggers += it["command"] == 2000;
+  }
+  EXPECT_EQ(triggers, v.cells);
+  EXPECT_EQ(plan["mission"]["plannedHomePosition"].size(), 3u);
+}
+
+TEST(PlanExport, WaypointsCsvHasOneLinePerWaypoint) {
+  const Planned p = PlanBelmonte(Separation::kStrips);
+  const std::string csv = WaypointsCsv(p.survey);
+  size_t waypoints = 0;
+  for (const VehiclePlan& v : p.survey.vehicles) waypoints += v.flight.waypoints.size();
+  EXPECT_EQ(static_cast<size_t>(std::count(csv.begin(), csv.end(), '\n')), waypoints + 1);
+  EXPECT_EQ(csv.rfind("vehicle,seq,lat,lon,alt_m,action,hold_s,time_s\n", 0), 0u);
+}
+
+}  // namespace
+}  // namespace fleetmap::planning
