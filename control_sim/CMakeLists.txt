@@ -1,4 +1,9 @@
-# fleetmap_control_sim: built by a later issue; an interface target keeps the
-# dependency graph in place until then.
-add_library(fleetmap_control_sim INTERFACE)
-target_link_libraries(fleetmap_control_sim INTERFACE fleetmap_mission)
+add_library(fleetmap_control_sim
+  battery.cc
+  controller.cc
+  flight.cc
+  quadrotor.cc
+  sensors.cc
+  wind.cc
+)
+target_link_libraries(fleetmap_control_sim PUBLIC fleetmap_mission)

@@ -8,19 +8,50 @@ struct WindOptions {
   double speed_mps = 0.0;       ///< mean speed at 6 m (20 ft)
   double direction_deg = 0.0;   ///< where it blows from, clockwise from north
   bool turbulence = true;       ///< Dryden, MIL-F-8785C low altitude
-  double gust_mps = 0.0;        ///< peak of discrete gusts
+  double gust_mps = 0.0;        ///< peak of 1-cosine discrete gusts
+  double gust_period_s = 60.0;  ///< mean time between gusts
+  double slope_stream_mps = 0.0;  ///< peak vertical stream over the slopes
+  double slope_length_m = 150.0;  ///< wavelength of the slope stream
+};
+
+/// Sensor noise (YAML section `simulation.sensors`).
+struct SensorOptions {
+  double gps_sigma_m = 1.5;        ///< horizontal GPS error, 1 sigma
+  double gps_vertical_sigma_m = 3.0;
+  double gps_correlation_s = 60.0; ///< GPS error is a Gauss-Markov process
+  double baro_sigma_m = 0.3;       ///< barometric altitude noise
+  double attitude_sigma_deg = 0.5; ///< AHRS attitude noise
+  double gyro_sigma_dps = 0.2;     ///< rate gyro noise
+  double accel_sigma_mps2 = 0.05;  ///< accelerometer noise
+  bool ideal = false;              ///< the controller sees the true state
+};
+
+/// Controller gains (YAML section `simulation.gains`), as loop bandwidths
+/// in Hz; both controllers use them for the same loops (the rate loop is
+/// three times the attitude loop).
+struct GainOptions {
+  double position_hz = 0.5;   ///< outer (position) loop
+  double attitude_hz = 2.0;   ///< inner (attitude) loop
+  double integral = 0.15;     ///< integral action, fraction of the bandwidth
 };
 
 /// Options of the flight simulation (YAML section `simulation`).
 struct SimulationOptions {
   std::string controller = "backstepping_fst";  ///< or "pid"
   double physics_rate_hz = 400.0;
-  double control_rate_hz = 30.0;   ///< seed §5.1
+  double control_rate_hz = 30.0;   ///< outer (position) loop, seed §5.1
   double imu_rate_hz = 100.0;
   double gps_rate_hz = 1.0;
-  double gps_sigma_m = 1.5;        ///< horizontal GPS noise, 1 sigma
+  double baro_rate_hz = 20.0;
+  double log_rate_hz = 10.0;       ///< rows of OUT/flight/<vehicle>.csv
   double setup_time_s = 120.0;     ///< TL: preparing the vehicle on the ground
+  double max_accel_mps2 = 2.0;     ///< reference trajectory acceleration
+  double waypoint_radius_m = 1.0;  ///< how close before a photo is taken
+  double settle_speed_mps = 0.5;   ///< and how slow
+  double max_time_s = 7200.0;      ///< safety stop of the simulation
   WindOptions wind;
+  SensorOptions sensors;
+  GainOptions gains;
 
   bool IsValid(std::string* why) const {
     auto fail = [&](const char* m) {
@@ -34,7 +65,16 @@ struct SimulationOptions {
     if (!(control_rate_hz > 0 && control_rate_hz <= physics_rate_hz)) {
       return fail("control_rate_hz must be in (0, physics_rate_hz]");
     }
+    if (!(imu_rate_hz > 0 && imu_rate_hz <= physics_rate_hz)) {
+      return fail("imu_rate_hz must be in (0, physics_rate_hz]");
+    }
+    if (!(gps_rate_hz > 0 && gps_rate_hz <= imu_rate_hz)) {
+      return fail("gps_rate_hz must be in (0, imu_rate_hz]");
+    }
     if (!(wind.speed_mps >= 0)) return fail("wind speed_mps must be >= 0");
+    if (!(gains.position_hz > 0 && gains.attitude_hz > 0 && gains.integral >= 0)) {
+      return fail("gains must be positive");
+    }
     return true;
   }
 };

@@ -23,7 +23,8 @@ std::map<std::string, Platform> BuiltinPlatforms() {
 
   // Seed Table V; physics scaled from the Hummingbird: arm by diameter,
   // inertia by m r^2, rotor constant so that hover needs ~60 % of the rotor
-  // limit, battery sized for the 20 min of Table V (assumed, not published).
+  // limit, 12 in propellers (assumed), battery sized for the 20 min of
+  // Table V (assumed, not published).
   Platform ar;
   ar.name = "ar100";
   ar.diameter_m = 1.0;
@@ -41,7 +42,9 @@ std::map<std::string, Platform> BuiltinPlatforms() {
   ar.physics.max_rotor_speed_radps = 600.0;
   ar.physics.thrust_coeff = 1.32 * 9.81 / 4.0 / std::pow(0.6 * 600.0, 2);
   ar.physics.drag_coeff_nspm = 0.20;
-  ar.physics.battery_wh = 40.0;
+  ar.physics.rotor_radius_m = 0.15;
+  // Sized so that hover power (momentum theory) lasts the 20 min of Table V.
+  ar.physics.battery_wh = 30.0;
   p[ar.name] = ar;
   return p;
 }

@@ -16,7 +16,10 @@ struct PlatformPhysics {
   double motor_time_up_s = 0.0125;
   double motor_time_down_s = 0.025;
   double drag_coeff_nspm = 0.10;       ///< linear body drag, N/(m/s)
+  double rotor_radius_m = 0.10;        ///< propeller radius (8 in props)
   double battery_wh = 23.3;            ///< usable energy
+  double power_efficiency = 0.70;      ///< motor x ESC x figure of merit
+  double avionics_w = 5.0;             ///< autopilot, radio, camera
 };
 
 /// A vehicle type: the seed's Table V figures plus simulation physics.

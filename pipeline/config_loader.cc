@@ -171,7 +171,10 @@ void ReadPhysics(YamlMap m, mission::PlatformPhysics* p, YamlContext* ctx) {
   p->motor_time_down_s =
       m.Number("motor_time_down_s", p->motor_time_down_s, Range::Positive());
   p->drag_coeff_nspm = m.Number("drag_coeff_nspm", p->drag_coeff_nspm, Range::NonNegative());
+  p->rotor_radius_m = m.Number("rotor_radius_m", p->rotor_radius_m, {0, 2, true});
   p->battery_wh = m.Number("battery_wh", p->battery_wh, Range::Positive());
+  p->power_efficiency = m.Number("power_efficiency", p->power_efficiency, {0, 1, true});
+  p->avionics_w = m.Number("avionics_w", p->avionics_w, Range::NonNegative());
   m.Finish();
 }
 
@@ -401,14 +404,40 @@ control_sim::SimulationOptions ReadSimulation(YamlMap s, YamlContext* ctx) {
   o.control_rate_hz = s.Number("control_rate_hz", o.control_rate_hz, {0, 10000, true});
   o.imu_rate_hz = s.Number("imu_rate_hz", o.imu_rate_hz, {0, 10000, true});
   o.gps_rate_hz = s.Number("gps_rate_hz", o.gps_rate_hz, {0, 100, true});
-  o.gps_sigma_m = s.Number("gps_sigma_m", o.gps_sigma_m, Range::NonNegative());
+  o.baro_rate_hz = s.Number("baro_rate_hz", o.baro_rate_hz, {0, 1000, true});
+  o.log_rate_hz = s.Number("log_rate_hz", o.log_rate_hz, {1, 1000});
   o.setup_time_s = s.Number("setup_time_s", o.setup_time_s, Range::NonNegative());
+  o.max_accel_mps2 = s.Number("max_accel_mps2", o.max_accel_mps2, {0, 20, true});
+  o.waypoint_radius_m = s.Number("waypoint_radius_m", o.waypoint_radius_m, {0, 100, true});
+  o.settle_speed_mps = s.Number("settle_speed_mps", o.settle_speed_mps, {0, 10, true});
+  o.max_time_s = s.Number("max_time_s", o.max_time_s, {1, 1e6});
   YamlMap w = s.Map("wind");
   o.wind.speed_mps = w.Number("speed_mps", o.wind.speed_mps, {0, 60});
   o.wind.direction_deg = w.Number("direction_deg", o.wind.direction_deg, {-360, 360});
   o.wind.turbulence = w.Bool("turbulence", o.wind.turbulence);
   o.wind.gust_mps = w.Number("gust_mps", o.wind.gust_mps, {0, 60});
+  o.wind.gust_period_s = w.Number("gust_period_s", o.wind.gust_period_s, {1, 1e5});
+  o.wind.slope_stream_mps = w.Number("slope_stream_mps", o.wind.slope_stream_mps, {-20, 20});
+  o.wind.slope_length_m = w.Number("slope_length_m", o.wind.slope_length_m, {1, 1e5});
   w.Finish();
+  YamlMap n = s.Map("sensors");
+  o.sensors.gps_sigma_m = n.Number("gps_sigma_m", o.sensors.gps_sigma_m, {0, 100});
+  o.sensors.gps_vertical_sigma_m =
+      n.Number("gps_vertical_sigma_m", o.sensors.gps_vertical_sigma_m, {0, 100});
+  o.sensors.gps_correlation_s =
+      n.Number("gps_correlation_s", o.sensors.gps_correlation_s, {0, 1e5, true});
+  o.sensors.baro_sigma_m = n.Number("baro_sigma_m", o.sensors.baro_sigma_m, {0, 100});
+  o.sensors.attitude_sigma_deg =
+      n.Number("attitude_sigma_deg", o.sensors.attitude_sigma_deg, {0, 30});
+  o.sensors.gyro_sigma_dps = n.Number("gyro_sigma_dps", o.sensors.gyro_sigma_dps, {0, 100});
+  o.sensors.accel_sigma_mps2 = n.Number("accel_sigma_mps2", o.sensors.accel_sigma_mps2, {0, 10});
+  o.sensors.ideal = n.Bool("ideal", o.sensors.ideal);
+  n.Finish();
+  YamlMap g = s.Map("gains");
+  o.gains.position_hz = g.Number("position_hz", o.gains.position_hz, {0, 1000, true});
+  o.gains.attitude_hz = g.Number("attitude_hz", o.gains.attitude_hz, {0, 10000, true});
+  o.gains.integral = g.Number("integral", o.gains.integral, {0, 100});
+  g.Finish();
   s.Finish();
   std::string why;
   if (!o.IsValid(&why)) ctx->Add(s.node(), "simulation", why);

@@ -1,0 +1,115 @@
+// Flight simulation benchmark: the seed's Table A.1 (backstepping+FST
+// against PID on a circle at 20 m in 10 m/s wind at 2, 5 and 10 m/s), the
+// hover hold in a steady 10 m/s wind, and simulation speed (times real time)
+// on the Belmonte mission.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <string>
+
+#include "control_sim/flight.h"
+#include "pipeline/config.h"
+#include "planning/negotiation.h"
+#include "planning/survey_plan.h"
+
+using namespace fleetmap;
+
+namespace {
+
+constexpr double kRadius = 25.0, kAltitude = 20.0;
+
+control_sim::ReferenceFn Circle(double speed) {
+  const double w = speed / kRadius;
+  return [=](double t) {
+    control_sim::Reference r;
+    // Ramp the angular speed up over 5 s so the start is smooth.
+    const double ramp = 5.0;
+    const double phase = t < ramp ? 0.5 * w * t * t / ramp : w * (t - ramp / 2);
+    const double rate = t < ramp ? w * t / ramp : w;
+    const double acc_t = t < ramp ? w / ramp : 0.0;
+    r.position = Eigen::Vector3d(kRadius * std::cos(phase), kRadius * std::sin(phase), kAltitude);
+    r.velocity = Eigen::Vector3d(-kRadius * rate * std::sin(phase), kRadius * rate * std::cos(phase), 0);
+    r.acceleration = Eigen::Vector3d(
+        -kRadius * rate * rate * std::cos(phase) - kRadius * acc_t * std::sin(phase),
+        -kRadius * rate * rate * std::sin(phase) + kRadius * acc_t * std::cos(phase), 0);
+    return r;
+  };
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string source = argc > 1 ? argv[1] : ".";
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
+  const auto hb = mission::BuiltinPlatforms().at("hummingbird").physics;
+  control_sim::SimulationOptions o;
+  o.wind.speed_mps = 10.0;
+  o.wind.direction_deg = 270.0;
+  o.sensors.ideal = true;
+  std::printf("Table A.1: circle r = %.0f m at %.0f m, wind 10 m/s (Dryden), ideal sensors;\n"
+              "PE = mean horizontal tracking error / altitude\n", kRadius, kAltitude);
+  std::printf("%-18s %8s %8s %10s %10s %8s %8s %10s\n", "controller", "v_ref", "v_mps", "PE_pct",
+              "paper_pct", "rmse_m", "max_m", "HE_pct");
+  const double paper[2][3] = {{2.5, 8, 23}, {1.2, 3.8, 6.7}};
+  const char* names[2] = {"pid", "backstepping_fst"};
+  for (int c = 0; c < 2; ++c) {
+    o.controller = names[c];
+    int k = 0;
+    for (double v : {2.0, 5.0, 10.0}) {
+      control_sim::TrackingResult r;
+      try {
+        r = control_sim::FlyReference(hb, o, Circle(v), 120.0, 20.0, 42);
+      } catch (const std::exception& e) {
+        std::printf("%-18s %8.1f diverged: %s\n", names[c], v, e.what());
+        ++k;
+        continue;
+      }
+      std::printf("%-18s %8.1f %8.2f %10.2f %10.1f %8.3f %8.3f %10.2f\n", names[c], v,
+                  r.mean_speed_mps, 100 * r.mean_error_m / kAltitude, paper[c][k++], r.rmse_m,
+                  r.max_error_m, r.altitude_error_pct);
+    }
+  }
+  // Hover in a steady wind.
+  control_sim::SimulationOptions h = o;
+  h.wind.turbulence = false;
+  h.controller = "backstepping_fst";
+  const auto hold = [](double) {
+    control_sim::Reference r;
+    r.position = Eigen::Vector3d(0, 0, kAltitude);
+    return r;
+  };
+  for (double after : {5.0, 10.0, 20.0}) {
+    const auto r = control_sim::FlyReference(hb, h, hold, after + 1.0, after, 1);
+    std::printf("hover, steady 10 m/s wind, backstepping_fst: error %.4f m at %.0f-%.0f s\n",
+                r.max_error_m, after, after + 1.0);
+  }
+  // Simulation speed on Belmonte.
+  auto cfg = pipeline::LoadConfig(source + "/datasets/belmonte/mission.yaml");
+  const auto neg = planning::Negotiate(cfg.mission, cfg.grid, cfg.negotiation);
+  const auto plan = planning::PlanSurvey(cfg.mission, neg, cfg.grid, cfg.coverage,
+                                         cfg.negotiation.reserve_fraction);
+  std::vector<mission::FlightPlan> plans;
+  for (const auto& v : plan.vehicles) plans.push_back(v.flight);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto fleet = control_sim::FlyFleet(cfg.mission, plans, cfg.simulation,
+                                           cfg.negotiation.reserve_fraction);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  double flown = 0;
+  for (const auto& v : fleet.vehicles) flown += v.metrics.coverage_time_s;
+  std::printf("\nBelmonte: %zu vehicles, %.0f s of flight simulated in %.3f s on one core "
+              "(%.0f x real time per vehicle-second)\n",
+              fleet.vehicles.size(), flown, wall, flown / wall);
+  for (const auto& v : fleet.vehicles) {
+    const auto& m = v.metrics;
+    std::printf("  %-4s PE %.2f %% (%.2f m rmse) HE %.2f %% V %.2f m/s VW %.1f m/s TE %.0f s "
+                "T̄E %.0f s TC %.0f s P %.0f m battery %.1f %% photos %d/%d\n",
+                v.vehicle.c_str(), m.position_error_pct, m.position_error_rmse_m,
+                m.altitude_error_pct, m.mean_speed_mps, m.wind_mean_mps, m.effective_time_s,
+                m.hover_time_s, m.coverage_time_s, m.path_length_m, m.battery_used_pct, m.photos,
+                m.photos_planned);
+  }
+  std::printf("  min separation %.1f m (%s)\n", fleet.min_separation_m,
+              fleet.min_separation_where.c_str());
+  return 0;
+}

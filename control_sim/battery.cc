@@ -1,0 +1,24 @@
+#include "control_sim/battery.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace fleetmap::control_sim {
+
+double PowerW(const mission::PlatformPhysics& p, double thrust_n, double airspeed_mps,
+              double climb_mps) {
+  constexpr double kRho = 1.225;
+  const double area = 4.0 * std::numbers::pi * p.rotor_radius_m * p.rotor_radius_m;
+  const double vh2 = std::max(thrust_n, 0.0) / (2.0 * kRho * area);
+  double vi = std::sqrt(vh2);
+  for (int i = 0; i < 20; ++i) {
+    vi = vh2 / std::sqrt(airspeed_mps * airspeed_mps + vi * vi);
+  }
+  const double induced = thrust_n * vi;
+  const double climb = thrust_n * std::max(0.0, climb_mps);
+  const double parasitic = p.drag_coeff_nspm * airspeed_mps * airspeed_mps;
+  return (induced + climb + parasitic) / p.power_efficiency + p.avionics_w;
+}
+
+}  // namespace fleetmap::control_sim

@@ -1,0 +1,212 @@
+#include "control_sim/controller.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "control_sim/quadrotor.h"
+#include "mission/error.h"
+
+namespace fleetmap::control_sim {
+namespace {
+
+constexpr double kGravity = 9.81;
+constexpr double kMaxTiltRad = 35.0 * std::numbers::pi / 180.0;
+constexpr double kZeta = 0.9;
+constexpr double kMaxRateRadps = 3.0;     // attitude rate limit
+constexpr double kRateLoop = 3.0;         // rate loop / attitude loop bandwidth
+
+Eigen::Vector3d ClampEach(const Eigen::Vector3d& v, double limit) {
+  return v.cwiseMax(-limit).cwiseMin(limit);
+}
+
+Eigen::Vector3d ClampEach(const Eigen::Vector3d& v, const Eigen::Vector3d& limit) {
+  return v.cwiseMax(-limit).cwiseMin(limit);
+}
+
+double Wrap(double a) {
+  while (a > std::numbers::pi) a -= 2 * std::numbers::pi;
+  while (a < -std::numbers::pi) a += 2 * std::numbers::pi;
+  return a;
+}
+
+/// Thrust and attitude that produce acceleration `a` (world) with yaw.
+void AttitudeFor(const Eigen::Vector3d& a, double yaw, double mass, double* thrust,
+                 Eigen::Vector3d* rpy) {
+  Eigen::Vector3d f = mass * (a + Eigen::Vector3d(0, 0, kGravity));
+  f.z() = std::max(f.z(), 0.2 * mass * kGravity);
+  // Limit the tilt.
+  const double horiz = f.head<2>().norm(), limit = f.z() * std::tan(kMaxTiltRad);
+  if (horiz > limit) f.head<2>() *= limit / horiz;
+  *thrust = f.norm();
+  const Eigen::Vector3d zb = f.normalized();
+  const Eigen::Vector3d xc(std::cos(yaw), std::sin(yaw), 0);
+  const Eigen::Vector3d yb = zb.cross(xc).normalized();
+  const Eigen::Vector3d xb = yb.cross(zb);
+  Eigen::Matrix3d R;
+  R << xb, yb, zb;
+  *rpy = Eigen::Vector3d(std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)),
+                         std::atan2(R(1, 0), R(0, 0)));
+}
+
+/// Shared outer loop: PD + integral on position; `feedforward` adds the
+/// reference acceleration.
+class OuterLoop {
+ public:
+  OuterLoop(double mass, const GainOptions& g) : mass_(mass) {
+    const double w = 2 * std::numbers::pi * g.position_hz;
+    kp_ = w * w;
+    kd_ = 2 * kZeta * w;
+    ki_ = g.integral * w * w * w;
+  }
+  Eigen::Vector3d Acceleration(const Estimate& est, const Reference& r, double dt,
+                               bool feedforward) {
+    const Eigen::Vector3d ep = r.position - est.position;
+    const Eigen::Vector3d ev = r.velocity - est.velocity;
+    integral_ += ep * dt;
+    // Anti-windup: the integral may cancel at most 5 m/s^2.
+    if (ki_ > 0) {
+      for (int i = 0; i < 3; ++i) integral_[i] = std::clamp(integral_[i], -5.0 / ki_, 5.0 / ki_);
+    }
+    Eigen::Vector3d a = kp_ * ep + kd_ * ev + ki_ * integral_;
+    if (feedforward) a += r.acceleration;
+    return a;
+  }
+  void Reset() { integral_.setZero(); }
+  double mass() const { return mass_; }
+
+ private:
+  double mass_, kp_, kd_, ki_;
+  Eigen::Vector3d integral_ = Eigen::Vector3d::Zero();
+};
+
+class PidController : public Controller {
+ public:
+  PidController(const mission::PlatformPhysics& p, const GainOptions& g)
+      : outer_(p.mass_kg, g), J_(p.inertia_kgm2),
+        max_alpha_(Quadrotor(p).MaxAngularAcceleration()) {
+    k_att_ = 2 * std::numbers::pi * g.attitude_hz;
+    k_rate_ = kRateLoop * k_att_;
+    ki_ = g.integral * k_rate_ * k_att_;
+  }
+  std::string name() const override { return "pid"; }
+  void Outer(double t, const Estimate& est, const ReferenceFn& ref, double dt) override {
+    const Reference r = ref(t);
+    AttitudeFor(outer_.Acceleration(est, r, dt, false), r.yaw, outer_.mass(), &thrust_, &rpy_d_);
+  }
+  Command Inner(const Estimate& est, double dt) override {
+    // Cascade: attitude error -> rate set-point -> rate PI -> torque.
+    Eigen::Vector3d e;
+    for (int i = 0; i < 3; ++i) e[i] = Wrap(rpy_d_[i] - est.rpy[i]);
+    const Eigen::Vector3d rate_cmd = ClampEach(k_att_ * e, kMaxRateRadps);
+    const Eigen::Vector3d rate_err = rate_cmd - est.rates;
+    integral_ += rate_err * dt;
+    integral_ = ClampEach(integral_, 1.0);
+    const Eigen::Vector3d alpha = ClampEach(k_rate_ * rate_err + ki_ * integral_, max_alpha_);
+    return {thrust_, J_.cwiseProduct(alpha)};
+  }
+  void Reset() override {
+    outer_.Reset();
+    integral_.setZero();
+  }
+
+ private:
+  OuterLoop outer_;
+  Eigen::Vector3d J_;
+  Eigen::Vector3d max_alpha_;
+  double k_att_, k_rate_, ki_;
+  double thrust_ = 0.0;
+  Eigen::Vector3d rpy_d_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d integral_ = Eigen::Vector3d::Zero();
+};
+
+/// Seed eqs. 7-12 per axis: e1 = angle error, virtual rate
+/// w_d = c1 e1 + angle_d' + lambda1 int(e1), e2 = w_d - w, torque
+/// J (e1 (1 - c1^2 + lambda1) - c1 lambda1 int(e1) + e2 (c1 + c2) +
+/// angle_d'') + w x J w, computed as J (w_d' + e1 + c2 e2) so that a rate
+/// limit on w_d stays stable. Eq. 13: angle_d' and angle_d'' come from the
+/// attitude the reference trajectory itself demands (its Frenet-Serret
+/// frame: tangent and curvature give the acceleration, hence the thrust
+/// direction), evaluated at t - h, t and t + h.
+class BacksteppingFstController : public Controller {
+ public:
+  BacksteppingFstController(const mission::PlatformPhysics& p, const GainOptions& g)
+      : outer_(p.mass_kg, g), J_(p.inertia_kgm2),
+        max_alpha_(Quadrotor(p).MaxAngularAcceleration()) {
+    c1_ = 2 * std::numbers::pi * g.attitude_hz;
+    c2_ = kRateLoop * c1_;
+    lambda_ = g.integral * c1_ * c1_;
+  }
+  std::string name() const override { return "backstepping_fst"; }
+  void Outer(double t, const Estimate& est, const ReferenceFn& ref, double dt) override {
+    const Reference r = ref(t);
+    AttitudeFor(outer_.Acceleration(est, r, dt, true), r.yaw, outer_.mass(), &thrust_, &rpy_d_);
+    // FST: desired angular rates and accelerations of the trajectory frame.
+    constexpr double h = 0.1;
+    Eigen::Vector3d a[3];
+    for (int k = 0; k < 3; ++k) {
+      const Reference rk = ref(t + (k - 1) * h);
+      double thrust;
+      AttitudeFor(rk.acceleration, rk.yaw, outer_.mass(), &thrust, &a[k]);
+    }
+    for (int i = 0; i < 3; ++i) {
+      const double d1 = Wrap(a[2][i] - a[0][i]) / (2 * h);
+      const double d2 = (Wrap(a[2][i] - a[1][i]) - Wrap(a[1][i] - a[0][i])) / (h * h);
+      rate_d_[i] = std::clamp(d1, -1.5, 1.5);
+      accel_d_[i] = std::clamp(d2, -15.0, 15.0);
+    }
+  }
+  Command Inner(const Estimate& est, double dt) override {
+    Eigen::Vector3d alpha;
+    for (int i = 0; i < 3; ++i) {
+      const double e1 = Wrap(rpy_d_[i] - est.rpy[i]);
+      const double wd_raw = c1_ * e1 + rate_d_[i] + lambda_ * chi_[i];
+      const double wd = std::clamp(wd_raw, -kMaxRateRadps, kMaxRateRadps);
+      // Anti-windup: integrate only while the virtual rate is not limited;
+      // the integral may bias the rate by at most 0.5 rad/s.
+      if (wd == wd_raw) {
+        chi_[i] = std::clamp(chi_[i] + e1 * dt, -0.5 / std::max(lambda_, 1e-9),
+                             0.5 / std::max(lambda_, 1e-9));
+      }
+      const double e2 = wd - est.rates[i];
+      // w_d' = c1 e1' + angle_d'' + lambda e1 with e1' = angle_d' - w; the
+      // law is J (w_d' + e1 + c2 e2), which expands to eq. 11. A saturated
+      // virtual rate has no derivative.
+      const double wd_dot =
+          (wd == wd_raw ? c1_ * (rate_d_[i] - est.rates[i]) + lambda_ * e1 : 0.0) + accel_d_[i];
+      alpha[i] = std::clamp(wd_dot + e1 + c2_ * e2, -max_alpha_[i], max_alpha_[i]);
+    }
+    const Eigen::Vector3d Jw = J_.cwiseProduct(est.rates);
+    return {thrust_, J_.cwiseProduct(alpha) + est.rates.cross(Jw)};
+  }
+  void Reset() override {
+    outer_.Reset();
+    chi_.setZero();
+  }
+
+ private:
+  OuterLoop outer_;
+  Eigen::Vector3d J_;
+  Eigen::Vector3d max_alpha_;
+  double c1_, c2_, lambda_;
+  double thrust_ = 0.0;
+  Eigen::Vector3d rpy_d_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d rate_d_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d accel_d_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d chi_ = Eigen::Vector3d::Zero();
+};
+
+}  // namespace
+
+std::unique_ptr<Controller> MakeController(const std::string& name,
+                                           const mission::PlatformPhysics& physics,
+                                           const GainOptions& gains) {
+  if (name == "pid") return std::make_unique<PidController>(physics, gains);
+  if (name == "backstepping_fst") {
+    return std::make_unique<BacksteppingFstController>(physics, gains);
+  }
+  throw Error("control_sim", "unknown controller '" + name +
+                                 "' (expected pid or backstepping_fst)");
+}
+
+}  // namespace fleetmap::control_sim

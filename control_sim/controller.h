@@ -1,0 +1,49 @@
+#pragma once
+#include <Eigen/Core>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "control_sim/sensors.h"
+#include "control_sim/simulation_options.h"
+#include "mission/platform.h"
+
+namespace fleetmap::control_sim {
+
+/// Where the vehicle should be at a time (ENU, m, m/s, m/s^2; yaw in rad).
+struct Reference {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();
+  double yaw = 0.0;
+};
+/// The reference as a function of time: controllers may look ahead.
+using ReferenceFn = std::function<Reference(double t_s)>;
+
+/// Thrust and body torques for the mixer.
+struct Command {
+  double thrust_n = 0.0;
+  Eigen::Vector3d torque = Eigen::Vector3d::Zero();
+};
+
+/// A flight controller (DESIGN §5: one strategy interface). The outer loop
+/// (position -> thrust and desired attitude) runs at control_rate_hz; the
+/// inner loop (attitude -> torques) at the physics rate, as on the AscTec
+/// low-level processor.
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  virtual std::string name() const = 0;
+  virtual void Outer(double t_s, const Estimate& est, const ReferenceFn& ref, double dt) = 0;
+  virtual Command Inner(const Estimate& est, double dt) = 0;
+  /// Forget integral states (after landing).
+  virtual void Reset() = 0;
+};
+
+/// "pid" (cascade PID, the commercial baseline: no trajectory feedforward)
+/// or "backstepping_fst" (seed eqs. 7-13).
+std::unique_ptr<Controller> MakeController(const std::string& name,
+                                           const mission::PlatformPhysics& physics,
+                                           const GainOptions& gains);
+
+}  // namespace fleetmap::control_sim

@@ -1,0 +1,117 @@
+#pragma once
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+#include "control_sim/controller.h"
+#include "control_sim/simulation_options.h"
+#include "mission/flight_plan.h"
+#include "mission/mission.h"
+
+namespace fleetmap::control_sim {
+
+/// A photo trigger: the true pose (for evaluation) and what the GPS and the
+/// AHRS measured (what a real geotag holds).
+struct CaptureEvent {
+  std::string vehicle;
+  int index = 0;      ///< photo number of this vehicle, from 0
+  int waypoint = 0;   ///< index in the flight plan
+  double t_s = 0.0;   ///< after the fleet's start
+  mission::Utm true_utm{0, 0};
+  double true_altitude_m = 0.0;           ///< above the take-off point
+  Eigen::Vector3d true_rpy = Eigen::Vector3d::Zero();  ///< rad, ENU/FLU
+  Eigen::Vector3d true_velocity = Eigen::Vector3d::Zero();
+  mission::Utm measured_utm{0, 0};
+  double measured_altitude_m = 0.0;
+  Eigen::Vector3d measured_rpy = Eigen::Vector3d::Zero();
+};
+
+/// One row of the time series (log_rate_hz).
+struct LogRow {
+  double t_s;
+  std::string phase;
+  Eigen::Vector3d position;   ///< true, local ENU from the take-off site
+  Eigen::Vector3d reference;
+  double error_m;             ///< horizontal tracking error
+  double speed_mps;
+  Eigen::Vector3d rpy;        ///< rad
+  Eigen::Vector3d wind;       ///< m/s
+  double battery_pct;
+  double power_w;
+};
+
+/// What the seed measured (Tables III, IV, VII, VIII), per vehicle.
+struct VehicleMetrics {
+  double position_error_pct = 0.0;   ///< PE: mean horizontal error / altitude
+  double position_error_mean_m = 0.0;
+  double position_error_rmse_m = 0.0;
+  double position_error_max_m = 0.0;
+  double altitude_error_pct = 0.0;   ///< HE: mean |h - h_ref| / h_ref
+  double altitude_error_rmse_m = 0.0;
+  double mean_altitude_m = 0.0;
+  double mean_speed_mps = 0.0;       ///< V during legs
+  double wind_mean_mps = 0.0;        ///< VW
+  double wind_max_mps = 0.0;
+  double effective_time_s = 0.0;     ///< TE: moving between waypoints
+  double hover_time_s = 0.0;         ///< T̄E: hovering at waypoints
+  double coverage_time_s = 0.0;      ///< TC: take-off to touchdown
+  double setup_time_s = 0.0;         ///< TL
+  double mission_time_s = 0.0;       ///< TM = TL + start delay + TC
+  double path_length_m = 0.0;        ///< P, flown
+  double battery_used_pct = 0.0;
+  double energy_wh = 0.0;
+  int photos = 0;
+  int photos_planned = 0;
+  bool returned_home = false;        ///< the reserve was reached first
+};
+
+/// One vehicle's simulated flight.
+struct FlightLog {
+  std::string vehicle;
+  std::string controller;
+  mission::Utm origin{0, 0};   ///< UTM of the local frame's origin
+  std::vector<LogRow> rows;
+  std::vector<CaptureEvent> captures;
+  VehicleMetrics metrics;
+  std::vector<std::string> warnings;
+};
+
+/// The fleet's flights.
+struct FleetFlight {
+  std::vector<FlightLog> vehicles;
+  double min_separation_m = 0.0;  ///< closest approach of two airborne vehicles
+  std::string min_separation_where;
+  std::vector<std::string> warnings;
+};
+
+/// Flies one plan: take-off, legs on a trapezoidal-speed reference, hover
+/// and capture at each photo waypoint, landing; returns home when the
+/// battery reaches the reserve. Throws fleetmap::Error (exit 4) when the
+/// controller diverges.
+FlightLog FlyPlan(const mission::FlightPlan& plan, const mission::Vehicle& vehicle,
+                  const SimulationOptions& options, double reserve_fraction,
+                  unsigned seed);
+
+/// Flies every plan on a common clock (each with its own wind and sensor
+/// noise streams, from the seed) and measures the fleet's separation.
+FleetFlight FlyFleet(const mission::Mission& mission,
+                     const std::vector<mission::FlightPlan>& plans,
+                     const SimulationOptions& options, double reserve_fraction);
+
+/// Tracking of an arbitrary reference (for the seed's Table A.1): starts at
+/// rest at ref(0), flies for `duration_s`, measures from `settle_s` on.
+struct TrackingResult {
+  double mean_error_m = 0.0;
+  double rmse_m = 0.0;
+  double max_error_m = 0.0;
+  double mean_speed_mps = 0.0;
+  double mean_altitude_m = 0.0;
+  double altitude_error_pct = 0.0;
+  Eigen::Vector3d final_position = Eigen::Vector3d::Zero();
+};
+TrackingResult FlyReference(const mission::PlatformPhysics& physics,
+                            const SimulationOptions& options, const ReferenceFn& ref,
+                            double duration_s, double settle_s, unsigned seed);
+
+}  // namespace fleetmap::control_sim
