@@ -9,6 +9,7 @@
 #include <string>
 
 #include "control_sim/flight.h"
+#include "control_sim/trajectories.h"
 #include "pipeline/config.h"
 #include "planning/negotiation.h"
 #include "planning/survey_plan.h"
@@ -16,27 +17,7 @@
 using namespace fleetmap;
 
 namespace {
-
 constexpr double kRadius = 25.0, kAltitude = 20.0;
-
-control_sim::ReferenceFn Circle(double speed) {
-  const double w = speed / kRadius;
-  return [=](double t) {
-    control_sim::Reference r;
-    // Ramp the angular speed up over 5 s so the start is smooth.
-    const double ramp = 5.0;
-    const double phase = t < ramp ? 0.5 * w * t * t / ramp : w * (t - ramp / 2);
-    const double rate = t < ramp ? w * t / ramp : w;
-    const double acc_t = t < ramp ? w / ramp : 0.0;
-    r.position = Eigen::Vector3d(kRadius * std::cos(phase), kRadius * std::sin(phase), kAltitude);
-    r.velocity = Eigen::Vector3d(-kRadius * rate * std::sin(phase), kRadius * rate * std::cos(phase), 0);
-    r.acceleration = Eigen::Vector3d(
-        -kRadius * rate * rate * std::cos(phase) - kRadius * acc_t * std::sin(phase),
-        -kRadius * rate * rate * std::sin(phase) + kRadius * acc_t * std::cos(phase), 0);
-    return r;
-  };
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -59,7 +40,7 @@ int main(int argc, char** argv) {
     for (double v : {2.0, 5.0, 10.0}) {
       control_sim::TrackingResult r;
       try {
-        r = control_sim::FlyReference(hb, o, Circle(v), 120.0, 20.0, 42);
+        r = control_sim::FlyReference(hb, o, control_sim::CircleReference(kRadius, kAltitude, v), 120.0, 20.0, 42);
       } catch (const std::exception& e) {
         std::printf("%-18s %8.1f diverged: %s\n", names[c], v, e.what());
         ++k;
@@ -74,11 +55,7 @@ int main(int argc, char** argv) {
   control_sim::SimulationOptions h = o;
   h.wind.turbulence = false;
   h.controller = "backstepping_fst";
-  const auto hold = [](double) {
-    control_sim::Reference r;
-    r.position = Eigen::Vector3d(0, 0, kAltitude);
-    return r;
-  };
+  const auto hold = control_sim::HoldReference(Eigen::Vector3d(0, 0, kAltitude));
   for (double after : {5.0, 10.0, 20.0}) {
     const auto r = control_sim::FlyReference(hb, h, hold, after + 1.0, after, 1);
     std::printf("hover, steady 10 m/s wind, backstepping_fst: error %.4f m at %.0f-%.0f s\n",

@@ -4,6 +4,7 @@ add_library(fleetmap_control_sim
   flight.cc
   quadrotor.cc
   sensors.cc
+  trajectories.cc
   wind.cc
 )
 target_link_libraries(fleetmap_control_sim PUBLIC fleetmap_mission)

@@ -5,12 +5,14 @@ add_library(fleetmap_pipeline
   field_file.cc
   mission_summary.cc
   plan_stage.cc
+  simulate_stage.cc
   yaml_reader.cc
 )
 target_link_libraries(fleetmap_pipeline
   PUBLIC fleetmap_mission fleetmap_planning fleetmap_control_sim
          fleetmap_imaging fleetmap_reports
-  PRIVATE yaml-cpp CLI11::CLI11 nlohmann_json::nlohmann_json)
+  PUBLIC nlohmann_json::nlohmann_json
+  PRIVATE yaml-cpp CLI11::CLI11)
 
 add_executable(fleetmap main.cc)
 target_link_libraries(fleetmap PRIVATE fleetmap_pipeline)

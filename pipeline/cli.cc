@@ -7,6 +7,9 @@
 #include "pipeline/config.h"
 #include "pipeline/mission_summary.h"
 #include "pipeline/plan_stage.h"
+#include "pipeline/simulate_stage.h"
+#include "mission/output_files.h"
+#include "reports/summary_json.h"
 
 namespace fleetmap::pipeline {
 
@@ -64,9 +67,16 @@ int RunCli(int argc, const char* const* argv, std::ostream& out,
     for (CLI::App* c : stage_commands) {
       if (!c->parsed()) continue;
       Config config = LoadConfig(mission_path);  // bad input first
-      if (c->get_name() == "plan") {
-        RunPlanStage(config, out_dir, out);
-        out << "plan written to " << out_dir << "/plan, summary in " << out_dir
+      const std::string stage = c->get_name();
+      if (stage == "plan" || stage == "simulate") {
+        nlohmann::json summary = {{"mission", reports::MissionSummary(config.mission)}};
+        const PlanOutcome plan = RunPlanStage(config, out_dir, out);
+        summary["planning"] = plan.summary;
+        if (stage == "simulate") {
+          summary["flight"] = RunSimulateStage(config, plan, out_dir, out).summary;
+        }
+        WriteFileAtomic(std::filesystem::path(out_dir) / "summary.json", summary.dump(2) + "\n");
+        out << stage << ": outputs in " << out_dir << ", summary in " << out_dir
             << "/summary.json\n";
         return 0;
       }

@@ -59,11 +59,8 @@ PlanOutcome RunPlanStage(const Config& config, const std::filesystem::path& out,
   }
   nlohmann::json planning_json = reports::NegotiationSummary(neg);
   reports::AddSurveySummary(survey, &planning_json);
-  nlohmann::json summary = {{"mission", reports::MissionSummary(m)},
-                            {"planning", planning_json}};
   plan.Commit();
-  WriteFileAtomic(out / "summary.json", summary.dump(2) + "\n");
-  return {std::move(neg), std::move(survey)};
+  return {std::move(neg), std::move(survey), std::move(planning_json)};
 }
 
 }  // namespace fleetmap::pipeline

@@ -3,6 +3,8 @@
 #include <ostream>
 
 #include "pipeline/config.h"
+#include <nlohmann/json.hpp>
+
 #include "planning/negotiation.h"
 #include "planning/survey_plan.h"
 
@@ -12,12 +14,13 @@ namespace fleetmap::pipeline {
 struct PlanOutcome {
   planning::NegotiationResult negotiation;
   planning::SurveyPlan survey;
+  nlohmann::json summary;  ///< summary.json `planning`
 };
 
-/// `fleetmap plan`: negotiates the partition, plans every vehicle's coverage
-/// and writes OUT/plan/ (partition.geojson, paths.geojson, waypoints.csv,
-/// <vehicle>.plan, mission.kml) and OUT/summary.json. Throws fleetmap::Error
-/// when no usable plan exists; then nothing is written.
+/// Negotiates the partition, plans every vehicle's coverage and writes
+/// OUT/plan/ (partition.geojson, paths.geojson, waypoints.csv,
+/// <vehicle>.plan, mission.kml). Throws fleetmap::Error when no usable plan
+/// exists; then nothing is written.
 PlanOutcome RunPlanStage(const Config& config, const std::filesystem::path& out,
                          std::ostream& log);
 

@@ -100,10 +100,64 @@ TEST(CliPlan, FleetThatCannotFlyItsShareIsAnErrorAndWritesNothing) {
   EXPECT_FALSE(std::filesystem::exists(out / "summary.json"));
 }
 
-TEST(CliPlan, LaterStagesSayTheyAreNotBuiltYet) {
+TEST(CliSimulate, WritesFlightLogsMetricsAndSummary) {
+  const auto out = testing_util::FreshDir("sim");
   auto r = testing_util::RunFleetmap(
       {"simulate", testing_util::SourcePath("datasets/belmonte/mission.yaml"), "-o",
-       testing_util::FreshDir("sim").string()});
+       out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* v : {"av1", "av2", "av3"}) {
+    std::ifstream csv(out / "flight" / (std::string(v) + ".csv"));
+    ASSERT_TRUE(csv.good()) << v;
+    std::string header;
+    std::getline(csv, header);
+    EXPECT_NE(header.find("time_s"), std::string::npos) << header;
+    EXPECT_NE(header.find("lat_deg"), std::string::npos) << header;
+    size_t rows = 0;
+    for (std::string line; std::getline(csv, line);) ++rows;
+    EXPECT_GT(rows, 1000u) << v;  // minutes of flight at 10 Hz
+  }
+  std::ifstream metrics(out / "flight" / "metrics.csv");
+  ASSERT_TRUE(metrics.good());
+  std::ifstream sum(out / "summary.json");
+  const auto summary = nlohmann::json::parse(sum);
+  const auto& flight = summary["flight"];
+  ASSERT_EQ(flight["vehicles"].size(), 3u);
+  for (const auto& v : flight["vehicles"]) {
+    for (const char* key : {"id", "position_error_pct", "position_error_rmse_m",
+                            "altitude_error_pct", "coverage_time_s", "path_length_m",
+                            "battery_used_pct", "mission_time_s"}) {
+      EXPECT_TRUE(v.contains(key)) << key;
+    }
+    EXPECT_LT(v["position_error_rmse_m"].get<double>(), 5.0);
+    EXPECT_GT(v["path_length_m"].get<double>(), 100.0);
+  }
+  EXPECT_GT(flight["min_separation_m"].get<double>(), 5.0);
+  EXPECT_TRUE(summary.contains("planning"));
+  EXPECT_FALSE(std::filesystem::exists(out / ".flight.partial"));
+}
+
+TEST(CliSimulate, UnstableGainsAreAnErrorAndWriteNoFlightLogs) {
+  const auto dir = testing_util::FreshDir("unstable");
+  std::ifstream in(testing_util::SourcePath("datasets/belmonte/mission.yaml"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  yaml += "  gains: {attitude_hz: 80}\n";  // beyond what the motors can follow
+  testing_util::WriteFile(dir / "mission.yaml", yaml);
+  const auto out = dir / "out";
+  auto r = testing_util::RunFleetmap({"simulate", (dir / "mission.yaml").string(), "-o",
+                                      out.string()});
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  EXPECT_NE(r.err.find("diverged"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out / "flight"));
+  EXPECT_FALSE(std::filesystem::exists(out / "summary.json"));
+}
+
+TEST(CliPlan, LaterStagesSayTheyAreNotBuiltYet) {
+  auto r = testing_util::RunFleetmap(
+      {"mosaic", testing_util::SourcePath("datasets/belmonte/mission.yaml"), "-o",
+       testing_util::FreshDir("mos").string()});
   EXPECT_EQ(r.exit_code, 5);
   EXPECT_NE(r.err.find("not built yet"), std::string::npos);
 }

@@ -1,0 +1,47 @@
+#include "pipeline/simulate_stage.h"
+
+#include <chrono>
+#include <iomanip>
+
+#include "mission/output_files.h"
+#include "reports/flight_tables.h"
+
+namespace fleetmap::pipeline {
+
+FlightOutcome RunSimulateStage(const Config& config, const PlanOutcome& plan,
+                               const std::filesystem::path& out, std::ostream& log) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<mission::FlightPlan> plans;
+  for (const planning::VehiclePlan& v : plan.survey.vehicles) plans.push_back(v.flight);
+  FlightOutcome result;
+  result.fleet = control_sim::FlyFleet(config.mission, plans, config.simulation,
+                                       config.negotiation.reserve_fraction);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  for (const std::string& w : result.fleet.warnings) log << "warning: " << w << "\n";
+  log << "simulation: " << config.simulation.controller << ", wind "
+      << config.simulation.wind.speed_mps << " m/s, " << std::fixed << std::setprecision(2)
+      << wall << " s\n";
+  for (const control_sim::FlightLog& v : result.fleet.vehicles) {
+    const control_sim::VehicleMetrics& m = v.metrics;
+    log << "  " << std::left << std::setw(10) << v.vehicle << std::right << std::setprecision(2)
+        << "PE " << m.position_error_pct << " % (" << m.position_error_rmse_m << " m)  HE "
+        << m.altitude_error_pct << " %  TC " << std::setprecision(0) << m.coverage_time_s
+        << " s  P " << m.path_length_m << " m  battery " << std::setprecision(1)
+        << m.battery_used_pct << " %  photos " << m.photos << "/" << m.photos_planned
+        << (m.returned_home ? "  RETURNED HOME" : "") << "\n";
+  }
+  log << "  closest approach " << std::setprecision(1) << result.fleet.min_separation_m << " m ("
+      << result.fleet.min_separation_where << ")\n";
+  log.unsetf(std::ios::fixed);
+  StagedDir flight(out, "flight");
+  for (const control_sim::FlightLog& v : result.fleet.vehicles) {
+    WriteFileAtomic(flight.path() / (v.vehicle + ".csv"),
+                    reports::FlightCsv(v, config.mission.frame));
+  }
+  WriteFileAtomic(flight.path() / "metrics.csv", reports::MetricsCsv(result.fleet));
+  flight.Commit();
+  result.summary = reports::FlightSummary(result.fleet);
+  return result;
+}
+
+}  // namespace fleetmap::pipeline

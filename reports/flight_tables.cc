@@ -1,0 +1,97 @@
+#include "reports/flight_tables.h"
+
+#include <cmath>
+#include <iomanip>
+#include <numbers>
+#include <sstream>
+
+namespace fleetmap::reports {
+namespace {
+
+using nlohmann::json;
+
+double R(double v, int decimals) {
+  const double s = std::pow(10.0, decimals);
+  return std::round(v * s) / s;
+}
+
+constexpr double kDeg = 180.0 / std::numbers::pi;
+
+/// Metric name (with unit) and value, in table order.
+std::vector<std::pair<std::string, double>> MetricColumns(const control_sim::VehicleMetrics& m) {
+  return {{"position_error_pct", m.position_error_pct},
+          {"position_error_mean_m", m.position_error_mean_m},
+          {"position_error_rmse_m", m.position_error_rmse_m},
+          {"position_error_max_m", m.position_error_max_m},
+          {"altitude_error_pct", m.altitude_error_pct},
+          {"altitude_error_rmse_m", m.altitude_error_rmse_m},
+          {"mean_altitude_m", m.mean_altitude_m},
+          {"mean_speed_mps", m.mean_speed_mps},
+          {"wind_mean_mps", m.wind_mean_mps},
+          {"wind_max_mps", m.wind_max_mps},
+          {"effective_time_s", m.effective_time_s},
+          {"hover_time_s", m.hover_time_s},
+          {"coverage_time_s", m.coverage_time_s},
+          {"setup_time_s", m.setup_time_s},
+          {"mission_time_s", m.mission_time_s},
+          {"path_length_m", m.path_length_m},
+          {"battery_used_pct", m.battery_used_pct},
+          {"energy_wh", m.energy_wh}};
+}
+
+}  // namespace
+
+std::string FlightCsv(const control_sim::FlightLog& log, const mission::GeoFrame& frame) {
+  std::ostringstream s;
+  s << "time_s,phase,lat_deg,lon_deg,x_m,y_m,alt_m,ref_x_m,ref_y_m,ref_alt_m,error_m,speed_mps,"
+       "roll_deg,pitch_deg,yaw_deg,wind_east_mps,wind_north_mps,wind_up_mps,battery_pct,"
+       "power_w\n";
+  s << std::fixed;
+  for (const control_sim::LogRow& r : log.rows) {
+    const mission::LatLon ll = frame.ToLatLon(log.origin + r.position.head<2>());
+    s << std::setprecision(2) << r.t_s << "," << r.phase << "," << std::setprecision(7)
+      << ll.lat_deg << "," << ll.lon_deg << "," << std::setprecision(3) << r.position.x() << ","
+      << r.position.y() << "," << r.position.z() << "," << r.reference.x() << ","
+      << r.reference.y() << "," << r.reference.z() << "," << r.error_m << "," << r.speed_mps
+      << "," << std::setprecision(2) << r.rpy.x() * kDeg << "," << r.rpy.y() * kDeg << ","
+      << r.rpy.z() * kDeg << "," << std::setprecision(3) << r.wind.x() << "," << r.wind.y()
+      << "," << r.wind.z() << "," << std::setprecision(2) << r.battery_pct << ","
+      << std::setprecision(1) << r.power_w << "\n";
+  }
+  return s.str();
+}
+
+std::string MetricsCsv(const control_sim::FleetFlight& fleet) {
+  std::ostringstream s;
+  s << "vehicle,controller";
+  if (!fleet.vehicles.empty()) {
+    for (const auto& [name, value] : MetricColumns(fleet.vehicles[0].metrics)) s << "," << name;
+  }
+  s << ",photos,photos_planned,returned_home\n";
+  for (const control_sim::FlightLog& v : fleet.vehicles) {
+    s << v.vehicle << "," << v.controller;
+    for (const auto& [name, value] : MetricColumns(v.metrics)) {
+      s << "," << std::fixed << std::setprecision(3) << value;
+    }
+    s << "," << v.metrics.photos << "," << v.metrics.photos_planned << ","
+      << (v.metrics.returned_home ? "true" : "false") << "\n";
+  }
+  return s.str();
+}
+
+json FlightSummary(const control_sim::FleetFlight& fleet) {
+  json vehicles = json::array();
+  for (const control_sim::FlightLog& v : fleet.vehicles) {
+    json j = {{"id", v.vehicle}, {"controller", v.controller}};
+    for (const auto& [name, value] : MetricColumns(v.metrics)) j[name] = R(value, 3);
+    j["photos"] = v.metrics.photos;
+    j["photos_planned"] = v.metrics.photos_planned;
+    j["returned_home"] = v.metrics.returned_home;
+    vehicles.push_back(j);
+  }
+  return {{"vehicles", vehicles},
+          {"min_separation_m", R(fleet.min_separation_m, 2)},
+          {"warnings", fleet.warnings}};
+}
+
+}  // namespace fleetmap::reports

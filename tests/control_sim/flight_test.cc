@@ -1,0 +1,195 @@
+#include "control_sim/flight.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "control_sim/battery.h"
+#include "control_sim/trajectories.h"
+#include "control_sim/wind.h"
+#include "mission/error.h"
+#include "pipeline/config.h"
+#include "planning/negotiation.h"
+#include "planning/survey_plan.h"
+#include "tests/test_util.h"
+
+namespace fleetmap::control_sim {
+namespace {
+
+const mission::PlatformPhysics kHummingbird =
+    mission::BuiltinPlatforms().at("hummingbird").physics;
+
+TEST(Wind, DrydenTurbulenceHasTheModelsSigma) {
+  WindOptions o;
+  o.speed_mps = 10.0;
+  DrydenWind wind(o, 7);
+  const double height = 20.0, airspeed = 12.0, dt = 0.02;
+  const DrydenScales s = DrydenAt(o.speed_mps, height);
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero(), sq = Eigen::Vector3d::Zero();
+  long n = 0;
+  for (int i = 0; i < 1'500'000; ++i) {  // 30 000 s, thousands of length scales
+    wind.Step(Eigen::Vector3d(0, 0, height), airspeed, dt);
+    if (i < 10000) continue;  // let the filters reach their stationary state
+    // Along-wind (u), cross-wind (v) and vertical (w) for a wind from north.
+    const Eigen::Vector3d t = wind.turbulence();
+    const Eigen::Vector3d uvw(-t.y(), t.x(), t.z());
+    sum += uvw;
+    sq += uvw.cwiseProduct(uvw);
+    ++n;
+  }
+  const Eigen::Vector3d mean = sum / n;
+  const Eigen::Vector3d sigma = (sq / n - mean.cwiseProduct(mean)).cwiseSqrt();
+  EXPECT_NEAR(sigma.x(), s.sigma_u, 0.05 * s.sigma_u);
+  EXPECT_NEAR(sigma.y(), s.sigma_v, 0.05 * s.sigma_v);
+  EXPECT_NEAR(sigma.z(), s.sigma_w, 0.05 * s.sigma_w);
+}
+
+TEST(Wind, MilSpecScalesAtTwentyMetres) {
+  const DrydenScales s = DrydenAt(10.0, 20.0);  // 65.6 ft
+  EXPECT_NEAR(s.sigma_w, 1.0, 1e-9);            // 0.1 W20
+  EXPECT_NEAR(s.sigma_u, 1.0 / std::pow(0.177 + 0.000823 * 65.617, 0.4), 1e-6);
+  EXPECT_NEAR(s.length_w, 20.0, 1e-6);
+  EXPECT_GT(MeanWindAt(10.0, 20.0), 10.0);  // log profile above 6 m
+}
+
+TEST(Flight, BacksteppingHoldsPositionInSteadyWind) {
+  SimulationOptions o;
+  o.controller = "backstepping_fst";
+  o.sensors.ideal = true;
+  o.wind.speed_mps = 10.0;
+  o.wind.turbulence = false;
+  const TrackingResult r =
+      FlyReference(kHummingbird, o, HoldReference(Eigen::Vector3d(0, 0, 20)), 6.0, 5.0, 1);
+  EXPECT_LT(r.max_error_m, 0.05);
+}
+
+TEST(Flight, BacksteppingFstBeatsPidOnTableA1) {
+  // Seed Table A.1: 20 m, 10 m/s wind, reference speeds 2, 5, 10 m/s;
+  // backstepping+FST at or below 1.2 / 3.8 / 6.7 % and below PID.
+  SimulationOptions o;
+  o.sensors.ideal = true;
+  o.wind.speed_mps = 10.0;
+  o.wind.direction_deg = 270.0;
+  const double paper[] = {1.2, 3.8, 6.7};
+  int k = 0;
+  for (double v : {2.0, 5.0, 10.0}) {
+    o.controller = "pid";
+    const TrackingResult pid = FlyReference(kHummingbird, o, CircleReference(25, 20, v), 60, 20, 42);
+    o.controller = "backstepping_fst";
+    const TrackingResult bs = FlyReference(kHummingbird, o, CircleReference(25, 20, v), 60, 20, 42);
+    const double bs_pct = 100 * bs.mean_error_m / 20.0;
+    EXPECT_LT(bs.mean_error_m, pid.mean_error_m) << v << " m/s";
+    EXPECT_LE(bs_pct, paper[k++]) << v << " m/s";
+    EXPECT_NEAR(bs.mean_speed_mps, v, 0.1 * v);
+  }
+}
+
+struct Flown {
+  pipeline::Config config;
+  planning::SurveyPlan plan;
+  FleetFlight fleet;
+};
+
+Flown FlyBelmonte(SimulationOptions* override_options = nullptr) {
+  Flown f{pipeline::LoadConfig(testing_util::SourcePath("datasets/belmonte/mission.yaml")), {}, {}};
+  if (override_options) f.config.simulation = *override_options;
+  const auto neg = planning::Negotiate(f.config.mission, f.config.grid, f.config.negotiation);
+  f.plan = planning::PlanSurvey(f.config.mission, neg, f.config.grid, f.config.coverage,
+                                f.config.negotiation.reserve_fraction);
+  std::vector<mission::FlightPlan> plans;
+  for (const auto& v : f.plan.vehicles) plans.push_back(v.flight);
+  f.fleet = FlyFleet(f.config.mission, plans, f.config.simulation,
+                     f.config.negotiation.reserve_fraction);
+  return f;
+}
+
+TEST(Flight, BelmonteMissionTakesEveryPhotoAndLands) {
+  const Flown f = FlyBelmonte();
+  ASSERT_EQ(f.fleet.vehicles.size(), 3u);
+  for (size_t i = 0; i < 3; ++i) {
+    const FlightLog& log = f.fleet.vehicles[i];
+    const VehicleMetrics& m = log.metrics;
+    EXPECT_EQ(m.photos, f.plan.vehicles[i].cells) << log.vehicle;
+    EXPECT_EQ(static_cast<int>(log.captures.size()), m.photos);
+    EXPECT_FALSE(m.returned_home);
+    EXPECT_GT(m.effective_time_s, 0);
+    EXPECT_GT(m.hover_time_s, 0);
+    EXPECT_GT(m.coverage_time_s, m.effective_time_s + m.hover_time_s - 1e-6);
+    EXPECT_NEAR(m.mission_time_s, m.coverage_time_s + m.setup_time_s, 1e-6);
+    EXPECT_GT(m.battery_used_pct, 1.0);
+    EXPECT_LT(m.battery_used_pct, 50.0);
+    // GPS-limited tracking (1.5 m sigma) and barometric altitude.
+    EXPECT_LT(m.position_error_rmse_m, 4.0);
+    EXPECT_LT(m.altitude_error_pct, 5.0);
+    EXPECT_LT(log.rows.back().position.z(), 0.1);  // on the ground at the end
+    // Geotags are measured, not the truth, but close to it.
+    for (const CaptureEvent& c : log.captures) {
+      const double err = (c.measured_utm - c.true_utm).norm();
+      EXPECT_GT(err, 0.0);
+      EXPECT_LT(err, 10.0);
+    }
+  }
+  EXPECT_GT(f.fleet.min_separation_m, f.config.grid.min_separation_m);
+}
+
+TEST(Flight, IsDeterministicForASeed) {
+  const Flown a = FlyBelmonte(), b = FlyBelmonte();
+  for (size_t i = 0; i < a.fleet.vehicles.size(); ++i) {
+    EXPECT_EQ(a.fleet.vehicles[i].metrics.position_error_rmse_m,
+              b.fleet.vehicles[i].metrics.position_error_rmse_m);
+    EXPECT_EQ(a.fleet.vehicles[i].rows.size(), b.fleet.vehicles[i].rows.size());
+  }
+}
+
+TEST(Flight, ReturnsHomeAtTheReserve) {
+  pipeline::Config c = pipeline::LoadConfig(testing_util::SourcePath("datasets/belmonte/mission.yaml"));
+  const auto neg = planning::Negotiate(c.mission, c.grid, c.negotiation);
+  const auto plan = planning::PlanSurvey(c.mission, neg, c.grid, c.coverage, 0.2);
+  mission::Vehicle v = c.mission.fleet[1];
+  v.platform.physics.battery_wh = 2.0;  // a nearly empty battery
+  const FlightLog log = FlyPlan(plan.vehicles[1].flight, v, c.simulation, 0.2, 5);
+  EXPECT_TRUE(log.metrics.returned_home);
+  EXPECT_LT(log.metrics.photos, log.metrics.photos_planned);
+  ASSERT_FALSE(log.warnings.empty());
+  EXPECT_NE(log.warnings.back().find("returning home"), std::string::npos);
+  EXPECT_LT(log.rows.back().position.z(), 0.1);
+  // Landed where it should.
+  const mission::Utm landing = log.origin + log.rows.back().position.head<2>();
+  EXPECT_LT((landing - v.landing.utm).norm(), 3.0);
+}
+
+TEST(Flight, UnstableGainsAreReportedNotTurnedIntoNan) {
+  SimulationOptions o;
+  o.sensors.ideal = true;
+  o.gains.attitude_hz = 80.0;  // beyond what 400 Hz physics and motor lag allow
+  try {
+    FlyReference(kHummingbird, o, CircleReference(25, 20, 5), 30, 0, 1);
+    FAIL() << "expected divergence";
+  } catch (const fleetmap::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("diverged"), std::string::npos) << e.what();
+    EXPECT_EQ(e.exit_code(), 4);
+  }
+}
+
+TEST(Flight, WindBeyondTheWindLoadIsAWarning) {
+  SimulationOptions o;
+  o.wind.speed_mps = 9.0;  // Table V: 8 m/s
+  o.wind.turbulence = false;
+  Flown f = FlyBelmonte(&o);
+  bool warned = false;
+  for (const std::string& w : f.fleet.warnings) warned = warned || w.find("wind load") != std::string::npos;
+  EXPECT_TRUE(warned);
+}
+
+TEST(Battery, HoverEnduranceIsNearTableV) {
+  const double p = PowerW(kHummingbird, kHummingbird.mass_kg * 9.81, 0.0, 0.0);
+  const double minutes = kHummingbird.battery_wh / p * 60.0;
+  EXPECT_NEAR(minutes, 25.0, 5.0);  // Table V: 25 min
+  // Forward flight at moderate speed needs less induced power.
+  EXPECT_LT(PowerW(kHummingbird, kHummingbird.mass_kg * 9.81, 8.0, 0.0), p);
+  const auto ar = mission::BuiltinPlatforms().at("ar100").physics;
+  EXPECT_NEAR(ar.battery_wh / PowerW(ar, ar.mass_kg * 9.81, 0, 0) * 60.0, 20.0, 4.0);
+}
+
+}  // namespace
+}  // namespace fleetmap::control_sim
