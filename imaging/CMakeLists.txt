@@ -1,4 +1,17 @@
-# fleetmap_imaging: built by a later issue; an interface target keeps the
-# dependency graph in place until then.
-add_library(fleetmap_imaging INTERFACE)
-target_link_libraries(fleetmap_imaging INTERFACE fleetmap_mission)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d calib3d)
+find_package(exiv2 REQUIRED CONFIG)
+
+add_library(fleetmap_imaging
+  camera_model.cc
+  capture.cc
+  exif_tags.cc
+  ground_truth.cc
+  photo_effects.cc
+  truth_raster.cc
+)
+target_link_libraries(fleetmap_imaging
+  PUBLIC fleetmap_mission ${OpenCV_LIBS}
+  PRIVATE exiv2lib GDAL::GDAL)
+target_include_directories(fleetmap_imaging SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+# exiv2 0.27's headers still use std::auto_ptr.
+set_source_files_properties(exif_tags.cc PROPERTIES COMPILE_OPTIONS -Wno-deprecated-declarations)

@@ -5,10 +5,25 @@ namespace fleetmap::imaging {
 
 /// Options of the synthetic photos (YAML section `imaging`).
 struct CaptureOptions {
-  double truth_gsd_m = 0.01;   ///< ground-truth raster resolution
-  double row_spacing_m = 2.5;  ///< vine row spacing
-  double row_angle_deg = 0.0;  ///< row direction, clockwise from north
+  // Ground truth.
+  double truth_gsd_m = 0.01;     ///< ground-truth raster resolution
+  bool write_truth = true;       ///< write OUT/images/truth.tif
+  double row_spacing_m = 2.5;    ///< vine row spacing
+  double row_angle_deg = 0.0;    ///< row direction, clockwise from north
+  double track_width_m = 3.0;    ///< headland track inside the boundary
+  int markers = 16;              ///< ground markers (GCPs and checkpoints)
+  double marker_size_m = 1.0;    ///< side of a marker
+  // Camera.
+  double distortion_k1 = -0.03;  ///< radial distortion, x_d = x (1 + k1 r^2 + k2 r^4)
+  double distortion_k2 = 0.005;
+  double vignetting = 0.25;      ///< brightness lost at the image corners
+  double exposure_sigma = 0.05;  ///< shot-to-shot exposure variation (log, 1 sigma)
+  double white_balance_sigma = 0.02;  ///< per-channel gain variation (log, 1 sigma)
+  double noise_sigma_dn = 1.5;   ///< read noise, digital numbers (of 255)
+  double shot_noise = 0.3;       ///< photon noise: sigma = shot_noise * sqrt(DN)
+  double exposure_time_s = 0.002;  ///< shutter time, for motion blur
   int jpeg_quality = 90;
+  int threads = 0;               ///< 0 = every core
 
   bool IsValid(std::string* why) const {
     auto fail = [&](const char* m) {
@@ -20,6 +35,7 @@ struct CaptureOptions {
     if (jpeg_quality < 1 || jpeg_quality > 100) {
       return fail("jpeg_quality must be in 1..100");
     }
+    if (!(vignetting >= 0 && vignetting < 1)) return fail("vignetting must be in [0, 1)");
     return true;
   }
 };

@@ -24,6 +24,7 @@ struct NoFlyZone {
 /// sites vehicles can take off from and land at.
 struct Field {
   std::string name;
+  double elevation_m = 0.0;  ///< ground height above sea level (EXIF GPS altitudes)
   Ring boundary;
   std::vector<NoFlyZone> no_fly;
   std::vector<Site> sites;

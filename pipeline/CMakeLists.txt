@@ -1,4 +1,5 @@
 add_library(fleetmap_pipeline
+  capture_stage.cc
   cli.cc
   config_loader.cc
   diagnostics.cc

@@ -5,6 +5,7 @@
 #include "mission/error.h"
 #include "mission/version.h"
 #include "pipeline/config.h"
+#include "pipeline/capture_stage.h"
 #include "pipeline/mission_summary.h"
 #include "pipeline/plan_stage.h"
 #include "pipeline/simulate_stage.h"
@@ -68,12 +69,16 @@ int RunCli(int argc, const char* const* argv, std::ostream& out,
       if (!c->parsed()) continue;
       Config config = LoadConfig(mission_path);  // bad input first
       const std::string stage = c->get_name();
-      if (stage == "plan" || stage == "simulate") {
+      if (stage == "plan" || stage == "simulate" || stage == "capture") {
         nlohmann::json summary = {{"mission", reports::MissionSummary(config.mission)}};
         const PlanOutcome plan = RunPlanStage(config, out_dir, out);
         summary["planning"] = plan.summary;
-        if (stage == "simulate") {
-          summary["flight"] = RunSimulateStage(config, plan, out_dir, out).summary;
+        if (stage != "plan") {
+          const FlightOutcome flight = RunSimulateStage(config, plan, out_dir, out);
+          summary["flight"] = flight.summary;
+          if (stage == "capture") {
+            summary["imaging"] = RunCaptureStage(config, plan, flight, out_dir, out).summary;
+          }
         }
         WriteFileAtomic(std::filesystem::path(out_dir) / "summary.json", summary.dump(2) + "\n");
         out << stage << ": outputs in " << out_dir << ", summary in " << out_dir

@@ -31,6 +31,7 @@ struct SiteInput {
 
 struct FieldInput {
   std::string name;
+  double elevation_m = 0.0;
   RingInput boundary;
   std::vector<RingInput> no_fly;
   std::vector<SiteInput> sites;
@@ -68,6 +69,7 @@ FieldInput ReadField(YamlMap field, const std::filesystem::path& base_dir,
   FieldInput in;
   in.node = field.node();
   in.name = field.String("name", "field");
+  in.elevation_m = field.Number("elevation_m", 0.0, {-500, 9000});
   const std::string file = field.String("file", "");
   const std::string layer = field.String("layer", "");
   in.boundary.path = field.PathOf(file.empty() ? "boundary" : "file");
@@ -447,9 +449,22 @@ control_sim::SimulationOptions ReadSimulation(YamlMap s, YamlContext* ctx) {
 imaging::CaptureOptions ReadImaging(YamlMap m, YamlContext* ctx) {
   imaging::CaptureOptions o;
   o.truth_gsd_m = m.Number("truth_gsd_m", o.truth_gsd_m, {0.001, 1});
+  o.write_truth = m.Bool("write_truth", o.write_truth);
   o.row_spacing_m = m.Number("row_spacing_m", o.row_spacing_m, {0.5, 20});
   o.row_angle_deg = m.Number("row_angle_deg", o.row_angle_deg, {-360, 360});
+  o.track_width_m = m.Number("track_width_m", o.track_width_m, {0, 50});
+  o.markers = m.Integer("markers", o.markers, {0, 100});
+  o.marker_size_m = m.Number("marker_size_m", o.marker_size_m, {0.1, 10});
+  o.distortion_k1 = m.Number("distortion_k1", o.distortion_k1, {-0.5, 0.5});
+  o.distortion_k2 = m.Number("distortion_k2", o.distortion_k2, {-0.5, 0.5});
+  o.vignetting = m.Number("vignetting", o.vignetting, Range::Fraction());
+  o.exposure_sigma = m.Number("exposure_sigma", o.exposure_sigma, {0, 1});
+  o.white_balance_sigma = m.Number("white_balance_sigma", o.white_balance_sigma, {0, 1});
+  o.noise_sigma_dn = m.Number("noise_sigma_dn", o.noise_sigma_dn, {0, 50});
+  o.shot_noise = m.Number("shot_noise", o.shot_noise, {0, 10});
+  o.exposure_time_s = m.Number("exposure_time_s", o.exposure_time_s, {0, 1});
   o.jpeg_quality = m.Integer("jpeg_quality", o.jpeg_quality, {1, 100});
+  o.threads = m.Integer("threads", o.threads, {0, 256});
   m.Finish();
   std::string why;
   if (!o.IsValid(&why)) ctx->Add(m.node(), "imaging", why);
@@ -492,6 +507,7 @@ void BuildGeometry(const FieldInput& in, std::vector<VehicleInput>& vehicles,
   m.frame = mission::GeoFrame::ForCentroid({lat / n, lon / n});
   mission::Field& field = m.field;
   field.name = in.name;
+  field.elevation_m = in.elevation_m;
   field.boundary = ToUtmRing(in.boundary.ring, m.frame);
   const std::string why = mission::RingProblem(field.boundary);
   if (!why.empty()) {

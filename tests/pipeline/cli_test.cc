@@ -154,6 +154,47 @@ TEST(CliSimulate, UnstableGainsAreAnErrorAndWriteNoFlightLogs) {
   EXPECT_FALSE(std::filesystem::exists(out / "summary.json"));
 }
 
+TEST(CliCapture, WritesGeotaggedPhotosTheSidecarAndTheTruth) {
+  const auto dir = testing_util::FreshDir("capture");
+  std::ifstream in(testing_util::SourcePath("datasets/belmonte/mission.yaml"));
+  std::stringstream text;
+  text << in.rdbuf();
+  // Small photos and a coarse truth keep the test quick; the plan is the
+  // same (the footprint depends on the sensor and lens, not the pixels).
+  std::string yaml = std::regex_replace(text.str(), std::regex("resolution_px: \\[1280, 960\\]"),
+                                        "resolution_px: [320, 240]");
+  yaml += "\nimaging: {truth_gsd_m: 0.05}\n";
+  testing_util::WriteFile(dir / "mission.yaml", yaml);
+  const auto out = dir / "out";
+  auto r = testing_util::RunFleetmap({"capture", (dir / "mission.yaml").string(), "-o",
+                                      out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("av1: the photo footprint 27.4 x 20.2 m at 20 m is smaller than the grid "
+                       "cell 32.7 x 19.5 m"),
+            std::string::npos)
+      << r.out;
+  std::ifstream sum(out / "summary.json");
+  const auto summary = nlohmann::json::parse(sum);
+  int flown = 0;
+  for (const auto& v : summary["flight"]["vehicles"]) flown += v["photos"].get<int>();
+  EXPECT_GT(flown, 40);
+  EXPECT_EQ(summary["imaging"]["photos"].get<int>(), flown);
+  int jpgs = 0;
+  for (const auto& e : std::filesystem::directory_iterator(out / "images")) {
+    jpgs += e.path().extension() == ".jpg" ? 1 : 0;
+  }
+  EXPECT_EQ(jpgs, flown);
+  std::ifstream csv(out / "images" / "cameras.csv");
+  std::string line;
+  int rows = -1;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, flown);
+  EXPECT_TRUE(std::filesystem::exists(out / "images" / "truth.tif"));
+  EXPECT_TRUE(std::filesystem::exists(out / "images" / "gcp_list.txt"));
+  EXPECT_TRUE(std::filesystem::exists(out / "images" / "markers.csv"));
+  EXPECT_FALSE(std::filesystem::exists(out / ".images.partial"));
+}
+
 TEST(CliPlan, LaterStagesSayTheyAreNotBuiltYet) {
   auto r = testing_util::RunFleetmap(
       {"mosaic", testing_util::SourcePath("datasets/belmonte/mission.yaml"), "-o",

@@ -1,0 +1,182 @@
+#include "imaging/exif_tags.h"
+
+#include <cmath>
+#include <cstdio>
+#include <exiv2/exiv2.hpp>
+#include <mutex>
+
+#include "mission/error.h"
+
+namespace fleetmap::imaging {
+namespace {
+
+// exiv2 keeps global state (its type registry, the XMP toolkit); serialise.
+std::mutex& ExivMutex() {
+  static std::mutex m;
+  return m;
+}
+
+std::string Rational(double v, int denominator) {
+  return std::to_string(static_cast<long long>(std::llround(v * denominator))) + "/" +
+         std::to_string(denominator);
+}
+
+// Degrees as three rationals: d/1 m/1 s*10000/10000 (0.00001" resolution).
+std::string Dms(double deg) {
+  deg = std::fabs(deg);
+  const int d = static_cast<int>(deg);
+  const double mf = (deg - d) * 60.0;
+  const int m = static_cast<int>(mf);
+  const double s = (mf - m) * 60.0;
+  return std::to_string(d) + "/1 " + std::to_string(m) + "/1 " + Rational(s, 100000);
+}
+
+double FromDms(const Exiv2::Value& v) {
+  double out = 0.0, scale = 1.0;
+  for (long i = 0; i < v.count() && i < 3; ++i) {
+    const Exiv2::Rational r = v.toRational(i);
+    if (r.second == 0) return NAN;
+    out += static_cast<double>(r.first) / r.second * scale;
+    scale /= 60.0;
+  }
+  return out;
+}
+
+long AsInt(const Exiv2::Exifdatum& d) {
+#if EXIV2_TEST_VERSION(0, 28, 0)
+  return static_cast<long>(d.toInt64());
+#else
+  return d.toLong();
+#endif
+}
+
+double ToDouble(const Exiv2::Value& v) {
+  const Exiv2::Rational r = v.toRational(0);
+  return r.second == 0 ? NAN : static_cast<double>(r.first) / r.second;
+}
+
+}  // namespace
+
+std::vector<unsigned char> WithExif(const std::vector<unsigned char>& jpeg,
+                                    const PhotoTags& t) {
+  std::lock_guard<std::mutex> lock(ExivMutex());
+  try {
+    auto image = Exiv2::ImageFactory::open(jpeg.data(), static_cast<long>(jpeg.size()));
+    Exiv2::ExifData exif;
+    exif["Exif.Image.Make"] = t.make;
+    exif["Exif.Image.Model"] = t.model;
+    exif["Exif.Image.Software"] = "fleetmap";
+    if (!t.description.empty()) exif["Exif.Image.ImageDescription"] = t.description;
+    if (!t.date_time.empty()) {
+      exif["Exif.Image.DateTime"] = t.date_time;
+      exif["Exif.Photo.DateTimeOriginal"] = t.date_time;
+    }
+    exif["Exif.Photo.FocalLength"] = Exiv2::URationalValue(
+        Exiv2::URational(static_cast<uint32_t>(std::lround(t.focal_length_mm * 100)), 100));
+    if (t.focal_length_35mm > 0) {
+      exif["Exif.Photo.FocalLengthIn35mmFilm"] =
+          static_cast<uint16_t>(std::lround(t.focal_length_35mm));
+    }
+    exif["Exif.Photo.PixelXDimension"] = static_cast<uint32_t>(t.width_px);
+    exif["Exif.Photo.PixelYDimension"] = static_cast<uint32_t>(t.height_px);
+    if (t.sensor_width_mm > 0) {
+      // Pixels per centimetre on the sensor: with the focal length this
+      // gives the focal length in pixels, as photogrammetry tools expect.
+      const double px_per_cm = t.width_px / (t.sensor_width_mm / 10.0);
+      Exiv2::URationalValue res;
+      res.read(Rational(px_per_cm, 1000));
+      exif["Exif.Photo.FocalPlaneXResolution"] = res;
+      exif["Exif.Photo.FocalPlaneYResolution"] = res;
+      exif["Exif.Photo.FocalPlaneResolutionUnit"] = static_cast<uint16_t>(3);  // cm
+    }
+    if (t.has_gps) {
+      Exiv2::DataValue version(Exiv2::unsignedByte);
+      version.read("2 3 0 0");
+      exif["Exif.GPSInfo.GPSVersionID"] = version;
+      exif["Exif.GPSInfo.GPSLatitudeRef"] = t.lat_deg >= 0 ? "N" : "S";
+      Exiv2::URationalValue lat, lon, alt;
+      lat.read(Dms(t.lat_deg));
+      lon.read(Dms(t.lon_deg));
+      alt.read(Rational(std::fabs(t.alt_m), 1000));
+      exif["Exif.GPSInfo.GPSLatitude"] = lat;
+      exif["Exif.GPSInfo.GPSLongitudeRef"] = t.lon_deg >= 0 ? "E" : "W";
+      exif["Exif.GPSInfo.GPSLongitude"] = lon;
+      Exiv2::DataValue alt_ref(Exiv2::unsignedByte);
+      alt_ref.read(t.alt_m >= 0 ? "0" : "1");
+      exif["Exif.GPSInfo.GPSAltitudeRef"] = alt_ref;
+      exif["Exif.GPSInfo.GPSAltitude"] = alt;
+      exif["Exif.GPSInfo.GPSMapDatum"] = "WGS-84";
+    }
+    if (t.has_heading) {
+      exif["Exif.GPSInfo.GPSImgDirectionRef"] = "T";
+      Exiv2::URationalValue dir;
+      dir.read(Rational(std::fmod(std::fmod(t.heading_deg, 360.0) + 360.0, 360.0), 100));
+      exif["Exif.GPSInfo.GPSImgDirection"] = dir;
+    }
+    image->setExifData(exif);
+    image->writeMetadata();
+    Exiv2::BasicIo& io = image->io();
+    io.seek(0, Exiv2::BasicIo::beg);
+    std::vector<unsigned char> out(io.size());
+    io.read(out.data(), static_cast<long>(out.size()));
+    return out;
+  } catch (const Exiv2::Error& e) {
+    throw Error("imaging", std::string("cannot write EXIF tags: ") + e.what(), 4);
+  }
+}
+
+std::optional<PhotoTags> ReadPhotoTags(const std::filesystem::path& path, std::string* why) {
+  std::lock_guard<std::mutex> lock(ExivMutex());
+  try {
+    auto image = Exiv2::ImageFactory::open(path.string());
+    image->readMetadata();
+    const Exiv2::ExifData& exif = image->exifData();
+    PhotoTags t;
+    t.width_px = image->pixelWidth();
+    t.height_px = image->pixelHeight();
+    auto find = [&](const char* key) -> const Exiv2::Exifdatum* {
+      auto it = exif.findKey(Exiv2::ExifKey(key));
+      return it == exif.end() ? nullptr : &*it;
+    };
+    if (auto* d = find("Exif.Image.Make")) t.make = d->toString();
+    if (auto* d = find("Exif.Image.Model")) t.model = d->toString();
+    if (auto* d = find("Exif.Image.ImageDescription")) t.description = d->toString();
+    if (auto* d = find("Exif.Photo.DateTimeOriginal")) t.date_time = d->toString();
+    if (auto* d = find("Exif.Photo.FocalLength")) t.focal_length_mm = ToDouble(d->value());
+    if (auto* d = find("Exif.Photo.FocalLengthIn35mmFilm")) t.focal_length_35mm = d->toFloat();
+    if (auto* dx = find("Exif.Photo.PixelXDimension")) t.width_px = static_cast<int>(AsInt(*dx));
+    if (auto* dy = find("Exif.Photo.PixelYDimension")) t.height_px = static_cast<int>(AsInt(*dy));
+    const auto* fpx = find("Exif.Photo.FocalPlaneXResolution");
+    const auto* unit = find("Exif.Photo.FocalPlaneResolutionUnit");
+    if (fpx && t.width_px > 0) {
+      const double per_unit = ToDouble(fpx->value());
+      const double unit_mm = unit && AsInt(*unit) == 3 ? 10.0 : 25.4;  // cm or inch
+      if (per_unit > 0) t.sensor_width_mm = t.width_px / per_unit * unit_mm;
+    }
+    const auto* lat = find("Exif.GPSInfo.GPSLatitude");
+    const auto* lon = find("Exif.GPSInfo.GPSLongitude");
+    if (lat && lon) {
+      t.lat_deg = FromDms(lat->value());
+      t.lon_deg = FromDms(lon->value());
+      if (auto* r = find("Exif.GPSInfo.GPSLatitudeRef"); r && r->toString() == "S") t.lat_deg *= -1;
+      if (auto* r = find("Exif.GPSInfo.GPSLongitudeRef"); r && r->toString() == "W") t.lon_deg *= -1;
+      if (auto* a = find("Exif.GPSInfo.GPSAltitude")) {
+        t.alt_m = ToDouble(a->value());
+        if (auto* r = find("Exif.GPSInfo.GPSAltitudeRef"); r && AsInt(*r) == 1) t.alt_m *= -1;
+      }
+      t.has_gps = std::isfinite(t.lat_deg) && std::isfinite(t.lon_deg) &&
+                  std::fabs(t.lat_deg) <= 90 && std::fabs(t.lon_deg) <= 180;
+      if (!std::isfinite(t.alt_m)) t.alt_m = 0.0;
+    }
+    if (auto* d = find("Exif.GPSInfo.GPSImgDirection")) {
+      t.heading_deg = ToDouble(d->value());
+      t.has_heading = std::isfinite(t.heading_deg);
+    }
+    return t;
+  } catch (const Exiv2::Error& e) {
+    if (why) *why = path.string() + ": " + e.what();
+    return std::nullopt;
+  }
+}
+
+}  // namespace fleetmap::imaging

@@ -1,0 +1,38 @@
+#pragma once
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace fleetmap::imaging {
+
+/// What a photo's EXIF says about where and how it was taken.
+struct PhotoTags {
+  std::string make;
+  std::string model;
+  double focal_length_mm = 0.0;
+  double focal_length_35mm = 0.0;   ///< 35 mm equivalent, 0 = unknown
+  double sensor_width_mm = 0.0;     ///< from the focal-plane resolution, 0 = unknown
+  int width_px = 0;
+  int height_px = 0;
+  std::string date_time;            ///< "YYYY:MM:DD HH:MM:SS"
+  std::string description;
+  bool has_gps = false;
+  double lat_deg = 0.0;
+  double lon_deg = 0.0;
+  double alt_m = 0.0;               ///< above sea level
+  bool has_heading = false;
+  double heading_deg = 0.0;         ///< image direction, clockwise from true north
+};
+
+/// `jpeg` with the tags written into its EXIF block (exiv2). Throws
+/// fleetmap::Error when exiv2 refuses the image.
+std::vector<unsigned char> WithExif(const std::vector<unsigned char>& jpeg,
+                                    const PhotoTags& tags);
+
+/// The tags of an image file, or nullopt with `why` set when the file is
+/// not an image exiv2 can read. Missing tags stay at their defaults
+/// (has_gps false when there is no complete GPS position).
+std::optional<PhotoTags> ReadPhotoTags(const std::filesystem::path& path, std::string* why);
+
+}  // namespace fleetmap::imaging

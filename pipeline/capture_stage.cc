@@ -1,0 +1,157 @@
+#include "pipeline/capture_stage.h"
+
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+#include "imaging/ground_truth.h"
+#include "imaging/truth_raster.h"
+#include "mission/output_files.h"
+
+namespace fleetmap::pipeline {
+namespace {
+
+constexpr double kTruthMarginM = 5.0;
+
+std::string Fixed(double v, int digits) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << v;
+  return s.str();
+}
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+// Warnings with the numbers: photos that leave gaps between them, a GSD
+// coarser than the map asks for, a truth coarser than the photos.
+std::vector<std::string> CaptureWarnings(const Config& config, const PlanOutcome& plan) {
+  std::vector<std::string> w;
+  const planning::Grid& grid = plan.survey.grid;
+  for (const planning::VehiclePlan& vp : plan.survey.vehicles) {
+    const mission::Vehicle* v = config.mission.FindVehicle(vp.id);
+    if (!v) continue;
+    const mission::Footprint f = v->camera.FootprintAt(vp.altitude_m);
+    const bool covers = (f.width_m >= grid.cell_w_m && f.height_m >= grid.cell_h_m) ||
+                        (f.width_m >= grid.cell_h_m && f.height_m >= grid.cell_w_m);
+    if (!covers) {
+      w.push_back(vp.id + ": the photo footprint " + Fixed(f.width_m, 1) + " x " +
+                  Fixed(f.height_m, 1) + " m at " + Fixed(vp.altitude_m, 0) +
+                  " m is smaller than the grid cell " + Fixed(grid.cell_w_m, 1) + " x " +
+                  Fixed(grid.cell_h_m, 1) + " m: the photos leave gaps between them");
+    }
+    const double gsd = v->camera.GsdAt(vp.altitude_m);
+    if (config.mosaic.gsd_m > 0 && gsd > config.mosaic.gsd_m * 1.0001) {
+      w.push_back(vp.id + ": the GSD at " + Fixed(vp.altitude_m, 0) + " m is " +
+                  Fixed(gsd * 100, 2) + " cm/px, coarser than mosaic.gsd_m = " +
+                  Fixed(config.mosaic.gsd_m * 100, 2) + " cm");
+    }
+    if (config.imaging.truth_gsd_m > gsd) {
+      w.push_back(vp.id + ": imaging.truth_gsd_m = " + Fixed(config.imaging.truth_gsd_m * 100, 2) +
+                  " cm is coarser than the photos' " + Fixed(gsd * 100, 2) +
+                  " cm/px: the photos will look blurred");
+    }
+  }
+  return w;
+}
+
+}  // namespace
+
+std::vector<imaging::Shot> ShotsOf(const Config& config, const FlightOutcome& flight) {
+  std::vector<imaging::Shot> shots;
+  for (const control_sim::FlightLog& log : flight.fleet.vehicles) {
+    const mission::Vehicle* v = config.mission.FindVehicle(log.vehicle);
+    for (const control_sim::CaptureEvent& c : log.captures) {
+      imaging::Shot s;
+      s.vehicle = c.vehicle;
+      s.index = c.index;
+      s.t_s = c.t_s;
+      s.camera = v ? v->camera : mission::Camera{};
+      s.true_utm = c.true_utm;
+      s.true_height_m = c.true_altitude_m;
+      s.true_rpy = c.true_rpy;
+      s.true_velocity = c.true_velocity;
+      s.measured_utm = c.measured_utm;
+      s.measured_height_m = c.measured_altitude_m;
+      s.measured_rpy = c.measured_rpy;
+      shots.push_back(s);
+    }
+  }
+  return shots;
+}
+
+CaptureOutcome RunCaptureStage(const Config& config, const PlanOutcome& plan,
+                               const FlightOutcome& flight, const std::filesystem::path& out,
+                               std::ostream& log) {
+  CaptureOutcome result;
+  result.shots = ShotsOf(config, flight);
+  std::vector<std::string> warnings = CaptureWarnings(config, plan);
+  for (const std::string& w : warnings) log << "warning: " << w << "\n";
+  if (config.imaging.threads > 0) cv::setNumThreads(config.imaging.threads);
+
+  // The truth reaches beyond the field as far as a photo can see.
+  double margin = 10.0;
+  for (const planning::VehiclePlan& vp : plan.survey.vehicles) {
+    if (const mission::Vehicle* v = config.mission.FindVehicle(vp.id)) {
+      const mission::Footprint f = v->camera.FootprintAt(vp.altitude_m * 1.2);
+      margin = std::max(margin, 0.5 * std::hypot(f.width_m, f.height_m) + 5.0);
+    }
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  const imaging::GroundTruth truth(config.mission.field, config.imaging, config.mission.seed,
+                                   margin);
+  StagedDir images(out, "images");
+  double truth_time = 0.0;
+  const double gsd = config.imaging.truth_gsd_m;
+  // truth.tif covers the field and a little more; the photos see further,
+  // but the map is judged inside the field.
+  mission::Box extent = config.mission.field.Bounds();
+  extent.min -= mission::Utm(kTruthMarginM, kTruthMarginM);
+  extent.max += mission::Utm(kTruthMarginM, kTruthMarginM);
+  const long long truth_w = static_cast<long long>(
+      std::ceil((std::ceil(extent.max.x()) - std::floor(extent.min.x())) / gsd));
+  const long long truth_h = static_cast<long long>(
+      std::ceil((std::ceil(extent.max.y()) - std::floor(extent.min.y())) / gsd));
+  if (config.imaging.write_truth) {
+    log << "capture: ground truth " << truth_w << " x " << truth_h << " px at "
+        << Fixed(gsd * 100, 1) << " cm ..." << std::flush;
+    imaging::WriteTruthGeoTiff(truth, extent, gsd, config.mission.frame.epsg(),
+                               images.path() / "truth.tif");
+    truth_time = Seconds(t0);
+    log << " " << Fixed(truth_time, 1) << " s\n";
+  }
+  result.report = imaging::WritePhotos(truth, result.shots, config.imaging, config.mission.frame,
+                                       config.mission.field.elevation_m, config.mission.seed,
+                                       images.path());
+  result.report.truth_time_s = truth_time;
+  result.report.warnings = warnings;
+  images.Commit();
+  log << "capture: " << result.report.photos << " photos, "
+      << Fixed(result.report.bytes / 1048576.0, 1) << " MiB, mean GSD "
+      << Fixed(result.report.mean_gsd_m * 100, 2) << " cm/px, "
+      << Fixed(result.report.render_time_s, 2) << " s; " << truth.markers().size()
+      << " ground markers, " << result.report.gcp_observations << " GCP observations\n";
+
+  nlohmann::json markers = nlohmann::json::array();
+  int control = 0;
+  for (const imaging::Marker& m : truth.markers()) control += m.control ? 1 : 0;
+  result.summary = {
+      {"photos", result.report.photos},
+      {"bytes", result.report.bytes},
+      {"mean_gsd_m", std::round(result.report.mean_gsd_m * 1e5) / 1e5},
+      {"render_time_s", std::round(result.report.render_time_s * 1e3) / 1e3},
+      {"truth_time_s", std::round(truth_time * 1e3) / 1e3},
+      {"truth", {{"written", config.imaging.write_truth},
+                 {"gsd_m", gsd},
+                 {"width_px", truth_w},
+                 {"height_px", truth_h},
+                 {"epsg", config.mission.frame.epsg()}}},
+      {"markers", {{"control", control},
+                   {"check", static_cast<int>(truth.markers().size()) - control}}},
+      {"gcp_observations", result.report.gcp_observations},
+      {"warnings", warnings}};
+  return result;
+}
+
+}  // namespace fleetmap::pipeline

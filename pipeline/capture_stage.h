@@ -1,0 +1,33 @@
+#pragma once
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <vector>
+
+#include "imaging/capture.h"
+#include "pipeline/config.h"
+#include "pipeline/plan_stage.h"
+#include "pipeline/simulate_stage.h"
+
+namespace fleetmap::pipeline {
+
+/// What the capture stage produced.
+struct CaptureOutcome {
+  std::vector<imaging::Shot> shots;
+  imaging::CaptureReport report;
+  nlohmann::json summary;  ///< summary.json `imaging`
+};
+
+/// The shots of the simulated flights: the true pose and what the sensors
+/// read at every camera trigger.
+std::vector<imaging::Shot> ShotsOf(const Config& config, const FlightOutcome& flight);
+
+/// Renders the ground truth and every photo and writes OUT/images/
+/// (<vehicle>_<nnn>.jpg, cameras.csv, markers.csv, gcp_list.txt, truth.tif).
+/// Warns about photo gaps and coarse GSD. Throws fleetmap::Error when an
+/// output cannot be written; then OUT/images is left as it was.
+CaptureOutcome RunCaptureStage(const Config& config, const PlanOutcome& plan,
+                               const FlightOutcome& flight, const std::filesystem::path& out,
+                               std::ostream& log);
+
+}  // namespace fleetmap::pipeline
