@@ -8,6 +8,7 @@
 #include "imaging/ground_truth.h"
 #include "imaging/truth_raster.h"
 #include "mission/output_files.h"
+#include "reports/rounding.h"
 
 namespace fleetmap::pipeline {
 namespace {
@@ -139,9 +140,9 @@ CaptureOutcome RunCaptureStage(const Config& config, const PlanOutcome& plan,
   result.summary = {
       {"photos", result.report.photos},
       {"bytes", result.report.bytes},
-      {"mean_gsd_m", std::round(result.report.mean_gsd_m * 1e5) / 1e5},
-      {"render_time_s", std::round(result.report.render_time_s * 1e3) / 1e3},
-      {"truth_time_s", std::round(truth_time * 1e3) / 1e3},
+      {"mean_gsd_m", reports::Round(result.report.mean_gsd_m, 5)},
+      {"render_time_s", reports::Round(result.report.render_time_s, 3)},
+      {"truth_time_s", reports::Round(truth_time, 3)},
       {"truth", {{"written", config.imaging.write_truth},
                  {"gsd_m", gsd},
                  {"width_px", truth_w},

@@ -1,6 +1,8 @@
 #include "reports/flight_tables.h"
 
 #include <cmath>
+
+#include "reports/rounding.h"
 #include <iomanip>
 #include <numbers>
 #include <sstream>
@@ -9,11 +11,6 @@ namespace fleetmap::reports {
 namespace {
 
 using nlohmann::json;
-
-double R(double v, int decimals) {
-  const double s = std::pow(10.0, decimals);
-  return std::round(v * s) / s;
-}
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
 
@@ -83,14 +80,14 @@ json FlightSummary(const control_sim::FleetFlight& fleet) {
   json vehicles = json::array();
   for (const control_sim::FlightLog& v : fleet.vehicles) {
     json j = {{"id", v.vehicle}, {"controller", v.controller}};
-    for (const auto& [name, value] : MetricColumns(v.metrics)) j[name] = R(value, 3);
+    for (const auto& [name, value] : MetricColumns(v.metrics)) j[name] = Round(value, 3);
     j["photos"] = v.metrics.photos;
     j["photos_planned"] = v.metrics.photos_planned;
     j["returned_home"] = v.metrics.returned_home;
     vehicles.push_back(j);
   }
   return {{"vehicles", vehicles},
-          {"min_separation_m", R(fleet.min_separation_m, 2)},
+          {"min_separation_m", Round(fleet.min_separation_m, 2)},
           {"warnings", fleet.warnings}};
 }
 

@@ -2,18 +2,14 @@
 
 #include <cmath>
 
+#include "reports/rounding.h"
+
 #include "mission/version.h"
 
 namespace fleetmap::reports {
 namespace {
 
 using nlohmann::json;
-
-/// Rounds for stable, readable JSON.
-double R(double v, int decimals) {
-  const double s = std::pow(10.0, decimals);
-  return std::round(v * s) / s;
-}
 
 }  // namespace
 
@@ -23,8 +19,8 @@ json MissionSummary(const mission::Mission& m) {
           {"fleetmap_version", kVersion},
           {"epsg", m.frame.epsg()},
           {"utm_zone", m.frame.ZoneName()},
-          {"field_area_m2", R(m.field.NetAreaM2(), 2)},
-          {"field_gross_area_m2", R(m.field.GrossAreaM2(), 2)},
+          {"field_area_m2", Round(m.field.NetAreaM2(), 2)},
+          {"field_gross_area_m2", Round(m.field.GrossAreaM2(), 2)},
           {"no_fly_zones", m.field.no_fly.size()},
           {"vehicles", m.fleet.size()}};
 }
@@ -34,9 +30,9 @@ json NegotiationSummary(const planning::NegotiationResult& r) {
   for (const planning::VehicleShare& s : r.shares) {
     json v = {{"id", s.id},
               {"participated", s.participated},
-              {"area_m2", R(s.area_m2, 2)},
-              {"share", R(s.share, 6)},
-              {"capacity_m2", R(s.capacity_m2, 2)}};
+              {"area_m2", Round(s.area_m2, 2)},
+              {"share", Round(s.share, 6)},
+              {"capacity_m2", Round(s.capacity_m2, 2)}};
     if (!s.note.empty()) v["note"] = s.note;
     vehicles.push_back(v);
   }
@@ -49,11 +45,11 @@ json NegotiationSummary(const planning::NegotiationResult& r) {
             {"messages", r.messages},
             {"bytes", r.bytes},
             {"restarts", r.restarts},
-            {"time_s", R(r.time_s, 4)},
-            {"simulated_time_s", R(r.simulated_time_s, 3)},
-            {"axis_angle_deg", R(r.axis_angle_deg, 3)},
-            {"union_fraction", R(union_fraction, 8)},
-            {"overlap_m2", R(r.overlap_area_m2, 4)},
+            {"time_s", Round(r.time_s, 4)},
+            {"simulated_time_s", Round(r.simulated_time_s, 3)},
+            {"axis_angle_deg", Round(r.axis_angle_deg, 3)},
+            {"union_fraction", Round(union_fraction, 8)},
+            {"overlap_m2", Round(r.overlap_area_m2, 4)},
             {"events", r.events}}},
           {"vehicles", vehicles}};
 }
@@ -61,38 +57,38 @@ json NegotiationSummary(const planning::NegotiationResult& r) {
 void AddSurveySummary(const planning::SurveyPlan& plan, json* planning) {
   const planning::Grid& g = plan.grid;
   json& p = *planning;
-  p["qos"] = R(plan.qos, 6);
+  p["qos"] = Round(plan.qos, 6);
   p["grid"] = {{"rows", g.rows},
                {"cols", g.cols},
-               {"cell_w_m", R(g.cell_w_m, 3)},
-               {"cell_h_m", R(g.cell_h_m, 3)},
-               {"angle_deg", R(g.angle_rad * 180.0 / 3.14159265358979323846, 3)},
+               {"cell_w_m", Round(g.cell_w_m, 3)},
+               {"cell_h_m", Round(g.cell_h_m, 3)},
+               {"angle_deg", Round(g.angle_rad * 180.0 / 3.14159265358979323846, 3)},
                {"target_cells", plan.target_cells},
                {"sampled_cells", plan.sampled_cells},
                {"security_cells", plan.security_cells},
                {"no_fly_cells", plan.no_fly_cells}};
   p["total_turns"] = plan.total_turns;
-  p["planning_time_s"] = R(plan.planning_time_s, 4);
-  p["min_separation_m"] = R(plan.min_separation_m, 2);
+  p["planning_time_s"] = Round(plan.planning_time_s, 4);
+  p["min_separation_m"] = Round(plan.min_separation_m, 2);
   p["warnings"] = plan.warnings;
   for (json& v : p["vehicles"]) {
     for (const planning::VehiclePlan& vp : plan.vehicles) {
       if (vp.id != v["id"]) continue;
       std::string reasons;
       for (const std::string& r : vp.reasons) reasons += (reasons.empty() ? "" : "; ") + r;
-      v["altitude_m"] = R(vp.altitude_m, 2);
+      v["altitude_m"] = Round(vp.altitude_m, 2);
       v["cells"] = vp.cells;
       v["turns"] = vp.turns;
       v["revisits"] = vp.revisits;
-      v["path_length_m"] = R(vp.path_length_m, 2);
+      v["path_length_m"] = Round(vp.path_length_m, 2);
       v["planner"] = vp.planner;
       v["planner_reason"] = reasons;
       v["search_complete"] = vp.search_complete;
-      v["planning_time_s"] = R(vp.planning_time_s, 4);
-      v["flight_time_s"] = R(vp.flight_time_s, 1);
-      v["endurance_s"] = R(vp.endurance_s, 1);
+      v["planning_time_s"] = Round(vp.planning_time_s, 4);
+      v["flight_time_s"] = Round(vp.flight_time_s, 1);
+      v["endurance_s"] = Round(vp.endurance_s, 1);
       v["waypoints"] = vp.flight.waypoints.size();
-      v["start_delay_s"] = R(vp.flight.start_delay_s, 1);
+      v["start_delay_s"] = Round(vp.flight.start_delay_s, 1);
     }
   }
 }

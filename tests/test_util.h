@@ -37,6 +37,14 @@ inline std::string SourcePath(const std::string& relative) {
   return std::string(FLEETMAP_SOURCE_DIR) + "/" + relative;
 }
 
+/// The whole text of a file ("" when it cannot be read).
+inline std::string ReadFile(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
 /// Result of running the CLI in-process.
 struct CliResult {
   int exit_code;

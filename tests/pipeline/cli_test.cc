@@ -80,10 +80,7 @@ TEST(CliPlan, WritesThePartitionAndSummary) {
 
 TEST(CliPlan, FleetThatCannotFlyItsShareIsAnErrorAndWritesNothing) {
   const auto dir = testing_util::FreshDir("smallfleet");
-  std::ifstream in(testing_util::SourcePath("datasets/lamancha_large/mission.yaml"));
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string yaml = text.str();
+  std::string yaml = testing_util::ReadFile(testing_util::SourcePath("datasets/lamancha_large/mission.yaml"));
   // Keep only the first vehicle for 69 ha.
   const size_t first = yaml.find("  - {id: u2");
   const size_t grid = yaml.find("\ngrid:");
@@ -139,10 +136,7 @@ TEST(CliSimulate, WritesFlightLogsMetricsAndSummary) {
 
 TEST(CliSimulate, UnstableGainsAreAnErrorAndWriteNoFlightLogs) {
   const auto dir = testing_util::FreshDir("unstable");
-  std::ifstream in(testing_util::SourcePath("datasets/belmonte/mission.yaml"));
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string yaml = text.str();
+  std::string yaml = testing_util::ReadFile(testing_util::SourcePath("datasets/belmonte/mission.yaml"));
   yaml += "  gains: {attitude_hz: 80}\n";  // beyond what the motors can follow
   testing_util::WriteFile(dir / "mission.yaml", yaml);
   const auto out = dir / "out";
@@ -156,12 +150,10 @@ TEST(CliSimulate, UnstableGainsAreAnErrorAndWriteNoFlightLogs) {
 
 TEST(CliCapture, WritesGeotaggedPhotosTheSidecarAndTheTruth) {
   const auto dir = testing_util::FreshDir("capture");
-  std::ifstream in(testing_util::SourcePath("datasets/belmonte/mission.yaml"));
-  std::stringstream text;
-  text << in.rdbuf();
+  const std::string source = testing_util::ReadFile(testing_util::SourcePath("datasets/belmonte/mission.yaml"));
   // Small photos and a coarse truth keep the test quick; the plan is the
   // same (the footprint depends on the sensor and lens, not the pixels).
-  std::string yaml = std::regex_replace(text.str(), std::regex("resolution_px: \\[1280, 960\\]"),
+  std::string yaml = std::regex_replace(source, std::regex("resolution_px: \\[1280, 960\\]"),
                                         "resolution_px: [320, 240]");
   yaml += "\nimaging: {truth_gsd_m: 0.05}\n";
   testing_util::WriteFile(dir / "mission.yaml", yaml);
