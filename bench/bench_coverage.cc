@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
                 p.cells.size(), best.planner.c_str(), best.turns, best.revisits, sweep.turns,
                 sweep.revisits, t, static_cast<double>(best.turns) / sweep.turns);
   }
-  const auto c = pipeline::LoadConfig(source + "/datasets/belmonte/mission.yaml");
+  const auto c = pipeline::LoadConfig(source + "/datasets/belmonte/paper_grid.yaml");
   const auto neg = planning::Negotiate(c.mission, c.grid, c.negotiation);
   double total = 1e9;
   planning::SurveyPlan s;

@@ -100,7 +100,7 @@ const char* PhaseName(Phase p) {
 class VehicleLoop {
  public:
   VehicleLoop(const mission::PlatformPhysics& physics, const SimulationOptions& o,
-              unsigned seed, const Vector3d& start, bool airborne = false)
+              unsigned seed, const Vector3d& start, bool airborne = false, double yaw = 0.0)
       : o_(o),
         quad_(physics),
         wind_(MakeWind(o.wind, seed * 7919u + 1)),
@@ -110,6 +110,7 @@ class VehicleLoop {
         dt_(1.0 / o.physics_rate_hz),
         control_period_(1.0 / o.control_rate_hz) {
     state_.position = start;
+    state_.attitude = Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Vector3d::UnitZ()));
     state_.rotor_speed.setConstant(airborne ? quad_.HoverRotorSpeed() : 0.0);
     sensors_.Initialise(state_);
   }
@@ -207,13 +208,16 @@ FlightLog FlyPlan(const mission::FlightPlan& plan, const mission::Vehicle& vehic
                            Fixed(vehicle.platform.wind_load_mps, 1) + " m/s");
   }
   const double max_speed = vehicle.platform.max_speed_mps;
-  VehicleLoop loop(vehicle.platform.physics, o, seed, Vector3d(0, 0, 0));
+  // On the ground facing the survey heading, so the camera's footprint
+  // lies across the flight lines as the plan assumes.
+  VehicleLoop loop(vehicle.platform.physics, o, seed, Vector3d(0, 0, 0), false, plan.yaw_rad);
   const double dt = loop.dt();
   const double altitude = plan.waypoints.front().altitude_m;
 
   Phase phase = Phase::kGround;
   Segment seg;
   seg.a = seg.b = Vector3d::Zero();
+  seg.yaw = plan.yaw_rad;
   size_t next_wp = 0;  // waypoint the current segment goes to
   double hover_since = -1.0, settled_since = -1.0, airborne_since = -1.0;
   bool returning = false;

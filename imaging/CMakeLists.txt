@@ -1,16 +1,23 @@
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d calib3d)
 find_package(exiv2 REQUIRED CONFIG)
+find_package(Ceres REQUIRED)
 
 add_library(fleetmap_imaging
+  bundle_adjust.cc
   camera_model.cc
   capture.cc
   exif_tags.cc
   ground_truth.cc
+  matching.cc
+  mosaic.cc
+  mosaic_quality.cc
+  ortho.cc
   photo_effects.cc
+  photo_set.cc
   truth_raster.cc
 )
 target_link_libraries(fleetmap_imaging
-  PUBLIC fleetmap_mission ${OpenCV_LIBS}
+  PUBLIC fleetmap_mission ${OpenCV_LIBS} Ceres::ceres
   PRIVATE exiv2lib GDAL::GDAL)
 target_include_directories(fleetmap_imaging SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 # exiv2 0.27's headers still use std::auto_ptr.

@@ -106,6 +106,7 @@ CaptureReport WritePhotos(const GroundTruth& truth, const std::vector<Shot>& sho
             const double diag = std::hypot(s.camera.sensor_width_mm, s.camera.sensor_height_mm);
             tags.focal_length_35mm = s.camera.focal_length_mm * 43.2666 / diag;
             tags.sensor_width_mm = s.camera.sensor_width_mm;
+            tags.sensor_height_mm = s.camera.sensor_height_mm;
             tags.width_px = s.camera.width_px;
             tags.height_px = s.camera.height_px;
             tags.date_time = DateTime(s.t_s);

@@ -82,11 +82,13 @@ std::vector<unsigned char> WithExif(const std::vector<unsigned char>& jpeg,
     if (t.sensor_width_mm > 0) {
       // Pixels per centimetre on the sensor: with the focal length this
       // gives the focal length in pixels, as photogrammetry tools expect.
-      const double px_per_cm = t.width_px / (t.sensor_width_mm / 10.0);
-      Exiv2::URationalValue res;
-      res.read(Rational(px_per_cm, 1000));
-      exif["Exif.Photo.FocalPlaneXResolution"] = res;
-      exif["Exif.Photo.FocalPlaneYResolution"] = res;
+      const double sensor_h = t.sensor_height_mm > 0 ? t.sensor_height_mm
+                                                     : t.sensor_width_mm * t.height_px / t.width_px;
+      Exiv2::URationalValue xres, yres;
+      xres.read(Rational(t.width_px / (t.sensor_width_mm / 10.0), 1000));
+      yres.read(Rational(t.height_px / (sensor_h / 10.0), 1000));
+      exif["Exif.Photo.FocalPlaneXResolution"] = xres;
+      exif["Exif.Photo.FocalPlaneYResolution"] = yres;
       exif["Exif.Photo.FocalPlaneResolutionUnit"] = static_cast<uint16_t>(3);  // cm
     }
     if (t.has_gps) {
@@ -147,11 +149,16 @@ std::optional<PhotoTags> ReadPhotoTags(const std::filesystem::path& path, std::s
     if (auto* dx = find("Exif.Photo.PixelXDimension")) t.width_px = static_cast<int>(AsInt(*dx));
     if (auto* dy = find("Exif.Photo.PixelYDimension")) t.height_px = static_cast<int>(AsInt(*dy));
     const auto* fpx = find("Exif.Photo.FocalPlaneXResolution");
+    const auto* fpy = find("Exif.Photo.FocalPlaneYResolution");
     const auto* unit = find("Exif.Photo.FocalPlaneResolutionUnit");
+    const double unit_mm = unit && AsInt(*unit) == 3 ? 10.0 : 25.4;  // cm or inch
     if (fpx && t.width_px > 0) {
       const double per_unit = ToDouble(fpx->value());
-      const double unit_mm = unit && AsInt(*unit) == 3 ? 10.0 : 25.4;  // cm or inch
       if (per_unit > 0) t.sensor_width_mm = t.width_px / per_unit * unit_mm;
+    }
+    if (fpy && t.height_px > 0) {
+      const double per_unit = ToDouble(fpy->value());
+      if (per_unit > 0) t.sensor_height_mm = t.height_px / per_unit * unit_mm;
     }
     const auto* lat = find("Exif.GPSInfo.GPSLatitude");
     const auto* lon = find("Exif.GPSInfo.GPSLongitude");

@@ -13,6 +13,7 @@ struct PhotoTags {
   double focal_length_mm = 0.0;
   double focal_length_35mm = 0.0;   ///< 35 mm equivalent, 0 = unknown
   double sensor_width_mm = 0.0;     ///< from the focal-plane resolution, 0 = unknown
+  double sensor_height_mm = 0.0;
   int width_px = 0;
   int height_px = 0;
   std::string date_time;            ///< "YYYY:MM:DD HH:MM:SS"

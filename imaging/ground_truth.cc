@@ -146,6 +146,7 @@ GroundTruth::GroundTruth(const mission::Field& field, const CaptureOptions& opti
   soil_ = textured(1024, 1.3, 0.0);
   leaf_ = textured(512, 0.5, 512 / 8.0);  // leaves about 8 cm across
   grass_ = textured(512, 0.9, 0.0);
+  detail_ = textured(1024, 0.0, 1024 / 14.0);  // blobs about 14 cm across
 
   const double a = options.row_angle_deg * std::numbers::pi / 180.0;
   row_cos_ = static_cast<float>(std::cos(a));
@@ -206,11 +207,21 @@ float GroundTruth::Lookup(const Texture& t, float u_m, float v_m, int level) con
   return (r0[iu] * (1 - du) + r0[iu1] * du) * (1 - dv) + (r1[iu] * (1 - du) + r1[iu1] * du) * dv;
 }
 
+float GroundTruth::Aperiodic(const Texture& t, float x, float y, int level) const {
+  // Two copies of one periodic texture, the second rotated by 37 degrees and
+  // scaled by 1.37: their sum does not repeat within any field (a period
+  // would confuse the photo matching).
+  constexpr float kSin = 0.6018150f, kCos = 0.7986355f;
+  return 0.6f * Lookup(t, x, y, level) +
+         0.4f * Lookup(t, 1.37f * (kCos * x - kSin * y), 1.37f * (kSin * x + kCos * y), level);
+}
+
 void GroundTruth::SampleRow(const cv::Vec2f* world, int n, double footprint_m,
                             cv::Vec3b* out) const {
   const int ls = LevelFor(soil_, footprint_m);
   const int ll = LevelFor(leaf_, footprint_m);
   const int lg = LevelFor(grass_, footprint_m);
+  const int ld = LevelFor(detail_, footprint_m);
   const float soft = static_cast<float>(std::max(footprint_m, 0.02));
   const float spacing = static_cast<float>(options_.row_spacing_m);
   const float inv_res = static_cast<float>(1.0 / layout_res_m_);
@@ -230,7 +241,6 @@ void GroundTruth::SampleRow(const cv::Vec2f* world, int n, double footprint_m,
     const float h = static_cast<float>(m.size_m / 2 + footprint_m);
     if (mx + h >= xmin && mx - h <= xmax && my + h >= ymin && my - h <= ymax) seen.push_back(&m);
   }
-  constexpr float kRot = 0.6018150f, kRotC = 0.7986355f;  // 37 degrees
   for (int i = 0; i < n; ++i) {
     const float x = world[i][0], y = world[i][1];
     if (!std::isfinite(x) || !std::isfinite(y)) {  // sky: this pixel sees no ground
@@ -263,13 +273,14 @@ void GroundTruth::SampleRow(const cv::Vec2f* world, int n, double footprint_m,
     const float vigour = vg[0], moisture = vg[1];
     // Soil: two rotated, rescaled copies of one periodic texture, so that
     // no period shows.
-    const float s1 = Lookup(soil_, x, y, ls);
-    const float s2 = Lookup(soil_, 1.37f * (kRotC * x - kRot * y), 1.37f * (kRot * x + kRotC * y), ls);
-    const float soil_t = 0.6f * s1 + 0.4f * s2;
-    const float dark = 1.0f - 0.25f * moisture;
-    float r = 0.56f * dark * (1 + 0.10f * soil_t);
-    float g = 0.44f * dark * (1 + 0.10f * soil_t);
-    float b = 0.32f * dark * (1 + 0.11f * soil_t);
+    const float soil_t = Aperiodic(soil_, x, y, ls);
+    // Clods and stones: a band-limited blob texture, squashed so that
+    // blobs have edges.
+    const float detail = Squash(2.0f * Aperiodic(detail_, x, y, ld));
+    const float dark = (1.0f - 0.25f * moisture) * (1 + 0.28f * detail);
+    float r = 0.56f * dark * (1 + 0.12f * soil_t);
+    float g = 0.44f * dark * (1 + 0.12f * soil_t);
+    float b = 0.32f * dark * (1 + 0.13f * soil_t);
     // Vine rows: distance across the rows to the nearest row centre.
     const float across = x * row_cos_ - y * row_sin_;
     const float dist =
@@ -294,13 +305,13 @@ void GroundTruth::SampleRow(const cv::Vec2f* world, int n, double footprint_m,
     const float outside = 1 - field;
     float grass = 1.0f;
     if (outside > 0 || roof > 0) {
-      grass = 1 + 0.18f * Lookup(grass_, x, y, lg);
+      grass = (1 + 0.18f * Aperiodic(grass_, x, y, lg)) * (1 + 0.3f * detail);
       r = r * field + 0.40f * grass * outside;
       g = g * field + 0.46f * grass * outside;
       b = b * field + 0.24f * grass * outside;
     }
     if (track > 0) {
-      const float t = 1 + 0.05f * soil_t;
+      const float t = (1 + 0.05f * soil_t) * (1 + 0.15f * detail);
       r = r * (1 - track) + 0.74f * t * track;
       g = g * (1 - track) + 0.68f * t * track;
       b = b * (1 - track) + 0.58f * t * track;

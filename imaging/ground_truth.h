@@ -53,6 +53,7 @@ class GroundTruth {
     double texel_m;
   };
   float Lookup(const Texture& t, float u_m, float v_m, int level) const;
+  float Aperiodic(const Texture& t, float x_m, float y_m, int level) const;
   int LevelFor(const Texture& t, double footprint_m) const;
   void SampleRow(const cv::Vec2f* world, int n, double footprint_m, cv::Vec3b* out) const;
 
@@ -67,6 +68,7 @@ class GroundTruth {
   Texture soil_;
   Texture leaf_;
   Texture grass_;
+  Texture detail_;  ///< clods, stones, tufts: the small features photos are matched on
   std::vector<Marker> markers_;
   float row_cos_ = 1.0f;
   float row_sin_ = 0.0f;

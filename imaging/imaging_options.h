@@ -42,9 +42,24 @@ struct CaptureOptions {
 
 /// Options of the orthomosaic (YAML section `mosaic`).
 struct MosaicOptions {
-  double gsd_m = 0.0;         ///< output resolution; 0 = the cameras' GSD
-  int neighbours = 8;         ///< k nearest geotags to match each photo with
-  std::string features = "sift";
+  double gsd_m = 0.0;          ///< output resolution; 0 = the photos' median GSD
+  int neighbours = 8;          ///< k nearest geotags to match each photo with
+  std::string features = "orb";  ///< orb, sift or akaze
+  int max_features = 2000;     ///< per photo
+  int feature_width_px = 1400; ///< detect on photos reduced to at most this width
+  double ratio = 0.8;          ///< Lowe's ratio test
+  double ransac_px = 3.0;      ///< RANSAC threshold, full-resolution pixels
+  int min_inliers = 25;        ///< fewer and a pair is dropped
+  double gps_sigma_m = 2.0;    ///< horizontal accuracy of the geotags, 1 sigma
+  double gps_vertical_sigma_m = 3.0;
+  double geotag_tolerance_sigma = 3.0;  ///< pairs that disagree more are rejected
+  bool use_gcps = true;        ///< use gcp_list.txt when there is one
+  double feather_m = 1.0;      ///< width of the blend across a seam, m
+  bool exposure_compensation = true;
+  int block_px = 512;          ///< output block (and COG tile) size
+  double cache_mb = 1024;      ///< decoded photos kept in memory
+  std::string compress = "DEFLATE";  ///< COG compression: DEFLATE, ZSTD, LZW or NONE
+  int max_iterations = 50;     ///< bundle adjustment
 
   bool IsValid(std::string* why) const {
     auto fail = [&](const char* m) {
@@ -53,6 +68,8 @@ struct MosaicOptions {
     };
     if (!(gsd_m >= 0)) return fail("gsd_m must be >= 0");
     if (neighbours < 1) return fail("neighbours must be >= 1");
+    if (!(ratio > 0 && ratio < 1)) return fail("ratio must be in (0, 1)");
+    if (block_px < 64 || block_px % 16 != 0) return fail("block_px must be a multiple of 16, >= 64");
     return true;
   }
 };

@@ -27,6 +27,9 @@ struct FlightPlan {
   std::string vehicle_id;
   double speed_mps = 5.0;
   double start_delay_s = 0.0;  ///< wait on the ground after the fleet's start
+  /// Heading held for the whole flight (ENU, rad from east): the camera's
+  /// image x axis lies across the flight lines, as the grid assumes.
+  double yaw_rad = 0.0;
   std::vector<Waypoint> waypoints;
 
   /// 3-D length of the polyline through all waypoints, m.

@@ -5,6 +5,7 @@ add_library(fleetmap_pipeline
   diagnostics.cc
   field_file.cc
   mission_summary.cc
+  mosaic_stage.cc
   plan_stage.cc
   simulate_stage.cc
   yaml_reader.cc

@@ -7,6 +7,7 @@
 #include "pipeline/config.h"
 #include "pipeline/capture_stage.h"
 #include "pipeline/mission_summary.h"
+#include "pipeline/mosaic_stage.h"
 #include "pipeline/plan_stage.h"
 #include "pipeline/simulate_stage.h"
 #include "mission/output_files.h"
@@ -43,9 +44,19 @@ int RunCli(int argc, const char* const* argv, std::ostream& out,
       {"run", "All stages, field to map"},
   };
   std::vector<CLI::App*> stage_commands;
+  std::string images_dir;
+  CLI::App* mosaic = nullptr;
   for (const Stage& s : stages) {
     CLI::App* c = app.add_subcommand(s.name, s.help);
-    c->add_option("mission", mission_path, "mission.yaml")->required();
+    CLI::Option* m = c->add_option("mission", mission_path, "mission.yaml");
+    if (std::string(s.name) == "mosaic") {
+      mosaic = c;
+      c->add_option("--images", images_dir,
+                    "a folder of geotagged photos to mosaic instead of a mission's");
+      c->footer("Either MISSION.yaml (its photos, made by earlier stages as needed) or --images.");
+    } else {
+      m->required();
+    }
     c->add_option("-o,--out", out_dir, "output directory")
         ->capture_default_str();
     stage_commands.push_back(c);
@@ -65,19 +76,42 @@ int RunCli(int argc, const char* const* argv, std::ostream& out,
       out << "ok: " << mission_path << " is valid\n";
       return 0;
     }
+    if (mosaic->parsed() && !images_dir.empty()) {
+      if (!mission_path.empty()) {
+        err << "fleetmap mosaic: give MISSION.yaml or --images, not both\n";
+        return 1;
+      }
+      imaging::MosaicInputs inputs;
+      inputs.images = images_dir;
+      inputs.gcp_file = std::filesystem::path(images_dir) / "gcp_list.txt";
+      inputs.markers_file = std::filesystem::path(images_dir) / "markers.csv";
+      const nlohmann::json summary = {{"mosaic", RunMosaicStage(inputs, imaging::MosaicOptions{},
+                                                                 out_dir, out)}};
+      WriteFileAtomic(std::filesystem::path(out_dir) / "summary.json", summary.dump(2) + "\n");
+      out << "mosaic: map in " << out_dir << "/map/mosaic.tif\n";
+      return 0;
+    }
+    if (mosaic->parsed() && mission_path.empty()) {
+      err << "fleetmap mosaic: give MISSION.yaml or --images DIR\n";
+      return 1;
+    }
     for (CLI::App* c : stage_commands) {
       if (!c->parsed()) continue;
       Config config = LoadConfig(mission_path);  // bad input first
       const std::string stage = c->get_name();
-      if (stage == "plan" || stage == "simulate" || stage == "capture") {
+      if (stage == "plan" || stage == "simulate" || stage == "capture" || stage == "mosaic") {
         nlohmann::json summary = {{"mission", reports::MissionSummary(config.mission)}};
         const PlanOutcome plan = RunPlanStage(config, out_dir, out);
         summary["planning"] = plan.summary;
         if (stage != "plan") {
           const FlightOutcome flight = RunSimulateStage(config, plan, out_dir, out);
           summary["flight"] = flight.summary;
-          if (stage == "capture") {
+          if (stage == "capture" || stage == "mosaic") {
             summary["imaging"] = RunCaptureStage(config, plan, flight, out_dir, out).summary;
+          }
+          if (stage == "mosaic") {
+            summary["mosaic"] = RunMosaicStage(MissionMosaicInputs(config, out_dir), config.mosaic,
+                                               out_dir, out);
           }
         }
         WriteFileAtomic(std::filesystem::path(out_dir) / "summary.json", summary.dump(2) + "\n");

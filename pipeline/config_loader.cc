@@ -476,6 +476,22 @@ imaging::MosaicOptions ReadMosaic(YamlMap m, YamlContext* ctx) {
   o.gsd_m = m.Number("gsd_m", o.gsd_m, {0, 10});
   o.neighbours = m.Integer("neighbours", o.neighbours, {1, 100});
   o.features = m.Choice("features", o.features, {"sift", "orb", "akaze"});
+  o.max_features = m.Integer("max_features", o.max_features, {100, 100000});
+  o.feature_width_px = m.Integer("feature_width_px", o.feature_width_px, {200, 20000});
+  o.ratio = m.Number("ratio", o.ratio, {0, 1, true, true});
+  o.ransac_px = m.Number("ransac_px", o.ransac_px, {0, 100, true});
+  o.min_inliers = m.Integer("min_inliers", o.min_inliers, {8, 100000});
+  o.gps_sigma_m = m.Number("gps_sigma_m", o.gps_sigma_m, {0, 1000, true});
+  o.gps_vertical_sigma_m = m.Number("gps_vertical_sigma_m", o.gps_vertical_sigma_m, {0, 1000, true});
+  o.geotag_tolerance_sigma =
+      m.Number("geotag_tolerance_sigma", o.geotag_tolerance_sigma, {0, 100, true});
+  o.use_gcps = m.Bool("use_gcps", o.use_gcps);
+  o.feather_m = m.Number("feather_m", o.feather_m, {0, 100});
+  o.exposure_compensation = m.Bool("exposure_compensation", o.exposure_compensation);
+  o.block_px = m.Integer("block_px", o.block_px, {64, 8192});
+  o.cache_mb = m.Number("cache_mb", o.cache_mb, {16, 1e6});
+  o.compress = m.Choice("compress", o.compress, {"DEFLATE", "ZSTD", "LZW", "NONE"});
+  o.max_iterations = m.Integer("max_iterations", o.max_iterations, {1, 1000});
   m.Finish();
   std::string why;
   if (!o.IsValid(&why)) ctx->Add(m.node(), "mosaic", why);

@@ -1,6 +1,7 @@
 #include "planning/plan_export.h"
 
 #include <cmath>
+#include <numbers>
 #include <iomanip>
 #include <sstream>
 #include <nlohmann/json.hpp>
@@ -111,6 +112,9 @@ std::string QgcPlan(const VehiclePlan& plan, double cruise_speed_mps) {
   json items = json::array();
   int id = 1;
   const auto& wps = plan.flight.waypoints;
+  // MAVLink yaw: degrees clockwise from north, held for the survey.
+  double heading = 90.0 - plan.flight.yaw_rad * 180.0 / std::numbers::pi;
+  heading = Round(std::fmod(std::fmod(heading, 360.0) + 360.0, 360.0), 100);
   for (const mission::Waypoint& w : wps) {
     const double lat = Round(w.position.lat_deg, 1e7), lon = Round(w.position.lon_deg, 1e7);
     const double alt = Round(w.altitude_m, 100);
@@ -119,10 +123,10 @@ std::string QgcPlan(const VehiclePlan& plan, double cruise_speed_mps) {
         items.push_back(QgcItem(id++, 22, 3, {0, 0, 0, nullptr, lat, lon, alt}, &w));
         break;
       case mission::WaypointAction::kFly:
-        items.push_back(QgcItem(id++, 16, 3, {0, 0, 0, nullptr, lat, lon, alt}, &w));
+        items.push_back(QgcItem(id++, 16, 3, {0, 0, 0, heading, lat, lon, alt}, &w));
         break;
       case mission::WaypointAction::kPhoto:
-        items.push_back(QgcItem(id++, 16, 3, {Round(w.hold_s, 100), 0, 0, nullptr, lat, lon, alt}, &w));
+        items.push_back(QgcItem(id++, 16, 3, {Round(w.hold_s, 100), 0, 0, heading, lat, lon, alt}, &w));
         items.push_back(QgcItem(id++, 2000, 2, {0, 0, 1, 0, 0, 0, 0}, nullptr));
         break;
       case mission::WaypointAction::kLand:

@@ -285,6 +285,8 @@ SurveyPlan PlanSurvey(const mission::Mission& mission,
     mission::FlightPlan& f = plan.flight;
     f.vehicle_id = v.id;
     f.speed_mps = v.speed_mps;
+    // Cells are footprint width along u and height along v: face along v.
+    f.yaw_rad = out.grid.angle_rad + std::numbers::pi / 2;
     f.waypoints.push_back(MakeWaypoint(mission.frame, v.takeoff.utm, plan.altitude_m,
                                        WaypointAction::kTakeoff, 0.0));
     std::vector<char> done(parts.size(), 0);

@@ -1,6 +1,7 @@
 add_library(fleetmap_reports
   flight_tables.cc
+  mosaic_summary.cc
   summary_json.cc
 )
 target_link_libraries(fleetmap_reports
-  PUBLIC fleetmap_mission fleetmap_planning fleetmap_control_sim nlohmann_json::nlohmann_json)
+  PUBLIC fleetmap_mission fleetmap_planning fleetmap_control_sim fleetmap_imaging nlohmann_json::nlohmann_json)

@@ -29,3 +29,5 @@ foreach(ds belmonte mendoza_pivots lamancha_large)
   add_test(NAME e2e.validate.${ds}
     COMMAND fleetmap validate ${CMAKE_SOURCE_DIR}/datasets/${ds}/mission.yaml)
 endforeach()
+add_test(NAME e2e.validate.belmonte_paper_grid
+  COMMAND fleetmap validate ${CMAKE_SOURCE_DIR}/datasets/belmonte/paper_grid.yaml)

@@ -1,6 +1,8 @@
 # Field 1 of Barrientos et al. (J. Field Robotics 2011): the vineyard at
 # Belmonte de Tajo, Madrid (centre 40°11'24.68"N 3°28'56.09"W), about
 # 327 x 195 m, surveyed by two AscTec Hummingbirds and one AirRobot AR100.
+# This is the main job: plan, fly, photograph and map the field. The paper's
+# own 10 x 10 grid, for Tables II and VI, is in paper_grid.yaml.
 name: belmonte
 seed: 2011
 
@@ -32,12 +34,12 @@ fleet:                 # the paper's fleet (§5.2, Table V)
   - {id: av2, platform: hummingbird, altitude_m: 30, speed_mps: 5, takeoff: base_se}
   - {id: av3, platform: ar100,       altitude_m: 30, speed_mps: 5, takeoff: base_n}
 
-grid:                  # the paper's 10 x 10 sampling with security strips
-  mode: fixed
-  rows: 10
-  cols: 10
-  angle_deg: 0         # axis-aligned, as in the paper
-  separation: strips
+grid:                  # a mapping grid: photos overlap so that they stitch
+  mode: footprint      # (paper_grid.yaml keeps the paper's 10 x 10 sampling)
+  front_overlap: 0.6
+  side_overlap: 0.4
+  angle_deg: 0
+  separation: altitude # no security strips: the sub-areas' photos overlap
 
 simulation:
   controller: backstepping_fst

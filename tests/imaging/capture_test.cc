@@ -167,7 +167,12 @@ TEST(GroundTruth, TheTruthRasterIsWhatThePhotosSee) {
   }
   cv::Mat expected;
   cv::remap(raster, expected, mapx, mapy, cv::INTER_LINEAR);
-  const double rms = RmsDifference(photo, expected);
+  // Both low-passed: the photo samples mip-mapped textures, the reference
+  // resamples the full-resolution raster; the content must agree.
+  cv::Mat photo_lp, expected_lp;
+  cv::GaussianBlur(photo, photo_lp, cv::Size(), 1.5);
+  cv::GaussianBlur(expected, expected_lp, cv::Size(), 1.5);
+  const double rms = RmsDifference(photo_lp, expected_lp);
   if (std::getenv("FLEETMAP_DEBUG_IMAGES")) {
     cv::imwrite((dir / "photo.png").string(), photo);
     cv::imwrite((dir / "expected.png").string(), expected);

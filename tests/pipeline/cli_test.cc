@@ -150,7 +150,9 @@ TEST(CliSimulate, UnstableGainsAreAnErrorAndWriteNoFlightLogs) {
 
 TEST(CliCapture, WritesGeotaggedPhotosTheSidecarAndTheTruth) {
   const auto dir = testing_util::FreshDir("capture");
-  const std::string source = testing_util::ReadFile(testing_util::SourcePath("datasets/belmonte/mission.yaml"));
+  // The paper's grid: its photos leave gaps, which capture warns about.
+  const std::string source =
+      testing_util::ReadFile(testing_util::SourcePath("datasets/belmonte/paper_grid.yaml"));
   // Small photos and a coarse truth keep the test quick; the plan is the
   // same (the footprint depends on the sensor and lens, not the pixels).
   std::string yaml = std::regex_replace(source, std::regex("resolution_px: \\[1280, 960\\]"),
@@ -189,8 +191,8 @@ TEST(CliCapture, WritesGeotaggedPhotosTheSidecarAndTheTruth) {
 
 TEST(CliPlan, LaterStagesSayTheyAreNotBuiltYet) {
   auto r = testing_util::RunFleetmap(
-      {"mosaic", testing_util::SourcePath("datasets/belmonte/mission.yaml"), "-o",
-       testing_util::FreshDir("mos").string()});
+      {"report", testing_util::SourcePath("datasets/belmonte/mission.yaml"), "-o",
+       testing_util::FreshDir("report").string()});
   EXPECT_EQ(r.exit_code, 5);
   EXPECT_NE(r.err.find("not built yet"), std::string::npos);
 }

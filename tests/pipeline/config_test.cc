@@ -246,7 +246,10 @@ TEST(Config, ShippedDatasetsLoad) {
   EXPECT_NEAR(box.HeightM(), 195.0, 3.0);
   const double fill = b.mission.field.GrossAreaM2() / (box.WidthM() * box.HeightM());
   EXPECT_NEAR(fill, 0.65, 0.05);
-  EXPECT_EQ(b.grid.mode, planning::GridMode::kFixed);
+  EXPECT_EQ(b.grid.mode, planning::GridMode::kFootprint);  // the mapping job
+  Config paper = LoadConfig(testing_util::SourcePath("datasets/belmonte/paper_grid.yaml"));
+  EXPECT_EQ(paper.grid.mode, planning::GridMode::kFixed);
+  EXPECT_EQ(paper.grid.rows, 10);
 
   Config m = LoadConfig(testing_util::SourcePath("datasets/mendoza_pivots/mission.yaml"));
   EXPECT_EQ(m.mission.frame.epsg(), 32719);  // southern hemisphere

@@ -28,7 +28,7 @@ struct Planned {
 };
 
 Planned PlanBelmonte(Separation separation) {
-  Planned p{pipeline::LoadConfig(testing_util::SourcePath("datasets/belmonte/mission.yaml")),
+  Planned p{pipeline::LoadConfig(testing_util::SourcePath("datasets/belmonte/paper_grid.yaml")),
             {}, {}};
   p.config.grid.separation = separation;
   p.negotiation = Negotiate(p.config.mission, p.config.grid, p.config.negotiation);

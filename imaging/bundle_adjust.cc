@@ -1,0 +1,613 @@
+#include "imaging/bundle_adjust.h"
+
+#include <algorithm>
+#include <ceres/ceres.h>
+#include <ceres/rotation.h>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <numeric>
+#include <opencv2/core.hpp>
+
+#include "imaging/camera_model.h"
+#include "imaging/projection.h"
+#include "mission/error.h"
+
+namespace fleetmap::imaging {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kMaxMatchesPerPair = 150;
+constexpr int kMinObservations = 15;  // to count a photo as registered
+constexpr double kTiltSigmaRad = 0.2;
+constexpr double kFocalSigma = 0.05;  // relative prior on the focal length
+constexpr double kPairErrorPx = 3.0;
+constexpr double kLoopErrorPx = 12.0;  // a loop of three homographies closes within this  // a pair whose median transfer error is larger is wrong
+
+struct UnionFind {
+  std::vector<int> parent;
+  explicit UnionFind(int n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
+  int Find(int x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  }
+  void Join(int a, int b) { parent[Find(a)] = Find(b); }
+};
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+cv::Point2d Apply(const cv::Matx33d& h, cv::Point2d p) {
+  const cv::Vec3d q = h * cv::Vec3d(p.x, p.y, 1.0);
+  return {q[0] / q[2], q[1] / q[2]};
+}
+
+struct ReprojectionError {
+  ReprojectionError(double u, double v, double aspect, double cx, double cy)
+      : u(u), v(v), aspect(aspect), cx(cx), cy(cy) {}
+  template <typename T>
+  bool operator()(const T* aa, const T* c, const T* intr, const T* z, const T* xy, T* r) const {
+    const T world[3] = {xy[0], xy[1], z[0]};
+    T px[2];
+    if (!ProjectToPixel(aa, c, intr, aspect, cx, cy, world, px)) return false;
+    r[0] = px[0] - T(u);
+    r[1] = px[1] - T(v);
+    return true;
+  }
+  double u, v, aspect, cx, cy;
+};
+
+struct GcpError {
+  GcpError(const GcpObservation& o, double aspect, double cx, double cy)
+      : o(o), aspect(aspect), cx(cx), cy(cy) {}
+  template <typename T>
+  bool operator()(const T* aa, const T* c, const T* intr, T* r) const {
+    const T world[3] = {T(o.world.x()), T(o.world.y()), T(o.world.z())};
+    T px[2];
+    if (!ProjectToPixel(aa, c, intr, aspect, cx, cy, world, px)) return false;
+    r[0] = px[0] - T(o.u_px);
+    r[1] = px[1] - T(o.v_px);
+    return true;
+  }
+  GcpObservation o;
+  double aspect, cx, cy;
+};
+
+struct GpsPrior {
+  GpsPrior(const Eigen::Vector3d& gps, double sh, double sv) : gps(gps), sh(sh), sv(sv) {}
+  template <typename T>
+  bool operator()(const T* c, T* r) const {
+    r[0] = (c[0] - T(gps.x())) / T(sh);
+    r[1] = (c[1] - T(gps.y())) / T(sh);
+    r[2] = (c[2] - T(gps.z())) / T(sv);
+    return true;
+  }
+  Eigen::Vector3d gps;
+  double sh, sv;
+};
+
+// The optical axis points roughly down: the world x, y of the camera's z
+// axis are small.
+struct TiltPrior {
+  template <typename T>
+  bool operator()(const T* aa, T* r) const {
+    const T minus[3] = {-aa[0], -aa[1], -aa[2]};  // camera -> world
+    const T z[3] = {T(0), T(0), T(1)};
+    T w[3];
+    ceres::AngleAxisRotatePoint(minus, z, w);
+    r[0] = w[0] / T(kTiltSigmaRad);
+    r[1] = w[1] / T(kTiltSigmaRad);
+    return true;
+  }
+};
+
+struct FocalPrior {
+  explicit FocalPrior(double f0) : f0(f0) {}
+  template <typename T>
+  bool operator()(const T* intr, T* r) const {
+    r[0] = (intr[0] - T(f0)) / T(kFocalSigma * f0);
+    return true;
+  }
+  double f0;
+};
+
+Eigen::Vector3d AngleAxisFor(const Eigen::Vector3d& center, double yaw_enu) {
+  const CameraPose pose = NadirCameraPose(center, Eigen::Vector3d(0, 0, yaw_enu));
+  const Eigen::Matrix3d r = pose.world_from_camera.transpose();
+  Eigen::Vector3d aa;
+  ceres::RotationMatrixToAngleAxis(ceres::ColumnMajorAdapter3x3(r.data()), aa.data());
+  return aa;
+}
+
+cv::Point2d ProjectD(const BundleResult& b, int c, const Eigen::Vector3d& world, bool* ok) {
+  const CameraEstimate& cam = b.cameras[c];
+  const Intrinsics& in = b.intrinsics[cam.intrinsics];
+  const double intr[3] = {in.f, in.k1, in.k2};
+  double px[2];
+  *ok = ProjectToPixel(cam.angle_axis.data(), cam.center.data(), intr, in.aspect, in.cx, in.cy,
+                       world.data(), px);
+  return {px[0], px[1]};
+}
+
+// Loop consistency: for photos a, b, c with all three pairs, a's points
+// carried to c through b must land where the direct homography puts them.
+// A wrong pair (repeated rows fool RANSAC too) breaks every loop it is in;
+// a pair in more broken loops than closed ones is dropped.
+std::vector<PhotoPair> DropInconsistentLoops(std::vector<PhotoPair> pairs,
+                                             const std::vector<PhotoFeatures>& features,
+                                             const PhotoSet& set, int* dropped) {
+  std::map<std::pair<int, int>, int> index;
+  std::map<int, std::vector<int>> neighbours;
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    index[{pairs[k].a, pairs[k].b}] = static_cast<int>(k);
+    neighbours[pairs[k].a].push_back(pairs[k].b);
+    neighbours[pairs[k].b].push_back(pairs[k].a);
+  }
+  auto h = [&](int i, int j) {
+    const auto it = index.find({std::min(i, j), std::max(i, j)});
+    const cv::Matx33d& m = pairs[it->second].a_to_b;
+    return i < j ? m : m.inv();
+  };
+  std::vector<int> good(pairs.size(), 0), bad(pairs.size(), 0);
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    const int a = pairs[k].a, b = pairs[k].b;
+    for (int c : neighbours[a]) {
+      if (c == b || !index.count({std::min(b, c), std::max(b, c)})) continue;
+      if (c < b) continue;  // each loop once per pair
+      const cv::Matx33d ab = h(a, b), bc = h(b, c), ac = h(a, c);
+      // a's points that the direct pair matched and that b sees too.
+      const PhotoPair& direct = pairs[index[{std::min(a, c), std::max(a, c)}]];
+      const Photo& pb = set.photos[b];
+      double worst = -1;
+      const int step = std::max<int>(1, static_cast<int>(direct.matches.size()) / 12);
+      for (size_t m = 0; m < direct.matches.size(); m += step) {
+        const cv::Point2f q = a < c ? features[a].points[direct.matches[m].first]
+                                    : features[a].points[direct.matches[m].second];
+        const cv::Point2d p(q.x, q.y);
+        const cv::Point2d in_b = Apply(ab, p);
+        if (in_b.x < 0 || in_b.y < 0 || in_b.x > pb.width_px || in_b.y > pb.height_px) continue;
+        const cv::Point2d via = Apply(bc, in_b);
+        const cv::Point2d straight = Apply(ac, p);
+        worst = std::max(worst, std::hypot(via.x - straight.x, via.y - straight.y));
+      }
+      if (worst < 0) continue;  // no common ground to test
+      const int k_bc = index[{std::min(b, c), std::max(b, c)}];
+      const int k_ac = index[{std::min(a, c), std::max(a, c)}];
+      for (int q : {static_cast<int>(k), k_bc, k_ac}) {
+        (worst < kLoopErrorPx ? good : bad)[q] += 1;
+      }
+    }
+  }
+  std::vector<PhotoPair> kept;
+  *dropped = 0;
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    if (bad[k] > good[k]) {
+      ++*dropped;
+      continue;
+    }
+    kept.push_back(std::move(pairs[k]));
+  }
+  return kept;
+}
+
+struct Track {
+  std::vector<std::pair<int, int>> obs;  // (photo, point)
+  double xy[2];
+};
+
+// Tracks: features linked by matches across photos, each seen at most once
+// per photo, its ground point started from the mean back-projection.
+std::vector<Track> BuildTracks(const std::vector<PhotoPair>& pairs,
+                               const std::vector<PhotoFeatures>& features, const BundleResult& b,
+                               int n) {
+  std::vector<int> offset(n + 1, 0);
+  for (int i = 0; i < n; ++i) offset[i + 1] = offset[i] + static_cast<int>(features[i].points.size());
+  UnionFind uf(offset[n]);
+  auto each_match = [&](auto&& fn) {
+    for (const PhotoPair& pr : pairs) {
+      const int step = std::max<int>(1, static_cast<int>(pr.matches.size()) / kMaxMatchesPerPair);
+      for (size_t k = 0; k < pr.matches.size(); k += step) fn(pr, pr.matches[k]);
+    }
+  };
+  each_match([&](const PhotoPair& pr, std::pair<int, int> m) {
+    uf.Join(offset[pr.a] + m.first, offset[pr.b] + m.second);
+  });
+  std::map<int, std::vector<std::pair<int, int>>> track_obs;
+  std::vector<char> used(offset[n], 0);
+  each_match([&](const PhotoPair& pr, std::pair<int, int> m) {
+    for (auto [photo, idx] : {std::pair{pr.a, m.first}, {pr.b, m.second}}) {
+      const int key = offset[photo] + idx;
+      if (used[key]) continue;
+      used[key] = 1;
+      track_obs[uf.Find(key)].push_back({photo, idx});
+    }
+  });
+  std::vector<Track> tracks;
+  for (auto& [root, obs] : track_obs) {
+    if (obs.size() < 2) continue;
+    std::vector<int> photos;
+    for (auto [p, i] : obs) photos.push_back(p);
+    std::sort(photos.begin(), photos.end());
+    if (std::adjacent_find(photos.begin(), photos.end()) != photos.end()) continue;
+    Track t;
+    t.obs = obs;
+    double sx = 0, sy = 0;
+    int cnt = 0;
+    for (auto [p, i] : obs) {
+      const cv::Point2f pt = features[p].points[i];
+      const Eigen::Vector2d g = BackProject(b, p, pt.x, pt.y);
+      if (!std::isfinite(g.x())) continue;
+      sx += g.x();
+      sy += g.y();
+      ++cnt;
+    }
+    if (cnt == 0) continue;
+    t.xy[0] = sx / cnt;
+    t.xy[1] = sy / cnt;
+    tracks.push_back(std::move(t));
+  }
+  return tracks;
+}
+
+// Median distance, in b's pixels, between b's points and a's points carried
+// through the ground plane by the adjusted cameras.
+double PairMedianError(const PhotoPair& pr, const std::vector<PhotoFeatures>& features,
+                       const BundleResult& b, const std::vector<std::array<double, 3>>& intr) {
+  BundleResult view = b;
+  for (size_t k = 0; k < intr.size(); ++k) {
+    view.intrinsics[k].f = intr[k][0];
+    view.intrinsics[k].k1 = intr[k][1];
+    view.intrinsics[k].k2 = intr[k][2];
+  }
+  std::vector<double> err;
+  const int step = std::max<int>(1, static_cast<int>(pr.matches.size()) / 50);
+  for (size_t k = 0; k < pr.matches.size(); k += step) {
+    const cv::Point2f pa = features[pr.a].points[pr.matches[k].first];
+    const cv::Point2f pb = features[pr.b].points[pr.matches[k].second];
+    const Eigen::Vector2d g = BackProject(view, pr.a, pa.x, pa.y);
+    bool ok = false;
+    const cv::Point2d q = ProjectD(view, pr.b, Eigen::Vector3d(g.x(), g.y(), view.ground_z_m), &ok);
+    err.push_back(ok ? std::hypot(q.x - pb.x, q.y - pb.y) : 1e9);
+  }
+  return Median(err);
+}
+
+// Two Ceres passes: all observations, then without those beyond 4 px.
+void Solve(const PhotoSet& set, const std::vector<PhotoFeatures>& features,
+           const MosaicOptions& o, std::vector<Track>* tracks,
+           std::vector<std::array<double, 3>>* intrinsics, BundleResult* result) {
+  BundleResult& b = *result;
+  std::vector<std::array<double, 3>>& intr = *intrinsics;
+  const int n = static_cast<int>(set.photos.size());
+  std::vector<char> active;
+  for (int pass = 0; pass < 2; ++pass) {
+    ceres::Problem::Options po;
+    po.loss_function_ownership = ceres::TAKE_OWNERSHIP;
+    ceres::Problem problem(po);
+    std::vector<int> obs_count(n, 0);
+    size_t obs_index = 0;
+    for (Track& t : *tracks) {
+      for (auto [p, i] : t.obs) {
+        const bool keep = pass == 0 || active[obs_index];
+        ++obs_index;
+        if (!keep) continue;
+        const Intrinsics& in = b.intrinsics[b.cameras[p].intrinsics];
+        const cv::Point2f pt = features[p].points[i];
+        problem.AddResidualBlock(
+            new ceres::AutoDiffCostFunction<ReprojectionError, 2, 3, 3, 3, 1, 2>(
+                new ReprojectionError(pt.x, pt.y, in.aspect, in.cx, in.cy)),
+            new ceres::HuberLoss(2.0), b.cameras[p].angle_axis.data(), b.cameras[p].center.data(),
+            intr[b.cameras[p].intrinsics].data(), &b.ground_z_m, t.xy);
+        ++obs_count[p];
+      }
+    }
+    b.gcp_observations = 0;
+    if (o.use_gcps) {
+      for (const GcpObservation& g : set.gcps) {
+        const Intrinsics& in = b.intrinsics[b.cameras[g.photo].intrinsics];
+        problem.AddResidualBlock(new ceres::AutoDiffCostFunction<GcpError, 2, 3, 3, 3>(
+                                     new GcpError(g, in.aspect, in.cx, in.cy)),
+                                 new ceres::HuberLoss(2.0), b.cameras[g.photo].angle_axis.data(),
+                                 b.cameras[g.photo].center.data(),
+                                 intr[b.cameras[g.photo].intrinsics].data());
+        ++b.gcp_observations;
+      }
+    }
+    for (int i = 0; i < n; ++i) {
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<GpsPrior, 3, 3>(new GpsPrior(
+                                   set.photos[i].gps, o.gps_sigma_m, o.gps_vertical_sigma_m)),
+                               nullptr, b.cameras[i].center.data());
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<TiltPrior, 2, 3>(new TiltPrior),
+                               nullptr, b.cameras[i].angle_axis.data());
+    }
+    for (size_t k = 0; k < intr.size(); ++k) {
+      if (!problem.HasParameterBlock(intr[k].data())) continue;
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<FocalPrior, 1, 3>(
+                                   new FocalPrior(b.intrinsics[k].f)),
+                               nullptr, intr[k].data());
+    }
+    if (problem.HasParameterBlock(&b.ground_z_m) && o.use_gcps && set.gcps.empty()) {
+      // Without ground control the plane's height is tied to the GPS
+      // altitudes only through the image scale; nothing more to add.
+    }
+    ceres::Solver::Options so;
+    so.linear_solver_type = ceres::SPARSE_SCHUR;
+    so.max_num_iterations = o.max_iterations;
+    so.num_threads = std::max(1, cv::getNumThreads());
+    so.function_tolerance = 1e-7;
+    so.logging_type = ceres::SILENT;
+    ceres::Solver::Summary summary;
+    ceres::Solve(so, &problem, &summary);
+    b.iterations += static_cast<int>(summary.iterations.size());
+    for (int i = 0; i < n; ++i) b.cameras[i].observations = obs_count[i];
+    for (size_t k = 0; k < intr.size(); ++k) {
+      b.intrinsics[k].k1 = intr[k][1];
+      b.intrinsics[k].k2 = intr[k][2];
+    }
+    if (pass == 0) active.assign(obs_index, 1);
+    double sq = 0;
+    int cnt = 0;
+    size_t oi = 0;
+    for (Track& t : *tracks) {
+      for (auto [p, i] : t.obs) {
+        const size_t here = oi++;
+        if (!active[here]) continue;
+        const CameraEstimate& cam = b.cameras[p];
+        const Intrinsics& in = b.intrinsics[cam.intrinsics];
+        const double world[3] = {t.xy[0], t.xy[1], b.ground_z_m};
+        double px[2];
+        ProjectToPixel(cam.angle_axis.data(), cam.center.data(), intr[cam.intrinsics].data(),
+                       in.aspect, in.cx, in.cy, world, px);
+        const cv::Point2f pt = features[p].points[i];
+        const double e2 = (px[0] - pt.x) * (px[0] - pt.x) + (px[1] - pt.y) * (px[1] - pt.y);
+        if (pass == 0 && e2 > 16.0) {
+          active[here] = 0;
+          continue;
+        }
+        sq += e2;
+        ++cnt;
+      }
+    }
+    b.reprojection_rms_px = cnt ? std::sqrt(sq / cnt) : 0.0;
+    b.observations = cnt;
+  }
+}
+
+}  // namespace
+
+Eigen::Vector2d BackProject(const BundleResult& b, int c, double u, double v) {
+  const CameraEstimate& cam = b.cameras[c];
+  const Intrinsics& in = b.intrinsics[cam.intrinsics];
+  const double xd = (u - in.cx) / in.f, yd = (v - in.cy) / (in.f * in.aspect);
+  double x = xd, y = yd;
+  for (int i = 0; i < 20; ++i) {
+    const double r2 = x * x + y * y;
+    const double f = 1 + in.k1 * r2 + in.k2 * r2 * r2;
+    x = xd / f;
+    y = yd / f;
+  }
+  const double ray_c[3] = {x, y, 1.0};
+  const double minus[3] = {-cam.angle_axis.x(), -cam.angle_axis.y(), -cam.angle_axis.z()};
+  double ray_w[3];
+  ceres::AngleAxisRotatePoint(minus, ray_c, ray_w);
+  if (ray_w[2] > -1e-9) return {NAN, NAN};
+  const double t = (b.ground_z_m - cam.center.z()) / ray_w[2];
+  return {cam.center.x() + t * ray_w[0], cam.center.y() + t * ray_w[1]};
+}
+
+BundleResult AdjustBundle(const PhotoSet& set, const std::vector<PhotoFeatures>& features,
+                          std::vector<PhotoPair> pairs, const MosaicOptions& o) {
+  BundleResult b;
+  const int n = static_cast<int>(set.photos.size());
+  b.pairs_matched = static_cast<int>(pairs.size());
+  // Intrinsics per camera key.
+  std::map<std::string, int> key_index;
+  b.cameras.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const Photo& p = set.photos[i];
+    auto [it, added] = key_index.try_emplace(p.camera_key, static_cast<int>(b.intrinsics.size()));
+    if (added) {
+      Intrinsics in;
+      in.key = p.camera_key;
+      in.f = p.focal_px;
+      in.aspect = p.aspect;
+      in.cx = p.width_px / 2.0;
+      in.cy = p.height_px / 2.0;
+      in.width = p.width_px;
+      in.height = p.height_px;
+      b.intrinsics.push_back(in);
+    }
+    b.cameras[i].intrinsics = it->second;
+    b.cameras[i].center = p.gps;
+  }
+
+  // Ground height from each pair's image scale against its GPS baseline.
+  std::vector<double> ground;
+  std::vector<std::vector<std::pair<double, double>>> yaw_votes(n);  // (angle, weight)
+  for (const PhotoPair& pr : pairs) {
+    const Photo& pa = set.photos[pr.a];
+    const Photo& pb = set.photos[pr.b];
+    const Eigen::Vector2d d = pb.gps.head<2>() - pa.gps.head<2>();
+    const cv::Point2d ca(pa.width_px / 2.0, pa.height_px / 2.0);
+    const cv::Point2d hc = Apply(pr.a_to_b, ca);
+    const cv::Point2d D = ca - hc;  // b's displacement, in b's pixels
+    const double shift = std::hypot(D.x, D.y);
+    if (d.norm() < 4.0 || shift < 20.0) continue;
+    const cv::Matx22d j(pr.a_to_b(0, 0), pr.a_to_b(0, 1), pr.a_to_b(1, 0), pr.a_to_b(1, 1));
+    const double scale = std::sqrt(std::fabs(cv::determinant(j)));  // gsd_a / gsd_b, roughly
+    const double gsd_b = d.norm() / shift;
+    const double gsd_a = gsd_b * scale;
+    ground.push_back(pb.gps.z() - gsd_b * pb.focal_px);
+    ground.push_back(pa.gps.z() - gsd_a * pa.focal_px);
+    // Heading votes: the world angle of d against its angle in b's image.
+    const double world_angle = std::atan2(d.y(), d.x());
+    const double image_angle = std::atan2(-D.y, D.x);
+    yaw_votes[pr.b].push_back({world_angle - image_angle + kPi / 2, d.norm()});
+    // And in a's image: a's displacement seen from b, mapped back.
+    const cv::Point2d cb(pb.width_px / 2.0, pb.height_px / 2.0);
+    const cv::Point2d ha = Apply(pr.a_to_b.inv(), cb);
+    const cv::Point2d Da = cb - ha;
+    yaw_votes[pr.a].push_back({world_angle + kPi - std::atan2(-Da.y, Da.x) + kPi / 2, d.norm()});
+  }
+  b.ground_z_m = Median(ground);
+  if (!std::isfinite(b.ground_z_m)) {
+    double alt = 0;
+    for (const Photo& p : set.photos) alt += p.gps.z() / n;
+    b.ground_z_m = alt - 30.0;
+    b.warnings.push_back("no pair gave the ground height; assumed 30 m below the photos");
+  }
+  for (int i = 0; i < n; ++i) {
+    const Photo& p = set.photos[i];
+    double yaw = 0.0;
+    if (p.has_heading) {
+      yaw = (90.0 - p.heading_deg) * kPi / 180.0;
+    } else if (!yaw_votes[i].empty()) {
+      double sx = 0, sy = 0;
+      for (auto [a, w] : yaw_votes[i]) {
+        sx += w * std::cos(a);
+        sy += w * std::sin(a);
+      }
+      yaw = std::atan2(sy, sx);
+    }
+    if (p.gps.z() - b.ground_z_m < 1.0) {
+      throw Error("mosaic", p.name + ": its altitude " + std::to_string(p.gps.z()) +
+                                " m is not above the ground (" + std::to_string(b.ground_z_m) +
+                                " m) found from the photos", 4);
+    }
+    b.cameras[i].angle_axis = AngleAxisFor(p.gps, yaw);
+  }
+
+  // Pairs that disagree with the geotags (the centre of a, mapped to b by
+  // the matches, against where the geotags put it) are fitted again on the
+  // candidate matches that agree with the geotags, and dropped when too few
+  // do: repeated vine rows can fool RANSAC by a row or more.
+  const double tol = o.geotag_tolerance_sigma * std::sqrt(2.0) * o.gps_sigma_m;
+  auto predict = [&](const PhotoPair& pr, cv::Point2d in_a, bool* ok) {
+    const Eigen::Vector2d g = BackProject(b, pr.a, in_a.x, in_a.y);
+    return ProjectD(b, pr.b, Eigen::Vector3d(g.x(), g.y(), b.ground_z_m), ok);
+  };
+  auto disagreement_m = [&](const PhotoPair& pr, double* allowed) {
+    const Photo& pa = set.photos[pr.a];
+    const double h_b = set.photos[pr.b].gps.z() - b.ground_z_m;
+    const double gsd_b = h_b / set.photos[pr.b].focal_px;
+    *allowed = tol + 0.1 * h_b;  // and the attitude's share
+    const cv::Point2d ca(pa.width_px / 2.0, pa.height_px / 2.0);
+    bool ok = false;
+    const cv::Point2d predicted = predict(pr, ca, &ok);
+    const cv::Point2d measured = Apply(pr.a_to_b, ca);
+    return ok ? std::hypot(predicted.x - measured.x, predicted.y - measured.y) * gsd_b : 1e9;
+  };
+  std::vector<PhotoPair> kept;
+  for (PhotoPair& pr : pairs) {
+    double allowed = 0;
+    if (disagreement_m(pr, &allowed) <= allowed) {
+      kept.push_back(std::move(pr));
+      continue;
+    }
+    ++b.pairs_refitted;
+    const double gsd_b = (set.photos[pr.b].gps.z() - b.ground_z_m) / set.photos[pr.b].focal_px;
+    const double tol_px = allowed / gsd_b;
+    const bool refit = RefitPair(features, o, [&](cv::Point2f p, cv::Point2f q) {
+      bool ok = false;
+      const cv::Point2d e = predict(pr, cv::Point2d(p.x, p.y), &ok);
+      return ok && std::hypot(e.x - q.x, e.y - q.y) <= tol_px;
+    }, &pr);
+    if (refit && disagreement_m(pr, &allowed) <= allowed) {
+      kept.push_back(std::move(pr));
+    } else {
+      ++b.pairs_rejected_geotag;
+    }
+  }
+  pairs = DropInconsistentLoops(std::move(kept), features, set, &b.pairs_rejected_loops);
+
+  // Components of the pair graph.
+  {
+    UnionFind uf(n);
+    for (const PhotoPair& pr : pairs) uf.Join(pr.a, pr.b);
+    std::map<int, int> size;
+    for (int i = 0; i < n; ++i) ++size[uf.Find(i)];
+    b.components = static_cast<int>(size.size());
+    int largest_root = -1;
+    for (auto [root, s] : size) {
+      if (s > b.largest_component) {
+        b.largest_component = s;
+        largest_root = root;
+      }
+    }
+    std::map<int, std::vector<std::string>> others;
+    for (int i = 0; i < n; ++i) {
+      if (uf.Find(i) != largest_root) others[uf.Find(i)].push_back(set.photos[i].name);
+    }
+    for (const auto& [root, names] : others) {
+      std::string list;
+      for (size_t k = 0; k < names.size() && k < 6; ++k) list += (k ? ", " : "") + names[k];
+      if (names.size() > 6) list += ", ...";
+      b.warnings.push_back("a group of " + std::to_string(names.size()) +
+                           " photo(s) matches none of the main block (" + list +
+                           "); it is placed by its geotags alone");
+    }
+  }
+
+
+  // Adjust, then drop the pairs the adjusted block disagrees with (their
+  // median transfer error is large: a wrong homography that fooled the
+  // checks above) and adjust again from the initial poses.
+  const std::vector<CameraEstimate> initial = b.cameras;
+  std::vector<std::array<double, 3>> intr(b.intrinsics.size());
+  std::vector<Track> tracks;
+  for (int round = 0; round < 3; ++round) {
+    b.cameras = initial;
+    for (size_t k = 0; k < b.intrinsics.size(); ++k) intr[k] = {b.intrinsics[k].f, 0.0, 0.0};
+    tracks = BuildTracks(pairs, features, b, n);
+    Solve(set, features, o, &tracks, &intr, &b);
+    std::vector<PhotoPair> agreeing;
+    for (PhotoPair& pr : pairs) {
+      const double e = PairMedianError(pr, features, b, intr);
+      if (std::getenv("FLEETMAP_DEBUG_PAIRS")) {
+        std::fprintf(stderr, "round %d pair %s %s %.2f px %zu\n", round, set.photos[pr.a].name.c_str(),
+                     set.photos[pr.b].name.c_str(), e, pr.matches.size());
+      }
+      if (e <= kPairErrorPx) agreeing.push_back(std::move(pr));
+    }
+    const int dropped = static_cast<int>(pairs.size() - agreeing.size());
+    pairs = std::move(agreeing);
+    b.pairs_rejected_bundle += dropped;
+    if (dropped == 0) break;
+  }
+  b.pairs_used = static_cast<int>(pairs.size());
+  for (size_t k = 0; k < intr.size(); ++k) b.intrinsics[k].f = intr[k][0];
+  b.tracks = static_cast<int>(tracks.size());
+  double gh = 0, gv = 0;
+  for (int i = 0; i < n; ++i) {
+    CameraEstimate& c = b.cameras[i];
+    c.registered = c.observations >= kMinObservations;
+    b.registered += c.registered ? 1 : 0;
+    gh += (c.center.head<2>() - set.photos[i].gps.head<2>()).squaredNorm();
+    gv += std::pow(c.center.z() - set.photos[i].gps.z(), 2);
+  }
+  b.gps_residual_rms_m = std::sqrt(gh / n);
+  b.gps_vertical_rms_m = std::sqrt(gv / n);
+  if (o.use_gcps && !set.gcps.empty()) {
+    double sq = 0;
+    for (const GcpObservation& g : set.gcps) {
+      bool ok = false;
+      const cv::Point2d px = ProjectD(b, g.photo, g.world, &ok);
+      sq += std::pow(px.x - g.u_px, 2) + std::pow(px.y - g.v_px, 2);
+    }
+    b.gcp_rms_px = std::sqrt(sq / set.gcps.size());
+  }
+  for (int i = 0; i < n; ++i) {
+    if (!b.cameras[i].registered) {
+      b.warnings.push_back(set.photos[i].name + ": matches too few others (" +
+                           std::to_string(b.cameras[i].observations) +
+                           " tie points); left out of the map");
+    }
+  }
+  return b;
+}
+
+}  // namespace fleetmap::imaging

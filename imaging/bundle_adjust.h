@@ -1,0 +1,68 @@
+#pragma once
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "imaging/imaging_options.h"
+#include "imaging/matching.h"
+#include "imaging/photo_set.h"
+
+namespace fleetmap::imaging {
+
+/// A photo's adjusted pose.
+struct CameraEstimate {
+  Eigen::Vector3d angle_axis = Eigen::Vector3d::Zero();  ///< world -> camera
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();      ///< UTM easting, northing, altitude
+  int intrinsics = 0;       ///< index into BundleResult::intrinsics
+  bool registered = false;  ///< tied to the others by enough observations
+  int observations = 0;
+};
+
+/// Intrinsics shared by the photos of one camera.
+struct Intrinsics {
+  std::string key;
+  double f = 0, k1 = 0, k2 = 0;  ///< refined
+  double aspect = 1, cx = 0, cy = 0;
+  int width = 0, height = 0;
+};
+
+/// The adjusted block and how well it holds together.
+struct BundleResult {
+  std::vector<CameraEstimate> cameras;
+  std::vector<Intrinsics> intrinsics;
+  double ground_z_m = 0.0;            ///< the ground plane's altitude
+  int pairs_matched = 0;
+  int pairs_refitted = 0;             ///< disagreed with the geotags, fitted again
+  int pairs_rejected_geotag = 0;      ///< still disagreed: dropped
+  int pairs_rejected_loops = 0;       ///< broke more loops of three than they closed
+  int pairs_rejected_bundle = 0;      ///< the adjusted block disagreed with them
+  int pairs_used = 0;
+  int tracks = 0;
+  int observations = 0;
+  int registered = 0;
+  int components = 0;                 ///< connected groups of matched photos
+  int largest_component = 0;
+  double reprojection_rms_px = 0.0;
+  double gps_residual_rms_m = 0.0;    ///< horizontal, adjusted centre - geotag
+  double gps_vertical_rms_m = 0.0;
+  int gcp_observations = 0;
+  double gcp_rms_px = 0.0;
+  int iterations = 0;
+  std::vector<std::string> warnings;
+};
+
+/// Initial poses from the geotags (position; heading from the tags or, when
+/// they have none, from the pairs' image motion against the GPS baselines;
+/// the ground height from the pairs' image scale), rejection of pairs that
+/// disagree with the geotags by more than their accuracy, tracks, then a
+/// Ceres bundle adjustment: 6-DOF cameras, ground points on a common ground
+/// plane, per-camera focal length and radial distortion, GPS priors weighted
+/// by their accuracy, GCP residuals, a Huber loss, sparse Schur solver,
+/// and a second pass without the outliers of the first.
+BundleResult AdjustBundle(const PhotoSet& set, const std::vector<PhotoFeatures>& features,
+                          std::vector<PhotoPair> pairs, const MosaicOptions& options);
+
+/// Ground point (on z = ground_z) that pixel (u, v) of camera `c` sees.
+Eigen::Vector2d BackProject(const BundleResult& b, int camera, double u, double v);
+
+}  // namespace fleetmap::imaging

@@ -1,0 +1,53 @@
+#pragma once
+#include <functional>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "imaging/imaging_options.h"
+#include "imaging/photo_set.h"
+
+namespace fleetmap::imaging {
+
+/// Keypoints of one photo in full-resolution pixel coordinates (from the
+/// image's top-left corner; the first pixel's centre is at 0.5, 0.5).
+struct PhotoFeatures {
+  std::vector<cv::Point2f> points;
+  cv::Mat descriptors;
+  double decode_time_s = 0.0;
+};
+
+/// Two photos that see the same ground: their inlier matches (indices into
+/// each photo's points) and the RANSAC homography from the first to the
+/// second (full-resolution pixels).
+struct PhotoPair {
+  int a = -1, b = -1;
+  std::vector<std::pair<int, int>> matches;
+  cv::Matx33d a_to_b = cv::Matx33d::eye();
+  std::vector<std::pair<int, int>> candidates;  ///< after the ratio test, before RANSAC
+};
+
+/// Detects features in every photo (decoded at a reduced size for speed:
+/// the JPEG decoder's 1/2, 1/4 or 1/8 scaling, so that the width is at most
+/// `options.feature_width_px`), in parallel.
+std::vector<PhotoFeatures> DetectFeatures(const PhotoSet& set, const MosaicOptions& options);
+
+/// Pairs to match, never all N^2: each photo with its `options.neighbours`
+/// nearest geotags and with the nearest one in each of eight directions
+/// within four times the median photo spacing (so that flight lines are
+/// tied together). Sorted, without duplicates.
+std::vector<std::pair<int, int>> CandidatePairs(const PhotoSet& set, const MosaicOptions& options);
+
+/// Matches the candidate pairs (ratio test, RANSAC homography) in parallel;
+/// pairs with fewer than `options.min_inliers` inliers are dropped.
+std::vector<PhotoPair> MatchPairs(const std::vector<PhotoFeatures>& features,
+                                  const std::vector<std::pair<int, int>>& candidates,
+                                  const MosaicOptions& options);
+
+/// Fits the homography of `pair` again on the candidate matches that
+/// `keep` accepts (a's point, b's point); false when fewer than
+/// `options.min_inliers` survive.
+bool RefitPair(const std::vector<PhotoFeatures>& features, const MosaicOptions& options,
+               const std::function<bool(cv::Point2f, cv::Point2f)>& keep, PhotoPair* pair);
+
+}  // namespace fleetmap::imaging

@@ -1,0 +1,54 @@
+#pragma once
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "imaging/bundle_adjust.h"
+#include "imaging/mosaic_quality.h"
+#include "imaging/ortho.h"
+#include "imaging/photo_set.h"
+
+namespace fleetmap::imaging {
+
+/// Where the photos are and what is known about them.
+struct MosaicInputs {
+  std::filesystem::path images;          ///< folder of geotagged photos
+  std::filesystem::path gcp_file;        ///< OpenDroneMap gcp_list.txt, optional
+  std::filesystem::path markers_file;    ///< markers.csv (synthetic runs), optional
+  std::optional<mission::Camera> camera; ///< intrinsics when EXIF has none
+  std::optional<mission::Box> clip;      ///< bounds of the canvas
+  std::vector<mission::Polygon> area;    ///< coverage is measured over it
+};
+
+/// Wall time of each step, seconds.
+struct MosaicTiming {
+  double load_s = 0, features_s = 0, matching_s = 0, bundle_s = 0, compose_s = 0, cog_s = 0,
+         quality_s = 0, total_s = 0;
+  double feature_decode_s = 0;  ///< decoding the reduced photos, summed over threads
+  double photo_decode_s = 0;    ///< decoding the full photos for the map
+  int photo_decodes = 0;
+  long long peak_cache_bytes = 0;
+};
+
+/// Everything a mosaic run found out.
+struct MosaicReport {
+  int photos_input = 0;
+  int pairs_candidate = 0;
+  std::string features;
+  PhotoSet photos;
+  BundleResult bundle;
+  OrthoResult ortho;
+  MosaicQuality quality;
+  bool has_markers = false;
+  double expected_gps_only_m = 0.0;  ///< sigma / sqrt(photos): white-noise bound
+  MosaicTiming timing;
+  std::vector<std::string> warnings;
+};
+
+/// Stitches the photos into `map_path` (a Cloud Optimized GeoTIFF) and
+/// measures its quality.
+MosaicReport BuildMosaic(const MosaicInputs& inputs, const MosaicOptions& options,
+                         const std::filesystem::path& map_path);
+
+}  // namespace fleetmap::imaging

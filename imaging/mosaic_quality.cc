@@ -1,0 +1,165 @@
+#include "imaging/mosaic_quality.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <gdal_priv.h>
+#include <map>
+#include <memory>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+
+namespace fleetmap::imaging {
+namespace {
+
+constexpr int kSeamPatch = 48;
+constexpr size_t kMaxSeamSamples = 400;
+
+}  // namespace
+
+ErrorStats Stats(std::vector<double> v) {
+  ErrorStats s;
+  s.count = static_cast<int>(v.size());
+  if (v.empty()) return s;
+  std::sort(v.begin(), v.end());
+  double sum = 0, sq = 0;
+  for (double x : v) {
+    sum += x;
+    sq += x * x;
+  }
+  s.mean = sum / v.size();
+  s.rms = std::sqrt(sq / v.size());
+  s.p95 = v[std::min(v.size() - 1, static_cast<size_t>(0.95 * v.size()))];
+  s.max = v.back();
+  return s;
+}
+
+std::vector<KnownMarker> ReadMarkers(const std::filesystem::path& path) {
+  std::vector<KnownMarker> out;
+  std::ifstream in(path);
+  std::string line;
+  if (!in || !std::getline(in, line)) return out;
+  while (std::getline(in, line)) {
+    std::stringstream s(line);
+    std::vector<std::string> f;
+    for (std::string c; std::getline(s, c, ',');) f.push_back(c);
+    if (f.size() < 8) continue;
+    KnownMarker m;
+    m.name = f[0];
+    m.control = f[1] == "control";
+    try {
+      m.utm = Eigen::Vector2d(std::stod(f[2]), std::stod(f[3]));
+      m.size_m = std::stod(f[7]);
+    } catch (const std::exception&) {
+      continue;
+    }
+    out.push_back(m);
+  }
+  return out;
+}
+
+MosaicQuality MeasureQuality(const std::filesystem::path& mosaic, const OrthoResult& ortho,
+                             const BundleResult& b, PhotoCache& cache,
+                             const std::vector<KnownMarker>& markers, double search_m) {
+  MosaicQuality q;
+  const double gsd = ortho.gsd_m;
+  std::unique_ptr<GDALDataset> ds(
+      GDALDataset::Open(mosaic.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY));
+  std::vector<double> chk, ctl;
+  for (const KnownMarker& m : markers) {
+    MarkerCheck mc;
+    mc.marker = m;
+    const int t = std::max(8, static_cast<int>(std::lround(m.size_m / gsd)));
+    const int r = static_cast<int>(std::ceil(search_m / gsd)) + t;
+    const int cx = static_cast<int>((m.utm.x() - ortho.origin_x) / gsd);
+    const int cy = static_cast<int>((ortho.origin_y - m.utm.y()) / gsd);
+    const int x0 = cx - r, y0 = cy - r, w = 2 * r + 1;
+    if (!ds || x0 < 0 || y0 < 0 || x0 + w > ortho.width_px || y0 + w > ortho.height_px) {
+      q.markers.push_back(mc);
+      continue;
+    }
+    cv::Mat rgba(w, w, CV_8UC4);
+    if (ds->RasterIO(GF_Read, x0, y0, w, w, rgba.data, w, w, GDT_Byte, 4, nullptr, 4,
+                     static_cast<GSpacing>(rgba.step[0]), 1, nullptr) != CE_None) {
+      q.markers.push_back(mc);
+      continue;
+    }
+    cv::Mat gray;
+    cv::cvtColor(rgba, gray, cv::COLOR_RGBA2GRAY);
+    // The marker: white where east and north offsets share a sign.
+    cv::Mat tmpl(t, t, CV_8U);
+    for (int j = 0; j < t; ++j) {
+      for (int i = 0; i < t; ++i) {
+        const double dx = i + 0.5 - t / 2.0, dn = t / 2.0 - (j + 0.5);
+        tmpl.at<uchar>(j, i) = dx * dn > 0 ? 240 : 15;
+      }
+    }
+    cv::Mat score;
+    cv::matchTemplate(gray, tmpl, score, cv::TM_CCOEFF_NORMED);
+    double best;
+    cv::Point at;
+    cv::minMaxLoc(score, nullptr, &best, nullptr, &at);
+    mc.score = best;
+    if (best < 0.5) {
+      q.markers.push_back(mc);
+      continue;
+    }
+    std::vector<cv::Point2f> corner{cv::Point2f(at.x + t / 2.0f - 0.5f, at.y + t / 2.0f - 0.5f)};
+    cv::cornerSubPix(gray, corner, cv::Size(std::max(2, t / 4), std::max(2, t / 4)),
+                     cv::Size(-1, -1),
+                     cv::TermCriteria(cv::TermCriteria::EPS | cv::TermCriteria::COUNT, 40, 1e-3));
+    const double ex = ortho.origin_x + (x0 + corner[0].x + 0.5) * gsd;
+    const double ny = ortho.origin_y - (y0 + corner[0].y + 0.5) * gsd;
+    mc.found = true;
+    mc.error_m = Eigen::Vector2d(ex, ny) - m.utm;
+    (m.control ? ctl : chk).push_back(mc.error_m.norm());
+    q.markers.push_back(mc);
+  }
+  q.checkpoints_m = Stats(chk);
+  q.control_m = Stats(ctl);
+
+  // Seams: the two photos' views of the same ground, phase-correlated.
+  std::vector<SeamSample> seams = ortho.seams;
+  if (seams.size() > kMaxSeamSamples) {
+    std::vector<SeamSample> keep;
+    const double step = static_cast<double>(seams.size()) / kMaxSeamSamples;
+    for (size_t k = 0; k < kMaxSeamSamples; ++k) keep.push_back(seams[static_cast<size_t>(k * step)]);
+    seams = keep;
+  }
+  std::sort(seams.begin(), seams.end(), [](const SeamSample& a, const SeamSample& c) {
+    return std::tie(a.a, a.b) < std::tie(c.a, c.b);
+  });
+  cv::Mat hann;
+  cv::createHanningWindow(hann, cv::Size(kSeamPatch, kSeamPatch), CV_64F);
+  std::vector<double> shifts;
+  for (const SeamSample& s : seams) {
+    cv::Mat pa(kSeamPatch, kSeamPatch, CV_64F), pb(kSeamPatch, kSeamPatch, CV_64F);
+    bool ok = true;
+    for (int pass = 0; pass < 2 && ok; ++pass) {
+      const int c = pass == 0 ? s.a : s.b;
+      const cv::Mat& img = cache.Get(c);
+      cv::Mat& patch = pass == 0 ? pa : pb;
+      for (int j = 0; j < kSeamPatch && ok; ++j) {
+        for (int i = 0; i < kSeamPatch; ++i) {
+          const Eigen::Vector2d g(s.ground.x() + (i - kSeamPatch / 2 + 0.5) * gsd,
+                                  s.ground.y() - (j - kSeamPatch / 2 + 0.5) * gsd);
+          cv::Vec3f col;
+          if (!SampleGround(b, img, c, g, &col)) {
+            ok = false;
+            break;
+          }
+          patch.at<double>(j, i) = 0.114 * col[0] + 0.587 * col[1] + 0.299 * col[2];
+        }
+      }
+    }
+    if (!ok) continue;
+    double response = 0;
+    const cv::Point2d shift = cv::phaseCorrelate(pa, pb, hann, &response);
+    if (response < 0.1) continue;
+    shifts.push_back(std::hypot(shift.x, shift.y));
+  }
+  q.seams_px = Stats(shifts);
+  return q;
+}
+
+}  // namespace fleetmap::imaging

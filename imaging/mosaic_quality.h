@@ -1,0 +1,52 @@
+#pragma once
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "imaging/ortho.h"
+
+namespace fleetmap::imaging {
+
+/// A surveyed ground marker (markers.csv).
+struct KnownMarker {
+  std::string name;
+  bool control = false;
+  Eigen::Vector2d utm = Eigen::Vector2d::Zero();
+  double size_m = 1.0;
+};
+
+/// markers.csv as fleetmap capture writes it; empty when there is none.
+std::vector<KnownMarker> ReadMarkers(const std::filesystem::path& path);
+
+/// Where a marker was found in the mosaic.
+struct MarkerCheck {
+  KnownMarker marker;
+  bool found = false;
+  Eigen::Vector2d error_m = Eigen::Vector2d::Zero();  ///< found - surveyed (east, north)
+  double score = 0.0;  ///< normalised cross-correlation of the template
+};
+
+struct ErrorStats {
+  int count = 0;
+  double mean = 0, rms = 0, p95 = 0, max = 0;
+};
+
+/// How good the map is.
+struct MosaicQuality {
+  std::vector<MarkerCheck> markers;
+  ErrorStats checkpoints_m;   ///< absolute: checkpoint markers, metres
+  ErrorStats control_m;       ///< the control markers, metres
+  ErrorStats seams_px;        ///< relative: misalignment across seams, output pixels
+};
+
+/// Finds each marker in the mosaic (template matching within `search_m`
+/// of its surveyed position, then a sub-pixel saddle point) and measures
+/// the misalignment across the seams (phase correlation of the two photos'
+/// orthorectified patches at each seam sample).
+MosaicQuality MeasureQuality(const std::filesystem::path& mosaic, const OrthoResult& ortho,
+                             const BundleResult& b, PhotoCache& cache,
+                             const std::vector<KnownMarker>& markers, double search_m);
+
+ErrorStats Stats(std::vector<double> values);
+
+}  // namespace fleetmap::imaging

@@ -1,0 +1,80 @@
+#pragma once
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "imaging/bundle_adjust.h"
+#include "imaging/imaging_options.h"
+#include "imaging/photo_set.h"
+#include "mission/polygon.h"
+
+namespace fleetmap::imaging {
+
+/// A ground point on a seam and the two photos that meet there.
+struct SeamSample {
+  Eigen::Vector2d ground = Eigen::Vector2d::Zero();
+  int a = -1, b = -1;
+};
+
+/// What the orthorectification produced.
+struct OrthoResult {
+  int width_px = 0, height_px = 0;
+  double gsd_m = 0.0;
+  double origin_x = 0.0, origin_y = 0.0;  ///< top-left corner, UTM
+  int photos_used = 0;
+  double coverage_pct = 0.0;       ///< of `area` (or of the canvas) that has data
+  std::vector<SeamSample> seams;
+  std::vector<cv::Vec3d> gains;    ///< exposure compensation per photo (B, G, R)
+  double compose_time_s = 0.0;
+  double cog_time_s = 0.0;
+};
+
+/// Decoded full-size photos, kept up to a memory budget (least recently
+/// used first out).
+class PhotoCache {
+ public:
+  PhotoCache(const PhotoSet& set, double budget_mb);
+  /// The photo, decoded on first use; empty when it cannot be decoded.
+  const cv::Mat& Get(int photo);
+  double decode_time_s() const { return decode_time_s_; }
+  int decodes() const { return decodes_; }
+  long long peak_bytes() const { return peak_bytes_; }
+
+ private:
+  const PhotoSet& set_;
+  long long budget_, bytes_ = 0, peak_bytes_ = 0;
+  std::vector<cv::Mat> images_;
+  std::vector<long long> last_use_;
+  long long clock_ = 0;
+  double decode_time_s_ = 0.0;
+  int decodes_ = 0;
+};
+
+/// Per-photo gains that make overlapping photos agree in brightness and
+/// colour (least squares over the pairs' overlaps, pulled towards 1).
+std::vector<cv::Vec3d> ExposureGains(const PhotoSet& set, const BundleResult& b,
+                                     const std::vector<PhotoPair>& pairs);
+
+/// Projects every registered photo onto the ground plane at the output GSD
+/// (`options.gsd_m`, or the photos' median GSD), choosing for each ground
+/// pixel the photo whose nadir is nearest (a Voronoi seam) and feathering
+/// across seams over `options.feather_m`, with exposure compensation;
+/// composes block by block into a temporary tiled GeoTIFF and converts it
+/// to a Cloud Optimized GeoTIFF (RGBA, alpha = data, EPSG of `epsg`,
+/// overviews, `options.compress`). `clip` bounds the canvas; coverage is
+/// measured over `area` when given. Throws fleetmap::Error (exit 3) naming
+/// the file when GDAL cannot write it.
+OrthoResult WriteOrthomosaic(const PhotoSet& set, const BundleResult& b,
+                             const std::vector<PhotoPair>& pairs, const MosaicOptions& options,
+                             PhotoCache& cache,
+                             const std::optional<mission::Box>& clip,
+                             const std::vector<mission::Polygon>& area, int epsg,
+                             const std::filesystem::path& path);
+
+/// Colour of ground point `g` in photo `c` as the mosaic samples it
+/// (bilinear, with its gain); false when the photo does not see it.
+bool SampleGround(const BundleResult& b, const cv::Mat& image, int c, const Eigen::Vector2d& g,
+                  cv::Vec3f* bgr);
+
+}  // namespace fleetmap::imaging

@@ -1,0 +1,56 @@
+#pragma once
+#include <Eigen/Core>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mission/camera.h"
+#include "mission/geo_frame.h"
+
+namespace fleetmap::imaging {
+
+/// One usable input photo: where the geotag says it was taken (in the
+/// photo set's UTM frame) and the camera's intrinsics.
+struct Photo {
+  std::filesystem::path path;
+  std::string name;            ///< file name
+  int width_px = 0;
+  int height_px = 0;
+  double focal_px = 0.0;       ///< initial focal length (x), pixels
+  double aspect = 1.0;         ///< fy / fx (1 for square pixels)
+  std::string camera_key;      ///< photos with the same key share intrinsics
+  Eigen::Vector3d gps = Eigen::Vector3d::Zero();  ///< easting, northing, altitude (m)
+  bool has_heading = false;
+  double heading_deg = 0.0;    ///< geotag heading, clockwise from north
+};
+
+/// A ground control point seen in a photo (OpenDroneMap gcp_list.txt).
+struct GcpObservation {
+  std::string name;
+  Eigen::Vector3d world = Eigen::Vector3d::Zero();  ///< in the photo set's UTM frame
+  int photo = -1;              ///< index into PhotoSet::photos
+  double u_px = 0.0, v_px = 0.0;
+};
+
+/// The photos a mosaic is made from.
+struct PhotoSet {
+  mission::GeoFrame frame = mission::GeoFrame::ForZone(30, true);
+  std::vector<Photo> photos;
+  std::vector<GcpObservation> gcps;
+  std::vector<std::string> warnings;  ///< skipped files, with the reason
+};
+
+/// Reads every JPEG/TIFF/PNG in `dir`: the geotag from EXIF GPS, or from
+/// `dir`/cameras.csv when it lists the image (measured columns); the
+/// intrinsics from EXIF (focal length with the focal-plane resolution or
+/// the 35 mm equivalent), else from `fallback_camera`. A file that cannot be
+/// decoded, has no geotag or no usable focal length is skipped with a
+/// warning naming it. `gcp_file` (OpenDroneMap format), when it exists, adds
+/// ground control. Throws fleetmap::Error (exit 2) naming `dir` when fewer
+/// than two photos are usable.
+PhotoSet LoadPhotoSet(const std::filesystem::path& dir,
+                      const std::optional<mission::Camera>& fallback_camera,
+                      const std::filesystem::path& gcp_file);
+
+}  // namespace fleetmap::imaging

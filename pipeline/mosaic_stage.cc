@@ -1,0 +1,65 @@
+#include "pipeline/mosaic_stage.h"
+
+#include <iomanip>
+#include <sstream>
+
+#include "mission/output_files.h"
+#include "reports/mosaic_summary.h"
+
+namespace fleetmap::pipeline {
+namespace {
+
+std::string Fixed(double v, int digits) {
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(digits) << v;
+  return s.str();
+}
+
+}  // namespace
+
+imaging::MosaicInputs MissionMosaicInputs(const Config& config, const std::filesystem::path& out) {
+  imaging::MosaicInputs in;
+  in.images = out / "images";
+  in.gcp_file = in.images / "gcp_list.txt";
+  in.markers_file = in.images / "markers.csv";
+  if (!config.mission.fleet.empty()) in.camera = config.mission.fleet.front().camera;
+  mission::Box clip = config.mission.field.Bounds();
+  clip.min -= mission::Utm(10, 10);
+  clip.max += mission::Utm(10, 10);
+  in.clip = clip;
+  in.area = config.mission.field.Flyable();
+  return in;
+}
+
+nlohmann::json RunMosaicStage(const imaging::MosaicInputs& inputs,
+                              const imaging::MosaicOptions& options,
+                              const std::filesystem::path& out, std::ostream& log) {
+  StagedDir map(out, "map");
+  const imaging::MosaicReport r = imaging::BuildMosaic(inputs, options, map.path() / "mosaic.tif");
+  for (const std::string& w : r.warnings) log << "warning: " << w << "\n";
+  const nlohmann::json summary = reports::MosaicSummary(r);
+  WriteFileAtomic(map.path() / "quality.json", summary.dump(2) + "\n");
+  map.Commit();
+  const imaging::BundleResult& b = r.bundle;
+  log << "mosaic: " << b.registered << " of " << r.photos.photos.size() << " photos registered, "
+      << b.components << " component(s), " << b.pairs_matched << " pairs ("
+      << b.pairs_rejected_geotag << " rejected by the geotags), " << b.observations
+      << " observations; reprojection " << Fixed(b.reprojection_rms_px, 2) << " px RMS, GPS residual "
+      << Fixed(b.gps_residual_rms_m, 2) << " m\n";
+  log << "  map " << r.ortho.width_px << " x " << r.ortho.height_px << " px at "
+      << Fixed(r.ortho.gsd_m * 100, 2) << " cm, coverage " << Fixed(r.ortho.coverage_pct, 1)
+      << " %, seams " << Fixed(r.quality.seams_px.rms, 2) << " px RMS ("
+      << r.quality.seams_px.count << " samples)";
+  if (r.has_markers) {
+    log << ", checkpoints " << Fixed(r.quality.checkpoints_m.rms, 3) << " m RMS ("
+        << Fixed(r.quality.checkpoints_m.rms / r.ortho.gsd_m, 1) << " GSD, "
+        << r.quality.checkpoints_m.count << " found)";
+  }
+  log << "\n  " << Fixed(r.timing.total_s, 2) << " s: features " << Fixed(r.timing.features_s, 2)
+      << ", matching " << Fixed(r.timing.matching_s, 2) << ", bundle "
+      << Fixed(r.timing.bundle_s, 2) << ", map " << Fixed(r.timing.compose_s, 2) << ", COG "
+      << Fixed(r.timing.cog_s, 2) << ", quality " << Fixed(r.timing.quality_s, 2) << "\n";
+  return summary;
+}
+
+}  // namespace fleetmap::pipeline

@@ -1,0 +1,25 @@
+#pragma once
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <ostream>
+
+#include "imaging/mosaic.h"
+#include "pipeline/config.h"
+
+namespace fleetmap::pipeline {
+
+/// Stitches the photos of `inputs` into OUT/map/mosaic.tif and writes
+/// OUT/map/quality.json; returns summary.json `mosaic`. Photos that cannot
+/// be used are skipped with a warning; fewer than two usable photos, or a
+/// map that cannot be written, is an Error and OUT/map is left as it was.
+nlohmann::json RunMosaicStage(const imaging::MosaicInputs& inputs,
+                              const imaging::MosaicOptions& options,
+                              const std::filesystem::path& out, std::ostream& log);
+
+/// The inputs of a mission's own photos (OUT/images from `fleetmap
+/// capture`): its GCPs and markers, its camera, the field as clip and
+/// coverage area.
+imaging::MosaicInputs MissionMosaicInputs(const Config& config, const std::filesystem::path& out);
+
+}  // namespace fleetmap::pipeline

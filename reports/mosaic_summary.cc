@@ -1,0 +1,92 @@
+#include "reports/mosaic_summary.h"
+
+#include "reports/rounding.h"
+
+namespace fleetmap::reports {
+namespace {
+
+using nlohmann::json;
+
+json StatsJson(const imaging::ErrorStats& s, int decimals) {
+  return {{"count", s.count},
+          {"mean", Round(s.mean, decimals)},
+          {"rms", Round(s.rms, decimals)},
+          {"p95", Round(s.p95, decimals)},
+          {"max", Round(s.max, decimals)}};
+}
+
+}  // namespace
+
+json MosaicSummary(const imaging::MosaicReport& r) {
+  const imaging::BundleResult& b = r.bundle;
+  const imaging::OrthoResult& o = r.ortho;
+  const imaging::MosaicQuality& q = r.quality;
+  const double gsd = o.gsd_m > 0 ? o.gsd_m : 1.0;
+  json markers = json::array();
+  for (const imaging::MarkerCheck& m : q.markers) {
+    json j = {{"name", m.marker.name},
+              {"kind", m.marker.control ? "control" : "check"},
+              {"found", m.found},
+              {"score", Round(m.score, 3)}};
+    if (m.found) {
+      j["error_east_m"] = Round(m.error_m.x(), 4);
+      j["error_north_m"] = Round(m.error_m.y(), 4);
+      j["error_m"] = Round(m.error_m.norm(), 4);
+    }
+    markers.push_back(j);
+  }
+  json j = {
+      {"photos_input", r.photos_input},
+      {"photos_usable", static_cast<int>(r.photos.photos.size())},
+      {"photos_registered", b.registered},
+      {"photos_in_map", o.photos_used},
+      {"components", b.components},
+      {"largest_component", b.largest_component},
+      {"features", r.features},
+      {"pairs_candidate", r.pairs_candidate},
+      {"pairs_matched", b.pairs_matched},
+      {"pairs_refitted_geotag", b.pairs_refitted},
+      {"pairs_rejected_geotag", b.pairs_rejected_geotag},
+      {"pairs_rejected_loops", b.pairs_rejected_loops},
+      {"pairs_rejected_bundle", b.pairs_rejected_bundle},
+      {"pairs_used", b.pairs_used},
+      {"tracks", b.tracks},
+      {"observations", b.observations},
+      {"reprojection_rms_px", Round(b.reprojection_rms_px, 3)},
+      {"gps_residual_rms_m", Round(b.gps_residual_rms_m, 3)},
+      {"gps_vertical_rms_m", Round(b.gps_vertical_rms_m, 3)},
+      {"gcp_observations", b.gcp_observations},
+      {"gcp_rms_px", Round(b.gcp_rms_px, 3)},
+      {"ground_altitude_m", Round(b.ground_z_m, 3)},
+      {"bundle_iterations", b.iterations},
+      {"gsd_m", Round(o.gsd_m, 5)},
+      {"width_px", o.width_px},
+      {"height_px", o.height_px},
+      {"epsg", r.photos.frame.epsg()},
+      {"coverage_pct", Round(o.coverage_pct, 2)},
+      {"seam_misalignment_px", StatsJson(q.seams_px, 3)},
+      {"warnings", r.warnings}};
+  if (r.has_markers) {
+    j["checkpoints"] = StatsJson(q.checkpoints_m, 4);
+    j["checkpoints"]["rms_gsd"] = Round(q.checkpoints_m.rms / gsd, 2);
+    j["control"] = StatsJson(q.control_m, 4);
+    j["control"]["rms_gsd"] = Round(q.control_m.rms / gsd, 2);
+    j["expected_gps_only_rms_m"] = Round(r.expected_gps_only_m, 3);
+    j["markers"] = markers;
+  }
+  const imaging::MosaicTiming& t = r.timing;
+  j["timing"] = {{"load_s", Round(t.load_s, 3)},
+                 {"features_s", Round(t.features_s, 3)},
+                 {"matching_s", Round(t.matching_s, 3)},
+                 {"bundle_s", Round(t.bundle_s, 3)},
+                 {"compose_s", Round(t.compose_s, 3)},
+                 {"cog_s", Round(t.cog_s, 3)},
+                 {"quality_s", Round(t.quality_s, 3)},
+                 {"total_s", Round(t.total_s, 3)},
+                 {"photo_decode_s", Round(t.photo_decode_s, 3)},
+                 {"photo_decodes", t.photo_decodes},
+                 {"peak_cache_mb", Round(t.peak_cache_bytes / 1048576.0, 1)}};
+  return j;
+}
+
+}  // namespace fleetmap::reports
