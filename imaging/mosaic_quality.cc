@@ -137,7 +137,8 @@ MosaicQuality MeasureQuality(const std::filesystem::path& mosaic, const OrthoRes
     bool ok = true;
     for (int pass = 0; pass < 2 && ok; ++pass) {
       const int c = pass == 0 ? s.a : s.b;
-      const cv::Mat& img = cache.Get(c);
+      const std::shared_ptr<const cv::Mat> image = cache.Get(c);
+      const cv::Mat& img = *image;
       cv::Mat& patch = pass == 0 ? pa : pb;
       for (int j = 0; j < kSeamPatch && ok; ++j) {
         for (int i = 0; i < kSeamPatch; ++i) {

@@ -98,6 +98,139 @@ inline bool Bilinear(const cv::Mat& img, double u, double v, cv::Vec3f* out) {
   return true;
 }
 
+struct BlockContext {
+  const BundleResult& b;
+  const OrthoResult& ortho;
+  const std::vector<int>& used;
+  const std::vector<Footprint>& foot;
+  const std::vector<mission::Polygon>& area;
+  double feather_m;
+};
+
+// One output block: the photos that see it, nearest nadir wins, feathered
+// across seams, exposure-compensated; coverage counts and seam samples.
+void ComposeBlock(const BlockContext& ctx, PhotoCache& cache, int bx, int by, int bw, int bh,
+                  cv::Mat* pixels, long long* inside, long long* covered,
+                  std::vector<SeamSample>* seams) {
+  const BundleResult& b = ctx.b;
+  const double gsd = ctx.ortho.gsd_m;
+  const double feather = std::max(ctx.feather_m, 1e-6);
+  const double x0 = ctx.ortho.origin_x + bx * gsd, y0 = ctx.ortho.origin_y - by * gsd;
+  const double x1 = x0 + bw * gsd, y1 = y0 - bh * gsd;
+  // Photos that can see this block, with their maps.
+  struct Cand {
+    int c;
+    cv::Mat u, v, score;
+  };
+  std::vector<Cand> cands;
+  const int gw = bw / kGridStep + 2, gh = bh / kGridStep + 2;
+  for (int c : ctx.used) {
+    const Footprint& f = ctx.foot[c];
+    if (f.maxx < x0 || f.minx > x1 || f.maxy < y1 || f.miny > y0) continue;
+    Cand cd;
+    cd.c = c;
+    cv::Mat gu(gh, gw, CV_32F), gv(gh, gw, CV_32F), gs(gh, gw, CV_32F);
+    for (int j = 0; j < gh; ++j) {
+      for (int i = 0; i < gw; ++i) {
+        const double x = x0 + (i * kGridStep + 0.5) * gsd, y = y0 - (j * kGridStep + 0.5) * gsd;
+        double u = -1e6, v = -1e6;
+        ProjectGround(b, c, x, y, &u, &v);
+        gu.at<float>(j, i) = static_cast<float>(u);
+        gv.at<float>(j, i) = static_cast<float>(v);
+        gs.at<float>(j, i) = static_cast<float>(
+            std::hypot(x - b.cameras[c].center.x(), y - b.cameras[c].center.y()));
+      }
+    }
+    // Exact at the grid nodes, bilinear between (the maps are smooth).
+    UpsampleNodes(gu, bw, bh, &cd.u);
+    UpsampleNodes(gv, bw, bh, &cd.v);
+    UpsampleNodes(gs, bw, bh, &cd.score);
+    cands.push_back(std::move(cd));
+  }
+  cv::Mat& block = *pixels;
+  block.create(bh, bw, CV_8UC4);
+  block.setTo(cv::Scalar(0, 0, 0, 0));
+  cv::Mat mask;
+  if (!ctx.area.empty()) {
+    mask = cv::Mat::zeros(bh, bw, CV_8U);
+    for (const mission::Polygon& p : ctx.area) {
+      std::vector<std::vector<cv::Point>> rings;
+      auto add = [&](const mission::Ring& ring) {
+        std::vector<cv::Point> pts;
+        for (const mission::Utm& q : ring) {
+          pts.emplace_back(static_cast<int>(std::lround((q.x() - x0) / gsd * 16)),
+                           static_cast<int>(std::lround((y0 - q.y()) / gsd * 16)));
+        }
+        rings.push_back(pts);
+      };
+      add(p.outer);
+      for (const mission::Ring& h : p.holes) add(h);
+      cv::fillPoly(mask, rings, cv::Scalar(255), cv::LINE_8, 4);
+    }
+  }
+  std::vector<std::shared_ptr<const cv::Mat>> images(cands.size());
+  for (size_t k = 0; k < cands.size(); ++k) images[k] = cache.Get(cands[k].c);
+  long long seam_hits = 0;
+  for (int y = 0; y < bh; ++y) {
+    cv::Vec4b* out = block.ptr<cv::Vec4b>(y);
+    for (int x = 0; x < bw; ++x) {
+      int best = -1, second = -1;
+      float s1 = 1e30f, s2 = 1e30f;
+      for (size_t k = 0; k < cands.size(); ++k) {
+        const float u = cands[k].u.at<float>(y, x), v = cands[k].v.at<float>(y, x);
+        if (u < 1.0f || v < 1.0f || u > images[k]->cols - 1.0f || v > images[k]->rows - 1.0f) {
+          continue;
+        }
+        const float s = cands[k].score.at<float>(y, x);
+        if (s < s1) {
+          s2 = s1;
+          second = best;
+          s1 = s;
+          best = static_cast<int>(k);
+        } else if (s < s2) {
+          s2 = s;
+          second = static_cast<int>(k);
+        }
+      }
+      if (best < 0) continue;
+      cv::Vec3f c1;
+      Bilinear(*images[best], cands[best].u.at<float>(y, x), cands[best].v.at<float>(y, x), &c1);
+      const cv::Vec3d& g1 = ctx.ortho.gains[cands[best].c];
+      cv::Vec3f col(static_cast<float>(c1[0] * g1[0]), static_cast<float>(c1[1] * g1[1]),
+                    static_cast<float>(c1[2] * g1[2]));
+      if (second >= 0 && s2 - s1 < feather) {
+        const float w1 = static_cast<float>(0.5 + 0.5 * (s2 - s1) / feather);
+        cv::Vec3f c2;
+        Bilinear(*images[second], cands[second].u.at<float>(y, x),
+                 cands[second].v.at<float>(y, x), &c2);
+        const cv::Vec3d& g2 = ctx.ortho.gains[cands[second].c];
+        for (int ch = 0; ch < 3; ++ch) {
+          col[ch] = w1 * col[ch] + (1 - w1) * static_cast<float>(c2[ch] * g2[ch]);
+        }
+        if (s2 - s1 < 2 * gsd && (++seam_hits % 97) == 0) {
+          seams->push_back({Eigen::Vector2d(x0 + (x + 0.5) * gsd, y0 - (y + 0.5) * gsd),
+                             cands[best].c, cands[second].c});
+        }
+      }
+      out[x] = cv::Vec4b(cv::saturate_cast<uchar>(col[0]), cv::saturate_cast<uchar>(col[1]),
+                         cv::saturate_cast<uchar>(col[2]), 255);
+    }
+  }
+  if (!ctx.area.empty()) {
+    *inside += cv::countNonZero(mask);
+    cv::Mat alpha;
+    cv::extractChannel(block, alpha, 3);
+    cv::Mat both;
+    cv::bitwise_and(alpha, mask, both);
+    *covered += cv::countNonZero(both);
+  } else {
+    *inside += static_cast<long long>(bw) * bh;
+    cv::Mat alpha;
+    cv::extractChannel(block, alpha, 3);
+    *covered += cv::countNonZero(alpha);
+  }
+}
+
 }  // namespace
 
 PhotoCache::PhotoCache(const PhotoSet& set, double budget_mb)
@@ -106,26 +239,35 @@ PhotoCache::PhotoCache(const PhotoSet& set, double budget_mb)
       images_(set.photos.size()),
       last_use_(set.photos.size(), 0) {}
 
-const cv::Mat& PhotoCache::Get(int photo) {
-  last_use_[photo] = ++clock_;
-  if (!images_[photo].empty()) return images_[photo];
+std::shared_ptr<const cv::Mat> PhotoCache::Get(int photo) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    last_use_[photo] = ++clock_;
+    if (images_[photo]) return images_[photo];
+  }
+  // Decode outside the lock so that two threads decode two photos at once.
   const auto t0 = std::chrono::steady_clock::now();
-  images_[photo] = cv::imread(set_.photos[photo].path.string(), cv::IMREAD_COLOR);
-  decode_time_s_ += Seconds(t0);
+  auto image = std::make_shared<const cv::Mat>(
+      cv::imread(set_.photos[photo].path.string(), cv::IMREAD_COLOR));
+  const double took = Seconds(t0);
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (images_[photo]) return images_[photo];  // another thread was faster
+  decode_time_s_ += took;
   ++decodes_;
-  bytes_ += static_cast<long long>(images_[photo].total() * images_[photo].elemSize());
+  images_[photo] = image;
+  bytes_ += static_cast<long long>(image->total() * image->elemSize());
   while (bytes_ > budget_) {
     int oldest = -1;
     for (size_t i = 0; i < images_.size(); ++i) {
-      if (static_cast<int>(i) == photo || images_[i].empty()) continue;
+      if (static_cast<int>(i) == photo || !images_[i]) continue;
       if (oldest < 0 || last_use_[i] < last_use_[oldest]) oldest = static_cast<int>(i);
     }
     if (oldest < 0) break;
-    bytes_ -= static_cast<long long>(images_[oldest].total() * images_[oldest].elemSize());
-    images_[oldest].release();
+    bytes_ -= static_cast<long long>(images_[oldest]->total() * images_[oldest]->elemSize());
+    images_[oldest].reset();
   }
   peak_bytes_ = std::max(peak_bytes_, bytes_);
-  return images_[photo];
+  return image;
 }
 
 bool SampleGround(const BundleResult& b, const cv::Mat& image, int c, const Eigen::Vector2d& g,
@@ -265,128 +407,35 @@ OrthoResult WriteOrthomosaic(const PhotoSet& set, const BundleResult& b,
   srs.importFromEPSG(epsg);
   ds->SetSpatialRef(&srs);
 
-  long long inside = 0, covered = 0;
   const int bs = o.block_px;
-  const double feather = std::max(o.feather_m, 1e-6);
-  std::vector<cv::Point> poly;
+  struct Block {
+    int x = 0, y = 0;
+    cv::Mat pixels;  // BGRA
+    long long inside = 0, covered = 0;
+    std::vector<SeamSample> seams;
+  };
+  const BlockContext ctx{b, r, used, foot, area, o.feather_m};
+  long long inside = 0, covered = 0;
   for (int by = 0; by < r.height_px; by += bs) {
-    for (int bx = 0; bx < r.width_px; bx += bs) {
-      const int bw = std::min(bs, r.width_px - bx), bh = std::min(bs, r.height_px - by);
-      const double x0 = r.origin_x + bx * gsd, y0 = r.origin_y - by * gsd;
-      const double x1 = x0 + bw * gsd, y1 = y0 - bh * gsd;
-      // Photos that can see this block, with their maps.
-      struct Cand {
-        int c;
-        cv::Mat u, v, score;
-      };
-      std::vector<Cand> cands;
-      const int gw = bw / kGridStep + 2, gh = bh / kGridStep + 2;
-      for (int c : used) {
-        const Footprint& f = foot[c];
-        if (f.maxx < x0 || f.minx > x1 || f.maxy < y1 || f.miny > y0) continue;
-        Cand cd;
-        cd.c = c;
-        cv::Mat gu(gh, gw, CV_32F), gv(gh, gw, CV_32F), gs(gh, gw, CV_32F);
-        for (int j = 0; j < gh; ++j) {
-          for (int i = 0; i < gw; ++i) {
-            const double x = x0 + (i * kGridStep + 0.5) * gsd, y = y0 - (j * kGridStep + 0.5) * gsd;
-            double u = -1e6, v = -1e6;
-            ProjectGround(b, c, x, y, &u, &v);
-            gu.at<float>(j, i) = static_cast<float>(u);
-            gv.at<float>(j, i) = static_cast<float>(v);
-            gs.at<float>(j, i) = static_cast<float>(
-                std::hypot(x - b.cameras[c].center.x(), y - b.cameras[c].center.y()));
-          }
-        }
-        // Exact at the grid nodes, bilinear between (the maps are smooth).
-        UpsampleNodes(gu, bw, bh, &cd.u);
-        UpsampleNodes(gv, bw, bh, &cd.v);
-        UpsampleNodes(gs, bw, bh, &cd.score);
-        cands.push_back(std::move(cd));
+    // A row of blocks in parallel, written in order: deterministic.
+    std::vector<Block> row;
+    for (int bx = 0; bx < r.width_px; bx += bs) row.push_back({bx, by, {}, 0, 0, {}});
+    cv::parallel_for_(cv::Range(0, static_cast<int>(row.size())), [&](const cv::Range& range) {
+      for (int k = range.start; k < range.end; ++k) {
+        Block& blk = row[k];
+        ComposeBlock(ctx, cache, blk.x, blk.y, std::min(bs, r.width_px - blk.x),
+                     std::min(bs, r.height_px - blk.y), &blk.pixels, &blk.inside, &blk.covered,
+                     &blk.seams);
       }
-      cv::Mat block(bh, bw, CV_8UC4, cv::Scalar(0, 0, 0, 0));
-      cv::Mat mask;
-      if (!area.empty()) {
-        mask = cv::Mat::zeros(bh, bw, CV_8U);
-        for (const mission::Polygon& p : area) {
-          std::vector<std::vector<cv::Point>> rings;
-          auto add = [&](const mission::Ring& ring) {
-            std::vector<cv::Point> pts;
-            for (const mission::Utm& q : ring) {
-              pts.emplace_back(static_cast<int>(std::lround((q.x() - x0) / gsd * 16)),
-                               static_cast<int>(std::lround((y0 - q.y()) / gsd * 16)));
-            }
-            rings.push_back(pts);
-          };
-          add(p.outer);
-          for (const mission::Ring& h : p.holes) add(h);
-          cv::fillPoly(mask, rings, cv::Scalar(255), cv::LINE_8, 4);
-        }
-      }
-      std::vector<const cv::Mat*> images(cands.size());
-      for (size_t k = 0; k < cands.size(); ++k) images[k] = &cache.Get(cands[k].c);
-      long long seam_hits = 0;
-      for (int y = 0; y < bh; ++y) {
-        cv::Vec4b* out = block.ptr<cv::Vec4b>(y);
-        for (int x = 0; x < bw; ++x) {
-          int best = -1, second = -1;
-          float s1 = 1e30f, s2 = 1e30f;
-          for (size_t k = 0; k < cands.size(); ++k) {
-            const float u = cands[k].u.at<float>(y, x), v = cands[k].v.at<float>(y, x);
-            if (u < 1.0f || v < 1.0f || u > images[k]->cols - 1.0f || v > images[k]->rows - 1.0f) {
-              continue;
-            }
-            const float s = cands[k].score.at<float>(y, x);
-            if (s < s1) {
-              s2 = s1;
-              second = best;
-              s1 = s;
-              best = static_cast<int>(k);
-            } else if (s < s2) {
-              s2 = s;
-              second = static_cast<int>(k);
-            }
-          }
-          if (best < 0) continue;
-          cv::Vec3f c1;
-          Bilinear(*images[best], cands[best].u.at<float>(y, x), cands[best].v.at<float>(y, x), &c1);
-          const cv::Vec3d& g1 = r.gains[cands[best].c];
-          cv::Vec3f col(static_cast<float>(c1[0] * g1[0]), static_cast<float>(c1[1] * g1[1]),
-                        static_cast<float>(c1[2] * g1[2]));
-          if (second >= 0 && s2 - s1 < feather) {
-            const float w1 = static_cast<float>(0.5 + 0.5 * (s2 - s1) / feather);
-            cv::Vec3f c2;
-            Bilinear(*images[second], cands[second].u.at<float>(y, x),
-                     cands[second].v.at<float>(y, x), &c2);
-            const cv::Vec3d& g2 = r.gains[cands[second].c];
-            for (int ch = 0; ch < 3; ++ch) {
-              col[ch] = w1 * col[ch] + (1 - w1) * static_cast<float>(c2[ch] * g2[ch]);
-            }
-            if (s2 - s1 < 2 * gsd && (++seam_hits % 97) == 0) {
-              r.seams.push_back({Eigen::Vector2d(x0 + (x + 0.5) * gsd, y0 - (y + 0.5) * gsd),
-                                 cands[best].c, cands[second].c});
-            }
-          }
-          out[x] = cv::Vec4b(cv::saturate_cast<uchar>(col[0]), cv::saturate_cast<uchar>(col[1]),
-                             cv::saturate_cast<uchar>(col[2]), 255);
-        }
-      }
-      if (!area.empty()) {
-        inside += cv::countNonZero(mask);
-        cv::Mat alpha;
-        cv::extractChannel(block, alpha, 3);
-        cv::Mat both;
-        cv::bitwise_and(alpha, mask, both);
-        covered += cv::countNonZero(both);
-      } else {
-        inside += static_cast<long long>(bw) * bh;
-        cv::Mat alpha;
-        cv::extractChannel(block, alpha, 3);
-        covered += cv::countNonZero(alpha);
-      }
+    });
+    for (Block& blk : row) {
+      inside += blk.inside;
+      covered += blk.covered;
+      r.seams.insert(r.seams.end(), blk.seams.begin(), blk.seams.end());
       int bands[4] = {3, 2, 1, 4};  // BGRA -> RGBA
-      if (ds->RasterIO(GF_Write, bx, by, bw, bh, block.data, bw, bh, GDT_Byte, 4, bands, 4,
-                       static_cast<GSpacing>(block.step[0]), 1, nullptr) != CE_None) {
+      if (ds->RasterIO(GF_Write, blk.x, blk.y, blk.pixels.cols, blk.pixels.rows, blk.pixels.data,
+                       blk.pixels.cols, blk.pixels.rows, GDT_Byte, 4, bands, 4,
+                       static_cast<GSpacing>(blk.pixels.step[0]), 1, nullptr) != CE_None) {
         Fail(tmp, "cannot write a block");
       }
     }

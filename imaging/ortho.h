@@ -1,5 +1,7 @@
 #pragma once
 #include <filesystem>
+#include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -31,12 +33,13 @@ struct OrthoResult {
 };
 
 /// Decoded full-size photos, kept up to a memory budget (least recently
-/// used first out).
+/// used first out). Thread-safe; a photo in use stays alive after eviction.
 class PhotoCache {
  public:
   PhotoCache(const PhotoSet& set, double budget_mb);
-  /// The photo, decoded on first use; empty when it cannot be decoded.
-  const cv::Mat& Get(int photo);
+  /// The photo, decoded on first use; an empty image when it cannot be
+  /// decoded.
+  std::shared_ptr<const cv::Mat> Get(int photo);
   double decode_time_s() const { return decode_time_s_; }
   int decodes() const { return decodes_; }
   long long peak_bytes() const { return peak_bytes_; }
@@ -44,11 +47,12 @@ class PhotoCache {
  private:
   const PhotoSet& set_;
   long long budget_, bytes_ = 0, peak_bytes_ = 0;
-  std::vector<cv::Mat> images_;
+  std::vector<std::shared_ptr<const cv::Mat>> images_;
   std::vector<long long> last_use_;
   long long clock_ = 0;
   double decode_time_s_ = 0.0;
   int decodes_ = 0;
+  std::mutex mutex_;
 };
 
 /// Per-photo gains that make overlapping photos agree in brightness and

@@ -61,6 +61,28 @@ std::map<std::string, CsvTag> ReadSidecar(const std::filesystem::path& path) {
   return out;
 }
 
+// A JPEG ends with the end-of-image marker FF D9 (trailing padding aside);
+// a truncated file does not, though decoders still return a picture.
+bool JpegIsComplete(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  const std::streamoff size = in.tellg();
+  if (size < 4) return false;
+  const std::streamoff tail = std::min<std::streamoff>(size, 64);
+  std::string bytes(static_cast<size_t>(tail), '\0');
+  in.seekg(size - tail);
+  in.read(bytes.data(), tail);
+  size_t end = bytes.size();
+  while (end > 0 && (bytes[end - 1] == '\0' || bytes[end - 1] == '\n')) --end;
+  return end >= 2 && static_cast<unsigned char>(bytes[end - 2]) == 0xFF &&
+         static_cast<unsigned char>(bytes[end - 1]) == 0xD9;
+}
+
+bool IsJpeg(const std::filesystem::path& p) {
+  std::string e = p.extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
+  return e == ".jpg" || e == ".jpeg";
+}
+
 }  // namespace
 
 PhotoSet LoadPhotoSet(const std::filesystem::path& dir,
@@ -94,6 +116,10 @@ PhotoSet LoadPhotoSet(const std::filesystem::path& dir,
     }
     // A header can be fine while the data is truncated: decode a reduced
     // copy to be sure (cheap: the JPEG decoder scales by 8).
+    if (IsJpeg(path) && !JpegIsComplete(path)) {
+      set.warnings.push_back(name + ": skipped, the JPEG is truncated (no end-of-image marker)");
+      continue;
+    }
     const cv::Mat probe = cv::imread(path.string(), cv::IMREAD_REDUCED_GRAYSCALE_8);
     if (probe.empty()) {
       set.warnings.push_back(name + ": skipped, the image data cannot be decoded");

@@ -1,6 +1,7 @@
 #include "pipeline/cli.h"
 
 #include <CLI/CLI.hpp>
+#include <fstream>
 
 #include "mission/error.h"
 #include "mission/version.h"
@@ -98,6 +99,25 @@ int RunCli(int argc, const char* const* argv, std::ostream& out,
     for (CLI::App* c : stage_commands) {
       if (!c->parsed()) continue;
       Config config = LoadConfig(mission_path);  // bad input first
+      const std::filesystem::path out_path(out_dir);
+      if (c == mosaic && std::filesystem::exists(out_path / "images" / "cameras.csv") &&
+          std::filesystem::exists(out_path / "summary.json")) {
+        // The photos are there from an earlier run: map them again.
+        out << "mosaic: using the photos in " << (out_path / "images").string()
+            << " (fleetmap capture makes new ones)\n";
+        nlohmann::json summary;
+        try {
+          std::ifstream in(out_path / "summary.json");
+          summary = nlohmann::json::parse(in);
+        } catch (const nlohmann::json::exception&) {
+          summary = nlohmann::json::object();
+        }
+        summary["mosaic"] = RunMosaicStage(MissionMosaicInputs(config, out_path), config.mosaic,
+                                           out_path, out);
+        WriteFileAtomic(out_path / "summary.json", summary.dump(2) + "\n");
+        out << "mosaic: map in " << (out_path / "map" / "mosaic.tif").string() << "\n";
+        return 0;
+      }
       const std::string stage = c->get_name();
       if (stage == "plan" || stage == "simulate" || stage == "capture" || stage == "mosaic") {
         nlohmann::json summary = {{"mission", reports::MissionSummary(config.mission)}};

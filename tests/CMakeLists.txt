@@ -16,6 +16,7 @@ add_executable(fleetmap_tests
   planning/survey_plan_test.cc
   control_sim/flight_test.cc
   imaging/capture_test.cc
+  imaging/mosaic_test.cc
 )
 target_link_libraries(fleetmap_tests PRIVATE fleetmap_pipeline fleetmap_testsupport nlohmann_json::nlohmann_json
   GTest::gtest_main GTest::gmock)

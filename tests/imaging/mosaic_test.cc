@@ -1,0 +1,141 @@
+#include <gdal_priv.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "tests/test_util.h"
+
+namespace fleetmap::imaging {
+namespace {
+
+namespace fs = std::filesystem;
+using testing_util::RunFleetmap;
+
+// One mapping run of the reduced Belmonte job, shared by the tests.
+class MosaicRun : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    out_ = new fs::path(fs::path(::testing::TempDir()) /
+                        ("fleetmap_mosaic_run_" + std::to_string(::getpid())));
+    fs::remove_all(*out_);
+    result_ = new testing_util::CliResult(RunFleetmap(
+        {"mosaic", testing_util::SourcePath("tests/data/belmonte_small.yaml"), "-o",
+         out_->string()}));
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*out_);
+    delete out_;
+    delete result_;
+  }
+  static nlohmann::json Quality() {
+    std::ifstream in(*out_ / "map" / "quality.json");
+    return nlohmann::json::parse(in);
+  }
+  static fs::path* out_;
+  static testing_util::CliResult* result_;
+};
+fs::path* MosaicRun::out_ = nullptr;
+testing_util::CliResult* MosaicRun::result_ = nullptr;
+
+TEST_F(MosaicRun, MapsTheWholeFieldInOneBlock) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  const nlohmann::json q = Quality();
+  EXPECT_EQ(q["components"], 1);
+  EXPECT_EQ(q["photos_registered"], q["photos_usable"]);
+  EXPECT_GT(q["photos_usable"].get<int>(), 50);
+  EXPECT_GT(q["coverage_pct"].get<double>(), 99.0);
+  EXPECT_LT(q["reprojection_rms_px"].get<double>(), 1.5);
+  EXPECT_GT(q["pairs_used"].get<int>(), q["photos_usable"].get<int>());
+}
+
+TEST_F(MosaicRun, IsAccurateAgainstTheGroundTruth) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  const nlohmann::json q = Quality();
+  // With GCPs: checkpoints within 2 GSD; seams within half a pixel.
+  EXPECT_GE(q["checkpoints"]["count"].get<int>(), 5);
+  EXPECT_LT(q["checkpoints"]["rms_gsd"].get<double>(), 2.0) << q["checkpoints"];
+  EXPECT_LT(q["seam_misalignment_px"]["rms"].get<double>(), 0.5) << q["seam_misalignment_px"];
+  EXPECT_GT(q["seam_misalignment_px"]["count"].get<int>(), 50);
+  std::ifstream in(*out_ / "summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(in);
+  EXPECT_EQ(summary["mosaic"]["checkpoints"], q["checkpoints"]);
+  EXPECT_TRUE(summary.contains("imaging"));
+}
+
+TEST_F(MosaicRun, WritesACloudOptimizedGeoTiffWithAlphaAndOverviews) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  GDALAllRegister();
+  const fs::path tif = *out_ / "map" / "mosaic.tif";
+  std::unique_ptr<GDALDataset> ds(GDALDataset::Open(tif.c_str(), GDAL_OF_RASTER));
+  ASSERT_TRUE(ds);
+  EXPECT_EQ(ds->GetRasterCount(), 4);
+  EXPECT_EQ(ds->GetRasterBand(4)->GetColorInterpretation(), GCI_AlphaBand);
+  EXPECT_GE(ds->GetRasterBand(1)->GetOverviewCount(), 1);
+  EXPECT_STREQ(ds->GetSpatialRef()->GetAuthorityCode(nullptr), "32630");
+  const char* layout = ds->GetMetadataItem("LAYOUT", "IMAGE_STRUCTURE");
+  ASSERT_TRUE(layout);
+  EXPECT_STREQ(layout, "COG");
+  double gt[6];
+  ds->GetGeoTransform(gt);
+  EXPECT_NEAR(gt[1], Quality()["gsd_m"].get<double>(), 1e-5);
+  EXPECT_FALSE(fs::exists(*out_ / ".map.partial"));
+}
+
+TEST_F(MosaicRun, ARerunMapsThePhotosAlreadyThere) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  auto again = RunFleetmap({"mosaic", testing_util::SourcePath("tests/data/belmonte_small.yaml"),
+                            "-o", out_->string()});
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_NE(again.out.find("using the photos in"), std::string::npos) << again.out;
+  EXPECT_EQ(Quality()["components"], 1);
+}
+
+TEST_F(MosaicRun, BadPhotosAreSkippedByNameAndTheRestMapped) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  const fs::path dir = testing_util::FreshDir("bad_photos");
+  int copied = 0;
+  for (const auto& e : fs::directory_iterator(*out_ / "images")) {
+    if (e.path().extension() == ".jpg") {
+      fs::copy_file(e.path(), dir / e.path().filename());
+      ++copied;
+    }
+  }
+  // No cameras.csv: the geotags come from EXIF, as with any drone's photos.
+  const std::string good = testing_util::ReadFile(dir / "av1_001.jpg");
+  testing_util::WriteFile(dir / "corrupt.jpg", "\xff\xd8\xff\xe0 this is not a JPEG");
+  testing_util::WriteFile(dir / "truncated.jpg", good.substr(0, good.size() / 3));
+  cv::imwrite((dir / "untagged.jpg").string(), cv::imread((dir / "av1_002.jpg").string()));
+  const fs::path out = testing_util::FreshDir("bad_photos_out");
+  auto r = RunFleetmap({"mosaic", "--images", dir.string(), "-o", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* name : {"corrupt.jpg: skipped", "truncated.jpg: skipped, the JPEG is truncated",
+                           "untagged.jpg: skipped, no GPS geotag"}) {
+    EXPECT_NE(r.out.find(name), std::string::npos) << name << "\n" << r.out;
+  }
+  std::ifstream in(out / "map" / "quality.json");
+  const nlohmann::json q = nlohmann::json::parse(in);
+  EXPECT_EQ(q["photos_usable"].get<int>(), copied);
+  EXPECT_EQ(q["photos_input"].get<int>(), copied + 3);
+  EXPECT_EQ(q["components"], 1);
+}
+
+TEST(Mosaic, FewerThanTwoUsablePhotosIsAClearError) {
+  const fs::path dir = testing_util::FreshDir("one_photo");
+  testing_util::WriteFile(dir / "broken.jpg", "not an image");
+  const fs::path out = testing_util::FreshDir("one_photo_out");
+  auto r = RunFleetmap({"mosaic", "--images", dir.string(), "-o", out.string()});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("0 usable photo(s) of 1 image file(s); a mosaic needs at least 2"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("broken.jpg"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out / "map"));
+  auto none = RunFleetmap({"mosaic", "--images", (dir / "nowhere").string(), "-o", out.string()});
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_NE(none.err.find("not a folder of photos"), std::string::npos) << none.err;
+}
+
+}  // namespace
+}  // namespace fleetmap::imaging
