@@ -84,6 +84,11 @@ MosaicQuality MeasureQuality(const std::filesystem::path& mosaic, const OrthoRes
       q.markers.push_back(mc);
       continue;
     }
+    // A marker the map does not show (no photo saw it) is not found.
+    if (rgba.at<cv::Vec4b>(r, r)[3] == 0) {
+      q.markers.push_back(mc);
+      continue;
+    }
     cv::Mat gray;
     cv::cvtColor(rgba, gray, cv::COLOR_RGBA2GRAY);
     // The marker: white where east and north offsets share a sign.

@@ -15,6 +15,24 @@
 #include "reports/summary_json.h"
 
 namespace fleetmap::pipeline {
+namespace {
+
+// FNV-1a of the mission file and the version: photos made from the same
+// file by the same fleetmap can be reused.
+std::string MissionDigest(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::uint64_t h = 1469598103934665603ull;
+  const std::string text = std::string(std::istreambuf_iterator<char>(in), {}) + kVersion;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char buf[20];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+}  // namespace
 
 int RunCli(int argc, const char* const* argv, std::ostream& out,
            std::ostream& err) {
@@ -100,18 +118,21 @@ int RunCli(int argc, const char* const* argv, std::ostream& out,
       if (!c->parsed()) continue;
       Config config = LoadConfig(mission_path);  // bad input first
       const std::filesystem::path out_path(out_dir);
+      const std::string digest = MissionDigest(mission_path);
+      nlohmann::json earlier;
+      try {
+        std::ifstream in(out_path / "summary.json");
+        if (in) earlier = nlohmann::json::parse(in);
+      } catch (const nlohmann::json::exception&) {
+        earlier = nlohmann::json();
+      }
       if (c == mosaic && std::filesystem::exists(out_path / "images" / "cameras.csv") &&
-          std::filesystem::exists(out_path / "summary.json")) {
-        // The photos are there from an earlier run: map them again.
+          earlier.is_object() && earlier.value("/imaging/mission_digest"_json_pointer, "") == digest) {
+        // The photos of this very mission are there from an earlier run:
+        // map them again.
         out << "mosaic: using the photos in " << (out_path / "images").string()
-            << " (fleetmap capture makes new ones)\n";
-        nlohmann::json summary;
-        try {
-          std::ifstream in(out_path / "summary.json");
-          summary = nlohmann::json::parse(in);
-        } catch (const nlohmann::json::exception&) {
-          summary = nlohmann::json::object();
-        }
+            << " (made from this mission file; fleetmap capture makes new ones)\n";
+        nlohmann::json summary = earlier;
         summary["mosaic"] = RunMosaicStage(MissionMosaicInputs(config, out_path), config.mosaic,
                                            out_path, out);
         WriteFileAtomic(out_path / "summary.json", summary.dump(2) + "\n");
@@ -128,6 +149,7 @@ int RunCli(int argc, const char* const* argv, std::ostream& out,
           summary["flight"] = flight.summary;
           if (stage == "capture" || stage == "mosaic") {
             summary["imaging"] = RunCaptureStage(config, plan, flight, out_dir, out).summary;
+            summary["imaging"]["mission_digest"] = digest;
           }
           if (stage == "mosaic") {
             summary["mosaic"] = RunMosaicStage(MissionMosaicInputs(config, out_dir), config.mosaic,
