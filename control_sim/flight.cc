@@ -11,6 +11,7 @@
 #include "control_sim/sensors.h"
 #include "control_sim/wind.h"
 #include "mission/error.h"
+#include "mission/text_format.h"
 
 namespace fleetmap::control_sim {
 namespace {
@@ -20,13 +21,6 @@ using Eigen::Vector3d;
 constexpr double kVerticalSpeedMps = 2.0;
 constexpr double kLandingSpeedMps = 1.0;
 constexpr double kSettleTimeoutS = 20.0;
-
-std::string Fixed(double v, int d) {
-  std::ostringstream s;
-  s.precision(d);
-  s << std::fixed << v;
-  return s.str();
-}
 
 /// A straight segment from a to b on a trapezoidal speed profile, starting
 /// at t0; a hold keeps b.

@@ -194,6 +194,66 @@ std::vector<PhotoPair> DropInconsistentLoops(std::vector<PhotoPair> pairs,
   return kept;
 }
 
+double CircularMean(const std::vector<std::pair<double, double>>& angle_weight) {
+  double sx = 0, sy = 0;
+  for (auto [a, w] : angle_weight) {
+    sx += w * std::cos(a);
+    sy += w * std::sin(a);
+  }
+  return std::atan2(sy, sx);
+}
+
+// Headings (ENU yaw) of the photos: from the tags when they have one;
+// otherwise first from the pairs' image motion against their GPS baselines
+// (`votes`), then refined by rotation averaging: yaw_b = yaw_a + the
+// rotation of the pair's homography, estimates more than 20 degrees from
+// the consensus ignored. A photo with nothing to go on takes the fleet's
+// mean heading.
+std::vector<double> InitialYaws(const PhotoSet& set, const std::vector<PhotoPair>& pairs,
+                                const std::vector<std::vector<std::pair<double, double>>>& votes) {
+  const int n = static_cast<int>(set.photos.size());
+  std::vector<double> yaw(n, 0.0);
+  std::vector<char> known(n, 0);
+  std::vector<std::pair<double, double>> all;
+  for (int i = 0; i < n; ++i) {
+    const Photo& p = set.photos[i];
+    if (p.has_heading) {
+      yaw[i] = (90.0 - p.heading_deg) * kPi / 180.0;
+      known[i] = 1;
+    } else if (!votes[i].empty()) {
+      yaw[i] = CircularMean(votes[i]);
+    }
+    if (p.has_heading || !votes[i].empty()) all.push_back({yaw[i], 1.0});
+  }
+  const double fleet = all.empty() ? 0.0 : CircularMean(all);
+  for (int i = 0; i < n; ++i) {
+    if (!known[i] && votes[i].empty()) yaw[i] = fleet;
+  }
+  for (int iteration = 0; iteration < 5; ++iteration) {
+    std::vector<std::vector<std::pair<double, double>>> est(n);
+    for (const PhotoPair& pr : pairs) {
+      const cv::Matx33d& h = pr.a_to_b;
+      const double phi = std::atan2(h(1, 0) - h(0, 1), h(0, 0) + h(1, 1));  // yaw_b - yaw_a
+      const double w = static_cast<double>(pr.matches.size());
+      est[pr.b].push_back({yaw[pr.a] + phi, w});
+      est[pr.a].push_back({yaw[pr.b] - phi, w});
+    }
+    std::vector<double> next = yaw;
+    for (int i = 0; i < n; ++i) {
+      if (known[i] || est[i].empty()) continue;
+      for (auto [a, w] : votes[i]) est[i].push_back({a, w});
+      const double mean = CircularMean(est[i]);
+      std::vector<std::pair<double, double>> close;
+      for (auto [a, w] : est[i]) {
+        if (std::fabs(std::remainder(a - mean, 2 * kPi)) < 20.0 * kPi / 180.0) close.push_back({a, w});
+      }
+      next[i] = close.empty() ? mean : CircularMean(close);
+    }
+    yaw = next;
+  }
+  return yaw;
+}
+
 struct Track {
   std::vector<std::pair<int, int>> obs;  // (photo, point)
   double xy[2];
@@ -460,25 +520,15 @@ BundleResult AdjustBundle(const PhotoSet& set, const std::vector<PhotoFeatures>&
     b.ground_z_m = alt - 30.0;
     b.warnings.push_back("no pair gave the ground height; assumed 30 m below the photos");
   }
+  const std::vector<double> yaw = InitialYaws(set, pairs, yaw_votes);
   for (int i = 0; i < n; ++i) {
     const Photo& p = set.photos[i];
-    double yaw = 0.0;
-    if (p.has_heading) {
-      yaw = (90.0 - p.heading_deg) * kPi / 180.0;
-    } else if (!yaw_votes[i].empty()) {
-      double sx = 0, sy = 0;
-      for (auto [a, w] : yaw_votes[i]) {
-        sx += w * std::cos(a);
-        sy += w * std::sin(a);
-      }
-      yaw = std::atan2(sy, sx);
-    }
     if (p.gps.z() - b.ground_z_m < 1.0) {
       throw Error("mosaic", p.name + ": its altitude " + std::to_string(p.gps.z()) +
                                 " m is not above the ground (" + std::to_string(b.ground_z_m) +
                                 " m) found from the photos", 4);
     }
-    b.cameras[i].angle_axis = AngleAxisFor(p.gps, yaw);
+    b.cameras[i].angle_axis = AngleAxisFor(p.gps, yaw[i]);
   }
 
   // Pairs that disagree with the geotags (the centre of a, mapped to b by

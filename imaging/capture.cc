@@ -12,6 +12,7 @@
 #include "imaging/exif_tags.h"
 #include "imaging/photo_effects.h"
 #include "mission/output_files.h"
+#include "mission/text_format.h"
 
 namespace fleetmap::imaging {
 namespace {
@@ -41,12 +42,6 @@ std::string DateTime(double t_s) {
 CameraPose TruePose(const Shot& shot) {
   return NadirCameraPose(Eigen::Vector3d(shot.true_utm.x(), shot.true_utm.y(), shot.true_height_m),
                          shot.true_rpy);
-}
-
-std::string Fixed(double v, int digits) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
 }
 
 }  // namespace

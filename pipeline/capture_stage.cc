@@ -8,18 +8,13 @@
 #include "imaging/ground_truth.h"
 #include "imaging/truth_raster.h"
 #include "mission/output_files.h"
+#include "mission/text_format.h"
 #include "reports/rounding.h"
 
 namespace fleetmap::pipeline {
 namespace {
 
 constexpr double kTruthMarginM = 5.0;
-
-std::string Fixed(double v, int digits) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(digits) << v;
-  return s.str();
-}
 
 double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();

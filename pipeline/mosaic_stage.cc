@@ -4,19 +4,10 @@
 #include <sstream>
 
 #include "mission/output_files.h"
+#include "mission/text_format.h"
 #include "reports/mosaic_summary.h"
 
 namespace fleetmap::pipeline {
-namespace {
-
-std::string Fixed(double v, int digits) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(digits) << v;
-  return s.str();
-}
-
-}  // namespace
-
 imaging::MosaicInputs MissionMosaicInputs(const Config& config, const std::filesystem::path& out) {
   imaging::MosaicInputs in;
   in.images = out / "images";

@@ -7,6 +7,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "mission/text_format.h"
 #include "planning/slab_geometry.h"
 
 namespace fleetmap::planning {
@@ -17,13 +18,6 @@ using mission::Waypoint;
 using mission::WaypointAction;
 
 constexpr double kVerticalSpeedMps = 2.0;
-
-std::string Fixed(double v, int decimals) {
-  std::ostringstream s;
-  s.precision(decimals);
-  s << std::fixed << v;
-  return s.str();
-}
 
 /// Maximal runs of same-owner target cells along rows: a boustrophedon needs
 /// about two turns per run, so fewer runs means fewer turns.

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "imaging/exif_tags.h"
 #include "tests/test_util.h"
 
 namespace fleetmap::imaging {
@@ -119,6 +120,37 @@ TEST_F(MosaicRun, BadPhotosAreSkippedByNameAndTheRestMapped) {
   EXPECT_EQ(q["photos_usable"].get<int>(), copied);
   EXPECT_EQ(q["photos_input"].get<int>(), copied + 3);
   EXPECT_EQ(q["components"], 1);
+}
+
+TEST_F(MosaicRun, PhotosWithOnlyPositionAndFocalLengthInExif) {
+  // As from a consumer camera: EXIF GPS position and focal length (35 mm
+  // equivalent), no heading, no sidecar; the heading comes from the pairs.
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  const fs::path dir = testing_util::FreshDir("exif_only");
+  int copied = 0;
+  for (const auto& e : fs::directory_iterator(*out_ / "images")) {
+    if (e.path().extension() != ".jpg") continue;
+    std::string why;
+    std::optional<PhotoTags> tags = ReadPhotoTags(e.path(), &why);
+    ASSERT_TRUE(tags) << why;
+    tags->has_heading = false;
+    tags->sensor_width_mm = tags->sensor_height_mm = 0;  // no focal-plane resolution
+    const std::string bytes = testing_util::ReadFile(e.path());
+    // Re-encode without the old EXIF block, then tag.
+    std::vector<unsigned char> plain;
+    cv::imencode(".jpg", cv::imread(e.path().string()), plain, {cv::IMWRITE_JPEG_QUALITY, 92});
+    const std::vector<unsigned char> tagged = WithExif(plain, *tags);
+    testing_util::WriteFile(dir / e.path().filename(), std::string(tagged.begin(), tagged.end()));
+    ++copied;
+  }
+  const fs::path out = testing_util::FreshDir("exif_only_out");
+  auto r = RunFleetmap({"mosaic", "--images", dir.string(), "-o", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream in(out / "map" / "quality.json");
+  const nlohmann::json q = nlohmann::json::parse(in);
+  EXPECT_EQ(q["photos_registered"].get<int>(), copied);
+  EXPECT_EQ(q["components"], 1);
+  EXPECT_LT(q["seam_misalignment_px"]["rms"].get<double>(), 0.5);
 }
 
 TEST(Mosaic, FewerThanTwoUsablePhotosIsAClearError) {
