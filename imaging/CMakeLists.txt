@@ -7,6 +7,7 @@ add_library(fleetmap_imaging
   camera_model.cc
   capture.cc
   exif_tags.cc
+  gdal_output.cc
   ground_truth.cc
   matching.cc
   mosaic.cc

@@ -143,10 +143,17 @@ GroundTruth::GroundTruth(const mission::Field& field, const CaptureOptions& opti
     }
     return t;
   };
-  soil_ = textured(1024, 1.3, 0.0);
+  const Texture soil = textured(1024, 1.3, 0.0);
   leaf_ = textured(512, 0.5, 512 / 8.0);  // leaves about 8 cm across
   grass_ = textured(512, 0.9, 0.0);
-  detail_ = textured(1024, 0.0, 1024 / 14.0);  // blobs about 14 cm across
+  const Texture detail = textured(1024, 0.0, 1024 / 14.0);  // blobs about 14 cm across
+  // Soil and clods share one two-channel texture: one lookup serves both.
+  soil_detail_.texel_m = kTexelM;
+  for (size_t l = 0; l < soil.mips.size(); ++l) {
+    cv::Mat both;
+    cv::merge(std::vector<cv::Mat>{soil.mips[l], detail.mips[l]}, both);
+    soil_detail_.mips.push_back(both);
+  }
 
   const double a = options.row_angle_deg * std::numbers::pi / 180.0;
   row_cos_ = static_cast<float>(std::cos(a));
@@ -207,6 +214,26 @@ float GroundTruth::Lookup(const Texture& t, float u_m, float v_m, int level) con
   return (r0[iu] * (1 - du) + r0[iu1] * du) * (1 - dv) + (r1[iu] * (1 - du) + r1[iu1] * du) * dv;
 }
 
+cv::Vec2f GroundTruth::Lookup2(const Texture& t, float u_m, float v_m, int level) const {
+  const cv::Mat& m = t.mips[level];
+  const int n = m.cols;
+  const float scale = static_cast<float>(1.0 / (t.texel_m * (1 << level)));
+  const float fu = u_m * scale - 0.5f, fv = v_m * scale - 0.5f;
+  const int u0 = FastFloor(fu), v0 = FastFloor(fv);
+  const float du = fu - static_cast<float>(u0), dv = fv - static_cast<float>(v0);
+  const int iu = u0 & (n - 1), iv = v0 & (n - 1);
+  const int iu1 = (iu + 1) & (n - 1), iv1 = (iv + 1) & (n - 1);
+  const cv::Vec2f* r0 = m.ptr<cv::Vec2f>(iv);
+  const cv::Vec2f* r1 = m.ptr<cv::Vec2f>(iv1);
+  return (r0[iu] * (1 - du) + r0[iu1] * du) * (1 - dv) + (r1[iu] * (1 - du) + r1[iu1] * du) * dv;
+}
+
+cv::Vec2f GroundTruth::Aperiodic2(const Texture& t, float x, float y, int level) const {
+  constexpr float kSin = 0.6018150f, kCos = 0.7986355f;
+  return 0.6f * Lookup2(t, x, y, level) +
+         0.4f * Lookup2(t, 1.37f * (kCos * x - kSin * y), 1.37f * (kSin * x + kCos * y), level);
+}
+
 float GroundTruth::Aperiodic(const Texture& t, float x, float y, int level) const {
   // Two copies of one periodic texture, the second rotated by 37 degrees and
   // scaled by 1.37: their sum does not repeat within any field (a period
@@ -218,10 +245,9 @@ float GroundTruth::Aperiodic(const Texture& t, float x, float y, int level) cons
 
 void GroundTruth::SampleRow(const cv::Vec2f* world, int n, double footprint_m,
                             cv::Vec3b* out) const {
-  const int ls = LevelFor(soil_, footprint_m);
+  const int ls = LevelFor(soil_detail_, footprint_m);
   const int ll = LevelFor(leaf_, footprint_m);
   const int lg = LevelFor(grass_, footprint_m);
-  const int ld = LevelFor(detail_, footprint_m);
   const float soft = static_cast<float>(std::max(footprint_m, 0.02));
   const float spacing = static_cast<float>(options_.row_spacing_m);
   const float inv_res = static_cast<float>(1.0 / layout_res_m_);
@@ -273,10 +299,11 @@ void GroundTruth::SampleRow(const cv::Vec2f* world, int n, double footprint_m,
     const float vigour = vg[0], moisture = vg[1];
     // Soil: two rotated, rescaled copies of one periodic texture, so that
     // no period shows.
-    const float soil_t = Aperiodic(soil_, x, y, ls);
+    const cv::Vec2f sd = Aperiodic2(soil_detail_, x, y, ls);
+    const float soil_t = sd[0];
     // Clods and stones: a band-limited blob texture, squashed so that
     // blobs have edges.
-    const float detail = Squash(2.0f * Aperiodic(detail_, x, y, ld));
+    const float detail = Squash(2.0f * sd[1]);
     const float dark = (1.0f - 0.25f * moisture) * (1 + 0.28f * detail);
     float r = 0.56f * dark * (1 + 0.12f * soil_t);
     float g = 0.44f * dark * (1 + 0.12f * soil_t);

@@ -49,11 +49,13 @@ class GroundTruth {
 
  private:
   struct Texture {
-    std::vector<cv::Mat> mips;  ///< CV_32F, power-of-two sizes, periodic
+    std::vector<cv::Mat> mips;  ///< CV_32F or CV_32FC2, power-of-two sizes, periodic
     double texel_m;
   };
   float Lookup(const Texture& t, float u_m, float v_m, int level) const;
   float Aperiodic(const Texture& t, float x_m, float y_m, int level) const;
+  cv::Vec2f Lookup2(const Texture& t, float u_m, float v_m, int level) const;
+  cv::Vec2f Aperiodic2(const Texture& t, float x_m, float y_m, int level) const;
   int LevelFor(const Texture& t, double footprint_m) const;
   void SampleRow(const cv::Vec2f* world, int n, double footprint_m, cv::Vec3b* out) const;
 
@@ -65,10 +67,9 @@ class GroundTruth {
   cv::Mat layout_;  ///< CV_8UC4: field, roof, water, track (0..255)
   cv::Mat vigour_;  ///< CV_8UC2: vegetation vigour, soil moisture (0..255)
   double layout_res_m_ = 0.2;
-  Texture soil_;
+  Texture soil_detail_;  ///< soil, and clods/stones/tufts (the features photos are matched on)
   Texture leaf_;
   Texture grass_;
-  Texture detail_;  ///< clods, stones, tufts: the small features photos are matched on
   std::vector<Marker> markers_;
   float row_cos_ = 1.0f;
   float row_sin_ = 0.0f;

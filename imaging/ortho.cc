@@ -9,6 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "imaging/gdal_output.h"
 #include "imaging/projection.h"
 #include "mission/error.h"
 
@@ -21,11 +22,6 @@ double Seconds(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-[[noreturn]] void Fail(const std::filesystem::path& path, const std::string& what) {
-  const char* gdal = CPLGetLastErrorMsg();
-  throw Error("mosaic", path.string() + ": " + what + (gdal && *gdal ? ": " + std::string(gdal) : ""),
-              3);
-}
 
 struct Footprint {
   double minx = 1e300, miny = 1e300, maxx = -1e300, maxy = -1e300;
@@ -387,6 +383,7 @@ OrthoResult WriteOrthomosaic(const PhotoSet& set, const BundleResult& b,
                                     : std::vector<cv::Vec3d>(n, cv::Vec3d(1, 1, 1));
 
   GDALAllRegister();
+  const ScopedGdalCacheLimit cache_limit(256ll << 20);
   const auto t0 = std::chrono::steady_clock::now();
   const std::filesystem::path tmp = path.parent_path() / ("." + path.filename().string() + ".blocks.tif");
   GDALDriver* gtiff = GetGDALDriverManager()->GetDriverByName("GTiff");
@@ -400,7 +397,7 @@ OrthoResult WriteOrthomosaic(const PhotoSet& set, const BundleResult& b,
   CPLErrorReset();
   std::unique_ptr<GDALDataset> ds(
       gtiff->Create(tmp.c_str(), r.width_px, r.height_px, 4, GDT_Byte, topt.List()));
-  if (!ds) Fail(tmp, "cannot create the mosaic");
+  if (!ds) FailRaster(tmp, "cannot create the mosaic");
   double gt[6] = {r.origin_x, gsd, 0, r.origin_y, 0, -gsd};
   ds->SetGeoTransform(gt);
   OGRSpatialReference srs;
@@ -436,7 +433,7 @@ OrthoResult WriteOrthomosaic(const PhotoSet& set, const BundleResult& b,
       if (ds->RasterIO(GF_Write, blk.x, blk.y, blk.pixels.cols, blk.pixels.rows, blk.pixels.data,
                        blk.pixels.cols, blk.pixels.rows, GDT_Byte, 4, bands, 4,
                        static_cast<GSpacing>(blk.pixels.step[0]), 1, nullptr) != CE_None) {
-        Fail(tmp, "cannot write a block");
+        FailRaster(tmp, "cannot write a block");
       }
     }
   }
@@ -447,7 +444,7 @@ OrthoResult WriteOrthomosaic(const PhotoSet& set, const BundleResult& b,
   // The Cloud Optimized GeoTIFF, with overviews.
   const auto t1 = std::chrono::steady_clock::now();
   GDALDriver* cog = GetGDALDriverManager()->GetDriverByName("COG");
-  if (!cog) Fail(path, "GDAL has no COG driver");
+  if (!cog) FailRaster(path, "GDAL has no COG driver");
   CPLStringList copt;
   copt.SetNameValue("COMPRESS", o.compress.c_str());
   if (o.compress != "NONE") copt.SetNameValue("PREDICTOR", "YES");
@@ -462,7 +459,7 @@ OrthoResult WriteOrthomosaic(const PhotoSet& set, const BundleResult& b,
   if (!out || CPLGetLastErrorType() >= CE_Failure) {
     ds.reset();
     std::filesystem::remove(tmp);
-    Fail(path, "cannot write the Cloud Optimized GeoTIFF");
+    FailRaster(path, "cannot write the Cloud Optimized GeoTIFF");
   }
   out.reset();
   ds.reset();

@@ -1,6 +1,8 @@
 #include "imaging/photo_effects.h"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 #include <opencv2/imgproc.hpp>
 
 namespace fleetmap::imaging {
@@ -55,25 +57,32 @@ void ApplyCameraEffects(const CaptureOptions& o, const ShotVariation& v, cv::Vec
     cv::filter2D(*bgr, *bgr, -1, kernel, cv::Point(-1, -1), 0, cv::BORDER_REFLECT);
   }
   const int w = bgr->cols, h = bgr->rows;
-  const double cx = w / 2.0, cy = h / 2.0, rmax2 = cx * cx + cy * cy;
+  const float cx = w / 2.0f, cy = h / 2.0f, inv_rmax2 = 1.0f / (cx * cx + cy * cy);
   const cv::Mat& noise = NoiseTable();
   cv::RNG rng(v.noise_seed);
   const int ox = rng.uniform(0, kNoiseSize), oy = rng.uniform(0, kNoiseSize);
   const float read = static_cast<float>(o.noise_sigma_dn);
   const float shot = static_cast<float>(o.shot_noise);
+  // Noise sigma by signal level (read and photon noise), tabulated.
+  float sigma_lut[512];
+  for (int i = 0; i < 512; ++i) sigma_lut[i] = std::sqrt(read * read + shot * shot * i);
   float gain[3];
   for (int c = 0; c < 3; ++c) gain[c] = static_cast<float>(v.exposure_gain * v.white_balance[c]);
+  std::vector<float> dx2(w);
+  for (int x = 0; x < w; ++x) dx2[x] = (x + 0.5f - cx) * (x + 0.5f - cx);
+  const float vignetting = static_cast<float>(o.vignetting);
   for (int y = 0; y < h; ++y) {
     cv::Vec3b* row = bgr->ptr<cv::Vec3b>(y);
     const cv::Vec3f* n = noise.ptr<cv::Vec3f>((y + oy) & (kNoiseSize - 1));
-    const double dy2 = (y + 0.5 - cy) * (y + 0.5 - cy);
+    const float dy2 = (y + 0.5f - cy) * (y + 0.5f - cy);
     for (int x = 0; x < w; ++x) {
-      const double r2 = ((x + 0.5 - cx) * (x + 0.5 - cx) + dy2) / rmax2;
-      const float vig = static_cast<float>(1.0 - o.vignetting * r2 * (2.0 - r2));
+      const float r2 = (dx2[x] + dy2) * inv_rmax2;
+      const float vig = 1.0f - vignetting * r2 * (2.0f - r2);
+      const cv::Vec3f& nz = n[(x + ox) & (kNoiseSize - 1)];
       for (int c = 0; c < 3; ++c) {
         const float signal = row[x][c] * gain[c] * vig;
-        const float sigma = std::sqrt(read * read + shot * shot * std::max(signal, 0.0f));
-        row[x][c] = cv::saturate_cast<uchar>(signal + sigma * n[(x + ox) & (kNoiseSize - 1)][c]);
+        const int level = std::clamp(static_cast<int>(signal), 0, 511);
+        row[x][c] = cv::saturate_cast<uchar>(signal + sigma_lut[level] * nz[c]);
       }
     }
   }

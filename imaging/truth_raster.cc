@@ -5,7 +5,7 @@
 #include <memory>
 #include <ogr_spatialref.h>
 
-#include "mission/error.h"
+#include "imaging/gdal_output.h"
 
 namespace fleetmap::imaging {
 namespace {
@@ -13,11 +13,6 @@ namespace {
 constexpr int kTile = 512;
 constexpr int kChunkCols = 16 * kTile;
 
-[[noreturn]] void Fail(const std::filesystem::path& path, const std::string& what) {
-  const char* gdal = CPLGetLastErrorMsg();
-  throw Error("imaging", path.string() + ": " + what + (gdal && *gdal ? ": " + std::string(gdal) : ""),
-              3);
-}
 
 }  // namespace
 
@@ -28,7 +23,7 @@ void WriteTruthGeoTiff(const GroundTruth& truth, const mission::Box& extent, dou
   const int width = static_cast<int>(std::ceil((std::ceil(extent.max.x()) - x0) / gsd_m));
   const int height = static_cast<int>(std::ceil((std::ceil(extent.max.y()) - y0) / gsd_m));
   GDALDriver* driver = GetGDALDriverManager()->GetDriverByName("GTiff");
-  if (!driver) Fail(path, "GDAL has no GTiff driver");
+  if (!driver) FailRaster(path, "GDAL has no GTiff driver");
   CPLStringList options;
   options.SetNameValue("TILED", "YES");
   options.SetNameValue("BLOCKXSIZE", std::to_string(kTile).c_str());
@@ -40,15 +35,11 @@ void WriteTruthGeoTiff(const GroundTruth& truth, const mission::Box& extent, dou
   options.SetNameValue("BIGTIFF", "IF_SAFER");
   // Rows of tiles are written once and in order: a small block cache
   // bounds memory by a few rows of tiles, whatever the raster's size.
-  struct CacheLimit {
-    GIntBig old = GDALGetCacheMax64();
-    CacheLimit() { GDALSetCacheMax64(std::min<GIntBig>(old, 256ll << 20)); }
-    ~CacheLimit() { GDALSetCacheMax64(old); }
-  } cache_limit;
+  const ScopedGdalCacheLimit cache_limit(256ll << 20);
   CPLErrorReset();
   std::unique_ptr<GDALDataset> ds(
       driver->Create(path.c_str(), width, height, 3, GDT_Byte, options.List()));
-  if (!ds) Fail(path, "cannot create the GeoTIFF");
+  if (!ds) FailRaster(path, "cannot create the GeoTIFF");
   const double top = y0 + height * gsd_m;
   double gt[6] = {x0, gsd_m, 0.0, top, 0.0, -gsd_m};
   // Window corners relative to the truth's origin.
@@ -71,17 +62,17 @@ void WriteTruthGeoTiff(const GroundTruth& truth, const mission::Box& extent, dou
       truth.SampleWindow(ox + x * gsd_m, oy + (height - y) * gsd_m, gsd_m, w, h, &chunk);
       if (ds->RasterIO(GF_Write, x, y, w, h, chunk.data, w, h, GDT_Byte, 3, band_map, 3,
                        static_cast<GSpacing>(chunk.step[0]), 1, nullptr) != CE_None) {
-        Fail(path, "cannot write rows " + std::to_string(y) + ".." + std::to_string(y + h));
+        FailRaster(path, "cannot write rows " + std::to_string(y) + ".." + std::to_string(y + h));
       }
     }
   }
   CPLErrorReset();
   ds->FlushCache();
   if (CPLGetLastErrorType() >= CE_Failure) {
-    Fail(path, "cannot finish the GeoTIFF");
+    FailRaster(path, "cannot finish the GeoTIFF");
   }
   ds.reset();
-  if (CPLGetLastErrorType() >= CE_Failure) Fail(path, "cannot close the GeoTIFF");
+  if (CPLGetLastErrorType() >= CE_Failure) FailRaster(path, "cannot close the GeoTIFF");
 }
 
 }  // namespace fleetmap::imaging

@@ -1,0 +1,24 @@
+#pragma once
+#include <filesystem>
+#include <string>
+
+namespace fleetmap::imaging {
+
+/// Throws fleetmap::Error (exit 3) for a raster that cannot be written:
+/// the path, what failed, and GDAL's last message.
+[[noreturn]] void FailRaster(const std::filesystem::path& path, const std::string& what);
+
+/// Caps GDAL's block cache while it lives (restoring it after): rasters
+/// written once, in order, need only a few rows of blocks in memory.
+class ScopedGdalCacheLimit {
+ public:
+  explicit ScopedGdalCacheLimit(long long max_bytes);
+  ~ScopedGdalCacheLimit();
+  ScopedGdalCacheLimit(const ScopedGdalCacheLimit&) = delete;
+  ScopedGdalCacheLimit& operator=(const ScopedGdalCacheLimit&) = delete;
+
+ private:
+  long long old_;
+};
+
+}  // namespace fleetmap::imaging
