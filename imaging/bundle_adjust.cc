@@ -397,7 +397,7 @@ void Solve(const PhotoSet& set, const std::vector<PhotoFeatures>& features,
     ceres::Solver::Options so;
     so.linear_solver_type = ceres::SPARSE_SCHUR;
     so.max_num_iterations = o.max_iterations;
-    so.num_threads = std::max(1, cv::getNumThreads());
+    so.num_threads = 1;  // deterministic: the Schur sums in one order
     so.function_tolerance = 1e-7;
     so.logging_type = ceres::SILENT;
     ceres::Solver::Summary summary;

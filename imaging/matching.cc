@@ -7,6 +7,8 @@
 #include <opencv2/features2d.hpp>
 #include <opencv2/flann.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <array>
+#include <cstdint>
 #include <set>
 
 namespace fleetmap::imaging {
@@ -37,6 +39,51 @@ int ReducedFlag(int width, int max_width, double* scale) {
   }
   *scale = 0.125;
   return cv::IMREAD_REDUCED_GRAYSCALE_8;
+}
+
+// Two nearest neighbours of each binary descriptor of `a` among those of
+// `b`, by Hamming distance, exhaustively: deterministic, where FLANN's LSH
+// tables are random.
+using Knn2 = std::vector<std::array<std::pair<int, int>, 2>>;  // (distance, index)
+
+inline void Knn2Rows(const cv::Mat& a, const cv::Mat& b, Knn2* out) {
+  const int words = a.cols / 8;
+  for (int i = 0; i < a.rows; ++i) {
+    const auto* qa = a.ptr<std::uint64_t>(i);
+    std::pair<int, int> best{1 << 30, -1}, second{1 << 30, -1};
+    for (int j = 0; j < b.rows; ++j) {
+      const auto* qb = b.ptr<std::uint64_t>(j);
+      int d = 0;
+      for (int w = 0; w < words; ++w) d += __builtin_popcountll(qa[w] ^ qb[w]);
+      if (d < second.first) {
+        if (d < best.first) {
+          second = best;
+          best = {d, j};
+        } else {
+          second = {d, j};
+        }
+      }
+    }
+    (*out)[i] = {best, second};
+  }
+}
+
+// The same loop compiled for CPUs with the popcnt instruction.
+__attribute__((target("popcnt"))) void Knn2RowsPopcnt(const cv::Mat& a, const cv::Mat& b,
+                                                        Knn2* out) {
+  Knn2Rows(a, b, out);
+}
+
+Knn2 HammingKnn2(const cv::Mat& a, const cv::Mat& b) {
+  CV_Assert(a.type() == CV_8U && b.type() == CV_8U && a.cols == b.cols && a.cols % 8 == 0);
+  static const bool popcnt = __builtin_cpu_supports("popcnt");
+  Knn2 out(a.rows);
+  if (popcnt) {
+    Knn2RowsPopcnt(a, b, &out);
+  } else {
+    Knn2Rows(a, b, &out);
+  }
+  return out;
 }
 
 }  // namespace
@@ -143,9 +190,7 @@ std::vector<PhotoPair> MatchPairs(const std::vector<PhotoFeatures>& features,
   cv::parallel_for_(
       cv::Range(0, static_cast<int>(candidates.size())),
       [&](const cv::Range& r) {
-        cv::FlannBasedMatcher matcher =
-            binary ? cv::FlannBasedMatcher(cv::makePtr<cv::flann::LshIndexParams>(6, 12, 1))
-                   : cv::FlannBasedMatcher();
+        cv::FlannBasedMatcher matcher;  // float descriptors (SIFT): k-d trees
         for (int c = r.start; c < r.end; ++c) {
           const auto [a, b] = candidates[c];
           PhotoPair& pair = result[c];
@@ -154,12 +199,20 @@ std::vector<PhotoPair> MatchPairs(const std::vector<PhotoFeatures>& features,
           const PhotoFeatures& fa = features[a];
           const PhotoFeatures& fb = features[b];
           if (fa.descriptors.rows < 8 || fb.descriptors.rows < 8) continue;
-          std::vector<std::vector<cv::DMatch>> knn;
-          matcher.knnMatch(fa.descriptors, fb.descriptors, knn, 2);
           std::vector<std::pair<int, int>> idx;
-          for (const auto& m : knn) {
-            if (m.size() < 2 || m[0].distance >= o.ratio * m[1].distance) continue;
-            idx.emplace_back(m[0].queryIdx, m[0].trainIdx);
+          if (binary && fa.descriptors.cols % 8 == 0) {
+            const Knn2 knn = HammingKnn2(fa.descriptors, fb.descriptors);
+            for (size_t q = 0; q < knn.size(); ++q) {
+              if (knn[q][1].second < 0 || knn[q][0].first >= o.ratio * knn[q][1].first) continue;
+              idx.emplace_back(static_cast<int>(q), knn[q][0].second);
+            }
+          } else {
+            std::vector<std::vector<cv::DMatch>> knn;
+            matcher.knnMatch(fa.descriptors, fb.descriptors, knn, 2);
+            for (const auto& m : knn) {
+              if (m.size() < 2 || m[0].distance >= o.ratio * m[1].distance) continue;
+              idx.emplace_back(m[0].queryIdx, m[0].trainIdx);
+            }
           }
           pair.candidates = idx;
           RefitPair(features, o, nullptr, &pair);
