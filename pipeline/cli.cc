@@ -1,6 +1,9 @@
 #include "pipeline/cli.h"
 
 #include <CLI/CLI.hpp>
+#include <sys/resource.h>
+#include <chrono>
+#include <algorithm>
 #include <fstream>
 
 #include "mission/error.h"
@@ -12,6 +15,7 @@
 #include "pipeline/plan_stage.h"
 #include "pipeline/simulate_stage.h"
 #include "mission/output_files.h"
+#include "reports/rounding.h"
 #include "reports/summary_json.h"
 
 namespace fleetmap::pipeline {
@@ -140,23 +144,51 @@ int RunCli(int argc, const char* const* argv, std::ostream& out,
         return 0;
       }
       const std::string stage = c->get_name();
-      if (stage == "plan" || stage == "simulate" || stage == "capture" || stage == "mosaic") {
+      const std::vector<std::string> order = {"plan", "simulate", "capture", "mosaic"};
+      const auto last = std::find(order.begin(), order.end(), stage == "run" ? "mosaic" : stage);
+      if (last != order.end()) {
+        const int upto = static_cast<int>(last - order.begin());
         nlohmann::json summary = {{"mission", reports::MissionSummary(config.mission)}};
-        const PlanOutcome plan = RunPlanStage(config, out_dir, out);
+        nlohmann::json timing = nlohmann::json::object();
+        // Each stage's wall time and the process's peak memory after it.
+        auto timed = [&](const char* name, auto&& body) {
+          const auto t0 = std::chrono::steady_clock::now();
+          body();
+          struct rusage usage {};
+          getrusage(RUSAGE_SELF, &usage);
+          timing[name] = {
+              {"time_s", reports::Round(std::chrono::duration<double>(
+                                            std::chrono::steady_clock::now() - t0)
+                                            .count(),
+                                        3)},
+              {"peak_memory_mb", reports::Round(usage.ru_maxrss / 1024.0, 1)}};
+        };
+        PlanOutcome plan;
+        FlightOutcome flight;
+        CaptureOutcome capture;
+        timed("plan", [&] { plan = RunPlanStage(config, out_dir, out); });
         summary["planning"] = plan.summary;
-        if (stage != "plan") {
-          const FlightOutcome flight = RunSimulateStage(config, plan, out_dir, out);
+        if (upto >= 1) {
+          timed("simulate", [&] { flight = RunSimulateStage(config, plan, out_dir, out); });
           summary["flight"] = flight.summary;
-          if (stage == "capture" || stage == "mosaic") {
-            summary["imaging"] = RunCaptureStage(config, plan, flight, out_dir, out).summary;
-            summary["imaging"]["mission_digest"] = digest;
-          }
-          if (stage == "mosaic") {
-            summary["mosaic"] = RunMosaicStage(MissionMosaicInputs(config, out_dir), config.mosaic,
-                                               out_dir, out);
-          }
         }
+        if (upto >= 2) {
+          timed("capture", [&] { capture = RunCaptureStage(config, plan, flight, out_dir, out); });
+          summary["imaging"] = capture.summary;
+          summary["imaging"]["mission_digest"] = digest;
+        }
+        if (upto >= 3) {
+          timed("mosaic", [&] {
+            summary["mosaic"] =
+                RunMosaicStage(MissionMosaicInputs(config, out_dir), config.mosaic, out_dir, out);
+          });
+        }
+        summary["timing"] = timing;
         WriteFileAtomic(std::filesystem::path(out_dir) / "summary.json", summary.dump(2) + "\n");
+        if (stage == "run") {
+          out << "run: the HTML report is not built yet; the map is in " << out_dir
+              << "/map/mosaic.tif\n";
+        }
         out << stage << ": outputs in " << out_dir << ", summary in " << out_dir
             << "/summary.json\n";
         return 0;

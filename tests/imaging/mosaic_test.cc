@@ -1,6 +1,8 @@
 #include <gdal_priv.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -22,7 +24,7 @@ class MosaicRun : public ::testing::Test {
                         ("fleetmap_mosaic_run_" + std::to_string(::getpid())));
     fs::remove_all(*out_);
     result_ = new testing_util::CliResult(RunFleetmap(
-        {"mosaic", testing_util::SourcePath("tests/data/belmonte_small.yaml"), "-o",
+        {"run", testing_util::SourcePath("tests/data/belmonte_small.yaml"), "-o",
          out_->string()}));
   }
   static void TearDownTestSuite() {
@@ -63,6 +65,12 @@ TEST_F(MosaicRun, IsAccurateAgainstTheGroundTruth) {
   const nlohmann::json summary = nlohmann::json::parse(in);
   EXPECT_EQ(summary["mosaic"]["checkpoints"], q["checkpoints"]);
   EXPECT_TRUE(summary.contains("imaging"));
+  // fleetmap run times every stage.
+  for (const char* stage : {"plan", "simulate", "capture", "mosaic"}) {
+    ASSERT_TRUE(summary["timing"].contains(stage)) << stage;
+    EXPECT_GT(summary["timing"][stage]["time_s"].get<double>(), 0.0) << stage;
+    EXPECT_GT(summary["timing"][stage]["peak_memory_mb"].get<double>(), 10.0) << stage;
+  }
 }
 
 TEST_F(MosaicRun, WritesACloudOptimizedGeoTiffWithAlphaAndOverviews) {
@@ -84,13 +92,16 @@ TEST_F(MosaicRun, WritesACloudOptimizedGeoTiffWithAlphaAndOverviews) {
   EXPECT_FALSE(fs::exists(*out_ / ".map.partial"));
 }
 
-TEST_F(MosaicRun, ARerunMapsThePhotosAlreadyThere) {
+TEST_F(MosaicRun, ARerunMapsThePhotosAlreadyThereIntoTheSameBytes) {
   ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  const std::string before = testing_util::ReadFile(*out_ / "map" / "mosaic.tif");
   auto again = RunFleetmap({"mosaic", testing_util::SourcePath("tests/data/belmonte_small.yaml"),
                             "-o", out_->string()});
   ASSERT_EQ(again.exit_code, 0) << again.err;
   EXPECT_NE(again.out.find("using the photos in"), std::string::npos) << again.out;
   EXPECT_EQ(Quality()["components"], 1);
+  // Deterministic: the same photos give the same map, byte for byte.
+  EXPECT_TRUE(before == testing_util::ReadFile(*out_ / "map" / "mosaic.tif"));
 }
 
 TEST_F(MosaicRun, BadPhotosAreSkippedByNameAndTheRestMapped) {
@@ -151,6 +162,59 @@ TEST_F(MosaicRun, PhotosWithOnlyPositionAndFocalLengthInExif) {
   EXPECT_EQ(q["photos_registered"].get<int>(), copied);
   EXPECT_EQ(q["components"], 1);
   EXPECT_LT(q["seam_misalignment_px"]["rms"].get<double>(), 0.5);
+}
+
+// Key-by-key comparison of two summaries. Timing, memory and versions are
+// skipped; planning, flight and capture are deterministic C++ and must
+// agree to 1e-9; the mosaic depends on OpenCV's CPU-dispatched kernels, so
+// its numbers may move by `loose` (relative).
+void ExpectSameSummary(const nlohmann::json& want, const nlohmann::json& got,
+                       const std::string& path, double tight, double loose) {
+  const std::string key = path.substr(path.rfind('/') + 1);
+  if (key == "timing" || key == "fleetmap_version" || key == "mission_digest" ||
+      (key.size() > 2 && key.compare(key.size() - 2, 2, "_s") == 0) ||
+      key.find("peak_") == 0) {
+    return;
+  }
+  const double tol = path.rfind("/mosaic", 0) == 0 ? loose : tight;
+  if (want.is_object()) {
+    ASSERT_TRUE(got.is_object()) << path;
+    for (auto it = want.begin(); it != want.end(); ++it) {
+      ASSERT_TRUE(got.contains(it.key())) << path << "/" << it.key() << " is missing";
+      ExpectSameSummary(*it, got[it.key()], path + "/" + it.key(), tight, loose);
+    }
+  } else if (want.is_array()) {
+    ASSERT_TRUE(got.is_array()) << path;
+    if (tol == tight) {
+      ASSERT_EQ(want.size(), got.size()) << path;
+    }
+    for (size_t i = 0; i < std::min(want.size(), got.size()); ++i) {
+      ExpectSameSummary(want[i], got[i], path + "[" + std::to_string(i) + "]", tight, loose);
+    }
+  } else if (want.is_number()) {
+    ASSERT_TRUE(got.is_number()) << path;
+    const double a = want.get<double>(), b = got.get<double>();
+    EXPECT_NEAR(b, a, tol * std::max(1.0, std::fabs(a))) << path;
+  } else if (tol == tight) {
+    EXPECT_EQ(want, got) << path;
+  }
+}
+
+TEST_F(MosaicRun, SummaryMatchesTheGoldenFile) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  std::ifstream in(*out_ / "summary.json");
+  const nlohmann::json got = nlohmann::json::parse(in);
+  const std::string golden = testing_util::SourcePath("tests/golden/belmonte_small.summary.json");
+  if (std::getenv("FLEETMAP_REGENERATE_GOLDEN")) {
+    std::ofstream(golden) << got.dump(2) << "\n";
+  }
+  std::ifstream g(golden);
+  ASSERT_TRUE(g.good()) << golden;
+  const nlohmann::json want = nlohmann::json::parse(g);
+  for (const char* section : {"mission", "planning", "flight", "imaging", "mosaic"}) {
+    ASSERT_TRUE(want.contains(section)) << section;
+    ExpectSameSummary(want[section], got[section], std::string("/") + section, 1e-9, 0.15);
+  }
 }
 
 TEST(Mosaic, FewerThanTwoUsablePhotosIsAClearError) {
