@@ -13,6 +13,7 @@
 #include "pipeline/mission_summary.h"
 #include "pipeline/mosaic_stage.h"
 #include "pipeline/plan_stage.h"
+#include "pipeline/report_stage.h"
 #include "pipeline/simulate_stage.h"
 #include "mission/output_files.h"
 #include "reports/rounding.h"
@@ -186,11 +187,16 @@ int RunCli(int argc, const char* const* argv, std::ostream& out,
         summary["timing"] = timing;
         WriteFileAtomic(std::filesystem::path(out_dir) / "summary.json", summary.dump(2) + "\n");
         if (stage == "run") {
-          out << "run: the HTML report is not built yet; the map is in " << out_dir
-              << "/map/mosaic.tif\n";
+          timed("report", [&] { RunReportStage(config, out_dir, out); });
+          summary["timing"] = timing;
+          WriteFileAtomic(std::filesystem::path(out_dir) / "summary.json", summary.dump(2) + "\n");
         }
         out << stage << ": outputs in " << out_dir << ", summary in " << out_dir
             << "/summary.json\n";
+        return 0;
+      }
+      if (stage == "report") {
+        RunReportStage(config, out_dir, out);
         return 0;
       }
       err << "fleetmap " << c->get_name()

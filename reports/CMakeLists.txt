@@ -1,6 +1,8 @@
 add_library(fleetmap_reports
   flight_tables.cc
+  html_report.cc
   mosaic_summary.cc
+  report_tables.cc
   summary_json.cc
 )
 target_link_libraries(fleetmap_reports

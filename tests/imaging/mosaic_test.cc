@@ -1,9 +1,11 @@
 #include <gdal_priv.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -215,6 +217,49 @@ TEST_F(MosaicRun, SummaryMatchesTheGoldenFile) {
     ASSERT_TRUE(want.contains(section)) << section;
     ExpectSameSummary(want[section], got[section], std::string("/") + section, 1e-9, 0.15);
   }
+}
+
+TEST_F(MosaicRun, TheReportOpensInChromiumWithoutConsoleErrors) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  const fs::path html = *out_ / "report" / "index.html";
+  ASSERT_TRUE(fs::exists(html));
+  const std::string page = testing_util::ReadFile(html);
+  // Self-contained: Leaflet and Chart.js are inlined, nothing is fetched.
+  EXPECT_NE(page.find("L.map("), std::string::npos);
+  EXPECT_EQ(page.find("<script src="), std::string::npos);
+  EXPECT_NE(page.find("data:image/png;base64,"), std::string::npos);
+  for (const char* table : {"Tables II and VI", "Tables VII and VIII", "Table A.1"}) {
+    EXPECT_NE(page.find(table), std::string::npos) << table;
+  }
+  ASSERT_TRUE(fs::exists("/usr/bin/chromium")) << "Debian's chromium is missing: run scripts/setup";
+  const fs::path shot = *out_ / "report" / "screenshot.png";
+  const fs::path log = *out_ / "report" / "chromium.log";
+  const std::string cmd = "timeout 120 /usr/bin/chromium --headless --no-sandbox --disable-gpu "
+                          "--enable-logging=stderr --v=0 --window-size=1280,3000 "
+                          "--virtual-time-budget=5000 --screenshot=" + shot.string() +
+                          " file://" + html.string() + " > /dev/null 2> " + log.string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << testing_util::ReadFile(log);
+  // Every console message is the page's own "ready": no error, no warning.
+  std::istringstream lines(testing_util::ReadFile(log));
+  int ready = 0;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.find(":CONSOLE") == std::string::npos) continue;
+    if (line.find("\"fleetmap report ready\"") != std::string::npos) {
+      ++ready;
+    } else {
+      ADD_FAILURE() << "console: " << line;
+    }
+  }
+  EXPECT_EQ(ready, 1) << testing_util::ReadFile(log);
+  EXPECT_GT(fs::file_size(shot), 50000u);
+  // And the tables, as CSV.
+  for (const char* csv : {"partition.csv", "paths.csv", "flight_metrics.csv", "mosaic_quality.csv",
+                          "timing.csv"}) {
+    const std::string text = testing_util::ReadFile(*out_ / "report" / csv);
+    EXPECT_GE(std::count(text.begin(), text.end(), '\n'), 4) << csv << "\n" << text;
+  }
+  EXPECT_NE(testing_util::ReadFile(*out_ / "report" / "mosaic_quality.csv").find("checkpoints.rms,"),
+            std::string::npos);
 }
 
 TEST(Mosaic, FewerThanTwoUsablePhotosIsAClearError) {

@@ -189,12 +189,13 @@ TEST(CliCapture, WritesGeotaggedPhotosTheSidecarAndTheTruth) {
   EXPECT_FALSE(std::filesystem::exists(out / ".images.partial"));
 }
 
-TEST(CliPlan, LaterStagesSayTheyAreNotBuiltYet) {
+TEST(CliReport, ReportWithoutEarlierStagesSaysWhatToRun) {
+  const auto out = testing_util::FreshDir("report");
   auto r = testing_util::RunFleetmap(
-      {"report", testing_util::SourcePath("datasets/belmonte/mission.yaml"), "-o",
-       testing_util::FreshDir("report").string()});
-  EXPECT_EQ(r.exit_code, 5);
-  EXPECT_NE(r.err.find("not built yet"), std::string::npos);
+      {"report", testing_util::SourcePath("datasets/belmonte/mission.yaml"), "-o", out.string()});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("summary.json: missing; run fleetmap run"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out / "report"));
 }
 
 }  // namespace

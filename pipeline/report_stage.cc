@@ -1,0 +1,249 @@
+#include "pipeline/report_stage.h"
+
+#include <gdal_priv.h>
+
+#include <cmath>
+#include <fstream>
+#include <memory>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+
+#include "control_sim/flight.h"
+#include "control_sim/trajectories.h"
+#include "mission/error.h"
+#include "mission/output_files.h"
+#include "reports/html_report.h"
+#include "reports/report_tables.h"
+
+namespace fleetmap::pipeline {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+constexpr int kOverviewWidth = 1600;
+
+std::string ReadText(const fs::path& p, bool required) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) {
+    if (required) {
+      throw Error("report", p.string() + ": cannot open (run the earlier stages first, or "
+                                         "install the package that provides it)");
+    }
+    return "";
+  }
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+json ReadJson(const fs::path& p) {
+  const std::string text = ReadText(p, false);
+  if (text.empty()) return json::object();
+  try {
+    return json::parse(text);
+  } catch (const json::exception& e) {
+    throw Error("report", p.string() + ": not valid JSON: " + e.what());
+  }
+}
+
+std::string Base64(const std::vector<unsigned char>& bytes) {
+  static const char* kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  for (size_t i = 0; i < bytes.size(); i += 3) {
+    const unsigned v = (bytes[i] << 16) | (i + 1 < bytes.size() ? bytes[i + 1] << 8 : 0) |
+                       (i + 2 < bytes.size() ? bytes[i + 2] : 0);
+    out += kAlphabet[(v >> 18) & 63];
+    out += kAlphabet[(v >> 12) & 63];
+    out += i + 1 < bytes.size() ? kAlphabet[(v >> 6) & 63] : '=';
+    out += i + 2 < bytes.size() ? kAlphabet[v & 63] : '=';
+  }
+  return out;
+}
+
+std::vector<std::string> SplitCsv(const std::string& line) {
+  std::vector<std::string> f;
+  std::stringstream s(line);
+  for (std::string c; std::getline(s, c, ',');) f.push_back(c);
+  return f;
+}
+
+// The flight logs at 1 Hz.
+std::vector<reports::VehicleSeries> ReadSeries(const Config& config, const fs::path& dir) {
+  std::vector<reports::VehicleSeries> out;
+  for (const mission::Vehicle& v : config.mission.fleet) {
+    std::ifstream in(dir / (v.id + ".csv"));
+    std::string line;
+    if (!in || !std::getline(in, line)) continue;
+    const std::vector<std::string> cols = SplitCsv(line);
+    auto col = [&](const char* name) {
+      for (size_t i = 0; i < cols.size(); ++i) {
+        if (cols[i] == name) return static_cast<int>(i);
+      }
+      return -1;
+    };
+    const int ct = col("time_s"), ca = col("alt_m"), cs = col("speed_mps"), cb = col("battery_pct"),
+              ce = col("error_m"), cwe = col("wind_east_mps"), cwn = col("wind_north_mps");
+    if (std::min({ct, ca, cs, cb, ce, cwe, cwn}) < 0) continue;
+    reports::VehicleSeries s;
+    s.vehicle = v.id;
+    double next = 0.0;
+    while (std::getline(in, line)) {
+      const std::vector<std::string> f = SplitCsv(line);
+      if (f.size() != cols.size()) continue;
+      const double t = std::atof(f[ct].c_str());
+      if (t < next) continue;
+      next = t + 1.0;
+      s.time_s.push_back(std::round(t * 10) / 10);
+      s.altitude_m.push_back(std::atof(f[ca].c_str()));
+      s.speed_mps.push_back(std::atof(f[cs].c_str()));
+      s.battery_pct.push_back(std::atof(f[cb].c_str()));
+      s.error_m.push_back(std::atof(f[ce].c_str()));
+      s.wind_mps.push_back(std::hypot(std::atof(f[cwe].c_str()), std::atof(f[cwn].c_str())));
+    }
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+// Photo footprints from cameras.csv (true pose, nominal rectangle).
+json Footprints(const Config& config, const fs::path& csv) {
+  json fc = {{"type", "FeatureCollection"}, {"features", json::array()}};
+  std::ifstream in(csv);
+  std::string line;
+  if (!in || !std::getline(in, line)) return fc;
+  const std::vector<std::string> cols = SplitCsv(line);
+  auto col = [&](const char* name) {
+    for (size_t i = 0; i < cols.size(); ++i) {
+      if (cols[i] == name) return static_cast<int>(i);
+    }
+    return -1;
+  };
+  const int cv = col("vehicle"), ce = col("true_easting_m"), cn = col("true_northing_m"),
+            ch = col("true_height_m"), cy = col("true_yaw_deg"), ci = col("image");
+  if (std::min({cv, ce, cn, ch, cy, ci}) < 0) return fc;
+  while (std::getline(in, line)) {
+    const std::vector<std::string> f = SplitCsv(line);
+    if (f.size() != cols.size()) continue;
+    const mission::Vehicle* v = config.mission.FindVehicle(f[cv]);
+    if (!v) continue;
+    const mission::Footprint fp = v->camera.FootprintAt(std::atof(f[ch].c_str()));
+    const double heading = std::atof(f[cy].c_str()) * M_PI / 180.0;
+    const Eigen::Vector2d fwd(std::sin(heading), std::cos(heading));  // east, north
+    const Eigen::Vector2d right(fwd.y(), -fwd.x());
+    const Eigen::Vector2d c(std::atof(f[ce].c_str()), std::atof(f[cn].c_str()));
+    json ring = json::array();
+    for (auto [a, b] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}, {-1, -1}}) {
+      const Eigen::Vector2d p = c + right * (a * fp.width_m / 2) + fwd * (b * fp.height_m / 2);
+      const mission::LatLon ll = config.mission.frame.ToLatLon(p);
+      ring.push_back({std::round(ll.lon_deg * 1e7) / 1e7, std::round(ll.lat_deg * 1e7) / 1e7});
+    }
+    fc["features"].push_back({{"type", "Feature"},
+                              {"properties", {{"vehicle", f[cv]}, {"image", f[ci]}}},
+                              {"geometry", {{"type", "Polygon"}, {"coordinates", {ring}}}}});
+  }
+  return fc;
+}
+
+// The mosaic at most kOverviewWidth wide (GDAL reads its overviews), as a
+// PNG with transparency, and its bounds in degrees.
+void Overview(const Config& config, const fs::path& tif, reports::ReportInputs* in) {
+  GDALAllRegister();
+  std::unique_ptr<GDALDataset> ds(GDALDataset::Open(tif.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY));
+  if (!ds || ds->GetRasterCount() < 4) return;
+  const int w = ds->GetRasterXSize(), h = ds->GetRasterYSize();
+  const int ow = std::min(w, kOverviewWidth);
+  const int oh = std::max(1, static_cast<int>(std::lround(static_cast<double>(h) * ow / w)));
+  cv::Mat bgra(oh, ow, CV_8UC4);
+  int bands[4] = {3, 2, 1, 4};
+  if (ds->RasterIO(GF_Read, 0, 0, w, h, bgra.data, ow, oh, GDT_Byte, 4, bands, 4,
+                   static_cast<GSpacing>(bgra.step[0]), 1, nullptr) != CE_None) {
+    return;
+  }
+  std::vector<unsigned char> png;
+  cv::imencode(".png", bgra, png);
+  in->overview_png_base64 = Base64(png);
+  double gt[6];
+  ds->GetGeoTransform(gt);
+  double s = 90, wst = 180, n = -90, e = -180;
+  for (auto [px, py] : {std::pair{0, 0}, {w, 0}, {0, h}, {w, h}}) {
+    const mission::LatLon ll =
+        config.mission.frame.ToLatLon(mission::Utm(gt[0] + px * gt[1], gt[3] + py * gt[5]));
+    s = std::min(s, ll.lat_deg);
+    n = std::max(n, ll.lat_deg);
+    wst = std::min(wst, ll.lon_deg);
+    e = std::max(e, ll.lon_deg);
+  }
+  in->overview_bounds[0] = s;
+  in->overview_bounds[1] = wst;
+  in->overview_bounds[2] = n;
+  in->overview_bounds[3] = e;
+}
+
+// Table A.1 for this build: both controllers on the paper's circle.
+json TableA1() {
+  json rows = json::array();
+  const auto hb = mission::BuiltinPlatforms().at("hummingbird").physics;
+  control_sim::SimulationOptions o;
+  o.wind.speed_mps = 10.0;
+  o.wind.direction_deg = 270.0;
+  o.sensors.ideal = true;
+  for (const char* c : {"pid", "backstepping_fst"}) {
+    o.controller = c;
+    for (double v : {2.0, 5.0, 10.0}) {
+      const auto r = control_sim::FlyReference(hb, o, control_sim::CircleReference(25.0, 20.0, v),
+                                               120.0, 20.0, 42);
+      rows.push_back({{"controller", c},
+                      {"speed_mps", v},
+                      {"pe_pct", std::round(100 * r.mean_error_m / 20.0 * 1000) / 1000}});
+    }
+  }
+  return rows;
+}
+
+}  // namespace
+
+void RunReportStage(const Config& config, const fs::path& out, std::ostream& log) {
+  reports::ReportInputs in;
+  in.summary = ReadJson(out / "summary.json");
+  if (in.summary.empty()) {
+    throw Error("report", (out / "summary.json").string() +
+                              ": missing; run fleetmap run (or plan, simulate, capture, mosaic) "
+                              "into this folder first");
+  }
+  in.partition = ReadJson(out / "plan" / "partition.geojson");
+  in.paths = ReadJson(out / "plan" / "paths.geojson");
+  in.footprints = Footprints(config, out / "images" / "cameras.csv");
+  in.series = ReadSeries(config, out / "flight");
+  Overview(config, out / "map" / "mosaic.tif", &in);
+  in.table_a1 = TableA1();
+  const fs::path js = "/usr/share/javascript";
+  in.leaflet_js = ReadText(js / "leaflet" / "leaflet.js", true);
+  in.leaflet_css = ReadText(js / "leaflet" / "leaflet.css", true);
+  // Its icons too, as data: URIs.
+  for (const char* icon : {"layers-2x.png", "layers.png", "marker-icon.png"}) {
+    const std::string bytes = ReadText(js / "leaflet" / "images" / icon, false);
+    if (bytes.empty()) continue;
+    const std::string uri =
+        "data:image/png;base64," + Base64(std::vector<unsigned char>(bytes.begin(), bytes.end()));
+    const std::string ref = std::string("images/") + icon;
+    for (size_t at = in.leaflet_css.find(ref); at != std::string::npos;
+         at = in.leaflet_css.find(ref, at + uri.size())) {
+      in.leaflet_css.replace(at, ref.size(), uri);
+    }
+  }
+  in.chart_js = ReadText(js / "chart.js" / "chart.min.js", true);
+  StagedDir report(out, "report");
+  WriteFileAtomic(report.path() / "index.html", reports::HtmlReport(in));
+  WriteFileAtomic(report.path() / "partition.csv", reports::PartitionCsv(in.summary));
+  WriteFileAtomic(report.path() / "paths.csv", reports::PathsCsv(in.summary));
+  WriteFileAtomic(report.path() / "timing.csv", reports::TimingCsv(in.summary));
+  if (in.summary.contains("mosaic")) {
+    WriteFileAtomic(report.path() / "mosaic_quality.csv", reports::MosaicQualityCsv(in.summary));
+  }
+  const std::string metrics = ReadText(out / "flight" / "metrics.csv", false);
+  if (!metrics.empty()) WriteFileAtomic(report.path() / "flight_metrics.csv", metrics);
+  report.Commit();
+  log << "report: " << (out / "report" / "index.html").string() << "\n";
+}
+
+}  // namespace fleetmap::pipeline

@@ -1,0 +1,255 @@
+#include "reports/html_report.h"
+
+#include <sstream>
+
+#include "mission/text_format.h"
+
+namespace fleetmap::reports {
+namespace {
+
+using nlohmann::json;
+
+// Text safe inside HTML.
+std::string Escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+// JSON safe inside a <script> element.
+std::string ScriptJson(const json& j) {
+  std::string s = j.dump();
+  std::string out;
+  for (size_t i = 0; i < s.size(); ++i) {
+    if (s[i] == '<' && i + 1 < s.size() && s[i + 1] == '/') {
+      out += "<\\/";
+      ++i;
+    } else {
+      out += s[i];
+    }
+  }
+  return out;
+}
+
+std::string Num(const json& j, int digits) {
+  return j.is_number() ? Fixed(j.get<double>(), digits) : "-";
+}
+
+// The seed's own figures (Barrientos et al. 2011, field 1, Belmonte).
+constexpr double kPaperTableVII[3][4] = {  // h_ref, h, HE %, PE %
+    {20, 20.67, 3.35, 2.3},
+    {30, 28.95, 3.50, 1.5},
+    {30, 28.69, 4.30, 2.5}};
+constexpr double kPaperTableVIII[3][7] = {  // TE, T̄E, TC, TL, TM, P, battery %
+    {141, 42, 183, 282.76, 465.76, 373.74, 7.64},
+    {151, 45, 196.43, 81.85, 278.28, 339.75, 8.399},
+    {213, 75, 288.02, 313.25, 601.27, 650.52, 12.39}};
+
+}  // namespace
+
+std::string HtmlReport(const ReportInputs& in) {
+  const json& s = in.summary;
+  const json& m = s.value("mission", json::object());
+  const json& plan = s.value("planning", json::object());
+  const json& flight = s.value("flight", json::object());
+  const json& mosaic = s.value("mosaic", json::object());
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
+    << "<title>fleetmap report: " << Escape(m.value("name", "mission")) << "</title>\n"
+    << "<style>" << in.leaflet_css << "</style>\n"
+    << "<style>body{font-family:sans-serif;margin:1.5em;max-width:1200px}"
+       "table{border-collapse:collapse;margin:0.5em 0 1.5em}"
+       "td,th{border:1px solid #bbb;padding:3px 8px;text-align:right}"
+       "th{background:#eee}td:first-child,th:first-child{text-align:left}"
+       "#map{height:520px;margin-bottom:1em}.charts{display:grid;"
+       "grid-template-columns:1fr 1fr;gap:1em}.paper{color:#777}</style>\n"
+    << "</head><body>\n";
+  h << "<h1>fleetmap report: " << Escape(m.value("name", "mission")) << "</h1>\n<p>"
+    << Num(m.value("field_area_m2", json()), 0) << " m² flyable, UTM zone "
+    << Escape(m.value("utm_zone", "")) << " (EPSG:" << m.value("epsg", 0) << "), "
+    << m.value("vehicles", 0) << " vehicles, fleetmap "
+    << Escape(m.value("fleetmap_version", "")) << ".</p>\n";
+  h << "<div id=\"map\"></div>\n";
+
+  // Table II / VI: partition and planning.
+  const json& neg = plan.value("negotiation", json::object());
+  h << "<h2>Partition and coverage (seed Tables II and VI)</h2>\n<table><tr><th></th>"
+       "<th>negotiation rounds</th><th>messages</th><th>bytes</th><th>planning time (s)</th>"
+       "<th>turns</th><th>QoS (%)</th></tr>\n"
+    << "<tr><td>fleetmap</td><td>" << neg.value("rounds", 0) << "</td><td>"
+    << neg.value("messages", 0) << "</td><td>" << neg.value("bytes", 0) << "</td><td>"
+    << Num(plan.value("planning_time_s", json()), 4) << "</td><td>"
+    << plan.value("total_turns", 0) << "</td><td>"
+    << Num(plan.value("qos", json(0.0)).get<double>() * 100, 1) << "</td></tr>\n"
+    << "<tr class=\"paper\"><td>paper, field 1</td><td>36</td><td>-</td><td>-</td><td>0.19</td>"
+       "<td>37 (9 / 8 / 20)</td><td>72</td></tr></table>\n";
+  h << "<table><tr><th>vehicle</th><th>area (m²)</th><th>share (%)</th><th>cells</th>"
+       "<th>turns</th><th>path (m)</th><th>planner</th></tr>\n";
+  for (const json& v : plan.value("vehicles", json::array())) {
+    h << "<tr><td>" << Escape(v.value("id", "")) << "</td><td>" << Num(v.value("area_m2", json()), 0)
+      << "</td><td>" << Num(v.value("share", json(0.0)).get<double>() * 100, 1) << "</td><td>"
+      << v.value("cells", 0) << "</td><td>" << v.value("turns", 0) << "</td><td>"
+      << Num(v.value("path_length_m", json()), 0) << "</td><td>" << Escape(v.value("planner", ""))
+      << "</td></tr>\n";
+  }
+  h << "</table>\n";
+
+  // Tables VII and VIII: flight metrics.
+  h << "<h2>Flights (seed Tables VII and VIII)</h2>\n<table><tr><th>vehicle</th>"
+       "<th>h (m)</th><th>HE (%)</th><th>V (m/s)</th><th>VW (m/s)</th><th>PE (%)</th>"
+       "<th>TE (s)</th><th>T̄E (s)</th><th>TC (s)</th><th>TL (s)</th><th>TM (s)</th>"
+       "<th>P (m)</th><th>battery (%)</th></tr>\n";
+  int k = 0;
+  for (const json& v : flight.value("vehicles", json::array())) {
+    h << "<tr><td>" << Escape(v.value("id", "")) << "</td><td>"
+      << Num(v.value("mean_altitude_m", json()), 2) << "</td><td>"
+      << Num(v.value("altitude_error_pct", json()), 2) << "</td><td>"
+      << Num(v.value("mean_speed_mps", json()), 2) << "</td><td>"
+      << Num(v.value("wind_mean_mps", json()), 1) << "</td><td>"
+      << Num(v.value("position_error_pct", json()), 2) << "</td><td>"
+      << Num(v.value("effective_time_s", json()), 0) << "</td><td>"
+      << Num(v.value("hover_time_s", json()), 0) << "</td><td>"
+      << Num(v.value("coverage_time_s", json()), 0) << "</td><td>"
+      << Num(v.value("setup_time_s", json()), 0) << "</td><td>"
+      << Num(v.value("mission_time_s", json()), 0) << "</td><td>"
+      << Num(v.value("path_length_m", json()), 0) << "</td><td>"
+      << Num(v.value("battery_used_pct", json()), 1) << "</td></tr>\n";
+    if (k < 3) {
+      const double* a = kPaperTableVII[k];
+      const double* b = kPaperTableVIII[k];
+      h << "<tr class=\"paper\"><td>paper UAV " << k + 1 << "</td><td>" << Fixed(a[1], 2)
+        << "</td><td>" << Fixed(a[2], 2) << "</td><td>-</td><td>13 (base)</td><td>"
+        << Fixed(a[3], 1) << "</td>";
+      for (int c = 0; c < 7; ++c) h << "<td>" << Fixed(b[c], c == 6 ? 2 : 0) << "</td>";
+      h << "</tr>\n";
+    }
+    ++k;
+  }
+  h << "</table>\n<p>Closest approach of two vehicles: "
+    << Num(flight.value("min_separation_m", json()), 1) << " m.</p>\n";
+
+  // Table A.1: controllers.
+  h << "<h2>Controllers (seed Table A.1): position error on a 25 m circle at 20 m in 10 m/s "
+       "wind</h2>\n<table><tr><th>controller</th><th>2 m/s</th><th>5 m/s</th><th>10 m/s</th>"
+       "</tr>\n";
+  for (const char* c : {"pid", "backstepping_fst"}) {
+    h << "<tr><td>fleetmap " << c << "</td>";
+    for (const json& row : in.table_a1) {
+      if (row.value("controller", "") == c) h << "<td>" << Num(row["pe_pct"], 2) << " %</td>";
+    }
+    h << "</tr>\n";
+  }
+  h << "<tr class=\"paper\"><td>paper PID</td><td>2.5 %</td><td>8 %</td><td>23 %</td></tr>\n"
+    << "<tr class=\"paper\"><td>paper backstepping+FST</td><td>1.2 %</td><td>3.8 %</td>"
+       "<td>6.7 %</td></tr></table>\n";
+
+  // The map's quality.
+  if (!mosaic.is_null()) {
+    h << "<h2>Map</h2>\n<table><tr><th></th><th>value</th></tr>\n"
+      << "<tr><td>photos in the map</td><td>" << mosaic.value("photos_in_map", 0) << " of "
+      << mosaic.value("photos_usable", 0) << "</td></tr>\n"
+      << "<tr><td>connected components</td><td>" << mosaic.value("components", 0) << "</td></tr>\n"
+      << "<tr><td>GSD (cm)</td><td>" << Num(mosaic.value("gsd_m", json(0.0)).get<double>() * 100, 2)
+      << "</td></tr>\n<tr><td>coverage of the field (%)</td><td>"
+      << Num(mosaic.value("coverage_pct", json()), 1) << "</td></tr>\n"
+      << "<tr><td>reprojection RMS (px)</td><td>" << Num(mosaic.value("reprojection_rms_px", json()), 2)
+      << "</td></tr>\n<tr><td>seam misalignment RMS (px)</td><td>"
+      << Num(mosaic.value("/seam_misalignment_px/rms"_json_pointer, json()), 2) << "</td></tr>\n";
+    if (mosaic.contains("checkpoints")) {
+      h << "<tr><td>checkpoints RMS (m / GSD)</td><td>"
+        << Num(mosaic["checkpoints"]["rms"], 3) << " / " << Num(mosaic["checkpoints"]["rms_gsd"], 1)
+        << "</td></tr>\n";
+    }
+    h << "</table>\n";
+  }
+  if (s.contains("timing")) {
+    h << "<h2>Timing</h2>\n<table><tr><th>stage</th><th>time (s)</th><th>peak memory (MB)</th></tr>\n";
+    for (const char* st : {"plan", "simulate", "capture", "mosaic", "report"}) {
+      if (!s["timing"].contains(st)) continue;
+      h << "<tr><td>" << st << "</td><td>" << Num(s["timing"][st]["time_s"], 2) << "</td><td>"
+        << Num(s["timing"][st]["peak_memory_mb"], 0) << "</td></tr>\n";
+    }
+    h << "</table>\n";
+  }
+
+  h << "<h2>Flight logs</h2>\n<div class=\"charts\">";
+  for (const char* id : {"altitude", "speed", "battery", "error", "wind"}) {
+    h << "<div><canvas id=\"chart_" << id << "\"></canvas></div>";
+  }
+  h << "</div>\n";
+
+  // Data and scripts.
+  json series = json::array();
+  for (const VehicleSeries& v : in.series) {
+    series.push_back({{"vehicle", v.vehicle}, {"t", v.time_s}, {"altitude", v.altitude_m},
+                      {"speed", v.speed_mps}, {"battery", v.battery_pct}, {"error", v.error_m},
+                      {"wind", v.wind_mps}});
+  }
+  const json data = {{"partition", in.partition}, {"paths", in.paths},
+                     {"footprints", in.footprints}, {"series", series},
+                     {"overview", in.overview_png_base64.empty() ? json() : json("data:image/png;base64," + in.overview_png_base64)},
+                     {"bounds", {{in.overview_bounds[0], in.overview_bounds[1]},
+                                 {in.overview_bounds[2], in.overview_bounds[3]}}}};
+  h << "<script>" << in.leaflet_js << "</script>\n<script>" << in.chart_js << "</script>\n"
+    << "<script>const FLEETMAP = " << ScriptJson(data) << ";</script>\n"
+    << R"JS(<script>
+(function () {
+  const colours = ['#d62728', '#1f77b4', '#2ca02c', '#9467bd', '#ff7f0e', '#8c564b', '#e377c2'];
+  const map = L.map('map');
+  const layers = {};
+  let bounds = null;
+  if (FLEETMAP.overview) {
+    const b = L.latLngBounds(FLEETMAP.bounds);
+    layers['mosaic'] = L.imageOverlay(FLEETMAP.overview, b).addTo(map);
+    bounds = b;
+  }
+  const byVehicle = {};
+  let n = 0;
+  const colour = (v) => (v in byVehicle ? byVehicle[v] : (byVehicle[v] = colours[n++ % colours.length]));
+  const style = (f) => ({color: colour(f.properties.vehicle), weight: 2, fillOpacity: 0.1});
+  const partition = L.geoJSON(FLEETMAP.partition, {style: style}).addTo(map);
+  layers['partition'] = partition;
+  layers['paths'] = L.geoJSON(FLEETMAP.paths, {style: style}).addTo(map);
+  layers['footprints'] = L.geoJSON(FLEETMAP.footprints, {
+    style: (f) => ({color: colour(f.properties.vehicle), weight: 0.5, fillOpacity: 0})});
+  const waypoints = L.layerGroup();
+  (FLEETMAP.paths.features || []).forEach((f) => {
+    (f.geometry.coordinates || []).forEach((c) => {
+      L.circleMarker([c[1], c[0]], {radius: 2, color: colour(f.properties.vehicle)}).addTo(waypoints);
+    });
+  });
+  layers['waypoints'] = waypoints;
+  L.control.layers(null, layers).addTo(map);
+  map.fitBounds(bounds || partition.getBounds());
+  const chart = (id, key, label) => {
+    new Chart(document.getElementById('chart_' + id), {
+      type: 'line',
+      data: {datasets: FLEETMAP.series.map((s) => ({
+        label: s.vehicle, borderColor: colour(s.vehicle), pointRadius: 0, borderWidth: 1,
+        data: s.t.map((t, i) => ({x: t, y: s[key][i]}))}))},
+      options: {animation: false, parsing: false,
+        plugins: {title: {display: true, text: label}},
+        scales: {x: {type: 'linear', title: {display: true, text: 'time (s)'}}}}});
+  };
+  chart('altitude', 'altitude', 'altitude (m)');
+  chart('speed', 'speed', 'ground speed (m/s)');
+  chart('battery', 'battery', 'battery (%)');
+  chart('error', 'error', 'horizontal tracking error (m)');
+  chart('wind', 'wind', 'wind at the vehicle (m/s)');
+  console.log('fleetmap report ready');
+})();
+</script>
+)JS"
+    << "</body></html>\n";
+  return h.str();
+}
+
+}  // namespace fleetmap::reports

@@ -1,0 +1,34 @@
+#pragma once
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace fleetmap::reports {
+
+/// One vehicle's time series for the charts (1 Hz).
+struct VehicleSeries {
+  std::string vehicle;
+  std::vector<double> time_s, altitude_m, speed_mps, battery_pct, error_m, wind_mps;
+};
+
+/// Everything the report shows; the pipeline gathers it from OUT/.
+struct ReportInputs {
+  nlohmann::json summary;     ///< OUT/summary.json
+  nlohmann::json partition;   ///< OUT/plan/partition.geojson
+  nlohmann::json paths;       ///< OUT/plan/paths.geojson
+  nlohmann::json footprints;  ///< GeoJSON polygons of the photos
+  std::vector<VehicleSeries> series;
+  std::string overview_png_base64;  ///< the mosaic, reduced; empty when there is none
+  double overview_bounds[4] = {0, 0, 0, 0};  ///< south, west, north, east (degrees)
+  nlohmann::json table_a1;    ///< [{controller, speed_mps, pe_pct}]
+  std::string leaflet_js, leaflet_css, chart_js;  ///< inlined: the file works offline
+};
+
+/// OUT/report/index.html: one self-contained page with a Leaflet map (the
+/// mosaic under the partition, paths, waypoints and photo footprints),
+/// Chart.js charts per vehicle (altitude, speed, battery, tracking error,
+/// wind), the seed's Tables II, VI, VII, VIII and A.1 beside fleetmap's
+/// figures, QoS and timing.
+std::string HtmlReport(const ReportInputs& in);
+
+}  // namespace fleetmap::reports
