@@ -6,6 +6,8 @@
 #include <sstream>
 #include <nlohmann/json.hpp>
 
+#include "mission/text_format.h"
+
 namespace fleetmap::planning {
 namespace {
 
@@ -49,20 +51,6 @@ std::string KmlCoordinates(const mission::Ring& ring, const mission::GeoFrame& f
     s << ll.lon_deg << "," << ll.lat_deg << ",0 ";
   }
   return s.str();
-}
-
-std::string XmlEscape(const std::string& in) {
-  std::string out;
-  for (char c : in) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
 }
 
 }  // namespace

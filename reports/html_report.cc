@@ -9,20 +9,7 @@ namespace {
 
 using nlohmann::json;
 
-// Text safe inside HTML.
-std::string Escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
+std::string Escape(const std::string& s) { return XmlEscape(s); }
 
 // JSON safe inside a <script> element.
 std::string ScriptJson(const json& j) {
