@@ -1,5 +1,6 @@
 #include "imaging/capture.h"
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -72,7 +73,8 @@ cv::Mat RenderShot(const GroundTruth& truth, const CameraModel& model, const Sho
 CaptureReport WritePhotos(const GroundTruth& truth, const std::vector<Shot>& shots,
                           const CaptureOptions& options, const mission::GeoFrame& frame,
                           double ground_elevation_m, std::uint64_t seed,
-                          const std::filesystem::path& dir) {
+                          const std::filesystem::path& dir, const ProgressFn& progress) {
+  std::atomic<long long> rendered{0};
   CaptureReport report;
   const auto t0 = std::chrono::steady_clock::now();
   // One camera model per distinct camera (the rays are computed once).
@@ -117,6 +119,7 @@ CaptureReport WritePhotos(const GroundTruth& truth, const std::vector<Shot>& sho
             const std::vector<unsigned char> tagged = WithExif(jpeg, tags);
             WriteFileAtomic(dir / PhotoName(s), std::string(tagged.begin(), tagged.end()));
             sizes[i] = static_cast<long long>(tagged.size());
+            if (progress) progress(++rendered, static_cast<long long>(shots.size()));
           } catch (...) {
             std::lock_guard<std::mutex> lock(failure_mutex);
             if (!failure) failure = std::current_exception();

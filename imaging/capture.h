@@ -10,6 +10,7 @@
 #include "imaging/imaging_options.h"
 #include "mission/camera.h"
 #include "mission/geo_frame.h"
+#include "mission/progress.h"
 
 namespace fleetmap::imaging {
 
@@ -59,6 +60,6 @@ std::string PhotoName(const Shot& shot);
 CaptureReport WritePhotos(const GroundTruth& truth, const std::vector<Shot>& shots,
                           const CaptureOptions& options, const mission::GeoFrame& frame,
                           double ground_elevation_m, std::uint64_t seed,
-                          const std::filesystem::path& dir);
+                          const std::filesystem::path& dir, const ProgressFn& progress = {});
 
 }  // namespace fleetmap::imaging

@@ -8,6 +8,7 @@
 #include <opencv2/flann.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <set>
 
@@ -184,8 +185,9 @@ std::vector<std::pair<int, int>> CandidatePairs(const PhotoSet& set, const Mosai
 
 std::vector<PhotoPair> MatchPairs(const std::vector<PhotoFeatures>& features,
                                   const std::vector<std::pair<int, int>>& candidates,
-                                  const MosaicOptions& o) {
+                                  const MosaicOptions& o, const ProgressFn& progress) {
   std::vector<PhotoPair> result(candidates.size());
+  std::atomic<long long> matched{0};
   const bool binary = o.features == "orb" || o.features == "akaze";
   cv::parallel_for_(
       cv::Range(0, static_cast<int>(candidates.size())),
@@ -216,6 +218,7 @@ std::vector<PhotoPair> MatchPairs(const std::vector<PhotoFeatures>& features,
           }
           pair.candidates = idx;
           RefitPair(features, o, nullptr, &pair);
+          if (progress) progress(++matched, static_cast<long long>(candidates.size()));
         }
       },
       static_cast<double>(candidates.size()));

@@ -6,6 +6,7 @@
 
 #include "imaging/imaging_options.h"
 #include "imaging/photo_set.h"
+#include "mission/progress.h"
 
 namespace fleetmap::imaging {
 
@@ -42,7 +43,7 @@ std::vector<std::pair<int, int>> CandidatePairs(const PhotoSet& set, const Mosai
 /// pairs with fewer than `options.min_inliers` inliers are dropped.
 std::vector<PhotoPair> MatchPairs(const std::vector<PhotoFeatures>& features,
                                   const std::vector<std::pair<int, int>>& candidates,
-                                  const MosaicOptions& options);
+                                  const MosaicOptions& options, const ProgressFn& progress = {});
 
 /// Fits the homography of `pair` again on the candidate matches that
 /// `keep` accepts (a's point, b's point); false when fewer than

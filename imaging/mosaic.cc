@@ -15,7 +15,8 @@ double Seconds(std::chrono::steady_clock::time_point t0) {
 }  // namespace
 
 MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
-                         const std::filesystem::path& map_path) {
+                         const std::filesystem::path& map_path, const ProgressFn& matching,
+                         const ProgressFn& composing) {
   MosaicReport r;
   r.features = o.features;
   const auto start = std::chrono::steady_clock::now();
@@ -33,7 +34,7 @@ MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
   t = std::chrono::steady_clock::now();
   const auto candidates = CandidatePairs(r.photos, o);
   r.pairs_candidate = static_cast<int>(candidates.size());
-  std::vector<PhotoPair> pairs = MatchPairs(features, candidates, o);
+  std::vector<PhotoPair> pairs = MatchPairs(features, candidates, o, matching);
   r.timing.matching_s = Seconds(t);
 
   t = std::chrono::steady_clock::now();
@@ -43,7 +44,7 @@ MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
 
   PhotoCache cache(r.photos, o.cache_mb);
   r.ortho = WriteOrthomosaic(r.photos, r.bundle, pairs, o, cache, in.clip, in.area,
-                             r.photos.frame.epsg(), map_path);
+                             r.photos.frame.epsg(), map_path, composing);
   r.timing.compose_s = r.ortho.compose_time_s;
   r.timing.cog_s = r.ortho.cog_time_s;
 

@@ -343,7 +343,7 @@ OrthoResult WriteOrthomosaic(const PhotoSet& set, const BundleResult& b,
                              const std::vector<PhotoPair>& pairs, const MosaicOptions& o,
                              PhotoCache& cache, const std::optional<mission::Box>& clip,
                              const std::vector<mission::Polygon>& area, int epsg,
-                             const std::filesystem::path& path) {
+                             const std::filesystem::path& path, const ProgressFn& progress) {
   OrthoResult r;
   const int n = static_cast<int>(set.photos.size());
   std::vector<int> used;
@@ -436,6 +436,7 @@ OrthoResult WriteOrthomosaic(const PhotoSet& set, const BundleResult& b,
         FailRaster(tmp, "cannot write a block");
       }
     }
+    if (progress) progress(std::min(by + bs, r.height_px), r.height_px);
   }
   r.coverage_pct = inside > 0 ? 100.0 * covered / inside : 0.0;
   ds->FlushCache();

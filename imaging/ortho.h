@@ -10,6 +10,7 @@
 #include "imaging/imaging_options.h"
 #include "imaging/photo_set.h"
 #include "mission/polygon.h"
+#include "mission/progress.h"
 
 namespace fleetmap::imaging {
 
@@ -74,7 +75,7 @@ OrthoResult WriteOrthomosaic(const PhotoSet& set, const BundleResult& b,
                              PhotoCache& cache,
                              const std::optional<mission::Box>& clip,
                              const std::vector<mission::Polygon>& area, int epsg,
-                             const std::filesystem::path& path);
+                             const std::filesystem::path& path, const ProgressFn& progress = {});
 
 /// Colour of ground point `g` in photo `c` as the mosaic samples it
 /// (bilinear, with its gain); false when the photo does not see it.

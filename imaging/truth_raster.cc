@@ -17,7 +17,7 @@ constexpr int kChunkCols = 16 * kTile;
 }  // namespace
 
 void WriteTruthGeoTiff(const GroundTruth& truth, const mission::Box& extent, double gsd_m,
-                       int epsg, const std::filesystem::path& path) {
+                       int epsg, const std::filesystem::path& path, const ProgressFn& progress) {
   GDALAllRegister();
   const double x0 = std::floor(extent.min.x()), y0 = std::floor(extent.min.y());
   const int width = static_cast<int>(std::ceil((std::ceil(extent.max.x()) - x0) / gsd_m));
@@ -65,6 +65,7 @@ void WriteTruthGeoTiff(const GroundTruth& truth, const mission::Box& extent, dou
         FailRaster(path, "cannot write rows " + std::to_string(y) + ".." + std::to_string(y + h));
       }
     }
+    if (progress) progress(y + h, height);
   }
   CPLErrorReset();
   ds->FlushCache();

@@ -2,6 +2,7 @@
 #include <filesystem>
 
 #include "imaging/ground_truth.h"
+#include "mission/progress.h"
 
 namespace fleetmap::imaging {
 
@@ -12,6 +13,7 @@ namespace fleetmap::imaging {
 /// by a row of tiles and not by the raster. Throws fleetmap::Error (exit 3)
 /// naming the file when GDAL cannot create or write it.
 void WriteTruthGeoTiff(const GroundTruth& truth, const mission::Box& extent, double gsd_m,
-                       int epsg, const std::filesystem::path& path);
+                       int epsg, const std::filesystem::path& path,
+                       const ProgressFn& progress = {});
 
 }  // namespace fleetmap::imaging

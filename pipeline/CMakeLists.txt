@@ -7,6 +7,7 @@ add_library(fleetmap_pipeline
   mission_summary.cc
   mosaic_stage.cc
   plan_stage.cc
+  progress.cc
   report_stage.cc
   simulate_stage.cc
   yaml_reader.cc

@@ -8,6 +8,7 @@
 #include "imaging/ground_truth.h"
 #include "imaging/truth_raster.h"
 #include "mission/output_files.h"
+#include "pipeline/progress.h"
 #include "mission/text_format.h"
 #include "reports/rounding.h"
 
@@ -111,15 +112,16 @@ CaptureOutcome RunCaptureStage(const Config& config, const PlanOutcome& plan,
       std::ceil((std::ceil(extent.max.y()) - std::floor(extent.min.y())) / gsd));
   if (config.imaging.write_truth) {
     log << "capture: ground truth " << truth_w << " x " << truth_h << " px at "
-        << Fixed(gsd * 100, 1) << " cm ..." << std::flush;
+        << Fixed(gsd * 100, 1) << " cm\n";
+    ProgressPrinter rows(log, "capture: truth.tif", "rows");
     imaging::WriteTruthGeoTiff(truth, extent, gsd, config.mission.frame.epsg(),
-                               images.path() / "truth.tif");
+                               images.path() / "truth.tif", rows.Fn());
     truth_time = Seconds(t0);
-    log << " " << Fixed(truth_time, 1) << " s\n";
   }
+  ProgressPrinter progress(log, "capture", "photos");
   result.report = imaging::WritePhotos(truth, result.shots, config.imaging, config.mission.frame,
                                        config.mission.field.elevation_m, config.mission.seed,
-                                       images.path());
+                                       images.path(), progress.Fn());
   result.report.truth_time_s = truth_time;
   result.report.warnings = warnings;
   images.Commit();

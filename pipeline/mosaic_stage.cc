@@ -5,6 +5,7 @@
 
 #include "mission/output_files.h"
 #include "mission/text_format.h"
+#include "pipeline/progress.h"
 #include "reports/mosaic_summary.h"
 
 namespace fleetmap::pipeline {
@@ -26,7 +27,10 @@ nlohmann::json RunMosaicStage(const imaging::MosaicInputs& inputs,
                               const imaging::MosaicOptions& options,
                               const std::filesystem::path& out, std::ostream& log) {
   StagedDir map(out, "map");
-  const imaging::MosaicReport r = imaging::BuildMosaic(inputs, options, map.path() / "mosaic.tif");
+  ProgressPrinter matching(log, "mosaic: matching", "pairs");
+  ProgressPrinter composing(log, "mosaic: composing", "rows");
+  const imaging::MosaicReport r = imaging::BuildMosaic(inputs, options, map.path() / "mosaic.tif",
+                                                       matching.Fn(), composing.Fn());
   for (const std::string& w : r.warnings) log << "warning: " << w << "\n";
   const nlohmann::json summary = reports::MosaicSummary(r);
   WriteFileAtomic(map.path() / "quality.json", summary.dump(2) + "\n");
