@@ -9,6 +9,7 @@ add_library(fleetmap_pipeline
   plan_stage.cc
   progress.cc
   report_stage.cc
+  run_stages.cc
   simulate_stage.cc
   yaml_reader.cc
 )

@@ -14,6 +14,7 @@
 #include "pipeline/mosaic_stage.h"
 #include "pipeline/plan_stage.h"
 #include "pipeline/report_stage.h"
+#include "pipeline/run_stages.h"
 #include "pipeline/simulate_stage.h"
 #include "mission/output_files.h"
 #include "reports/rounding.h"
@@ -70,6 +71,8 @@ int RunCli(int argc, const char* const* argv, std::ostream& out,
   std::vector<CLI::App*> stage_commands;
   std::string images_dir;
   CLI::App* mosaic = nullptr;
+  CLI::App* run_cmd = nullptr;
+  CLI::App* report_cmd = nullptr;
   for (const Stage& s : stages) {
     CLI::App* c = app.add_subcommand(s.name, s.help);
     CLI::Option* m = c->add_option("mission", mission_path, "mission.yaml");
@@ -84,7 +87,17 @@ int RunCli(int argc, const char* const* argv, std::ostream& out,
     c->add_option("-o,--out", out_dir, "output directory")
         ->capture_default_str();
     stage_commands.push_back(c);
+    if (std::string(s.name) == "run") run_cmd = c;
+    if (std::string(s.name) == "report") report_cmd = c;
   }
+  std::string from_stage, only_stage;
+  auto* from_opt = run_cmd->add_option("--from", from_stage,
+                                       "rerun from this stage on, with the earlier stages' outputs in OUT");
+  auto* only_opt = run_cmd->add_option("--only", only_stage, "rerun only this stage");
+  const std::vector<std::string> names = StageNames();
+  from_opt->check(CLI::IsMember(names));
+  only_opt->check(CLI::IsMember(names));
+  from_opt->excludes(only_opt);
 
   try {
     app.parse(argc, argv);
@@ -131,77 +144,28 @@ int RunCli(int argc, const char* const* argv, std::ostream& out,
       } catch (const nlohmann::json::exception&) {
         earlier = nlohmann::json();
       }
-      if (c == mosaic && std::filesystem::exists(out_path / "images" / "cameras.csv") &&
-          earlier.is_object() && earlier.value("/imaging/mission_digest"_json_pointer, "") == digest) {
+      const std::string stage = c->get_name();
+      int first = 0, last = StageIndex(stage);
+      if (c == run_cmd) {
+        last = StageIndex("report");
+        if (!only_stage.empty()) first = last = StageIndex(only_stage);
+        if (!from_stage.empty()) first = StageIndex(from_stage);
+      } else if (c == mosaic && std::filesystem::exists(out_path / "images" / "cameras.csv") &&
+                 earlier.is_object() &&
+                 earlier.value("/imaging/mission_digest"_json_pointer, "") == digest) {
         // The photos of this very mission are there from an earlier run:
         // map them again.
         out << "mosaic: using the photos in " << (out_path / "images").string()
             << " (made from this mission file; fleetmap capture makes new ones)\n";
-        nlohmann::json summary = earlier;
-        summary["mosaic"] = RunMosaicStage(MissionMosaicInputs(config, out_path), config.mosaic,
-                                           out_path, out);
-        WriteFileAtomic(out_path / "summary.json", summary.dump(2) + "\n");
-        out << "mosaic: map in " << (out_path / "map" / "mosaic.tif").string() << "\n";
-        return 0;
-      }
-      const std::string stage = c->get_name();
-      const std::vector<std::string> order = {"plan", "simulate", "capture", "mosaic"};
-      const auto last = std::find(order.begin(), order.end(), stage == "run" ? "mosaic" : stage);
-      if (last != order.end()) {
-        const int upto = static_cast<int>(last - order.begin());
-        nlohmann::json summary = {{"mission", reports::MissionSummary(config.mission)}};
-        nlohmann::json timing = nlohmann::json::object();
-        // Each stage's wall time and the process's peak memory after it.
-        auto timed = [&](const char* name, auto&& body) {
-          const auto t0 = std::chrono::steady_clock::now();
-          body();
-          struct rusage usage {};
-          getrusage(RUSAGE_SELF, &usage);
-          timing[name] = {
-              {"time_s", reports::Round(std::chrono::duration<double>(
-                                            std::chrono::steady_clock::now() - t0)
-                                            .count(),
-                                        3)},
-              {"peak_memory_mb", reports::Round(usage.ru_maxrss / 1024.0, 1)}};
-        };
-        PlanOutcome plan;
-        FlightOutcome flight;
-        CaptureOutcome capture;
-        timed("plan", [&] { plan = RunPlanStage(config, out_dir, out); });
-        summary["planning"] = plan.summary;
-        if (upto >= 1) {
-          timed("simulate", [&] { flight = RunSimulateStage(config, plan, out_dir, out); });
-          summary["flight"] = flight.summary;
-        }
-        if (upto >= 2) {
-          timed("capture", [&] { capture = RunCaptureStage(config, plan, flight, out_dir, out); });
-          summary["imaging"] = capture.summary;
-          summary["imaging"]["mission_digest"] = digest;
-        }
-        if (upto >= 3) {
-          timed("mosaic", [&] {
-            summary["mosaic"] =
-                RunMosaicStage(MissionMosaicInputs(config, out_dir), config.mosaic, out_dir, out);
-          });
-        }
-        summary["timing"] = timing;
-        WriteFileAtomic(std::filesystem::path(out_dir) / "summary.json", summary.dump(2) + "\n");
-        if (stage == "run") {
-          timed("report", [&] { RunReportStage(config, out_dir, out); });
-          summary["timing"] = timing;
-          WriteFileAtomic(std::filesystem::path(out_dir) / "summary.json", summary.dump(2) + "\n");
-        }
-        out << stage << ": outputs in " << out_dir << ", summary in " << out_dir
-            << "/summary.json\n";
-        return 0;
-      }
-      if (stage == "report") {
+        first = StageIndex("mosaic");
+      } else if (c == report_cmd) {
         RunReportStage(config, out_dir, out);
         return 0;
       }
-      err << "fleetmap " << c->get_name()
-          << ": this stage is not built yet; nothing was written\n";
-      return 5;
+      RunStages(config, digest, first, last, out_path, out);
+      out << stage << ": outputs in " << out_dir << ", summary in " << out_dir
+          << "/summary.json\n";
+      return 0;
     }
   } catch (const Error& e) {
     err << "error: " << e.what() << "\n";

@@ -10,7 +10,7 @@
 namespace fleetmap::pipeline {
 
 PlanOutcome RunPlanStage(const Config& config, const std::filesystem::path& out,
-                         std::ostream& log) {
+                         std::ostream& log, bool write) {
   const mission::Mission& m = config.mission;
   planning::NegotiationResult neg =
       planning::Negotiate(m, config.grid, config.negotiation);
@@ -47,6 +47,7 @@ PlanOutcome RunPlanStage(const Config& config, const std::filesystem::path& out,
   }
   log.unsetf(std::ios::fixed);
 
+  if (!write) return {std::move(neg), std::move(survey), {}};
   StagedDir plan(out, "plan");
   WriteFileAtomic(plan.path() / "partition.geojson",
                   planning::PartitionGeoJson(neg, m.frame));

@@ -21,7 +21,10 @@ struct PlanOutcome {
 /// OUT/plan/ (partition.geojson, paths.geojson, waypoints.csv,
 /// <vehicle>.plan, mission.kml). Throws fleetmap::Error when no usable plan
 /// exists; then nothing is written.
+/// With `write` false it only computes (for a later stage rerun with
+/// `fleetmap run --from`): the plan is deterministic, so it equals the one on
+/// disk.
 PlanOutcome RunPlanStage(const Config& config, const std::filesystem::path& out,
-                         std::ostream& log);
+                         std::ostream& log, bool write = true);
 
 }  // namespace fleetmap::pipeline

@@ -9,7 +9,7 @@
 namespace fleetmap::pipeline {
 
 FlightOutcome RunSimulateStage(const Config& config, const PlanOutcome& plan,
-                               const std::filesystem::path& out, std::ostream& log) {
+                               const std::filesystem::path& out, std::ostream& log, bool write) {
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<mission::FlightPlan> plans;
   for (const planning::VehiclePlan& v : plan.survey.vehicles) plans.push_back(v.flight);
@@ -33,6 +33,8 @@ FlightOutcome RunSimulateStage(const Config& config, const PlanOutcome& plan,
   log << "  closest approach " << std::setprecision(1) << result.fleet.min_separation_m << " m ("
       << result.fleet.min_separation_where << ")\n";
   log.unsetf(std::ios::fixed);
+  result.summary = reports::FlightSummary(result.fleet);
+  if (!write) return result;
   StagedDir flight(out, "flight");
   for (const control_sim::FlightLog& v : result.fleet.vehicles) {
     WriteFileAtomic(flight.path() / (v.vehicle + ".csv"),
@@ -40,7 +42,6 @@ FlightOutcome RunSimulateStage(const Config& config, const PlanOutcome& plan,
   }
   WriteFileAtomic(flight.path() / "metrics.csv", reports::MetricsCsv(result.fleet));
   flight.Commit();
-  result.summary = reports::FlightSummary(result.fleet);
   return result;
 }
 

@@ -18,7 +18,9 @@ struct FlightOutcome {
 /// Flies every plan in simulation and writes OUT/flight/ (<vehicle>.csv,
 /// metrics.csv). Throws fleetmap::Error (exit 4) when a controller diverges;
 /// then nothing is written.
+/// With `write` false it only computes (deterministic, like the plan).
 FlightOutcome RunSimulateStage(const Config& config, const PlanOutcome& plan,
-                               const std::filesystem::path& out, std::ostream& log);
+                               const std::filesystem::path& out, std::ostream& log,
+                               bool write = true);
 
 }  // namespace fleetmap::pipeline

@@ -1,3 +1,7 @@
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <gdal_priv.h>
 #include <gtest/gtest.h>
 
@@ -260,6 +264,64 @@ TEST_F(MosaicRun, TheReportOpensInChromiumWithoutConsoleErrors) {
   }
   EXPECT_NE(testing_util::ReadFile(*out_ / "report" / "mosaic_quality.csv").find("checkpoints.rms,"),
             std::string::npos);
+}
+
+TEST_F(MosaicRun, RunFromAStageKeepsWhatCameBefore) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  const fs::path photo = *out_ / "images" / "av1_001.jpg";
+  const auto before = fs::last_write_time(photo);
+  const std::string mission = testing_util::SourcePath("tests/data/belmonte_small.yaml");
+  auto r = RunFleetmap({"run", mission, "-o", out_->string(), "--from", "mosaic"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(fs::last_write_time(photo), before);  // the photos were not made again
+  EXPECT_EQ(r.out.find("capture:"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("report:"), std::string::npos) << r.out;
+  auto only = RunFleetmap({"run", mission, "-o", out_->string(), "--only", "report"});
+  ASSERT_EQ(only.exit_code, 0) << only.err;
+  EXPECT_EQ(only.out.find("mosaic:"), std::string::npos) << only.out;
+  EXPECT_EQ(Quality()["components"], 1);
+  // A folder without the earlier stages' outputs is refused, by name.
+  const fs::path empty = testing_util::FreshDir("from_nothing");
+  auto refused = RunFleetmap({"run", mission, "-o", empty.string(), "--from", "capture"});
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find("summary.json: missing, or made from another mission file"),
+            std::string::npos)
+      << refused.err;
+  EXPECT_FALSE(fs::exists(empty / "images"));
+}
+
+TEST(Mosaic, AnInterruptedRunLeavesNothingThatLooksCompleteAndARerunFinishes) {
+  const fs::path out = testing_util::FreshDir("interrupted");
+  const std::string mission = testing_util::SourcePath("tests/data/belmonte_small.yaml");
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int null = ::open("/dev/null", O_WRONLY);
+    dup2(null, STDOUT_FILENO);
+    dup2(null, STDERR_FILENO);
+    execl(FLEETMAP_BINARY, FLEETMAP_BINARY, "run", mission.c_str(), "-o", out.c_str(),
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  ASSERT_GT(pid, 0);
+  // Kill it while it writes the photos.
+  bool caught = false;
+  for (int i = 0; i < 4000 && !caught; ++i) {
+    caught = fs::exists(out / ".images.partial" / "av1_005.jpg");
+    if (!caught) usleep(5000);
+  }
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(caught) << "the run finished or failed before it could be interrupted";
+  EXPECT_FALSE(fs::exists(out / "images"));
+  EXPECT_FALSE(fs::exists(out / "map"));
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+  // A rerun cleans the partial folder up and completes.
+  auto r = RunFleetmap({"run", mission, "-o", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(out / ".images.partial"));
+  EXPECT_TRUE(fs::exists(out / "map" / "mosaic.tif"));
+  EXPECT_TRUE(fs::exists(out / "report" / "index.html"));
 }
 
 TEST(Mosaic, FewerThanTwoUsablePhotosIsAClearError) {

@@ -1,0 +1,26 @@
+#pragma once
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "pipeline/config.h"
+
+namespace fleetmap::pipeline {
+
+/// The stages in order: plan, simulate, capture, mosaic, report.
+const std::vector<std::string>& StageNames();
+/// Index of a stage in StageNames(), or -1.
+int StageIndex(const std::string& name);
+
+/// Runs stages `first`..`last` (indices into StageNames()) into `out` and
+/// returns the new summary.json (also written). Stages before `first` that
+/// a running stage needs in memory (the plan and the flights for capture)
+/// are recomputed without writing: they are deterministic, so they equal
+/// what is on disk. With `first` > 0, OUT/summary.json must come from the
+/// same mission file (`digest`), or it is an Error naming the folder.
+nlohmann::json RunStages(const Config& config, const std::string& digest, int first, int last,
+                         const std::filesystem::path& out, std::ostream& log);
+
+}  // namespace fleetmap::pipeline
