@@ -152,7 +152,7 @@ int RunCli(int argc, const char* const* argv, std::ostream& out,
         if (!from_stage.empty()) first = StageIndex(from_stage);
       } else if (c == mosaic && std::filesystem::exists(out_path / "images" / "cameras.csv") &&
                  earlier.is_object() &&
-                 earlier.value("/imaging/mission_digest"_json_pointer, "") == digest) {
+                 earlier.value("mission_digest", "") == digest) {
         // The photos of this very mission are there from an earlier run:
         // map them again.
         out << "mosaic: using the photos in " << (out_path / "images").string()
