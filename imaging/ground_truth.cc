@@ -200,7 +200,8 @@ int GroundTruth::LevelFor(const Texture& t, double footprint_m) const {
   return std::clamp(static_cast<int>(std::lround(l)), 0, static_cast<int>(t.mips.size()) - 1);
 }
 
-float GroundTruth::Lookup(const Texture& t, float u_m, float v_m, int level) const {
+template <typename T>
+T GroundTruth::Lookup(const Texture& t, float u_m, float v_m, int level) const {
   const cv::Mat& m = t.mips[level];
   const int n = m.cols;  // square, power of two
   const float scale = static_cast<float>(1.0 / (t.texel_m * (1 << level)));
@@ -209,38 +210,19 @@ float GroundTruth::Lookup(const Texture& t, float u_m, float v_m, int level) con
   const float du = fu - static_cast<float>(u0), dv = fv - static_cast<float>(v0);
   const int iu = u0 & (n - 1), iv = v0 & (n - 1);
   const int iu1 = (iu + 1) & (n - 1), iv1 = (iv + 1) & (n - 1);
-  const float* r0 = m.ptr<float>(iv);
-  const float* r1 = m.ptr<float>(iv1);
+  const T* r0 = m.ptr<T>(iv);
+  const T* r1 = m.ptr<T>(iv1);
   return (r0[iu] * (1 - du) + r0[iu1] * du) * (1 - dv) + (r1[iu] * (1 - du) + r1[iu1] * du) * dv;
 }
 
-cv::Vec2f GroundTruth::Lookup2(const Texture& t, float u_m, float v_m, int level) const {
-  const cv::Mat& m = t.mips[level];
-  const int n = m.cols;
-  const float scale = static_cast<float>(1.0 / (t.texel_m * (1 << level)));
-  const float fu = u_m * scale - 0.5f, fv = v_m * scale - 0.5f;
-  const int u0 = FastFloor(fu), v0 = FastFloor(fv);
-  const float du = fu - static_cast<float>(u0), dv = fv - static_cast<float>(v0);
-  const int iu = u0 & (n - 1), iv = v0 & (n - 1);
-  const int iu1 = (iu + 1) & (n - 1), iv1 = (iv + 1) & (n - 1);
-  const cv::Vec2f* r0 = m.ptr<cv::Vec2f>(iv);
-  const cv::Vec2f* r1 = m.ptr<cv::Vec2f>(iv1);
-  return (r0[iu] * (1 - du) + r0[iu1] * du) * (1 - dv) + (r1[iu] * (1 - du) + r1[iu1] * du) * dv;
-}
-
-cv::Vec2f GroundTruth::Aperiodic2(const Texture& t, float x, float y, int level) const {
-  constexpr float kSin = 0.6018150f, kCos = 0.7986355f;
-  return 0.6f * Lookup2(t, x, y, level) +
-         0.4f * Lookup2(t, 1.37f * (kCos * x - kSin * y), 1.37f * (kSin * x + kCos * y), level);
-}
-
-float GroundTruth::Aperiodic(const Texture& t, float x, float y, int level) const {
+template <typename T>
+T GroundTruth::Aperiodic(const Texture& t, float x, float y, int level) const {
   // Two copies of one periodic texture, the second rotated by 37 degrees and
   // scaled by 1.37: their sum does not repeat within any field (a period
   // would confuse the photo matching).
   constexpr float kSin = 0.6018150f, kCos = 0.7986355f;
-  return 0.6f * Lookup(t, x, y, level) +
-         0.4f * Lookup(t, 1.37f * (kCos * x - kSin * y), 1.37f * (kSin * x + kCos * y), level);
+  return 0.6f * Lookup<T>(t, x, y, level) +
+         0.4f * Lookup<T>(t, 1.37f * (kCos * x - kSin * y), 1.37f * (kSin * x + kCos * y), level);
 }
 
 void GroundTruth::SampleRow(const cv::Vec2f* world, int n, double footprint_m,
@@ -299,7 +281,7 @@ void GroundTruth::SampleRow(const cv::Vec2f* world, int n, double footprint_m,
     const float vigour = vg[0], moisture = vg[1];
     // Soil: two rotated, rescaled copies of one periodic texture, so that
     // no period shows.
-    const cv::Vec2f sd = Aperiodic2(soil_detail_, x, y, ls);
+    const cv::Vec2f sd = Aperiodic<cv::Vec2f>(soil_detail_, x, y, ls);
     const float soil_t = sd[0];
     // Clods and stones: a band-limited blob texture, squashed so that
     // blobs have edges.
@@ -314,13 +296,13 @@ void GroundTruth::SampleRow(const cv::Vec2f* world, int n, double footprint_m,
         std::fabs(across - spacing * static_cast<float>(FastFloor(across / spacing + 0.5f)));
     const float half_max = (0.18f + 0.36f * vigour) * 1.3f;
     if (field > 0 && (dist < half_max + soft || soft > spacing / 4)) {
-      const float leaf = Lookup(leaf_, x, y, ll);
+      const float leaf = Lookup<float>(leaf_, x, y, ll);
       const float half = (0.18f + 0.36f * vigour) * (1 + 0.3f * Squash(leaf));
       float cover = Clamp01((half - dist) / soft + 0.5f);
       const float coarse = Clamp01((soft - spacing / 4) / (spacing / 4));
       cover = cover * (1 - coarse) + Clamp01(2 * half / spacing) * coarse;
       cover *= field;
-      const float shade = 1 + 0.3f * Squash(1.5f * Lookup(leaf_, 0.71f * y, 0.71f * x, ll));
+      const float shade = 1 + 0.3f * Squash(1.5f * Lookup<float>(leaf_, 0.71f * y, 0.71f * x, ll));
       const float cr = (0.52f - 0.34f * vigour) * shade;
       const float cg = (0.52f - 0.10f * vigour) * shade;
       const float cb = (0.22f - 0.10f * vigour) * shade;
@@ -332,7 +314,7 @@ void GroundTruth::SampleRow(const cv::Vec2f* world, int n, double footprint_m,
     const float outside = 1 - field;
     float grass = 1.0f;
     if (outside > 0 || roof > 0) {
-      grass = (1 + 0.18f * Aperiodic(grass_, x, y, lg)) * (1 + 0.3f * detail);
+      grass = (1 + 0.18f * Aperiodic<float>(grass_, x, y, lg)) * (1 + 0.3f * detail);
       r = r * field + 0.40f * grass * outside;
       g = g * field + 0.46f * grass * outside;
       b = b * field + 0.24f * grass * outside;

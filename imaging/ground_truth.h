@@ -52,10 +52,11 @@ class GroundTruth {
     std::vector<cv::Mat> mips;  ///< CV_32F or CV_32FC2, power-of-two sizes, periodic
     double texel_m;
   };
-  float Lookup(const Texture& t, float u_m, float v_m, int level) const;
-  float Aperiodic(const Texture& t, float x_m, float y_m, int level) const;
-  cv::Vec2f Lookup2(const Texture& t, float u_m, float v_m, int level) const;
-  cv::Vec2f Aperiodic2(const Texture& t, float x_m, float y_m, int level) const;
+  /// Bilinear, periodic sample of one mip level (T: float or cv::Vec2f).
+  template <typename T>
+  T Lookup(const Texture& t, float u_m, float v_m, int level) const;
+  template <typename T>
+  T Aperiodic(const Texture& t, float x_m, float y_m, int level) const;
   int LevelFor(const Texture& t, double footprint_m) const;
   void SampleRow(const cv::Vec2f* world, int n, double footprint_m, cv::Vec3b* out) const;
 

@@ -12,15 +12,13 @@
 #include "imaging/gdal_output.h"
 #include "imaging/projection.h"
 #include "mission/error.h"
+#include "mission/stopwatch.h"
 
 namespace fleetmap::imaging {
 namespace {
 
 constexpr int kGridStep = 16;  // projections are exact every 16 px, bilinear between
 
-double Seconds(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 
 
 struct Footprint {
@@ -245,7 +243,7 @@ std::shared_ptr<const cv::Mat> PhotoCache::Get(int photo) {
   const auto t0 = std::chrono::steady_clock::now();
   auto image = std::make_shared<const cv::Mat>(
       cv::imread(set_.photos[photo].path.string(), cv::IMREAD_COLOR));
-  const double took = Seconds(t0);
+  const double took = SecondsSince(t0);
   std::lock_guard<std::mutex> lock(mutex_);
   if (images_[photo]) return images_[photo];  // another thread was faster
   decode_time_s_ += took;
@@ -440,7 +438,7 @@ OrthoResult WriteOrthomosaic(const PhotoSet& set, const BundleResult& b,
   }
   r.coverage_pct = inside > 0 ? 100.0 * covered / inside : 0.0;
   ds->FlushCache();
-  r.compose_time_s = Seconds(t0);
+  r.compose_time_s = SecondsSince(t0);
 
   // The Cloud Optimized GeoTIFF, with overviews.
   const auto t1 = std::chrono::steady_clock::now();
@@ -465,7 +463,7 @@ OrthoResult WriteOrthomosaic(const PhotoSet& set, const BundleResult& b,
   out.reset();
   ds.reset();
   std::filesystem::remove(tmp);
-  r.cog_time_s = Seconds(t1);
+  r.cog_time_s = SecondsSince(t1);
   return r;
 }
 

@@ -8,8 +8,9 @@
 #include "imaging/ground_truth.h"
 #include "imaging/truth_raster.h"
 #include "mission/output_files.h"
-#include "pipeline/progress.h"
+#include "mission/stopwatch.h"
 #include "mission/text_format.h"
+#include "pipeline/progress.h"
 #include "reports/rounding.h"
 
 namespace fleetmap::pipeline {
@@ -17,9 +18,6 @@ namespace {
 
 constexpr double kTruthMarginM = 5.0;
 
-double Seconds(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
-}
 
 // Warnings with the numbers: photos that leave gaps between them, a GSD
 // coarser than the map asks for, a truth coarser than the photos.
@@ -116,7 +114,7 @@ CaptureOutcome RunCaptureStage(const Config& config, const PlanOutcome& plan,
     ProgressPrinter rows(log, "capture: truth.tif", "rows");
     imaging::WriteTruthGeoTiff(truth, extent, gsd, config.mission.frame.epsg(),
                                images.path() / "truth.tif", rows.Fn());
-    truth_time = Seconds(t0);
+    truth_time = SecondsSince(t0);
   }
   ProgressPrinter progress(log, "capture", "photos");
   result.report = imaging::WritePhotos(truth, result.shots, config.imaging, config.mission.frame,

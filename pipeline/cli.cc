@@ -137,13 +137,7 @@ int RunCli(int argc, const char* const* argv, std::ostream& out,
       Config config = LoadConfig(mission_path);  // bad input first
       const std::filesystem::path out_path(out_dir);
       const std::string digest = MissionDigest(mission_path);
-      nlohmann::json earlier;
-      try {
-        std::ifstream in(out_path / "summary.json");
-        if (in) earlier = nlohmann::json::parse(in);
-      } catch (const nlohmann::json::exception&) {
-        earlier = nlohmann::json();
-      }
+      const nlohmann::json earlier = ReadEarlierSummary(out_path);
       const std::string stage = c->get_name();
       int first = 0, last = StageIndex(stage);
       if (c == run_cmd) {

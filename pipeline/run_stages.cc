@@ -29,18 +29,21 @@ int StageIndex(const std::string& name) {
   return it == n.end() ? -1 : static_cast<int>(it - n.begin());
 }
 
+nlohmann::json ReadEarlierSummary(const std::filesystem::path& out) {
+  try {
+    std::ifstream in(out / "summary.json");
+    if (in) return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception&) {
+  }
+  return nlohmann::json();
+}
+
 nlohmann::json RunStages(const Config& config, const std::string& digest, int first, int last,
                          const std::filesystem::path& out, std::ostream& log) {
   enum { kPlan, kSimulate, kCapture, kMosaic, kReport };
   nlohmann::json summary = {{"mission", reports::MissionSummary(config.mission)}};
   if (first > kPlan) {
-    nlohmann::json earlier;
-    try {
-      std::ifstream in(out / "summary.json");
-      if (in) earlier = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::exception&) {
-      earlier = nlohmann::json();
-    }
+    const nlohmann::json earlier = ReadEarlierSummary(out);
     if (!earlier.is_object() || earlier.value("mission_digest", "") != digest) {
       throw Error("pipeline", (out / "summary.json").string() +
                                   ": missing, or made from another mission file; run every "

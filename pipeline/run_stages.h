@@ -14,6 +14,10 @@ const std::vector<std::string>& StageNames();
 /// Index of a stage in StageNames(), or -1.
 int StageIndex(const std::string& name);
 
+/// OUT/summary.json as an earlier run left it; null when there is none or
+/// it is not valid JSON.
+nlohmann::json ReadEarlierSummary(const std::filesystem::path& out);
+
 /// Runs stages `first`..`last` (indices into StageNames()) into `out` and
 /// returns the new summary.json (also written). Stages before `first` that
 /// a running stage needs in memory (the plan and the flights for capture)
