@@ -314,15 +314,10 @@ std::vector<Track> BuildTracks(const std::vector<PhotoPair>& pairs,
 }
 
 // Median distance, in b's pixels, between b's points and a's points carried
-// through the ground plane by the adjusted cameras.
+// through the ground plane by the adjusted cameras (`view`: the block with
+// the adjusted intrinsics).
 double PairMedianError(const PhotoPair& pr, const std::vector<PhotoFeatures>& features,
-                       const BundleResult& b, const std::vector<std::array<double, 3>>& intr) {
-  BundleResult view = b;
-  for (size_t k = 0; k < intr.size(); ++k) {
-    view.intrinsics[k].f = intr[k][0];
-    view.intrinsics[k].k1 = intr[k][1];
-    view.intrinsics[k].k2 = intr[k][2];
-  }
+                       const BundleResult& view) {
   std::vector<double> err;
   const int step = std::max<int>(1, static_cast<int>(pr.matches.size()) / 50);
   for (size_t k = 0; k < pr.matches.size(); k += step) {
@@ -614,13 +609,15 @@ BundleResult AdjustBundle(const PhotoSet& set, const std::vector<PhotoFeatures>&
     for (size_t k = 0; k < b.intrinsics.size(); ++k) intr[k] = {b.intrinsics[k].f, 0.0, 0.0};
     tracks = BuildTracks(pairs, features, b, n);
     Solve(set, features, o, &tracks, &intr, &b);
+    BundleResult view = b;
+    for (size_t k = 0; k < intr.size(); ++k) {
+      view.intrinsics[k].f = intr[k][0];
+      view.intrinsics[k].k1 = intr[k][1];
+      view.intrinsics[k].k2 = intr[k][2];
+    }
     std::vector<PhotoPair> agreeing;
     for (PhotoPair& pr : pairs) {
-      const double e = PairMedianError(pr, features, b, intr);
-      if (std::getenv("FLEETMAP_DEBUG_PAIRS")) {
-        std::fprintf(stderr, "round %d pair %s %s %.2f px %zu\n", round, set.photos[pr.a].name.c_str(),
-                     set.photos[pr.b].name.c_str(), e, pr.matches.size());
-      }
+      const double e = PairMedianError(pr, features, view);
       if (e <= kPairErrorPx) agreeing.push_back(std::move(pr));
     }
     const int dropped = static_cast<int>(pairs.size() - agreeing.size());

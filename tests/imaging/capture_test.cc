@@ -173,10 +173,6 @@ TEST(GroundTruth, TheTruthRasterIsWhatThePhotosSee) {
   cv::GaussianBlur(photo, photo_lp, cv::Size(), 1.5);
   cv::GaussianBlur(expected, expected_lp, cv::Size(), 1.5);
   const double rms = RmsDifference(photo_lp, expected_lp);
-  if (std::getenv("FLEETMAP_DEBUG_IMAGES")) {
-    cv::imwrite((dir / "photo.png").string(), photo);
-    cv::imwrite((dir / "expected.png").string(), expected);
-  }
   EXPECT_LT(rms, 0.03 * 255) << "RMS " << rms << " DN";  // JPEG in the raster, resampling
   const cv::Scalar a = cv::mean(photo), b = cv::mean(expected);
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(a[c], b[c], 0.01 * 255);
