@@ -109,8 +109,9 @@ int ChildFleetmap(const std::string& source, const fs::path& images, const fs::p
   in.gcp_file = images / "gcp_list.txt";
   in.markers_file = images / "markers.csv";
   std::ostringstream log;
-  const nlohmann::json q = pipeline::RunMosaicStage(in, config.mosaic, out, log);
-  const nlohmann::json& t = q["timing"];
+  const pipeline::MosaicOutcome m = pipeline::RunMosaicStage(in, config.mosaic, out, log);
+  const nlohmann::json& q = m.summary;
+  const nlohmann::json& t = m.timing;
   std::printf("%d/%d registered, %d component(s), checkpoints %s m RMS (%s GSD), seams %s px "
               "RMS, EPSG:%d COG; features %s s, matching %s s, bundle %s s, map %s s, COG %s s\n",
               q["photos_registered"].get<int>(), q["photos_usable"].get<int>(),

@@ -136,8 +136,6 @@ CaptureOutcome RunCaptureStage(const Config& config, const PlanOutcome& plan,
       {"photos", result.report.photos},
       {"bytes", result.report.bytes},
       {"mean_gsd_m", reports::Round(result.report.mean_gsd_m, 5)},
-      {"render_time_s", reports::Round(result.report.render_time_s, 3)},
-      {"truth_time_s", reports::Round(truth_time, 3)},
       {"truth", {{"written", config.imaging.write_truth},
                  {"gsd_m", gsd},
                  {"width_px", truth_w},
@@ -147,6 +145,8 @@ CaptureOutcome RunCaptureStage(const Config& config, const PlanOutcome& plan,
                    {"check", static_cast<int>(truth.markers().size()) - control}}},
       {"gcp_observations", result.report.gcp_observations},
       {"warnings", warnings}};
+  result.timing = {{"truth_s", reports::Round(truth_time, 3)},
+                   {"photos_s", reports::Round(result.report.render_time_s, 3)}};
   return result;
 }
 

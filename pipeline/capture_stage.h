@@ -16,6 +16,7 @@ struct CaptureOutcome {
   std::vector<imaging::Shot> shots;
   imaging::CaptureReport report;
   nlohmann::json summary;  ///< summary.json `imaging`
+  nlohmann::json timing;   ///< timing.json `capture`'s steps: `truth_s`, `photos_s`
 };
 
 /// The shots of the simulated flights: the true pose and what the sensors

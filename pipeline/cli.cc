@@ -122,9 +122,14 @@ int RunCli(int argc, const char* const* argv, std::ostream& out,
       inputs.images = images_dir;
       inputs.gcp_file = std::filesystem::path(images_dir) / "gcp_list.txt";
       inputs.markers_file = std::filesystem::path(images_dir) / "markers.csv";
-      const nlohmann::json summary = {{"mosaic", RunMosaicStage(inputs, imaging::MosaicOptions{},
-                                                                 out_dir, out)}};
-      WriteFileAtomic(std::filesystem::path(out_dir) / "summary.json", summary.dump(2) + "\n");
+      nlohmann::json summary;
+      const nlohmann::json timing = {{"mosaic", TimeStage([&] {
+                                        MosaicOutcome m = RunMosaicStage(
+                                            inputs, imaging::MosaicOptions{}, out_dir, out);
+                                        summary["mosaic"] = m.summary;
+                                        return m.timing;
+                                      })}};
+      WriteSummaryAndTiming(out_dir, summary, timing);
       out << "mosaic: map in " << out_dir << "/map/mosaic.tif\n";
       return 0;
     }

@@ -23,9 +23,9 @@ imaging::MosaicInputs MissionMosaicInputs(const Config& config, const std::files
   return in;
 }
 
-nlohmann::json RunMosaicStage(const imaging::MosaicInputs& inputs,
-                              const imaging::MosaicOptions& options,
-                              const std::filesystem::path& out, std::ostream& log) {
+MosaicOutcome RunMosaicStage(const imaging::MosaicInputs& inputs,
+                             const imaging::MosaicOptions& options,
+                             const std::filesystem::path& out, std::ostream& log) {
   StagedDir map(out, "map");
   ProgressPrinter matching(log, "mosaic: matching", "pairs");
   ProgressPrinter composing(log, "mosaic: composing", "rows");
@@ -54,7 +54,7 @@ nlohmann::json RunMosaicStage(const imaging::MosaicInputs& inputs,
       << ", matching " << Fixed(r.timing.matching_s, 2) << ", bundle "
       << Fixed(r.timing.bundle_s, 2) << ", map " << Fixed(r.timing.compose_s, 2) << ", COG "
       << Fixed(r.timing.cog_s, 2) << ", quality " << Fixed(r.timing.quality_s, 2) << "\n";
-  return summary;
+  return {summary, reports::MosaicTimingJson(r.timing)};
 }
 
 }  // namespace fleetmap::pipeline

@@ -9,13 +9,19 @@
 
 namespace fleetmap::pipeline {
 
+/// What the mosaic stage produced.
+struct MosaicOutcome {
+  nlohmann::json summary;  ///< summary.json `mosaic`, also OUT/map/quality.json
+  nlohmann::json timing;   ///< timing.json `mosaic`'s steps
+};
+
 /// Stitches the photos of `inputs` into OUT/map/mosaic.tif and writes
-/// OUT/map/quality.json; returns summary.json `mosaic`. Photos that cannot
+/// OUT/map/quality.json. Photos that cannot
 /// be used are skipped with a warning; fewer than two usable photos, or a
 /// map that cannot be written, is an Error and OUT/map is left as it was.
-nlohmann::json RunMosaicStage(const imaging::MosaicInputs& inputs,
-                              const imaging::MosaicOptions& options,
-                              const std::filesystem::path& out, std::ostream& log);
+MosaicOutcome RunMosaicStage(const imaging::MosaicInputs& inputs,
+                             const imaging::MosaicOptions& options,
+                             const std::filesystem::path& out, std::ostream& log);
 
 /// The inputs of a mission's own photos (OUT/images from `fleetmap
 /// capture`): its GCPs and markers, its camera, the field as clip and

@@ -47,7 +47,7 @@ PlanOutcome RunPlanStage(const Config& config, const std::filesystem::path& out,
   }
   log.unsetf(std::ios::fixed);
 
-  if (!write) return {std::move(neg), std::move(survey), {}};
+  if (!write) return {std::move(neg), std::move(survey), {}, {}};
   StagedDir plan(out, "plan");
   WriteFileAtomic(plan.path() / "partition.geojson",
                   planning::PartitionGeoJson(neg, m.frame));
@@ -61,7 +61,8 @@ PlanOutcome RunPlanStage(const Config& config, const std::filesystem::path& out,
   nlohmann::json planning_json = reports::NegotiationSummary(neg);
   reports::AddSurveySummary(survey, &planning_json);
   plan.Commit();
-  return {std::move(neg), std::move(survey), std::move(planning_json)};
+  nlohmann::json timing = reports::PlanningTiming(neg, survey);
+  return {std::move(neg), std::move(survey), std::move(planning_json), std::move(timing)};
 }
 
 }  // namespace fleetmap::pipeline

@@ -15,6 +15,7 @@ struct PlanOutcome {
   planning::NegotiationResult negotiation;
   planning::SurveyPlan survey;
   nlohmann::json summary;  ///< summary.json `planning`
+  nlohmann::json timing;   ///< timing.json `plan`'s steps
 };
 
 /// Negotiates the partition, plans every vehicle's coverage and writes

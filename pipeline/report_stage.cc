@@ -210,6 +210,7 @@ void RunReportStage(const Config& config, const fs::path& out, std::ostream& log
                               ": missing; run fleetmap run (or plan, simulate, capture, mosaic) "
                               "into this folder first");
   }
+  in.timing = ReadJson(out / "timing.json");
   in.partition = ReadJson(out / "plan" / "partition.geojson");
   in.paths = ReadJson(out / "plan" / "paths.geojson");
   in.footprints = Footprints(config, out / "images" / "cameras.csv");
@@ -236,7 +237,7 @@ void RunReportStage(const Config& config, const fs::path& out, std::ostream& log
   WriteFileAtomic(report.path() / "index.html", reports::HtmlReport(in));
   WriteFileAtomic(report.path() / "partition.csv", reports::PartitionCsv(in.summary));
   WriteFileAtomic(report.path() / "paths.csv", reports::PathsCsv(in.summary));
-  WriteFileAtomic(report.path() / "timing.csv", reports::TimingCsv(in.summary));
+  WriteFileAtomic(report.path() / "timing.csv", reports::TimingCsv(in.timing));
   if (in.summary.contains("mosaic")) {
     WriteFileAtomic(report.path() / "mosaic_quality.csv", reports::MosaicQualityCsv(in.summary));
   }

@@ -3,11 +3,13 @@
 #include <sys/resource.h>
 
 #include <chrono>
+#include <functional>
 #include <fstream>
 #include <sstream>
 
 #include "mission/error.h"
 #include "mission/output_files.h"
+#include "mission/stopwatch.h"
 #include "pipeline/capture_stage.h"
 #include "pipeline/mosaic_stage.h"
 #include "pipeline/plan_stage.h"
@@ -29,19 +31,42 @@ int StageIndex(const std::string& name) {
   return it == n.end() ? -1 : static_cast<int>(it - n.begin());
 }
 
-nlohmann::json ReadEarlierSummary(const std::filesystem::path& out) {
+nlohmann::json ReadEarlierJson(const std::filesystem::path& file) {
   try {
-    std::ifstream in(out / "summary.json");
+    std::ifstream in(file);
     if (in) return nlohmann::json::parse(in);
   } catch (const nlohmann::json::exception&) {
   }
   return nlohmann::json();
 }
 
+nlohmann::json ReadEarlierSummary(const std::filesystem::path& out) {
+  return ReadEarlierJson(out / "summary.json");
+}
+
+nlohmann::json TimeStage(const std::function<nlohmann::json()>& body) {
+  const auto t0 = std::chrono::steady_clock::now();
+  nlohmann::json steps = body();
+  struct rusage usage {};
+  getrusage(RUSAGE_SELF, &usage);
+  nlohmann::json t = {{"time_s", reports::Round(SecondsSince(t0), 3)},
+                      {"peak_memory_mb", reports::Round(usage.ru_maxrss / 1024.0, 1)}};
+  if (steps.is_object()) t.update(steps);
+  return t;
+}
+
+void WriteSummaryAndTiming(const std::filesystem::path& out, const nlohmann::json& summary,
+                           const nlohmann::json& timing) {
+  // summary.json last: it is what marks the folder complete.
+  WriteFileAtomic(out / "timing.json", timing.dump(2) + "\n");
+  WriteFileAtomic(out / "summary.json", summary.dump(2) + "\n");
+}
+
 nlohmann::json RunStages(const Config& config, const std::string& digest, int first, int last,
                          const std::filesystem::path& out, std::ostream& log) {
   enum { kPlan, kSimulate, kCapture, kMosaic, kReport };
   nlohmann::json summary = {{"mission", reports::MissionSummary(config.mission)}};
+  nlohmann::json timing = nlohmann::json::object();
   if (first > kPlan) {
     const nlohmann::json earlier = ReadEarlierSummary(out);
     if (!earlier.is_object() || earlier.value("mission_digest", "") != digest) {
@@ -50,57 +75,61 @@ nlohmann::json RunStages(const Config& config, const std::string& digest, int fi
                                   "stage (without --from or --only) into " + out.string());
     }
     summary = earlier;
+    const nlohmann::json earlier_timing = ReadEarlierJson(out / "timing.json");
+    if (earlier_timing.is_object()) timing = earlier_timing;
   }
   summary["mission_digest"] = digest;
-  nlohmann::json timing = summary.value("timing", nlohmann::json::object());
   auto runs = [&](int stage) { return first <= stage && stage <= last; };
-  // Each stage's wall time and the process's peak memory after it.
-  auto timed = [&](int stage, auto&& body) {
-    const auto t0 = std::chrono::steady_clock::now();
-    body();
-    struct rusage usage {};
-    getrusage(RUSAGE_SELF, &usage);
-    timing[StageNames()[stage]] = {
-        {"time_s", reports::Round(
-                       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
-                       3)},
-        {"peak_memory_mb", reports::Round(usage.ru_maxrss / 1024.0, 1)}};
+  // Each stage's wall time, its steps' times and the process's peak memory
+  // after it, into timing.json.
+  auto timed = [&](int stage, const std::function<nlohmann::json()>& body) {
+    timing[StageNames()[stage]] = TimeStage(body);
   };
-  auto save = [&] {
-    summary["timing"] = timing;
-    WriteFileAtomic(out / "summary.json", summary.dump(2) + "\n");
-  };
+  auto save = [&] { WriteSummaryAndTiming(out, summary, timing); };
   std::ostringstream quiet;  // the log of stages recomputed in memory
   const bool need_flight = runs(kCapture);
   const bool need_plan = runs(kSimulate) || need_flight;
   PlanOutcome plan;
   FlightOutcome flight;
   if (runs(kPlan)) {
-    timed(kPlan, [&] { plan = RunPlanStage(config, out, log); });
+    timed(kPlan, [&] {
+      plan = RunPlanStage(config, out, log);
+      return plan.timing;
+    });
     summary["planning"] = plan.summary;
   } else if (need_plan) {
     plan = RunPlanStage(config, out, quiet, false);
   }
   if (runs(kSimulate)) {
-    timed(kSimulate, [&] { flight = RunSimulateStage(config, plan, out, log); });
+    timed(kSimulate, [&] {
+      flight = RunSimulateStage(config, plan, out, log);
+      return nlohmann::json();
+    });
     summary["flight"] = flight.summary;
   } else if (need_flight) {
     flight = RunSimulateStage(config, plan, out, quiet, false);
   }
   if (runs(kCapture)) {
     timed(kCapture, [&] {
-      summary["imaging"] = RunCaptureStage(config, plan, flight, out, log).summary;
+      CaptureOutcome capture = RunCaptureStage(config, plan, flight, out, log);
+      summary["imaging"] = capture.summary;
       summary["imaging"]["mission_digest"] = digest;
+      return capture.timing;
     });
   }
   if (runs(kMosaic)) {
     timed(kMosaic, [&] {
-      summary["mosaic"] = RunMosaicStage(MissionMosaicInputs(config, out), config.mosaic, out, log);
+      MosaicOutcome mosaic = RunMosaicStage(MissionMosaicInputs(config, out), config.mosaic, out, log);
+      summary["mosaic"] = mosaic.summary;
+      return mosaic.timing;
     });
   }
   save();
   if (runs(kReport)) {
-    timed(kReport, [&] { RunReportStage(config, out, log); });
+    timed(kReport, [&] {
+      RunReportStage(config, out, log);
+      return nlohmann::json();
+    });
     save();
   }
   return summary;

@@ -1,5 +1,6 @@
 #pragma once
 #include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>
@@ -14,9 +15,22 @@ const std::vector<std::string>& StageNames();
 /// Index of a stage in StageNames(), or -1.
 int StageIndex(const std::string& name);
 
-/// OUT/summary.json as an earlier run left it; null when there is none or
-/// it is not valid JSON.
+/// A JSON file as an earlier run left it; null when there is none or it is
+/// not valid JSON.
+nlohmann::json ReadEarlierJson(const std::filesystem::path& file);
+/// OUT/summary.json as an earlier run left it (ReadEarlierJson).
 nlohmann::json ReadEarlierSummary(const std::filesystem::path& out);
+
+/// Runs one stage and returns its timing.json entry: `time_s` (wall clock),
+/// `peak_memory_mb` (the process's peak RSS after it) and the steps `body`
+/// returns.
+nlohmann::json TimeStage(const std::function<nlohmann::json()>& body);
+
+/// Writes OUT/timing.json, then OUT/summary.json. summary.json holds results
+/// only, the same bytes on every run with the same mission and seed;
+/// wall-clock times and memory are in timing.json.
+void WriteSummaryAndTiming(const std::filesystem::path& out, const nlohmann::json& summary,
+                           const nlohmann::json& timing);
 
 /// Runs stages `first`..`last` (indices into StageNames()) into `out` and
 /// returns the new summary.json (also written). Stages before `first` that

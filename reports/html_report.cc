@@ -73,7 +73,7 @@ std::string HtmlReport(const ReportInputs& in) {
        "<th>turns</th><th>QoS (%)</th></tr>\n"
     << "<tr><td>fleetmap</td><td>" << neg.value("rounds", 0) << "</td><td>"
     << neg.value("messages", 0) << "</td><td>" << neg.value("bytes", 0) << "</td><td>"
-    << Num(plan.value("planning_time_s", json()), 4) << "</td><td>"
+    << Num(in.timing.value("/plan/coverage_s"_json_pointer, json()), 4) << "</td><td>"
     << plan.value("total_turns", 0) << "</td><td>"
     << Num(plan.value("qos", json(0.0)).get<double>() * 100, 1) << "</td></tr>\n"
     << "<tr class=\"paper\"><td>paper, field 1</td><td>36</td><td>-</td><td>-</td><td>0.19</td>"
@@ -157,12 +157,13 @@ std::string HtmlReport(const ReportInputs& in) {
     }
     h << "</table>\n";
   }
-  if (s.contains("timing")) {
+  if (!in.timing.empty()) {
+    const json& t = in.timing;
     h << "<h2>Timing</h2>\n<table><tr><th>stage</th><th>time (s)</th><th>peak memory (MB)</th></tr>\n";
     for (const char* st : {"plan", "simulate", "capture", "mosaic", "report"}) {
-      if (!s["timing"].contains(st)) continue;
-      h << "<tr><td>" << st << "</td><td>" << Num(s["timing"][st]["time_s"], 2) << "</td><td>"
-        << Num(s["timing"][st]["peak_memory_mb"], 0) << "</td></tr>\n";
+      if (!t.contains(st)) continue;
+      h << "<tr><td>" << st << "</td><td>" << Num(t[st].value("time_s", json()), 2) << "</td><td>"
+        << Num(t[st].value("peak_memory_mb", json()), 0) << "</td></tr>\n";
     }
     h << "</table>\n";
   }

@@ -14,6 +14,7 @@ struct VehicleSeries {
 /// Everything the report shows; the pipeline gathers it from OUT/.
 struct ReportInputs {
   nlohmann::json summary;     ///< OUT/summary.json
+  nlohmann::json timing;      ///< OUT/timing.json (an empty object when there is none)
   nlohmann::json partition;   ///< OUT/plan/partition.geojson
   nlohmann::json paths;       ///< OUT/plan/paths.geojson
   nlohmann::json footprints;  ///< GeoJSON polygons of the photos

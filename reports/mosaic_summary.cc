@@ -74,19 +74,21 @@ json MosaicSummary(const imaging::MosaicReport& r) {
     j["expected_gps_only_rms_m"] = Round(r.expected_gps_only_m, 3);
     j["markers"] = markers;
   }
-  const imaging::MosaicTiming& t = r.timing;
-  j["timing"] = {{"load_s", Round(t.load_s, 3)},
-                 {"features_s", Round(t.features_s, 3)},
-                 {"matching_s", Round(t.matching_s, 3)},
-                 {"bundle_s", Round(t.bundle_s, 3)},
-                 {"compose_s", Round(t.compose_s, 3)},
-                 {"cog_s", Round(t.cog_s, 3)},
-                 {"quality_s", Round(t.quality_s, 3)},
-                 {"total_s", Round(t.total_s, 3)},
-                 {"photo_decode_s", Round(t.photo_decode_s, 3)},
-                 {"photo_decodes", t.photo_decodes},
-                 {"peak_cache_mb", Round(t.peak_cache_bytes / 1048576.0, 1)}};
   return j;
+}
+
+nlohmann::json MosaicTimingJson(const imaging::MosaicTiming& t) {
+  return {{"load_s", Round(t.load_s, 3)},
+          {"features_s", Round(t.features_s, 3)},
+          {"matching_s", Round(t.matching_s, 3)},
+          {"bundle_s", Round(t.bundle_s, 3)},
+          {"compose_s", Round(t.compose_s, 3)},
+          {"cog_s", Round(t.cog_s, 3)},
+          {"quality_s", Round(t.quality_s, 3)},
+          {"total_s", Round(t.total_s, 3)},
+          {"photo_decode_s", Round(t.photo_decode_s, 3)},
+          {"photo_decodes", t.photo_decodes},
+          {"peak_cache_mb", Round(t.peak_cache_bytes / 1048576.0, 1)}};
 }
 
 }  // namespace fleetmap::reports

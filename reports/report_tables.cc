@@ -60,11 +60,11 @@ std::string MosaicQualityCsv(const json& summary) {
   return s.str();
 }
 
-std::string TimingCsv(const json& summary) {
+std::string TimingCsv(const json& timing) {
   std::ostringstream s;
   s << "stage,time_s,peak_memory_mb\n";
   for (const char* st : {"plan", "simulate", "capture", "mosaic", "report"}) {
-    const json t = summary.value("/timing"_json_pointer, json::object()).value(st, json());
+    const json t = timing.value(st, json());
     if (t.is_null()) continue;
     s << st << "," << Cell(t.value("time_s", json())) << "," << Cell(t.value("peak_memory_mb", json()))
       << "\n";

@@ -13,6 +13,6 @@ std::string PathsCsv(const nlohmann::json& summary);
 /// (nested keys joined with '.').
 std::string MosaicQualityCsv(const nlohmann::json& summary);
 /// OUT/report/timing.csv: stage,time_s,peak_memory_mb.
-std::string TimingCsv(const nlohmann::json& summary);
+std::string TimingCsv(const nlohmann::json& timing);
 
 }  // namespace fleetmap::reports

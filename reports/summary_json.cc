@@ -45,7 +45,6 @@ json NegotiationSummary(const planning::NegotiationResult& r) {
             {"messages", r.messages},
             {"bytes", r.bytes},
             {"restarts", r.restarts},
-            {"time_s", Round(r.time_s, 4)},
             {"simulated_time_s", Round(r.simulated_time_s, 3)},
             {"axis_angle_deg", Round(r.axis_angle_deg, 3)},
             {"union_fraction", Round(union_fraction, 8)},
@@ -68,7 +67,6 @@ void AddSurveySummary(const planning::SurveyPlan& plan, json* planning) {
                {"security_cells", plan.security_cells},
                {"no_fly_cells", plan.no_fly_cells}};
   p["total_turns"] = plan.total_turns;
-  p["planning_time_s"] = Round(plan.planning_time_s, 4);
   p["min_separation_m"] = Round(plan.min_separation_m, 2);
   p["warnings"] = plan.warnings;
   for (json& v : p["vehicles"]) {
@@ -84,13 +82,23 @@ void AddSurveySummary(const planning::SurveyPlan& plan, json* planning) {
       v["planner"] = vp.planner;
       v["planner_reason"] = reasons;
       v["search_complete"] = vp.search_complete;
-      v["planning_time_s"] = Round(vp.planning_time_s, 4);
       v["flight_time_s"] = Round(vp.flight_time_s, 1);
       v["endurance_s"] = Round(vp.endurance_s, 1);
       v["waypoints"] = vp.flight.waypoints.size();
       v["start_delay_s"] = Round(vp.flight.start_delay_s, 1);
     }
   }
+}
+
+json PlanningTiming(const planning::NegotiationResult& negotiation,
+                    const planning::SurveyPlan& plan) {
+  json vehicles = json::object();
+  for (const planning::VehiclePlan& vp : plan.vehicles) {
+    vehicles[vp.id] = Round(vp.planning_time_s, 4);
+  }
+  return {{"negotiation_s", Round(negotiation.time_s, 4)},
+          {"coverage_s", Round(plan.planning_time_s, 4)},
+          {"vehicle_coverage_s", vehicles}};
 }
 
 }  // namespace fleetmap::reports

@@ -71,12 +71,17 @@ TEST_F(MosaicRun, IsAccurateAgainstTheGroundTruth) {
   const nlohmann::json summary = nlohmann::json::parse(in);
   EXPECT_EQ(summary["mosaic"]["checkpoints"], q["checkpoints"]);
   EXPECT_TRUE(summary.contains("imaging"));
-  // fleetmap run times every stage.
-  for (const char* stage : {"plan", "simulate", "capture", "mosaic"}) {
-    ASSERT_TRUE(summary["timing"].contains(stage)) << stage;
-    EXPECT_GT(summary["timing"][stage]["time_s"].get<double>(), 0.0) << stage;
-    EXPECT_GT(summary["timing"][stage]["peak_memory_mb"].get<double>(), 10.0) << stage;
+  // fleetmap run times every stage, in timing.json.
+  EXPECT_FALSE(summary.contains("timing"));
+  std::ifstream tin(*out_ / "timing.json");
+  const nlohmann::json timing = nlohmann::json::parse(tin);
+  for (const char* stage : {"plan", "simulate", "capture", "mosaic", "report"}) {
+    ASSERT_TRUE(timing.contains(stage)) << stage;
+    EXPECT_GT(timing[stage]["time_s"].get<double>(), 0.0) << stage;
+    EXPECT_GT(timing[stage]["peak_memory_mb"].get<double>(), 10.0) << stage;
   }
+  EXPECT_GT(timing["mosaic"]["bundle_s"].get<double>(), 0.0);
+  EXPECT_GT(timing["capture"]["photos_s"].get<double>(), 0.0);
 }
 
 TEST_F(MosaicRun, WritesACloudOptimizedGeoTiffWithAlphaAndOverviews) {
@@ -170,18 +175,14 @@ TEST_F(MosaicRun, PhotosWithOnlyPositionAndFocalLengthInExif) {
   EXPECT_LT(q["seam_misalignment_px"]["rms"].get<double>(), 0.5);
 }
 
-// Key-by-key comparison of two summaries. Timing, memory and versions are
-// skipped; planning, flight and capture are deterministic C++ and must
+// Key-by-key comparison of two summaries. The version and the mission
+// file's digest are skipped; planning, flight and capture are deterministic C++ and must
 // agree to 1e-9; the mosaic depends on OpenCV's CPU-dispatched kernels, so
 // its numbers may move by `loose` (relative).
 void ExpectSameSummary(const nlohmann::json& want, const nlohmann::json& got,
                        const std::string& path, double tight, double loose) {
   const std::string key = path.substr(path.rfind('/') + 1);
-  if (key == "timing" || key == "fleetmap_version" || key == "mission_digest" ||
-      (key.size() > 2 && key.compare(key.size() - 2, 2, "_s") == 0) ||
-      key.find("peak_") == 0) {
-    return;
-  }
+  if (key == "fleetmap_version" || key == "mission_digest") return;
   const double tol = path.rfind("/mosaic", 0) == 0 ? loose : tight;
   if (want.is_object()) {
     ASSERT_TRUE(got.is_object()) << path;
@@ -290,7 +291,10 @@ TEST_F(MosaicRun, RunFromAStageKeepsWhatCameBefore) {
   EXPECT_FALSE(fs::exists(empty / "images"));
 }
 
-TEST(Mosaic, AnInterruptedRunLeavesNothingThatLooksCompleteAndARerunFinishes) {
+// Also the determinism check: the rerun, in another folder, gives the same
+// bytes as the shared run in summary.json, every photo and the map.
+TEST_F(MosaicRun, AnInterruptedRunLeavesNothingThatLooksCompleteAndARerunGivesTheSameBytes) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
   const fs::path out = testing_util::FreshDir("interrupted");
   const std::string mission = testing_util::SourcePath("tests/data/belmonte_small.yaml");
   const pid_t pid = fork();
@@ -322,6 +326,18 @@ TEST(Mosaic, AnInterruptedRunLeavesNothingThatLooksCompleteAndARerunFinishes) {
   EXPECT_FALSE(fs::exists(out / ".images.partial"));
   EXPECT_TRUE(fs::exists(out / "map" / "mosaic.tif"));
   EXPECT_TRUE(fs::exists(out / "report" / "index.html"));
+  int compared = 0;
+  for (const auto& e : fs::directory_iterator(*out_ / "images")) {
+    const fs::path other = out / "images" / e.path().filename();
+    ASSERT_TRUE(fs::exists(other)) << other;
+    EXPECT_TRUE(testing_util::ReadFile(e.path()) == testing_util::ReadFile(other)) << other;
+    ++compared;
+  }
+  EXPECT_GT(compared, 50);
+  for (const char* file : {"summary.json", "map/quality.json", "map/mosaic.tif",
+                           "plan/waypoints.csv", "flight/metrics.csv"}) {
+    EXPECT_TRUE(testing_util::ReadFile(*out_ / file) == testing_util::ReadFile(out / file)) << file;
+  }
 }
 
 TEST(Mosaic, FewerThanTwoUsablePhotosIsAClearError) {

@@ -70,8 +70,16 @@ TEST(CliPlan, WritesThePartitionAndSummary) {
   std::ifstream sum(out / "summary.json");
   const auto summary = nlohmann::json::parse(sum);
   const auto& neg = summary["planning"]["negotiation"];
-  for (const char* key : {"rounds", "messages", "bytes", "time_s"}) {
+  for (const char* key : {"rounds", "messages", "bytes", "union_fraction"}) {
     EXPECT_TRUE(neg.contains(key)) << key;
+  }
+  // Wall-clock times are in timing.json, not in summary.json.
+  EXPECT_FALSE(neg.contains("time_s"));
+  std::ifstream tim(out / "timing.json");
+  ASSERT_TRUE(tim.good());
+  const auto timing = nlohmann::json::parse(tim);
+  for (const char* key : {"time_s", "peak_memory_mb", "negotiation_s", "coverage_s"}) {
+    EXPECT_TRUE(timing["plan"].contains(key)) << key;
   }
   EXPECT_EQ(summary["planning"]["vehicles"].size(), 3u);
   EXPECT_EQ(summary["mission"]["epsg"], 32630);
