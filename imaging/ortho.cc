@@ -456,8 +456,10 @@ OrthoResult WriteOrthomosaic(const PhotoSet& set, const BundleResult& b,
   std::unique_ptr<GDALDataset> out(
       cog->CreateCopy(path.c_str(), ds.get(), FALSE, copt.List(), nullptr, nullptr));
   if (!out || CPLGetLastErrorType() >= CE_Failure) {
+    // The block file stays until the error is worded (a full disk is seen
+    // as one); the staged map folder, and it with it, goes with the error.
+    out.reset();
     ds.reset();
-    std::filesystem::remove(tmp);
     FailRaster(path, "cannot write the Cloud Optimized GeoTIFF");
   }
   out.reset();

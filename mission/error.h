@@ -11,10 +11,18 @@ class Error : public std::runtime_error {
  public:
   Error(const std::string& module, const std::string& message,
         int exit_code = 2)
-      : std::runtime_error(module + ": " + message), exit_code_(exit_code) {}
+      : std::runtime_error(module + ": " + message),
+        module_(module),
+        message_(message),
+        exit_code_(exit_code) {}
   int exit_code() const { return exit_code_; }
+  const std::string& module() const { return module_; }
+  /// The message without the module.
+  const std::string& message() const { return message_; }
 
  private:
+  std::string module_;
+  std::string message_;
   int exit_code_;
 };
 

@@ -41,6 +41,27 @@ void WriteFileAtomic(const std::filesystem::path& path,
   }
 }
 
+void CheckWritableDir(const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) IoError(dir, ec.message());
+  const std::filesystem::path probe = dir / ".fleetmap-write-check";
+  FILE* f = std::fopen(probe.c_str(), "wb");
+  if (!f) IoError(dir, std::string("the output folder is not writable: ") + std::strerror(errno));
+  std::fclose(f);
+  std::filesystem::remove(probe, ec);
+}
+
+std::string DiskFullHint(const std::filesystem::path& path) {
+  std::filesystem::path p = path;
+  std::error_code ec;
+  while (!p.empty() && !std::filesystem::exists(p, ec)) p = p.parent_path();
+  if (p.empty()) return "";
+  const std::filesystem::space_info space = std::filesystem::space(p, ec);
+  if (ec || space.available > (1u << 20)) return "";
+  return "; the disk is full (" + std::to_string(space.available / 1024) + " KiB free)";
+}
+
 StagedDir::StagedDir(const std::filesystem::path& out_root,
                      const std::string& name)
     : final_(out_root / name), partial_(out_root / ("." + name + ".partial")) {

@@ -10,6 +10,16 @@ namespace fleetmap {
 void WriteFileAtomic(const std::filesystem::path& path,
                      const std::string& content);
 
+/// Creates `dir` if needed and checks that a file can be made in it, so that
+/// a run fails at once, not after minutes of work. Throws fleetmap::Error
+/// (exit code 3) naming the folder and the system error.
+void CheckWritableDir(const std::filesystem::path& dir);
+
+/// "; the disk is full (N KiB free)" when the file system holding `path` has
+/// almost no space left, else "": for errors of libraries that only say a
+/// write failed.
+std::string DiskFullHint(const std::filesystem::path& path);
+
 /// A stage's output folder, built as OUT/.<name>.partial and renamed to
 /// OUT/<name> by Commit(). Dropped without Commit() (an error, an exception),
 /// it removes the partial folder, so a failed run leaves nothing that looks

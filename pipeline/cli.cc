@@ -1,6 +1,7 @@
 #include "pipeline/cli.h"
 
 #include <CLI/CLI.hpp>
+#include <cpl_error.h>
 #include <sys/resource.h>
 #include <chrono>
 #include <algorithm>
@@ -48,6 +49,9 @@ int RunCli(int argc, const char* const* argv, std::ostream& out,
       "fleetmap"};
   app.set_version_flag("--version", std::string("fleetmap ") + kVersion);
   app.require_subcommand(1);
+  // GDAL's own messages would repeat, less clearly, the errors fleetmap
+  // reports with GDAL's last message in them.
+  CPLSetErrorHandler(CPLQuietErrorHandler);
 
   std::string mission_path;
   std::string out_dir = "out";
@@ -118,6 +122,7 @@ int RunCli(int argc, const char* const* argv, std::ostream& out,
         err << "fleetmap mosaic: give MISSION.yaml or --images, not both\n";
         return 1;
       }
+      CheckWritableDir(out_dir);
       imaging::MosaicInputs inputs;
       inputs.images = images_dir;
       inputs.gcp_file = std::filesystem::path(images_dir) / "gcp_list.txt";
@@ -141,6 +146,7 @@ int RunCli(int argc, const char* const* argv, std::ostream& out,
       if (!c->parsed()) continue;
       Config config = LoadConfig(mission_path);  // bad input first
       const std::filesystem::path out_path(out_dir);
+      CheckWritableDir(out_path);  // before minutes of work, not after
       const std::string digest = MissionDigest(mission_path);
       const nlohmann::json earlier = ReadEarlierSummary(out_path);
       const std::string stage = c->get_name();

@@ -1,5 +1,6 @@
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <cstring>
 #include <fstream>
@@ -55,6 +56,10 @@ LatLonRing ReadRing(const YAML::Node& n, const std::string& path,
   LatLonRing ring;
   if (!n.IsSequence()) {
     ctx->Add(n, path, "expected a list of [lat, lon] vertices");
+    return ring;
+  }
+  if (n.size() == 0) {
+    ctx->Add(n, path, "expected at least 3 [lat, lon] vertices, got an empty list");
     return ring;
   }
   for (size_t i = 0; i < n.size(); ++i) {
@@ -572,11 +577,38 @@ void BuildGeometry(const FieldInput& in, std::vector<VehicleInput>& vehicles,
   }
 }
 
+/// Why `text` is not a text file ("" when it is): a NUL or a control byte,
+/// or bytes that are not UTF-8, with where they are.
+std::string NotText(const std::string& text) {
+  int line = 1;
+  for (size_t i = 0; i < text.size();) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    int extra = c < 0x80 ? 0 : (c >> 5) == 0x6 ? 1 : (c >> 4) == 0xE ? 2 : (c >> 3) == 0x1E ? 3 : -1;
+    bool bad = extra < 0 || (c < 0x20 && c != '\n' && c != '\r' && c != '\t') || c == 0x7f;
+    for (int k = 1; !bad && k <= extra; ++k) {
+      bad = i + k >= text.size() || (static_cast<unsigned char>(text[i + k]) >> 6) != 0x2;
+    }
+    if (bad) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "0x%02x", c);
+      return "not a text file: byte " + std::string(hex) + " at offset " + std::to_string(i) +
+             " (line " + std::to_string(line) + ")";
+    }
+    if (c == '\n') ++line;
+    i += 1 + extra;
+  }
+  return "";
+}
+
 }  // namespace
 
 Config LoadConfigFromString(const std::string& yaml, const std::string& file_name,
                             const std::filesystem::path& base_dir) {
   YamlContext ctx{file_name, {}};
+  if (const std::string why = NotText(yaml); !why.empty()) {
+    ctx.diagnostics.push_back({file_name, 0, "", why + "; expected a YAML mission file"});
+    ctx.ThrowIfAny();
+  }
   YAML::Node root;
   try {
     root = YAML::Load(yaml);

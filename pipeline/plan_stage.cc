@@ -30,8 +30,14 @@ PlanOutcome RunPlanStage(const Config& config, const std::filesystem::path& out,
   }
   log.unsetf(std::ios::fixed);
 
-  planning::SurveyPlan survey = planning::PlanSurvey(
-      m, neg, config.grid, config.coverage, config.negotiation.reserve_fraction);
+  planning::SurveyPlan survey;
+  try {
+    survey = planning::PlanSurvey(m, neg, config.grid, config.coverage,
+                                  config.negotiation.reserve_fraction);
+  } catch (const Error& e) {
+    // Name the mission file the user has to change.
+    throw Error(e.module(), m.source.string() + ": " + e.message(), e.exit_code());
+  }
   for (const std::string& w : survey.warnings) log << "warning: " << w << "\n";
   log << "coverage: grid " << survey.grid.rows << " x " << survey.grid.cols << " cells of "
       << std::fixed << std::setprecision(1) << survey.grid.cell_w_m << " x "

@@ -1,6 +1,7 @@
 #include "pipeline/yaml_reader.h"
 
 #include <cmath>
+#include <map>
 #include <sstream>
 
 namespace fleetmap::pipeline {
@@ -56,6 +57,21 @@ YamlMap::YamlMap(const YAML::Node& node, std::string path,
     context_->Add(node_, path_.empty() ? "(top level)" : path_,
                   "expected a mapping of keys, got " + Describe(node_));
     valid_ = false;
+    return;
+  }
+  // YAML forbids a key twice in one mapping, but yaml-cpp keeps both and
+  // looks up the first: say so rather than silently ignore one of them.
+  if (!node_.IsMap()) return;
+  std::map<std::string, int> first_line;
+  for (const auto& kv : node_) {
+    if (!kv.first.IsScalar()) continue;
+    const std::string key = kv.first.Scalar();
+    const int line = kv.first.Mark().line + 1;
+    const auto [it, fresh] = first_line.emplace(key, line);
+    if (!fresh) {
+      context_->Add(kv.first, PathOf(key),
+                    "duplicate key (first given on line " + std::to_string(it->second) + ")");
+    }
   }
 }
 

@@ -11,6 +11,7 @@ add_executable(fleetmap_tests
   mission/camera_test.cc
   pipeline/config_test.cc
   pipeline/cli_test.cc
+  pipeline/bad_input_test.cc
   pipeline/progress_test.cc
   planning/negotiation_test.cc
   planning/coverage_test.cc

@@ -1,4 +1,6 @@
 #include <fcntl.h>
+#include <sys/mount.h>
+#include <sys/resource.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -7,7 +9,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <nlohmann/json.hpp>
@@ -338,6 +342,38 @@ TEST_F(MosaicRun, AnInterruptedRunLeavesNothingThatLooksCompleteAndARerunGivesTh
                            "plan/waypoints.csv", "flight/metrics.csv"}) {
     EXPECT_TRUE(testing_util::ReadFile(*out_ / file) == testing_util::ReadFile(out / file)) << file;
   }
+}
+
+// A disk that fills up while the map is written: a 2 MiB tmpfs as root (CI
+// runs as root), else a 2 MiB file size limit. One clear error, exit 3,
+// and neither map/ nor summary.json left behind.
+TEST_F(MosaicRun, ADiskThatFillsUpWhileTheMapIsWrittenIsAClearError) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  const fs::path out = testing_util::FreshDir("full_disk");
+  bool mounted = false;
+  struct rlimit old_limit {};
+  if (::geteuid() == 0) {
+    mounted = ::mount("tmpfs", out.c_str(), "tmpfs", 0, "size=2m") == 0;
+    ASSERT_TRUE(mounted) << "as root, mounting a 2 MiB tmpfs failed: " << std::strerror(errno);
+  } else {
+    ::signal(SIGXFSZ, SIG_IGN);
+    ::getrlimit(RLIMIT_FSIZE, &old_limit);
+    struct rlimit small = old_limit;
+    small.rlim_cur = 2 << 20;
+    ::setrlimit(RLIMIT_FSIZE, &small);
+  }
+  auto r = RunFleetmap({"mosaic", "--images", (*out_ / "images").string(), "-o", out.string()});
+  std::vector<std::string> left;
+  for (const auto& e : fs::directory_iterator(out)) left.push_back(e.path().filename());
+  if (mounted) {
+    ::umount(out.c_str());
+  } else {
+    ::setrlimit(RLIMIT_FSIZE, &old_limit);
+  }
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_EQ(r.err.rfind("error: imaging: " + out.string() + "/.map.partial/", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find(mounted ? "the disk is full" : "cannot write"), std::string::npos) << r.err;
+  EXPECT_TRUE(left.empty()) << "left behind: " << ::testing::PrintToString(left);
 }
 
 TEST(Mosaic, FewerThanTwoUsablePhotosIsAClearError) {

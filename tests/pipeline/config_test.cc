@@ -6,6 +6,7 @@
 
 #include "pipeline/config.h"
 #include "pipeline/diagnostics.h"
+#include "tests/support/square_mission.h"
 #include "tests/test_util.h"
 
 namespace fleetmap::pipeline {
@@ -14,38 +15,8 @@ namespace {
 using testing_util::FreshDir;
 using testing_util::RunFleetmap;
 using testing_util::WriteFile;
-
-// A small valid mission; each test breaks one thing in it.
-const char* kValid = R"(name: square
-field:
-  boundary:
-    - [40.1890, -3.4840]
-    - [40.1890, -3.4800]
-    - [40.1910, -3.4800]
-    - [40.1910, -3.4840]
-  no_fly:
-    - name: well
-      boundary: [[40.1900, -3.4830], [40.1900, -3.4829], [40.1901, -3.4829]]
-  sites:
-    - {name: base, position: [40.1889, -3.4841]}
-fleet:
-  - id: a
-    platform: hummingbird
-    altitude_m: 20
-    speed_mps: 5
-    takeoff: base
-grid:
-  front_overlap: 0.6
-  side_overlap: 0.4
-)";
-
-std::string Replace(std::string text, const std::string& from,
-                    const std::string& to) {
-  const size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << "fixture has no '" << from << "'";
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  return text;
-}
+using testing_util::kValid;
+using testing_util::Replace;
 
 /// Runs `fleetmap validate` on `yaml` and checks exit code 2 and that stderr
 /// names the file, the line and contains `expected`.

@@ -1,0 +1,42 @@
+#pragma once
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace fleetmap::testing_util {
+
+// A small valid mission (a 340 x 220 m square near Belmonte, one vehicle);
+// each bad-input test breaks one thing in it.
+inline const char* kValid = R"(name: square
+field:
+  boundary:
+    - [40.1890, -3.4840]
+    - [40.1890, -3.4800]
+    - [40.1910, -3.4800]
+    - [40.1910, -3.4840]
+  no_fly:
+    - name: well
+      boundary: [[40.1900, -3.4830], [40.1900, -3.4829], [40.1901, -3.4829]]
+  sites:
+    - {name: base, position: [40.1889, -3.4841]}
+fleet:
+  - id: a
+    platform: hummingbird
+    altitude_m: 20
+    speed_mps: 5
+    takeoff: base
+grid:
+  front_overlap: 0.6
+  side_overlap: 0.4
+)";
+
+/// `text` with the first `from` replaced by `to`; a test failure when the
+/// fixture has no `from`.
+inline std::string Replace(std::string text, const std::string& from, const std::string& to) {
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << "fixture has no '" << from << "'";
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+}  // namespace fleetmap::testing_util
