@@ -7,6 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 
+#include "bench/bench_table.h"
 #include "imaging/capture.h"
 #include "imaging/exif_tags.h"
 #include "imaging/photo_effects.h"
@@ -99,6 +100,19 @@ int main(int argc, char** argv) {
               "(%.1f photos/s, %.1f MiB)\n",
               report.photos, shots[0].camera.width_px, shots[0].camera.height_px, total,
               cv::getNumThreads(), report.photos / total, report.bytes / 1048576.0);
+  // The floor: encoding as many finished images as JPEG, nothing else.
+  t0 = Clock::now();
+  cv::parallel_for_(cv::Range(0, report.photos), [&](const cv::Range& r) {
+    std::vector<unsigned char> out;
+    for (int i = r.start; i < r.end; ++i) cv::imencode(".jpg", image, out, {cv::IMWRITE_JPEG_QUALITY, 90});
+  });
+  const double encode = Since(t0);
+  std::printf("JPEG-encoding %d finished photos alone: %.2f s\n", report.photos, encode);
+  bench::TableRow("capture", bench::Format("%d photos of %d x %d with EXIF", report.photos,
+                                           shots[0].camera.width_px, shots[0].camera.height_px),
+                  bench::Format("%.1f photos/s (%.2f s)", report.photos / total, total),
+                  bench::Format("JPEG encoding alone: %.1f photos/s", report.photos / encode),
+                  bench::Format("%.1f x the encoding time", total / encode));
 
   // Truth raster throughput: a 100 m x 100 m block at 1 cm.
   t0 = Clock::now();

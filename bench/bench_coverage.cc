@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <string>
 
+#include "bench/bench_table.h"
 #include "pipeline/config.h"
 #include "planning/coverage.h"
 #include "planning/negotiation.h"
@@ -59,7 +60,14 @@ int main(int argc, char** argv) {
     std::string why;
     const planning::CellPath best = planning::PlanCoverage(p, o, &why);
     const double t = Seconds(t0);
+    const auto t1 = std::chrono::steady_clock::now();
     const planning::CellPath sweep = planning::MakeSweepPlanner()->Plan(p, o);
+    const double t_sweep = Seconds(t1);
+    bench::TableRow("coverage", bench::Format("L-shape, 2 holes, %zu cells", p.cells.size()),
+                    bench::Format("%d turns, %.4f s", best.turns, t),
+                    bench::Format("boustrophedon: %d turns, %.4f s", sweep.turns, t_sweep),
+                    bench::Format("%.2f x the turns, %.1f x the time",
+                                  static_cast<double>(best.turns) / sweep.turns, t / t_sweep));
     std::printf("%-28s %8zu %9s %6d %9d %7d %9d %10.4f %6.2f\n", "L-shape with 2 holes",
                 p.cells.size(), best.planner.c_str(), best.turns, best.revisits, sweep.turns,
                 sweep.revisits, t, static_cast<double>(best.turns) / sweep.turns);
@@ -75,6 +83,11 @@ int main(int argc, char** argv) {
   std::printf("\nBelmonte, 10 x 10 grid, strips: %d target cells, %d security, QoS %.1f %% "
               "(paper 72 %%), %d turns (paper 37: 9/8/20), planning %.5f s (paper 0.19 s)\n",
               s.target_cells, s.security_cells, 100 * s.qos, s.total_turns, total);
+  bench::TableRow("coverage", "Belmonte, paper's 10 x 10 grid",
+                  bench::Format("%d turns, QoS %.1f %%, %.5f s", s.total_turns, 100 * s.qos, total),
+                  "paper Table VI: 37 turns, QoS 72 %, 0.19 s",
+                  bench::Format("%.2f x the turns, %.0f x faster", s.total_turns / 37.0,
+                                0.19 / total));
   for (const auto& v : s.vehicles) {
     std::printf("  %-5s %3d cells %3d turns %2d revisits  %s\n", v.id.c_str(), v.cells, v.turns,
                 v.revisits, v.planner.c_str());

@@ -8,6 +8,7 @@
 #include <numbers>
 #include <string>
 
+#include "bench/bench_table.h"
 #include "control_sim/flight.h"
 #include "control_sim/trajectories.h"
 #include "pipeline/config.h"
@@ -33,6 +34,7 @@ int main(int argc, char** argv) {
   std::printf("%-18s %8s %8s %10s %10s %8s %8s %10s\n", "controller", "v_ref", "v_mps", "PE_pct",
               "paper_pct", "rmse_m", "max_m", "HE_pct");
   const double paper[2][3] = {{2.5, 8, 23}, {1.2, 3.8, 6.7}};
+  double pe[2][3] = {{0, 0, 0}, {0, 0, 0}};
   const char* names[2] = {"pid", "backstepping_fst"};
   for (int c = 0; c < 2; ++c) {
     o.controller = names[c];
@@ -46,10 +48,19 @@ int main(int argc, char** argv) {
         ++k;
         continue;
       }
+      pe[c][k] = 100 * r.mean_error_m / kAltitude;
       std::printf("%-18s %8.1f %8.2f %10.2f %10.1f %8.3f %8.3f %10.2f\n", names[c], v,
                   r.mean_speed_mps, 100 * r.mean_error_m / kAltitude, paper[c][k++], r.rmse_m,
                   r.max_error_m, r.altitude_error_pct);
     }
+  }
+  for (int k = 0; k < 3; ++k) {
+    const double v[3] = {2, 5, 10};
+    bench::TableRow("flight", bench::Format("Table A.1 circle, %.0f m/s, 10 m/s wind", v[k]),
+                    bench::Format("backstepping+FST PE %.2f %%", pe[1][k]),
+                    bench::Format("PID %.2f %% (paper: BS %.1f, PID %.0f %%)", pe[0][k],
+                                  paper[1][k], paper[0][k]),
+                    bench::Format("%.1f x lower error than PID", pe[0][k] / pe[1][k]));
   }
   // Hover in a steady wind.
   control_sim::SimulationOptions h = o;
@@ -77,6 +88,9 @@ int main(int argc, char** argv) {
   std::printf("\nBelmonte: %zu vehicles, %.0f s of flight simulated in %.3f s on one core "
               "(%.0f x real time per vehicle-second)\n",
               fleet.vehicles.size(), flown, wall, flown / wall);
+  bench::TableRow("flight", "Belmonte mission, 3 vehicles, one core",
+                  bench::Format("%.0f s of flight in %.3f s", flown, wall), "real time",
+                  bench::Format("%.0f x real time", flown / wall));
   for (const auto& v : fleet.vehicles) {
     const auto& m = v.metrics;
     std::printf("  %-4s PE %.2f %% (%.2f m rmse) HE %.2f %% V %.2f m/s VW %.1f m/s TE %.0f s "

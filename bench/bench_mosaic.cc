@@ -21,6 +21,7 @@
 #include <opencv2/stitching.hpp>
 #include <sstream>
 
+#include "bench/bench_table.h"
 #include "imaging/mosaic.h"
 #include "pipeline/capture_stage.h"
 #include "pipeline/config.h"
@@ -122,6 +123,12 @@ int ChildFleetmap(const std::string& source, const fs::path& images, const fs::p
               t["features_s"].dump().c_str(), t["matching_s"].dump().c_str(),
               t["bundle_s"].dump().c_str(), t["compose_s"].dump().c_str(),
               t["cog_s"].dump().c_str());
+  // The last line is the table's: short.
+  std::printf("%d/%d placed, %d block(s), checkpoints %s m, seams %s px, EPSG:%d\n",
+              q["photos_registered"].get<int>(), q["photos_usable"].get<int>(),
+              q["components"].get<int>(),
+              q.contains("checkpoints") ? q["checkpoints"]["rms"].dump().c_str() : "-",
+              q["seam_misalignment_px"]["rms"].dump().c_str(), q["epsg"].get<int>());
   return 0;
 }
 
@@ -187,6 +194,13 @@ int main(int argc, char** argv) {
     std::printf("fleetmap is %.1f x faster with %.0f %% of the stitcher's peak memory\n",
                 s_sub.seconds / f_sub.seconds, 100.0 * f_sub.peak_mb / s_sub.peak_mb);
   }
+  bench::TableRow("mosaic", bench::Format("%zu Belmonte photos, vs cv::Stitcher", some.size()),
+                  bench::Format("%.2f s, %.0f MB, %.1f photos/s; %s", f_sub.seconds, f_sub.peak_mb,
+                                some.size() / f_sub.seconds, f_sub.note.c_str()),
+                  bench::Format("cv::Stitcher SCANS: %.2f s, %.0f MB; %s", s_sub.seconds,
+                                s_sub.peak_mb, s_sub.ok ? s_sub.note.c_str() : "failed"),
+                  bench::Format("%.2f x faster, %.2f x the memory", s_sub.seconds / f_sub.seconds,
+                                f_sub.peak_mb / s_sub.peak_mb));
   const Run f_all = InChild(self, {"child-fleetmap", source, (work / "images").string(),
                                    (work / "fleetmap_all").string()});
   row(("fleetmap, all " + std::to_string(all.size()) + " photos").c_str(), f_all);
@@ -199,6 +213,12 @@ int main(int argc, char** argv) {
     std::printf("fleetmap's whole mosaic / that floor: %.1f x (1 thread), %.1f x (all threads)\n",
                 f_all.seconds / floor1, f_all.seconds / floor_n);
   }
+  bench::TableRow("mosaic", bench::Format("all %zu Belmonte photos, vs decoding", all.size()),
+                  bench::Format("%.2f s, %.0f MB, %.1f photos/s; %s", f_all.seconds, f_all.peak_mb,
+                                all.size() / f_all.seconds, f_all.note.c_str()),
+                  bench::Format("decoding each photo once: %.2f s (%d threads)", floor_n,
+                                cv::getNumThreads()),
+                  bench::Format("%.1f x the decode floor", f_all.seconds / floor_n));
   fs::remove_all(work);
   return 0;
 }

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_table.h"
 #include "pipeline/config.h"
 #include "planning/negotiation.h"
 #include "tests/support/generated_fields.h"
@@ -62,6 +63,31 @@ int main(int argc, char** argv) {
                 row.field.c_str(), row.agents, r.ok() ? "ok" : "FAIL", r.rounds,
                 r.messages, r.bytes, r.restarts, r.union_area_m2 / r.field_area_m2,
                 row.median_s);
+  }
+  // The table: Belmonte beside the paper, then rounds and time against the
+  // number of agents (the worst of the three fields), against 2 agents.
+  using fleetmap::bench::Format;
+  const auto& b = rows.front().result;
+  fleetmap::bench::TableRow("negotiation", "Belmonte, 3 agents",
+                            Format("%d rounds, %.1f ms", b.rounds, 1e3 * rows.front().median_s),
+                            "paper Table II: 36 rounds",
+                            Format("%.1f x fewer rounds", 36.0 / b.rounds));
+  double base_s = 0;
+  for (int agents = 2; agents <= 7; ++agents) {
+    int rounds = 0;
+    double worst = 0;
+    bool ok = true;
+    for (const Row& row : rows) {
+      if (row.agents != agents || row.field == "belmonte") continue;
+      rounds = std::max(rounds, row.result.rounds);
+      worst = std::max(worst, row.median_s);
+      ok = ok && row.result.ok();
+    }
+    if (agents == 2) base_s = worst;
+    fleetmap::bench::TableRow(
+        "negotiation", Format("%d agents, worst of 3 fields", agents),
+        Format("%s%d rounds, %.1f ms", ok ? "" : "FAILED ", rounds, 1e3 * worst),
+        Format("2 agents: %.1f ms", 1e3 * base_s), Format("%.1f x the time", worst / base_s));
   }
   return 0;
 }

@@ -57,11 +57,8 @@ void SensorSuite::Update(double t_s, const QuadState& truth, const Eigen::Vector
     next_imu_ = t_s + 1.0 / o_.imu_rate_hz;
     // AHRS: attitude and rates with noise; accelerometer rotated to ENU with
     // the measured attitude.
-    est_.rpy = EulerOf(truth.attitude) +
-               Eigen::Vector3d(Noise(n.attitude_sigma_deg), Noise(n.attitude_sigma_deg),
-                               Noise(n.attitude_sigma_deg)) * deg;
-    est_.rates = truth.rates + Eigen::Vector3d(Noise(n.gyro_sigma_dps), Noise(n.gyro_sigma_dps),
-                                               Noise(n.gyro_sigma_dps)) * deg;
+    est_.rpy = EulerOf(truth.attitude) + Noise3(n.attitude_sigma_deg) * deg;
+    est_.rates = truth.rates + Noise3(n.gyro_sigma_dps) * deg;
     raw_.ahrs_rpy = est_.rpy;
     const double accel_var = std::pow(std::max(n.accel_sigma_mps2, 0.05), 2) + 0.1;
     for (int i = 0; i < 3; ++i) {

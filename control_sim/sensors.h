@@ -45,6 +45,13 @@ class SensorSuite {
     void Correct(double z, double var);
   };
   double Noise(double sigma) { return sigma * normal_(rng_); }
+  /// Three draws, x then y then z: in one expression, as the arguments of
+  /// Vector3d(...), the order would be the compiler's (GCC and clang differ).
+  Eigen::Vector3d Noise3(double sigma) {
+    const double x = Noise(sigma);
+    const double y = Noise(sigma);
+    return {x, y, Noise(sigma)};
+  }
 
   SimulationOptions o_;
   std::mt19937_64 rng_;

@@ -32,6 +32,7 @@ std::string Dms(double deg) {
 }
 
 double FromDms(const Exiv2::Value& v) {
+  if (v.count() < 1) return NAN;
   double out = 0.0, scale = 1.0;
   for (long i = 0; i < v.count() && i < 3; ++i) {
     const Exiv2::Rational r = v.toRational(i);
@@ -43,6 +44,7 @@ double FromDms(const Exiv2::Value& v) {
 }
 
 long AsInt(const Exiv2::Exifdatum& d) {
+  if (d.count() < 1) return -1;  // a tag with no value
 #if EXIV2_TEST_VERSION(0, 28, 0)
   return static_cast<long>(d.toInt64());
 #else
@@ -51,6 +53,7 @@ long AsInt(const Exiv2::Exifdatum& d) {
 }
 
 double ToDouble(const Exiv2::Value& v) {
+  if (v.count() < 1) return NAN;  // a tag with no value (exiv2 would throw)
   const Exiv2::Rational r = v.toRational(0);
   return r.second == 0 ? NAN : static_cast<double>(r.first) / r.second;
 }
@@ -129,6 +132,9 @@ std::vector<unsigned char> WithExif(const std::vector<unsigned char>& jpeg,
 
 std::optional<PhotoTags> ReadPhotoTags(const std::filesystem::path& path, std::string* why) {
   std::lock_guard<std::mutex> lock(ExivMutex());
+  // A broken photo is reported once, by name, as skipped; exiv2's own
+  // warnings about each bad entry would bury that.
+  Exiv2::LogMsg::setLevel(Exiv2::LogMsg::mute);
   try {
     auto image = Exiv2::ImageFactory::open(path.string());
     image->readMetadata();
@@ -145,7 +151,7 @@ std::optional<PhotoTags> ReadPhotoTags(const std::filesystem::path& path, std::s
     if (auto* d = find("Exif.Image.ImageDescription")) t.description = d->toString();
     if (auto* d = find("Exif.Photo.DateTimeOriginal")) t.date_time = d->toString();
     if (auto* d = find("Exif.Photo.FocalLength")) t.focal_length_mm = ToDouble(d->value());
-    if (auto* d = find("Exif.Photo.FocalLengthIn35mmFilm")) t.focal_length_35mm = d->toFloat();
+    if (auto* d = find("Exif.Photo.FocalLengthIn35mmFilm")) t.focal_length_35mm = d->count() ? d->toFloat() : 0.0;
     if (auto* dx = find("Exif.Photo.PixelXDimension")) t.width_px = static_cast<int>(AsInt(*dx));
     if (auto* dy = find("Exif.Photo.PixelYDimension")) t.height_px = static_cast<int>(AsInt(*dy));
     const auto* fpx = find("Exif.Photo.FocalPlaneXResolution");
@@ -180,7 +186,8 @@ std::optional<PhotoTags> ReadPhotoTags(const std::filesystem::path& path, std::s
       t.has_heading = std::isfinite(t.heading_deg);
     }
     return t;
-  } catch (const Exiv2::Error& e) {
+  } catch (const std::exception& e) {
+    // Exiv2::Error, and std::out_of_range from a malformed tag (fuzzed).
     if (why) *why = path.string() + ": " + e.what();
     return std::nullopt;
   }

@@ -19,13 +19,9 @@ bool IsImage(const std::filesystem::path& p) {
   return e == ".jpg" || e == ".jpeg" || e == ".tif" || e == ".tiff" || e == ".png";
 }
 
-struct CsvTag {
-  double lat = 0, lon = 0, alt = 0, heading = 0;
-};
-
 // cameras.csv (fleetmap's sidecar): image -> measured geotag.
-std::map<std::string, CsvTag> ReadSidecar(const std::filesystem::path& path) {
-  std::map<std::string, CsvTag> out;
+std::map<std::string, Geotag> ReadSidecar(const std::filesystem::path& path) {
+  std::map<std::string, Geotag> out;
   std::ifstream in(path);
   if (!in) return out;
   std::string line;
@@ -47,12 +43,13 @@ std::map<std::string, CsvTag> ReadSidecar(const std::filesystem::path& path) {
     std::stringstream s(line);
     for (std::string c; std::getline(s, c, ',');) f.push_back(c);
     if (static_cast<int>(f.size()) != static_cast<int>(cols.size())) continue;
-    CsvTag t;
+    Geotag t;
     try {
-      t.lat = std::stod(f[clat]);
-      t.lon = std::stod(f[clon]);
-      t.alt = std::stod(f[calt]);
-      t.heading = cyaw >= 0 ? std::stod(f[cyaw]) : 0.0;
+      t.lat_deg = std::stod(f[clat]);
+      t.lon_deg = std::stod(f[clon]);
+      t.alt_m = std::stod(f[calt]);
+      t.has_heading = cyaw >= 0;
+      t.heading_deg = cyaw >= 0 ? std::stod(f[cyaw]) : 0.0;
     } catch (const std::exception&) {
       continue;
     }
@@ -85,6 +82,95 @@ bool IsJpeg(const std::filesystem::path& p) {
 
 }  // namespace
 
+std::optional<Photo> ReadPhoto(const std::filesystem::path& path,
+                               const std::optional<Geotag>& sidecar,
+                               const std::optional<mission::Camera>& fallback_camera,
+                               Geotag* geotag, std::string* why) {
+  const std::string name = path.filename().string();
+  std::string exif_why;
+  const std::optional<PhotoTags> tags = ReadPhotoTags(path, &exif_why);
+  if (!tags) {
+    *why = "not a readable image (" + exif_why + ")";
+    return std::nullopt;
+  }
+  // A header can be fine while the data is truncated: decode a reduced
+  // copy to be sure (cheap: the JPEG decoder scales by 8).
+  if (IsJpeg(path) && !JpegIsComplete(path)) {
+    *why = "the JPEG is truncated (no end-of-image marker)";
+    return std::nullopt;
+  }
+  const cv::Mat probe = cv::imread(path.string(), cv::IMREAD_REDUCED_GRAYSCALE_8);
+  if (probe.empty()) {
+    *why = "the image data cannot be decoded";
+    return std::nullopt;
+  }
+  Photo p;
+  p.path = path;
+  p.name = name;
+  p.width_px = tags->width_px;
+  p.height_px = tags->height_px;
+  if (p.width_px < 16 || p.height_px < 16 || p.width_px > 100000 || p.height_px > 100000 ||
+      std::abs(probe.cols * 8 - p.width_px) > 8 || std::abs(probe.rows * 8 - p.height_px) > 8) {
+    *why = "its size (" + std::to_string(p.width_px) + " x " + std::to_string(p.height_px) +
+           " px in the header) disagrees with the image data or is out of range";
+    return std::nullopt;
+  }
+  Geotag tag;
+  if (sidecar) {
+    tag = *sidecar;
+  } else if (tags->has_gps) {
+    tag = {tags->lat_deg, tags->lon_deg, tags->alt_m, tags->has_heading, tags->heading_deg};
+  } else {
+    *why = "no GPS geotag in EXIF or cameras.csv";
+    return std::nullopt;
+  }
+  if (!std::isfinite(tag.lat_deg) || !std::isfinite(tag.lon_deg) || !std::isfinite(tag.alt_m) ||
+      std::abs(tag.lat_deg) > 84 || std::abs(tag.lon_deg) > 180 || std::abs(tag.alt_m) > 20000 ||
+      !std::isfinite(tag.heading_deg)) {
+    std::ostringstream s;
+    s << "its geotag is out of range (lat " << tag.lat_deg << ", lon " << tag.lon_deg << ", alt "
+      << tag.alt_m << " m; UTM needs |lat| <= 84)";
+    *why = s.str();
+    return std::nullopt;
+  }
+  p.gps.z() = tag.alt_m;
+  p.has_heading = tag.has_heading;
+  p.heading_deg = tag.heading_deg;
+  // Intrinsics: EXIF first, the configured camera otherwise.
+  const double diag_px = std::hypot(p.width_px, p.height_px);
+  if (tags->focal_length_mm > 0 && tags->sensor_width_mm > 0) {
+    p.focal_px = tags->focal_length_mm / tags->sensor_width_mm * p.width_px;
+    if (tags->sensor_height_mm > 0) {
+      p.aspect = (tags->focal_length_mm / tags->sensor_height_mm * p.height_px) / p.focal_px;
+    }
+  } else if (tags->focal_length_35mm > 0) {
+    p.focal_px = tags->focal_length_35mm / 43.2666 * diag_px;
+  } else if (fallback_camera && fallback_camera->width_px == p.width_px) {
+    p.focal_px = fallback_camera->FocalPx();
+    p.aspect = (fallback_camera->focal_length_mm / fallback_camera->sensor_height_mm *
+                fallback_camera->height_px) / p.focal_px;
+  } else {
+    *why = "no focal length in EXIF and no camera configured";
+    return std::nullopt;
+  }
+  // A focal length from 1/20 to 20 times the diagonal: anything else is a
+  // broken tag, not a lens.
+  if (!std::isfinite(p.focal_px) || p.focal_px < diag_px / 20 || p.focal_px > diag_px * 20 ||
+      !std::isfinite(p.aspect) || p.aspect < 0.5 || p.aspect > 2) {
+    std::ostringstream s;
+    s << "its focal length (" << p.focal_px << " px for a " << p.width_px << " px wide image) is "
+      << "out of range";
+    *why = s.str();
+    return std::nullopt;
+  }
+  std::ostringstream key;
+  key << tags->make << "/" << tags->model << "/" << p.width_px << "x" << p.height_px << "/"
+      << std::lround(p.focal_px);
+  p.camera_key = key.str();
+  if (geotag) *geotag = tag;
+  return p;
+}
+
 PhotoSet LoadPhotoSet(const std::filesystem::path& dir,
                       const std::optional<mission::Camera>& fallback_camera,
                       const std::filesystem::path& gcp_file) {
@@ -100,76 +186,25 @@ PhotoSet LoadPhotoSet(const std::filesystem::path& dir,
     }
   }
   std::sort(files.begin(), files.end());
-  const std::map<std::string, CsvTag> sidecar = ReadSidecar(dir / "cameras.csv");
+  const std::map<std::string, Geotag> sidecar = ReadSidecar(dir / "cameras.csv");
   struct Geo {
     Photo photo;
-    double lat, lon;
+    Geotag tag;
   };
   std::vector<Geo> found;
   for (const auto& path : files) {
-    const std::string name = path.filename().string();
+    const auto side = sidecar.find(path.filename().string());
     std::string why;
-    const std::optional<PhotoTags> tags = ReadPhotoTags(path, &why);
-    if (!tags) {
-      set.warnings.push_back(name + ": skipped, not a readable image (" + why + ")");
-      continue;
-    }
-    // A header can be fine while the data is truncated: decode a reduced
-    // copy to be sure (cheap: the JPEG decoder scales by 8).
-    if (IsJpeg(path) && !JpegIsComplete(path)) {
-      set.warnings.push_back(name + ": skipped, the JPEG is truncated (no end-of-image marker)");
-      continue;
-    }
-    const cv::Mat probe = cv::imread(path.string(), cv::IMREAD_REDUCED_GRAYSCALE_8);
-    if (probe.empty()) {
-      set.warnings.push_back(name + ": skipped, the image data cannot be decoded");
-      continue;
-    }
     Geo g;
-    Photo& p = g.photo;
-    p.path = path;
-    p.name = name;
-    p.width_px = tags->width_px;
-    p.height_px = tags->height_px;
-    const auto side = sidecar.find(name);
-    if (side != sidecar.end()) {
-      g.lat = side->second.lat;
-      g.lon = side->second.lon;
-      p.gps.z() = side->second.alt;
-      p.has_heading = true;
-      p.heading_deg = side->second.heading;
-    } else if (tags->has_gps) {
-      g.lat = tags->lat_deg;
-      g.lon = tags->lon_deg;
-      p.gps.z() = tags->alt_m;
-      p.has_heading = tags->has_heading;
-      p.heading_deg = tags->heading_deg;
-    } else {
-      set.warnings.push_back(name + ": skipped, no GPS geotag in EXIF or cameras.csv");
+    std::optional<Photo> p = ReadPhoto(
+        path, side == sidecar.end() ? std::nullopt : std::optional<Geotag>(side->second),
+        fallback_camera, &g.tag, &why);
+    if (!p) {
+      set.warnings.push_back(path.filename().string() + ": skipped, " + why);
       continue;
     }
-    // Intrinsics: EXIF first, the configured camera otherwise.
-    const double diag_px = std::hypot(p.width_px, p.height_px);
-    if (tags->focal_length_mm > 0 && tags->sensor_width_mm > 0) {
-      p.focal_px = tags->focal_length_mm / tags->sensor_width_mm * p.width_px;
-      if (tags->sensor_height_mm > 0) {
-        p.aspect = (tags->focal_length_mm / tags->sensor_height_mm * p.height_px) / p.focal_px;
-      }
-    } else if (tags->focal_length_35mm > 0) {
-      p.focal_px = tags->focal_length_35mm / 43.2666 * diag_px;
-    } else if (fallback_camera && fallback_camera->width_px == p.width_px) {
-      p.focal_px = fallback_camera->FocalPx();
-      p.aspect = (fallback_camera->focal_length_mm / fallback_camera->sensor_height_mm *
-                  fallback_camera->height_px) / p.focal_px;
-    } else {
-      set.warnings.push_back(name + ": skipped, no focal length in EXIF and no camera configured");
-      continue;
-    }
-    std::ostringstream key;
-    key << tags->make << "/" << tags->model << "/" << p.width_px << "x" << p.height_px << "/"
-        << std::lround(p.focal_px);
-    p.camera_key = key.str();
-    found.push_back(g);
+    g.photo = std::move(*p);
+    found.push_back(std::move(g));
   }
   if (found.size() < 2) {
     std::string msg = dir.string() + ": " + std::to_string(found.size()) +
@@ -180,13 +215,13 @@ PhotoSet LoadPhotoSet(const std::filesystem::path& dir,
   }
   double lat = 0, lon = 0;
   for (const Geo& g : found) {
-    lat += g.lat / found.size();
-    lon += g.lon / found.size();
+    lat += g.tag.lat_deg / found.size();
+    lon += g.tag.lon_deg / found.size();
   }
   set.frame = mission::GeoFrame::ForCentroid({lat, lon});
   std::map<std::string, int> index;
   for (Geo& g : found) {
-    const mission::Utm u = set.frame.ToUtm({g.lat, g.lon});
+    const mission::Utm u = set.frame.ToUtm({g.tag.lat_deg, g.tag.lon_deg});
     g.photo.gps.x() = u.x();
     g.photo.gps.y() = u.y();
     index[g.photo.name] = static_cast<int>(set.photos.size());

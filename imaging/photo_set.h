@@ -33,6 +33,25 @@ struct GcpObservation {
   double u_px = 0.0, v_px = 0.0;
 };
 
+/// Where a photo says it was taken: from EXIF GPS or cameras.csv.
+struct Geotag {
+  double lat_deg = 0.0, lon_deg = 0.0, alt_m = 0.0;
+  bool has_heading = false;
+  double heading_deg = 0.0;
+};
+
+/// One image file as a mosaic input: EXIF (exiv2), a reduced decode to prove
+/// the data is whole, the geotag (`sidecar` when given, else EXIF GPS) and
+/// the intrinsics (EXIF, else `fallback_camera`). nullopt, with `why` saying
+/// what is wrong, for a file that is not an image, is truncated, has no
+/// geotag or one out of range, or has no plausible focal length. `geotag`,
+/// when not null, receives the geotag of a usable photo. Never throws for a
+/// bad file (fuzzed by fuzz/fuzz_photo.cc).
+std::optional<Photo> ReadPhoto(const std::filesystem::path& path,
+                               const std::optional<Geotag>& sidecar,
+                               const std::optional<mission::Camera>& fallback_camera,
+                               Geotag* geotag, std::string* why);
+
 /// The photos a mosaic is made from.
 struct PhotoSet {
   mission::GeoFrame frame = mission::GeoFrame::ForZone(30, true);

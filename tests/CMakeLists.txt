@@ -19,6 +19,7 @@ add_executable(fleetmap_tests
   control_sim/flight_test.cc
   imaging/capture_test.cc
   imaging/mosaic_test.cc
+  imaging/photo_set_test.cc
 )
 target_link_libraries(fleetmap_tests PRIVATE fleetmap_pipeline fleetmap_testsupport nlohmann_json::nlohmann_json
   GTest::gtest_main GTest::gmock)

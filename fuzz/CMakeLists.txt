@@ -1,0 +1,12 @@
+# libFuzzer targets (clang only; scripts/fuzz builds and runs them).
+add_executable(fuzz_mission_yaml fuzz_mission_yaml.cc)
+target_link_libraries(fuzz_mission_yaml PRIVATE fleetmap_pipeline)
+add_executable(fuzz_field_file fuzz_field_file.cc)
+target_link_libraries(fuzz_field_file PRIVATE fleetmap_pipeline)
+add_executable(fuzz_photo fuzz_photo.cc)
+target_link_libraries(fuzz_photo PRIVATE fleetmap_imaging)
+foreach(t fuzz_mission_yaml fuzz_field_file fuzz_photo)
+  target_link_options(${t} PRIVATE -fsanitize=fuzzer)
+endforeach()
+add_executable(fuzz_make_seeds make_seeds.cc)
+target_link_libraries(fuzz_make_seeds PRIVATE fleetmap_imaging)

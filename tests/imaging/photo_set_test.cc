@@ -1,0 +1,78 @@
+#include <gtest/gtest.h>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "imaging/exif_tags.h"
+#include "imaging/photo_set.h"
+#include "tests/test_util.h"
+
+namespace fleetmap::imaging {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A 64 x 48 JPEG with fleetmap's EXIF tags, changed by `edit`.
+fs::path TaggedPhoto(const fs::path& dir, const std::string& name,
+                     void (*edit)(PhotoTags*) = nullptr) {
+  cv::Mat img(48, 64, CV_8UC3);
+  cv::randu(img, cv::Scalar::all(0), cv::Scalar::all(255));
+  std::vector<unsigned char> jpeg;
+  cv::imencode(".jpg", img, jpeg);
+  PhotoTags t;
+  t.focal_length_mm = 4.5;
+  t.sensor_width_mm = 6.17;
+  t.sensor_height_mm = 4.55;
+  t.width_px = 64;
+  t.height_px = 48;
+  t.has_gps = true;
+  t.lat_deg = 40.19;
+  t.lon_deg = -3.48;
+  t.alt_m = 720;
+  if (edit) edit(&t);
+  const std::vector<unsigned char> bytes = WithExif(jpeg, t);
+  return testing_util::WriteFile(dir / name, std::string(bytes.begin(), bytes.end()));
+}
+
+TEST(ReadPhoto, AGoodPhotoGivesItsGeotagAndFocalLength) {
+  const fs::path dir = testing_util::FreshDir("good");
+  std::string why;
+  Geotag tag;
+  const auto p = ReadPhoto(TaggedPhoto(dir, "a.jpg"), std::nullopt, std::nullopt, &tag, &why);
+  ASSERT_TRUE(p) << why;
+  EXPECT_NEAR(tag.lat_deg, 40.19, 1e-7);
+  EXPECT_NEAR(tag.lon_deg, -3.48, 1e-7);
+  EXPECT_NEAR(p->focal_px, 4.5 / 6.17 * 64, 0.05);
+}
+
+// Found by fuzz/fuzz_photo.cc: a GPS tag with no value made exiv2 throw
+// std::out_of_range, which ended the whole mosaic.
+TEST(ReadPhoto, AnExifTagWithoutAValueIsAReasonNotACrash) {
+  std::string why;
+  const auto p = ReadPhoto(testing_util::SourcePath("tests/imaging/data/fuzz_photo_empty_exif_tag.jpg"),
+                           std::nullopt, std::nullopt, nullptr, &why);
+  EXPECT_FALSE(p);
+  EXPECT_FALSE(why.empty());
+}
+
+TEST(ReadPhoto, AGeotagOutsideUtmIsRefusedWithTheValues) {
+  const fs::path dir = testing_util::FreshDir("polar");
+  std::string why;
+  const auto p = ReadPhoto(TaggedPhoto(dir, "polar.jpg", [](PhotoTags* t) { t->lat_deg = 88.5; }),
+                           std::nullopt, std::nullopt, nullptr, &why);
+  EXPECT_FALSE(p);
+  EXPECT_NE(why.find("geotag is out of range (lat 88.5"), std::string::npos) << why;
+}
+
+TEST(ReadPhoto, AnImplausibleFocalLengthIsRefused) {
+  const fs::path dir = testing_util::FreshDir("focal");
+  std::string why;
+  const auto p = ReadPhoto(
+      TaggedPhoto(dir, "tele.jpg", [](PhotoTags* t) { t->focal_length_mm = 4000; }),
+      std::nullopt, std::nullopt, nullptr, &why);
+  EXPECT_FALSE(p);
+  EXPECT_NE(why.find("focal length"), std::string::npos) << why;
+}
+
+}  // namespace
+}  // namespace fleetmap::imaging
