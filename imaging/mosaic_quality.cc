@@ -6,6 +6,7 @@
 #include <gdal_priv.h>
 #include <map>
 #include <memory>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
@@ -136,33 +137,41 @@ MosaicQuality MeasureQuality(const std::filesystem::path& mosaic, const OrthoRes
   });
   cv::Mat hann;
   cv::createHanningWindow(hann, cv::Size(kSeamPatch, kSeamPatch), CV_64F);
-  std::vector<double> shifts;
-  for (const SeamSample& s : seams) {
-    cv::Mat pa(kSeamPatch, kSeamPatch, CV_64F), pb(kSeamPatch, kSeamPatch, CV_64F);
-    bool ok = true;
-    for (int pass = 0; pass < 2 && ok; ++pass) {
-      const int c = pass == 0 ? s.a : s.b;
-      const std::shared_ptr<const cv::Mat> image = cache.Get(c);
-      const cv::Mat& img = *image;
-      cv::Mat& patch = pass == 0 ? pa : pb;
-      for (int j = 0; j < kSeamPatch && ok; ++j) {
-        for (int i = 0; i < kSeamPatch; ++i) {
-          const Eigen::Vector2d g(s.ground.x() + (i - kSeamPatch / 2 + 0.5) * gsd,
-                                  s.ground.y() - (j - kSeamPatch / 2 + 0.5) * gsd);
-          cv::Vec3f col;
-          if (!SampleGround(b, img, c, g, &col)) {
-            ok = false;
-            break;
+  // In parallel (the photo cache is shared); each sample's result has its
+  // slot, so the statistics do not depend on the threads.
+  std::vector<double> shift_of(seams.size(), -1.0);
+  cv::parallel_for_(cv::Range(0, static_cast<int>(seams.size())), [&](const cv::Range& range) {
+    for (int k = range.start; k < range.end; ++k) {
+      const SeamSample& s = seams[k];
+      cv::Mat pa(kSeamPatch, kSeamPatch, CV_64F), pb(kSeamPatch, kSeamPatch, CV_64F);
+      bool ok = true;
+      for (int pass = 0; pass < 2 && ok; ++pass) {
+        const int c = pass == 0 ? s.a : s.b;
+        const std::shared_ptr<const cv::Mat> image = cache.Get(c);
+        const cv::Mat& img = *image;
+        cv::Mat& patch = pass == 0 ? pa : pb;
+        for (int j = 0; j < kSeamPatch && ok; ++j) {
+          for (int i = 0; i < kSeamPatch; ++i) {
+            const Eigen::Vector2d g(s.ground.x() + (i - kSeamPatch / 2 + 0.5) * gsd,
+                                    s.ground.y() - (j - kSeamPatch / 2 + 0.5) * gsd);
+            cv::Vec3f col;
+            if (!SampleGround(b, img, c, g, &col)) {
+              ok = false;
+              break;
+            }
+            patch.at<double>(j, i) = 0.114 * col[0] + 0.587 * col[1] + 0.299 * col[2];
           }
-          patch.at<double>(j, i) = 0.114 * col[0] + 0.587 * col[1] + 0.299 * col[2];
         }
       }
+      if (!ok) continue;
+      double response = 0;
+      const cv::Point2d shift = cv::phaseCorrelate(pa, pb, hann, &response);
+      if (response >= 0.1) shift_of[k] = std::hypot(shift.x, shift.y);
     }
-    if (!ok) continue;
-    double response = 0;
-    const cv::Point2d shift = cv::phaseCorrelate(pa, pb, hann, &response);
-    if (response < 0.1) continue;
-    shifts.push_back(std::hypot(shift.x, shift.y));
+  });
+  std::vector<double> shifts;
+  for (double v : shift_of) {
+    if (v >= 0) shifts.push_back(v);
   }
   q.seams_px = Stats(shifts);
   return q;
