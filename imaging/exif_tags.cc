@@ -140,8 +140,8 @@ std::optional<PhotoTags> ReadPhotoTags(const std::filesystem::path& path, std::s
     image->readMetadata();
     const Exiv2::ExifData& exif = image->exifData();
     PhotoTags t;
-    t.width_px = image->pixelWidth();
-    t.height_px = image->pixelHeight();
+    t.width_px = t.data_width_px = image->pixelWidth();
+    t.height_px = t.data_height_px = image->pixelHeight();
     auto find = [&](const char* key) -> const Exiv2::Exifdatum* {
       auto it = exif.findKey(Exiv2::ExifKey(key));
       return it == exif.end() ? nullptr : &*it;

@@ -14,8 +14,10 @@ struct PhotoTags {
   double focal_length_35mm = 0.0;   ///< 35 mm equivalent, 0 = unknown
   double sensor_width_mm = 0.0;     ///< from the focal-plane resolution, 0 = unknown
   double sensor_height_mm = 0.0;
-  int width_px = 0;
+  int width_px = 0;                 ///< EXIF's pixel dimensions when given, else the data's
   int height_px = 0;
+  int data_width_px = 0;            ///< the image data's own size (its header), 0 = unknown
+  int data_height_px = 0;
   std::string date_time;            ///< "YYYY:MM:DD HH:MM:SS"
   std::string description;
   bool has_gps = false;

@@ -74,6 +74,26 @@ bool JpegIsComplete(const std::filesystem::path& path) {
          static_cast<unsigned char>(bytes[end - 1]) == 0xD9;
 }
 
+// Whether the file's first bytes are a JPEG, PNG or TIFF signature. OpenCV
+// picks its decoder by content, not by name, and some of its decoders
+// (GDCM for DICOM, found by fuzz/fuzz_photo.cc) abort the process on a bad
+// file: only these three formats reach it.
+constexpr double kMaxPhotoPixels = 250e6;
+
+bool HasPhotoSignature(const std::filesystem::path& path) {
+  unsigned char head[8] = {};
+  std::ifstream in(path, std::ios::binary);
+  in.read(reinterpret_cast<char*>(head), sizeof head);
+  if (in.gcount() < 8) return false;
+  const bool jpeg = head[0] == 0xFF && head[1] == 0xD8 && head[2] == 0xFF;
+  const bool png = std::equal(head, head + 8, "\x89PNG\r\n\x1a\n");
+  const bool tiff = (head[0] == 'I' && head[1] == 'I' && (head[2] == 42 || head[2] == 43) &&
+                     head[3] == 0) ||
+                    (head[0] == 'M' && head[1] == 'M' && head[2] == 0 &&
+                     (head[3] == 42 || head[3] == 43));
+  return jpeg || png || tiff;
+}
+
 bool IsJpeg(const std::filesystem::path& p) {
   std::string e = p.extension().string();
   std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
@@ -87,10 +107,22 @@ std::optional<Photo> ReadPhoto(const std::filesystem::path& path,
                                const std::optional<mission::Camera>& fallback_camera,
                                Geotag* geotag, std::string* why) {
   const std::string name = path.filename().string();
+  if (!HasPhotoSignature(path)) {
+    *why = "not a JPEG, PNG or TIFF file (by its first bytes)";
+    return std::nullopt;
+  }
   std::string exif_why;
   const std::optional<PhotoTags> tags = ReadPhotoTags(path, &exif_why);
   if (!tags) {
     *why = "not a readable image (" + exif_why + ")";
+    return std::nullopt;
+  }
+  // The decoders allocate what the header says: refuse absurd sizes
+  // before decoding (the largest aerial cameras are about 150 MP).
+  if (tags->data_width_px <= 0 || tags->data_height_px <= 0 ||
+      static_cast<double>(tags->data_width_px) * tags->data_height_px > kMaxPhotoPixels) {
+    *why = "its image size (" + std::to_string(tags->data_width_px) + " x " +
+           std::to_string(tags->data_height_px) + " px) is unknown or too large to decode";
     return std::nullopt;
   }
   // A header can be fine while the data is truncated: decode a reduced

@@ -55,6 +55,16 @@ TEST(ReadPhoto, AnExifTagWithoutAValueIsAReasonNotACrash) {
   EXPECT_FALSE(why.empty());
 }
 
+// Found by fuzz/fuzz_photo.cc in CI: a .jpg whose bytes OpenCV took for
+// DICOM; its GDCM decoder asserted and aborted the whole process.
+TEST(ReadPhoto, AFileThatIsNotAJpegPngOrTiffNeverReachesTheDecoders) {
+  std::string why;
+  const auto p = ReadPhoto(testing_util::SourcePath("tests/imaging/data/fuzz_photo_dicom_in_jpeg.jpg"),
+                           std::nullopt, std::nullopt, nullptr, &why);
+  EXPECT_FALSE(p);
+  EXPECT_EQ(why, "not a JPEG, PNG or TIFF file (by its first bytes)");
+}
+
 TEST(ReadPhoto, AGeotagOutsideUtmIsRefusedWithTheValues) {
   const fs::path dir = testing_util::FreshDir("polar");
   std::string why;
