@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
     const double v[3] = {2, 5, 10};
     bench::TableRow("flight", bench::Format("Table A.1 circle, %.0f m/s, 10 m/s wind", v[k]),
                     bench::Format("backstepping+FST PE %.2f %%", pe[1][k]),
-                    bench::Format("PID %.2f %% (paper: BS %.1f, PID %.0f %%)", pe[0][k],
+                    bench::Format("PID %.2f %% (paper: BS %.1f, PID %.1f %%)", pe[0][k],
                                   paper[1][k], paper[0][k]),
                     bench::Format("%.1f x lower error than PID", pe[0][k] / pe[1][k]));
   }

@@ -124,7 +124,7 @@ int ChildFleetmap(const std::string& source, const fs::path& images, const fs::p
               t["bundle_s"].dump().c_str(), t["compose_s"].dump().c_str(),
               t["cog_s"].dump().c_str());
   // The last line is the table's: short.
-  std::printf("%d/%d placed, %d block(s), checkpoints %s m, seams %s px, EPSG:%d\n",
+  std::printf("%d/%d placed, %d block(s), checkpoints %s m, seams %s px, EPSG %d\n",
               q["photos_registered"].get<int>(), q["photos_usable"].get<int>(),
               q["components"].get<int>(),
               q.contains("checkpoints") ? q["checkpoints"]["rms"].dump().c_str() : "-",
