@@ -317,15 +317,19 @@ TEST_F(MosaicRun, AnInterruptedRunLeavesNothingThatLooksCompleteAndARerunGivesTh
     _exit(127);
   }
   ASSERT_GT(pid, 0);
-  // Kill it while it writes the photos.
-  bool caught = false;
-  for (int i = 0; i < 4000 && !caught; ++i) {
-    caught = fs::exists(out / ".images.partial" / "av1_005.jpg");
-    if (!caught) usleep(5000);
-  }
-  kill(pid, SIGKILL);
+  // Kill it while it writes the photos: wait for the fifth photo for as
+  // long as the run lasts (minutes under the sanitizers), not a fixed time.
+  bool caught = false, ended = false;
   int status = 0;
-  waitpid(pid, &status, 0);
+  while (!caught && !ended) {
+    caught = fs::exists(out / ".images.partial" / "av1_005.jpg");
+    ended = !caught && waitpid(pid, &status, WNOHANG) == pid;
+    if (!caught && !ended) usleep(2000);
+  }
+  if (!ended) {
+    kill(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+  }
   ASSERT_TRUE(caught) << "the run finished or failed before it could be interrupted";
   EXPECT_FALSE(fs::exists(out / "images"));
   EXPECT_FALSE(fs::exists(out / "map"));
