@@ -46,7 +46,7 @@ struct MosaicOptions {
   int neighbours = 8;          ///< k nearest geotags to match each photo with
   std::string features = "orb";  ///< orb, sift or akaze
   int max_features = 2000;     ///< per photo
-  int feature_width_px = 1400; ///< detect on photos reduced to at most this width
+  int feature_width_px = 2100; ///< detect on photos reduced to at most this width
   double ratio = 0.8;          ///< Lowe's ratio test
   double ransac_px = 3.0;      ///< RANSAC threshold, full-resolution pixels
   int min_inliers = 25;        ///< fewer and a pair is dropped
