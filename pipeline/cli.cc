@@ -74,6 +74,7 @@ int RunCli(int argc, const char* const* argv, std::ostream& out,
   };
   std::vector<CLI::App*> stage_commands;
   std::string images_dir;
+  imaging::MosaicOptions images_options;  // mosaic --images: no mission file to hold them
   CLI::App* mosaic = nullptr;
   CLI::App* run_cmd = nullptr;
   CLI::App* report_cmd = nullptr;
@@ -82,8 +83,18 @@ int RunCli(int argc, const char* const* argv, std::ostream& out,
     CLI::Option* m = c->add_option("mission", mission_path, "mission.yaml");
     if (std::string(s.name) == "mosaic") {
       mosaic = c;
-      c->add_option("--images", images_dir,
-                    "a folder of geotagged photos to mosaic instead of a mission's");
+      CLI::Option* images = c->add_option(
+          "--images", images_dir, "a folder of geotagged photos to mosaic instead of a mission's");
+      c->add_option("--gsd-m", images_options.gsd_m,
+                                 "with --images: the map's resolution, m (default: the photos' "
+                                 "median GSD)")
+                       ->check(CLI::Range(0.001, 10.0))
+                       ->needs(images);
+      c->add_option("--max-features", images_options.max_features,
+                                      "with --images: features per photo")
+                            ->check(CLI::Range(100, 100000))
+                            ->capture_default_str()
+                            ->needs(images);
       c->footer("Either MISSION.yaml (its photos, made by earlier stages as needed) or --images.");
     } else {
       m->required();
@@ -130,7 +141,7 @@ int RunCli(int argc, const char* const* argv, std::ostream& out,
       nlohmann::json summary;
       const nlohmann::json timing = {{"mosaic", TimeStage([&] {
                                         MosaicOutcome m = RunMosaicStage(
-                                            inputs, imaging::MosaicOptions{}, out_dir, out);
+                                            inputs, images_options, out_dir, out);
                                         summary["mosaic"] = m.summary;
                                         return m.timing;
                                       })}};

@@ -179,6 +179,24 @@ TEST_F(MosaicRun, PhotosWithOnlyPositionAndFocalLengthInExif) {
   EXPECT_LT(q["seam_misalignment_px"]["rms"].get<double>(), 0.5);
 }
 
+// --images has no mission file for the map's options: --gsd-m and
+// --max-features give them, range-checked.
+TEST_F(MosaicRun, ImagesTakeTheMapResolutionAndFeatureCountFromTheCommandLine) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  const fs::path out = testing_util::FreshDir("images_options");
+  auto r = RunFleetmap({"mosaic", "--images", (*out_ / "images").string(), "-o", out.string(),
+                        "--gsd-m", "0.25", "--max-features", "1500"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream in(out / "map" / "quality.json");
+  const nlohmann::json q = nlohmann::json::parse(in);
+  EXPECT_DOUBLE_EQ(q["gsd_m"].get<double>(), 0.25);
+  EXPECT_EQ(q["components"], 1);
+  auto bad = RunFleetmap({"mosaic", "--images", (*out_ / "images").string(), "-o", out.string(),
+                          "--gsd-m", "20"});
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.err.find("--gsd-m: Value 20 not in range"), std::string::npos) << bad.err;
+}
+
 // Key-by-key comparison of two summaries. The version and the mission
 // file's digest are skipped; planning, flight and capture are deterministic
 // C++ and must agree to `tight`; the mosaic depends on OpenCV's
