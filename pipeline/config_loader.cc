@@ -584,15 +584,18 @@ std::string NotText(const std::string& text) {
   for (size_t i = 0; i < text.size();) {
     const unsigned char c = static_cast<unsigned char>(text[i]);
     int extra = c < 0x80 ? 0 : (c >> 5) == 0x6 ? 1 : (c >> 4) == 0xE ? 2 : (c >> 3) == 0x1E ? 3 : -1;
-    bool bad = extra < 0 || (c < 0x20 && c != '\n' && c != '\r' && c != '\t') || c == 0x7f;
-    for (int k = 1; !bad && k <= extra; ++k) {
-      bad = i + k >= text.size() || (static_cast<unsigned char>(text[i + k]) >> 6) != 0x2;
+    const bool control = (c < 0x20 && c != '\n' && c != '\r' && c != '\t') || c == 0x7f;
+    bool not_utf8 = extra < 0;
+    for (int k = 1; !not_utf8 && k <= extra; ++k) {
+      not_utf8 = i + k >= text.size() || (static_cast<unsigned char>(text[i + k]) >> 6) != 0x2;
     }
-    if (bad) {
+    if (control || not_utf8) {
       char hex[8];
       std::snprintf(hex, sizeof hex, "0x%02x", c);
-      return "not a text file: byte " + std::string(hex) + " at offset " + std::to_string(i) +
-             " (line " + std::to_string(line) + ")";
+      const std::string where = "byte " + std::string(hex) + " at offset " + std::to_string(i) +
+                                " (line " + std::to_string(line) + ")";
+      return control ? "not a text file: " + where + "; expected a YAML mission file"
+                     : "not UTF-8 text: " + where + "; save the file as UTF-8";
     }
     if (c == '\n') ++line;
     i += 1 + extra;
@@ -606,7 +609,7 @@ Config LoadConfigFromString(const std::string& yaml, const std::string& file_nam
                             const std::filesystem::path& base_dir) {
   YamlContext ctx{file_name, {}};
   if (const std::string why = NotText(yaml); !why.empty()) {
-    ctx.diagnostics.push_back({file_name, 0, "", why + "; expected a YAML mission file"});
+    ctx.diagnostics.push_back({file_name, 0, "", why});
     ctx.ThrowIfAny();
   }
   YAML::Node root;

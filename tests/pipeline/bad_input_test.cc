@@ -72,6 +72,8 @@ std::vector<BadInput> Catalogue() {
        {"the file is empty; expected a mission mapping"}},
       {"binary_garbage", [](const fs::path&) { return std::string("\x7f" "ELF\x01\x00\xff\xfe", 8); },
        2, {"not a text file: byte 0x7f at offset 0 (line 1); expected a YAML mission file"}},
+      {"latin1_text", edit("name: square\n", "name: Belmonte de Tajo, vi\xf1" "edo\n"), 2,
+       {"not UTF-8 text: byte 0xf1 at offset 26 (line 1); save the file as UTF-8"}},
       {"empty_field", edit(kBoundary, "  boundary: []\n"), 2,
        {":3: field.boundary: expected at least 3 [lat, lon] vertices, got an empty list"}},
       {"self_intersecting_field",
