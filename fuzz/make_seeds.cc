@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "imaging/exif_tags.h"
+#include "tests/support/small_photo.h"
 
 namespace {
 
@@ -28,26 +29,12 @@ int main(int argc, char** argv) {
   }
   const std::filesystem::path dir = argv[1];
   std::filesystem::create_directories(dir);
-  cv::Mat img(48, 64, CV_8UC3);
-  cv::randu(img, cv::Scalar::all(0), cv::Scalar::all(255));
-  std::vector<unsigned char> jpeg, png, tif;
-  cv::imencode(".jpg", img, jpeg, {cv::IMWRITE_JPEG_QUALITY, 80});
+  const cv::Mat img = fleetmap::testing_util::SmallImage();
+  const std::vector<unsigned char> jpeg = fleetmap::testing_util::SmallJpeg();
+  std::vector<unsigned char> png, tif;
   cv::imencode(".png", img, png);
   cv::imencode(".tif", img, tif);
-  fleetmap::imaging::PhotoTags tags;
-  tags.make = "fleetmap";
-  tags.model = "fuzz";
-  tags.focal_length_mm = 4.5;
-  tags.sensor_width_mm = 6.17;
-  tags.sensor_height_mm = 4.55;
-  tags.width_px = 64;
-  tags.height_px = 48;
-  tags.has_gps = true;
-  tags.lat_deg = 40.19;
-  tags.lon_deg = -3.48;
-  tags.alt_m = 720;
-  tags.has_heading = true;
-  tags.heading_deg = 90;
+  const fleetmap::imaging::PhotoTags tags = fleetmap::testing_util::SmallPhotoTags();
   Write(dir / "tagged.jpg", 0, fleetmap::imaging::WithExif(jpeg, tags));
   fleetmap::imaging::PhotoTags only35 = tags;
   only35.sensor_width_mm = only35.sensor_height_mm = 0;

@@ -1,10 +1,8 @@
 #include <gtest/gtest.h>
 
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
-
 #include "imaging/exif_tags.h"
 #include "imaging/photo_set.h"
+#include "tests/support/small_photo.h"
 #include "tests/test_util.h"
 
 namespace fleetmap::imaging {
@@ -12,25 +10,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// A 64 x 48 JPEG with fleetmap's EXIF tags, changed by `edit`.
+// testing_util::SmallJpeg() with its EXIF tags, changed by `edit`.
 fs::path TaggedPhoto(const fs::path& dir, const std::string& name,
                      void (*edit)(PhotoTags*) = nullptr) {
-  cv::Mat img(48, 64, CV_8UC3);
-  cv::randu(img, cv::Scalar::all(0), cv::Scalar::all(255));
-  std::vector<unsigned char> jpeg;
-  cv::imencode(".jpg", img, jpeg);
-  PhotoTags t;
-  t.focal_length_mm = 4.5;
-  t.sensor_width_mm = 6.17;
-  t.sensor_height_mm = 4.55;
-  t.width_px = 64;
-  t.height_px = 48;
-  t.has_gps = true;
-  t.lat_deg = 40.19;
-  t.lon_deg = -3.48;
-  t.alt_m = 720;
+  PhotoTags t = testing_util::SmallPhotoTags();
   if (edit) edit(&t);
-  const std::vector<unsigned char> bytes = WithExif(jpeg, t);
+  const std::vector<unsigned char> bytes = WithExif(testing_util::SmallJpeg(), t);
   return testing_util::WriteFile(dir / name, std::string(bytes.begin(), bytes.end()));
 }
 

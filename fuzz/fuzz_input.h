@@ -1,0 +1,29 @@
+#pragma once
+// The fuzzers that test file readers write each input to a file first.
+#include <unistd.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace fleetmap::fuzz {
+
+/// Writes `size` bytes at `data` to `name` in this process's own folder
+/// under the temp directory (made once) and returns the file's path.
+inline std::filesystem::path WriteInput(const std::string& name, const uint8_t* data,
+                                        size_t size) {
+  static const std::filesystem::path dir = [] {
+    const auto d = std::filesystem::temp_directory_path() /
+                   ("fleetmap_fuzz_" + std::to_string(::getpid()));
+    std::filesystem::create_directories(d);
+    return d;
+  }();
+  const std::filesystem::path path = dir / name;
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
+  return path;
+}
+
+}  // namespace fleetmap::fuzz
