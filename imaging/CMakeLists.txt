@@ -15,6 +15,7 @@ add_library(fleetmap_imaging
   ortho.cc
   photo_effects.cc
   photo_set.cc
+  seam_shift.cc
   truth_raster.cc
 )
 target_link_libraries(fleetmap_imaging

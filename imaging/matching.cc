@@ -10,14 +10,20 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <memory>
 #include <set>
 
 namespace fleetmap::imaging {
 namespace {
 
+// Anchor inliers that make a coarse homography worth guiding with.
+constexpr int kCoarseInliers = 12;
+// The guided search radius, in RANSAC thresholds.
+constexpr double kGuideRadius = 3.0;
+
 cv::Ptr<cv::Feature2D> MakeDetector(const MosaicOptions& o) {
   if (o.features == "orb") {
-    auto orb = cv::ORB::create(o.max_features, 1.2f, 8, 31, 0, 2, cv::ORB::HARRIS_SCORE, 31, 10);
+    auto orb = cv::ORB::create(o.max_features, 1.2f, 3, 31, 0, 2, cv::ORB::HARRIS_SCORE, 31, 10);
     return orb;
   }
   if (o.features == "akaze") return cv::AKAZE::create();
@@ -87,10 +93,128 @@ Knn2 HammingKnn2(const cv::Mat& a, const cv::Mat& b) {
   return out;
 }
 
+// Up to `count` of the strongest keypoints, at most their share from each
+// cell of an 8 x 6 grid over the image (so that a textured corner does not
+// take them all), then the strongest of the rest; ties by index.
+std::vector<int> PickAnchors(const std::vector<cv::KeyPoint>& kps, cv::Size image, int count) {
+  constexpr int kCols = 8, kRows = 6;
+  std::vector<int> order(kps.size());
+  for (size_t k = 0; k < order.size(); ++k) order[k] = static_cast<int>(k);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return kps[a].response > kps[b].response; });
+  if (static_cast<int>(order.size()) <= count) {
+    std::sort(order.begin(), order.end());
+    return order;
+  }
+  const int share = (count + kCols * kRows - 1) / (kCols * kRows);
+  std::vector<int> in_cell(kCols * kRows, 0);
+  std::vector<int> picked, rest;
+  for (int k : order) {
+    const int cx = std::clamp(static_cast<int>(kps[k].pt.x * kCols / image.width), 0, kCols - 1);
+    const int cy = std::clamp(static_cast<int>(kps[k].pt.y * kRows / image.height), 0, kRows - 1);
+    if (static_cast<int>(picked.size()) < count && in_cell[cy * kCols + cx] < share) {
+      ++in_cell[cy * kCols + cx];
+      picked.push_back(k);
+    } else {
+      rest.push_back(k);
+    }
+  }
+  for (size_t k = 0; k < rest.size() && static_cast<int>(picked.size()) < count; ++k) {
+    picked.push_back(rest[k]);
+  }
+  std::sort(picked.begin(), picked.end());
+  return picked;
+}
+
+// The features of one photo bucketed in square cells, for radius queries.
+class PointGrid {
+ public:
+  PointGrid(const std::vector<cv::Point2f>& points, float cell) : points_(points), cell_(cell) {
+    float maxx = 0, maxy = 0;
+    for (const cv::Point2f& p : points) {
+      maxx = std::max(maxx, p.x);
+      maxy = std::max(maxy, p.y);
+    }
+    cols_ = static_cast<int>(maxx / cell) + 1;
+    rows_ = static_cast<int>(maxy / cell) + 1;
+    start_.assign(static_cast<size_t>(cols_) * rows_ + 1, 0);
+    for (const cv::Point2f& p : points) ++start_[CellOf(p) + 1];
+    for (size_t c = 1; c < start_.size(); ++c) start_[c] += start_[c - 1];
+    index_.resize(points.size());
+    std::vector<int> fill(start_.begin(), start_.end() - 1);
+    for (size_t k = 0; k < points.size(); ++k) index_[fill[CellOf(points[k])]++] = static_cast<int>(k);
+  }
+  // Calls f(index) for every point within `cell` of q (and a few farther).
+  template <typename F>
+  void Near(cv::Point2f q, F f) const {
+    const int cx = static_cast<int>(std::floor(q.x / cell_)), cy = static_cast<int>(std::floor(q.y / cell_));
+    for (int y = std::max(0, cy - 1); y <= std::min(rows_ - 1, cy + 1); ++y) {
+      for (int x = std::max(0, cx - 1); x <= std::min(cols_ - 1, cx + 1); ++x) {
+        const int c = y * cols_ + x;
+        for (int k = start_[c]; k < start_[c + 1]; ++k) {
+          const cv::Point2f& p = points_[index_[k]];
+          if (std::abs(p.x - q.x) <= cell_ && std::abs(p.y - q.y) <= cell_) f(index_[k]);
+        }
+      }
+    }
+  }
+
+ private:
+  int CellOf(cv::Point2f p) const {
+    return std::min(rows_ - 1, std::max(0, static_cast<int>(p.y / cell_))) * cols_ +
+           std::min(cols_ - 1, std::max(0, static_cast<int>(p.x / cell_)));
+  }
+  const std::vector<cv::Point2f>& points_;
+  float cell_;
+  int cols_ = 1, rows_ = 1;
+  std::vector<int> start_, index_;
+};
+
+inline int Hamming(const cv::Mat& a, int i, const cv::Mat& b, int j) {
+  const auto* qa = a.ptr<std::uint64_t>(i);
+  const auto* qb = b.ptr<std::uint64_t>(j);
+  int d = 0;
+  for (int w = 0; w < a.cols / 8; ++w) d += __builtin_popcountll(qa[w] ^ qb[w]);
+  return d;
+}
+
+// Ratio-tested matches of every feature of a among the features of b
+// within `radius` of where `h` maps it.
+__attribute__((target("popcnt"))) std::vector<std::pair<int, int>> GuidedMatches(
+    const PhotoFeatures& fa, const PhotoFeatures& fb, const PointGrid& grid, const cv::Matx33d& h,
+    double ratio) {
+  std::vector<std::pair<int, int>> out;
+  for (int i = 0; i < static_cast<int>(fa.points.size()); ++i) {
+    const cv::Point2f p = fa.points[i];
+    const cv::Vec3d q = h * cv::Vec3d(p.x, p.y, 1.0);
+    if (!(q[2] > 1e-9)) continue;
+    const cv::Point2f at(static_cast<float>(q[0] / q[2]), static_cast<float>(q[1] / q[2]));
+    int best = 1 << 30, second = 1 << 30, best_j = -1;
+    grid.Near(at, [&](int j) {
+      const int d = Hamming(fa.descriptors, i, fb.descriptors, j);
+      if (d < best) {
+        second = best;
+        best = d;
+        best_j = j;
+      } else if (d < second) {
+        second = d;
+      }
+    });
+    // With one candidate nearby the geometry is the test, with a bound
+    // on the distance (a quarter of the bits) that no chance pair meets.
+    if (best_j < 0 || best > fa.descriptors.cols * 2) continue;
+    if (second < (1 << 30) && best >= ratio * second) continue;
+    out.emplace_back(i, best_j);
+  }
+  return out;
+}
+
 }  // namespace
 
 bool RefitPair(const std::vector<PhotoFeatures>& features, const MosaicOptions& o,
-               const std::function<bool(cv::Point2f, cv::Point2f)>& keep, PhotoPair* pair) {
+               const std::function<bool(cv::Point2f, cv::Point2f)>& keep, PhotoPair* pair,
+               int min_inliers) {
+  if (min_inliers <= 0) min_inliers = o.min_inliers;
   const PhotoFeatures& fa = features[pair->a];
   const PhotoFeatures& fb = features[pair->b];
   std::vector<cv::Point2f> pa, pb;
@@ -102,7 +226,7 @@ bool RefitPair(const std::vector<PhotoFeatures>& features, const MosaicOptions& 
     idx.emplace_back(i, j);
   }
   pair->matches.clear();
-  if (idx.size() < static_cast<size_t>(o.min_inliers)) return false;
+  if (idx.size() < static_cast<size_t>(min_inliers)) return false;
   std::vector<unsigned char> inlier;
   const cv::Mat h = cv::findHomography(pa, pb, cv::USAC_MAGSAC, o.ransac_px, inlier, 2000, 0.999);
   if (h.empty()) return false;
@@ -110,7 +234,7 @@ bool RefitPair(const std::vector<PhotoFeatures>& features, const MosaicOptions& 
   for (size_t k = 0; k < idx.size(); ++k) {
     if (inlier[k]) pair->matches.push_back(idx[k]);
   }
-  return static_cast<int>(pair->matches.size()) >= o.min_inliers;
+  return static_cast<int>(pair->matches.size()) >= min_inliers;
 }
 
 std::vector<PhotoFeatures> DetectFeatures(const PhotoSet& set, const MosaicOptions& options) {
@@ -136,6 +260,13 @@ std::vector<PhotoFeatures> DetectFeatures(const PhotoSet& set, const MosaicOptio
           for (const cv::KeyPoint& k : kps) {
             out[i].points.emplace_back(static_cast<float>((k.pt.x + 0.5) * sx),
                                        static_cast<float>((k.pt.y + 0.5) * sy));
+          }
+          out[i].anchors = PickAnchors(kps, gray.size(), options.anchor_features);
+          out[i].anchor_descriptors.create(static_cast<int>(out[i].anchors.size()),
+                                           out[i].descriptors.cols, out[i].descriptors.type());
+          for (size_t k = 0; k < out[i].anchors.size(); ++k) {
+            out[i].descriptors.row(out[i].anchors[k])
+                .copyTo(out[i].anchor_descriptors.row(static_cast<int>(k)));
           }
           (void)scale;
         }
@@ -189,6 +320,15 @@ std::vector<PhotoPair> MatchPairs(const std::vector<PhotoFeatures>& features,
   std::vector<PhotoPair> result(candidates.size());
   std::atomic<long long> matched{0};
   const bool binary = o.features == "orb" || o.features == "akaze";
+  std::vector<std::unique_ptr<PointGrid>> grids(features.size());
+  if (binary) {
+    const float radius = static_cast<float>(kGuideRadius * o.ransac_px);
+    cv::parallel_for_(cv::Range(0, static_cast<int>(features.size())), [&](const cv::Range& r) {
+      for (int i = r.start; i < r.end; ++i) {
+        grids[i] = std::make_unique<PointGrid>(features[i].points, radius);
+      }
+    });
+  }
   cv::parallel_for_(
       cv::Range(0, static_cast<int>(candidates.size())),
       [&](const cv::Range& r) {
@@ -203,10 +343,15 @@ std::vector<PhotoPair> MatchPairs(const std::vector<PhotoFeatures>& features,
           if (fa.descriptors.rows < 8 || fb.descriptors.rows < 8) continue;
           std::vector<std::pair<int, int>> idx;
           if (binary && fa.descriptors.cols % 8 == 0) {
-            const Knn2 knn = HammingKnn2(fa.descriptors, fb.descriptors);
+            // Coarse: the anchors, exhaustively.
+            const Knn2 knn = HammingKnn2(fa.anchor_descriptors, fb.anchor_descriptors);
             for (size_t q = 0; q < knn.size(); ++q) {
               if (knn[q][1].second < 0 || knn[q][0].first >= o.ratio * knn[q][1].first) continue;
-              idx.emplace_back(static_cast<int>(q), knn[q][0].second);
+              pair.candidates.emplace_back(fa.anchors[q], fb.anchors[knn[q][0].second]);
+            }
+            // Fine: every feature, near where the coarse homography puts it.
+            if (RefitPair(features, o, nullptr, &pair, kCoarseInliers)) {
+              idx = GuidedMatches(fa, fb, *grids[b], pair.a_to_b, o.ratio);
             }
           } else {
             std::vector<std::vector<cv::DMatch>> knn;

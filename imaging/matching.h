@@ -15,6 +15,11 @@ namespace fleetmap::imaging {
 struct PhotoFeatures {
   std::vector<cv::Point2f> points;
   cv::Mat descriptors;
+  /// The strongest features, spread over the photo in a grid, for the
+  /// coarse stage of matching: their indices into `points` and their
+  /// descriptors' rows.
+  std::vector<int> anchors;
+  cv::Mat anchor_descriptors;
   double decode_time_s = 0.0;
 };
 
@@ -39,16 +44,23 @@ std::vector<PhotoFeatures> DetectFeatures(const PhotoSet& set, const MosaicOptio
 /// tied together). Sorted, without duplicates.
 std::vector<std::pair<int, int>> CandidatePairs(const PhotoSet& set, const MosaicOptions& options);
 
-/// Matches the candidate pairs (ratio test, RANSAC homography) in parallel;
-/// pairs with fewer than `options.min_inliers` inliers are dropped.
+/// Matches the candidate pairs in parallel; pairs with fewer than
+/// `options.min_inliers` inliers are dropped. Binary descriptors (ORB,
+/// AKAZE) are matched in two stages: the anchors exhaustively (ratio test,
+/// RANSAC homography), then every feature only against the features of the
+/// other photo within a few pixels of where that homography puts it (ratio
+/// test among those), and RANSAC again. A pair whose anchors do not agree
+/// on a homography does not overlap and costs only the first stage. SIFT
+/// is matched exhaustively through FLANN.
 std::vector<PhotoPair> MatchPairs(const std::vector<PhotoFeatures>& features,
                                   const std::vector<std::pair<int, int>>& candidates,
                                   const MosaicOptions& options, const ProgressFn& progress = {});
 
 /// Fits the homography of `pair` again on the candidate matches that
 /// `keep` accepts (a's point, b's point); false when fewer than
-/// `options.min_inliers` survive.
+/// `min_inliers` (0: `options.min_inliers`) survive.
 bool RefitPair(const std::vector<PhotoFeatures>& features, const MosaicOptions& options,
-               const std::function<bool(cv::Point2f, cv::Point2f)>& keep, PhotoPair* pair);
+               const std::function<bool(cv::Point2f, cv::Point2f)>& keep, PhotoPair* pair,
+               int min_inliers = 0);
 
 }  // namespace fleetmap::imaging

@@ -46,7 +46,7 @@ MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
   const std::vector<KnownMarker> markers = ReadMarkers(in.markers_file);
   r.has_markers = !markers.empty();
   const double search = 3.0 * o.gps_sigma_m + 2.0;
-  r.quality = MeasureQuality(map_path, r.ortho, r.bundle, cache, markers, search);
+  r.quality = MeasureQuality(map_path, r.ortho, markers, search);
   r.expected_gps_only_m = o.gps_sigma_m / std::sqrt(std::max<size_t>(1, r.photos.photos.size()));
   r.timing.quality_s = SecondsSince(t);
   r.timing.photo_decode_s = cache.decode_time_s();

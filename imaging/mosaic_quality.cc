@@ -11,13 +11,6 @@
 #include <sstream>
 
 namespace fleetmap::imaging {
-namespace {
-
-constexpr int kSeamPatch = 48;
-constexpr size_t kMaxSeamSamples = 400;
-
-}  // namespace
-
 ErrorStats Stats(std::vector<double> v) {
   ErrorStats s;
   s.count = static_cast<int>(v.size());
@@ -60,7 +53,6 @@ std::vector<KnownMarker> ReadMarkers(const std::filesystem::path& path) {
 }
 
 MosaicQuality MeasureQuality(const std::filesystem::path& mosaic, const OrthoResult& ortho,
-                             const BundleResult& b, PhotoCache& cache,
                              const std::vector<KnownMarker>& markers, double search_m) {
   MosaicQuality q;
   const double gsd = ortho.gsd_m;
@@ -124,54 +116,10 @@ MosaicQuality MeasureQuality(const std::filesystem::path& mosaic, const OrthoRes
   q.checkpoints_m = Stats(chk);
   q.control_m = Stats(ctl);
 
-  // Seams: the two photos' views of the same ground, phase-correlated.
-  std::vector<SeamSample> seams = ortho.seams;
-  if (seams.size() > kMaxSeamSamples) {
-    std::vector<SeamSample> keep;
-    const double step = static_cast<double>(seams.size()) / kMaxSeamSamples;
-    for (size_t k = 0; k < kMaxSeamSamples; ++k) keep.push_back(seams[static_cast<size_t>(k * step)]);
-    seams = keep;
-  }
-  std::sort(seams.begin(), seams.end(), [](const SeamSample& a, const SeamSample& c) {
-    return std::tie(a.a, a.b) < std::tie(c.a, c.b);
-  });
-  cv::Mat hann;
-  cv::createHanningWindow(hann, cv::Size(kSeamPatch, kSeamPatch), CV_64F);
-  // In parallel (the photo cache is shared); each sample's result has its
-  // slot, so the statistics do not depend on the threads.
-  std::vector<double> shift_of(seams.size(), -1.0);
-  cv::parallel_for_(cv::Range(0, static_cast<int>(seams.size())), [&](const cv::Range& range) {
-    for (int k = range.start; k < range.end; ++k) {
-      const SeamSample& s = seams[k];
-      cv::Mat pa(kSeamPatch, kSeamPatch, CV_64F), pb(kSeamPatch, kSeamPatch, CV_64F);
-      bool ok = true;
-      for (int pass = 0; pass < 2 && ok; ++pass) {
-        const int c = pass == 0 ? s.a : s.b;
-        const std::shared_ptr<const cv::Mat> image = cache.Get(c);
-        const cv::Mat& img = *image;
-        cv::Mat& patch = pass == 0 ? pa : pb;
-        for (int j = 0; j < kSeamPatch && ok; ++j) {
-          for (int i = 0; i < kSeamPatch; ++i) {
-            const Eigen::Vector2d g(s.ground.x() + (i - kSeamPatch / 2 + 0.5) * gsd,
-                                    s.ground.y() - (j - kSeamPatch / 2 + 0.5) * gsd);
-            cv::Vec3f col;
-            if (!SampleGround(b, img, c, g, &col)) {
-              ok = false;
-              break;
-            }
-            patch.at<double>(j, i) = 0.114 * col[0] + 0.587 * col[1] + 0.299 * col[2];
-          }
-        }
-      }
-      if (!ok) continue;
-      double response = 0;
-      const cv::Point2d shift = cv::phaseCorrelate(pa, pb, hann, &response);
-      if (response >= 0.1) shift_of[k] = std::hypot(shift.x, shift.y);
-    }
-  });
+  // Seams: measured while composing.
   std::vector<double> shifts;
-  for (double v : shift_of) {
-    if (v >= 0) shifts.push_back(v);
+  for (const SeamSample& s : ortho.seams) {
+    if (s.shift_px >= 0) shifts.push_back(s.shift_px);
   }
   q.seams_px = Stats(shifts);
   return q;

@@ -41,10 +41,10 @@ struct MosaicQuality {
 
 /// Finds each marker in the mosaic (template matching within `search_m`
 /// of its surveyed position, then a sub-pixel saddle point) and measures
-/// the misalignment across the seams (phase correlation of the two photos'
-/// orthorectified patches at each seam sample).
+/// gathers the misalignment across the seams that composing measured
+/// (phase correlation of the two photos' orthorectified patches at each
+/// seam sample).
 MosaicQuality MeasureQuality(const std::filesystem::path& mosaic, const OrthoResult& ortho,
-                             const BundleResult& b, PhotoCache& cache,
                              const std::vector<KnownMarker>& markers, double search_m);
 
 ErrorStats Stats(std::vector<double> values);

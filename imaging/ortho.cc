@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <gdal_priv.h>
+#include <limits>
 #include <memory>
 #include <ogr_spatialref.h>
 #include <opencv2/imgcodecs.hpp>
@@ -11,6 +12,7 @@
 
 #include "imaging/gdal_output.h"
 #include "imaging/projection.h"
+#include "imaging/seam_shift.h"
 #include "mission/error.h"
 #include "mission/stopwatch.h"
 
@@ -58,23 +60,24 @@ bool ProjectGround(const BundleResult& b, int c, double x, double y, double* u, 
   return true;
 }
 
-// Node (i, j) of `nodes` is pixel (i kGridStep, j kGridStep) of the block;
+// Node (i, j) of a map is pixel (i kGridStep, j kGridStep) of the block;
 // the pixels between are bilinear in the four nodes around them.
-void UpsampleNodes(const cv::Mat& nodes, int width, int height, cv::Mat* out) {
-  out->create(height, width, CV_32F);
+struct CellWeights {
+  int i, j;
+  float ax, ay;
+};
+
+inline CellWeights WeightsAt(int x, int y) {
   constexpr float kInv = 1.0f / kGridStep;
-  for (int y = 0; y < height; ++y) {
-    const int j = y / kGridStep;
-    const float ay = (y - j * kGridStep) * kInv;
-    const float* n0 = nodes.ptr<float>(j);
-    const float* n1 = nodes.ptr<float>(j + 1);
-    float* row = out->ptr<float>(y);
-    for (int x = 0; x < width; ++x) {
-      const int i = x / kGridStep;
-      const float ax = (x - i * kGridStep) * kInv;
-      row[x] = (n0[i] * (1 - ax) + n0[i + 1] * ax) * (1 - ay) + (n1[i] * (1 - ax) + n1[i + 1] * ax) * ay;
-    }
-  }
+  const int i = x / kGridStep, j = y / kGridStep;
+  return {i, j, (x - i * kGridStep) * kInv, (y - j * kGridStep) * kInv};
+}
+
+inline float Interpolate(const cv::Mat& nodes, const CellWeights& w) {
+  const float* n0 = nodes.ptr<float>(w.j);
+  const float* n1 = nodes.ptr<float>(w.j + 1);
+  return (n0[w.i] * (1 - w.ax) + n0[w.i + 1] * w.ax) * (1 - w.ay) +
+         (n1[w.i] * (1 - w.ax) + n1[w.i + 1] * w.ax) * w.ay;
 }
 
 // Bilinear sample at continuous pixel coordinates (corner convention).
@@ -101,6 +104,90 @@ struct BlockContext {
   double feather_m;
 };
 
+// A photo that may see a block: where each ground pixel falls in it (u, v)
+// and its distance from the nadir (score), at the grid nodes.
+struct Candidate {
+  int c;
+  cv::Mat u, v, score;
+  std::shared_ptr<const cv::Mat> image;
+};
+
+// For each grid cell of a block, the candidates that can be the nearest
+// photo or blend with it there. Differences of bilinear maps are bilinear,
+// so they are bounded by their values at the cell's corners: a candidate
+// that is farther than `feather` from one that sees the whole cell, at all
+// four corners, is neither anywhere in the cell.
+std::vector<std::vector<int>> ActiveCandidates(const std::vector<Candidate>& cands, int cells_x,
+                                               int cells_y, double feather) {
+  std::vector<std::vector<int>> active(static_cast<size_t>(cells_x) * cells_y);
+  constexpr float kMargin = 0.01f;  // float rounding of the interpolation
+  for (int j = 0; j < cells_y; ++j) {
+    for (int i = 0; i < cells_x; ++i) {
+      int reference = -1;
+      float reference_max = 1e30f;
+      std::vector<int>& list = active[static_cast<size_t>(j) * cells_x + i];
+      for (size_t k = 0; k < cands.size(); ++k) {
+        const Candidate& cd = cands[k];
+        const float us[4] = {cd.u.at<float>(j, i), cd.u.at<float>(j, i + 1),
+                             cd.u.at<float>(j + 1, i), cd.u.at<float>(j + 1, i + 1)};
+        const float vs[4] = {cd.v.at<float>(j, i), cd.v.at<float>(j, i + 1),
+                             cd.v.at<float>(j + 1, i), cd.v.at<float>(j + 1, i + 1)};
+        const auto [umin, umax] = std::minmax({us[0], us[1], us[2], us[3]});
+        const auto [vmin, vmax] = std::minmax({vs[0], vs[1], vs[2], vs[3]});
+        const float cols = static_cast<float>(cd.image->cols), rows = static_cast<float>(cd.image->rows);
+        if (umax < 1.0f - kMargin || vmax < 1.0f - kMargin || umin > cols - 1.0f + kMargin ||
+            vmin > rows - 1.0f + kMargin) {
+          continue;  // sees none of the cell
+        }
+        list.push_back(static_cast<int>(k));
+        const bool whole = umin >= 1.0f + kMargin && vmin >= 1.0f + kMargin &&
+                           umax <= cols - 1.0f - kMargin && vmax <= rows - 1.0f - kMargin;
+        const float smax = std::max({cd.score.at<float>(j, i), cd.score.at<float>(j, i + 1),
+                                     cd.score.at<float>(j + 1, i), cd.score.at<float>(j + 1, i + 1)});
+        if (whole && smax < reference_max) {
+          reference = static_cast<int>(k);
+          reference_max = smax;
+        }
+      }
+      if (reference < 0 || list.size() < 2) continue;
+      const Candidate& r = cands[reference];
+      const float limit = static_cast<float>(feather) + kMargin;
+      std::vector<int> kept;
+      for (int k : list) {
+        const Candidate& cd = cands[k];
+        const bool far = cd.score.at<float>(j, i) - r.score.at<float>(j, i) > limit &&
+                         cd.score.at<float>(j, i + 1) - r.score.at<float>(j, i + 1) > limit &&
+                         cd.score.at<float>(j + 1, i) - r.score.at<float>(j + 1, i) > limit &&
+                         cd.score.at<float>(j + 1, i + 1) - r.score.at<float>(j + 1, i + 1) > limit;
+        if (!far) kept.push_back(k);
+      }
+      list = std::move(kept);
+    }
+  }
+  return active;
+}
+
+// The seam misalignment at block pixel (x, y), where candidates ka and kb
+// meet: their views of the kSeamPatch x kSeamPatch pixels around it,
+// phase-correlated; -1 when they do not both see it or do not correlate.
+double SeamShiftAt(const std::vector<Candidate>& cands, int ka, int kb, int x, int y,
+                   const cv::Mat& hann) {
+  cv::Mat pa(kSeamPatch, kSeamPatch, CV_64F), pb(kSeamPatch, kSeamPatch, CV_64F);
+  for (int pass = 0; pass < 2; ++pass) {
+    const Candidate& cd = cands[pass == 0 ? ka : kb];
+    cv::Mat& patch = pass == 0 ? pa : pb;
+    for (int j = 0; j < kSeamPatch; ++j) {
+      for (int i = 0; i < kSeamPatch; ++i) {
+        const CellWeights w = WeightsAt(x + i - kSeamPatch / 2, y + j - kSeamPatch / 2);
+        cv::Vec3f col;
+        if (!Bilinear(*cd.image, Interpolate(cd.u, w), Interpolate(cd.v, w), &col)) return -1.0;
+        patch.at<double>(j, i) = 0.114 * col[0] + 0.587 * col[1] + 0.299 * col[2];
+      }
+    }
+  }
+  return SeamShiftPx(pa, pb, hann);
+}
+
 // One output block: the photos that see it, nearest nadir wins, feathered
 // across seams, exposure-compensated; coverage counts and seam samples.
 void ComposeBlock(const BlockContext& ctx, PhotoCache& cache, int bx, int by, int bw, int bh,
@@ -111,34 +198,28 @@ void ComposeBlock(const BlockContext& ctx, PhotoCache& cache, int bx, int by, in
   const double feather = std::max(ctx.feather_m, 1e-6);
   const double x0 = ctx.ortho.origin_x + bx * gsd, y0 = ctx.ortho.origin_y - by * gsd;
   const double x1 = x0 + bw * gsd, y1 = y0 - bh * gsd;
-  // Photos that can see this block, with their maps.
-  struct Cand {
-    int c;
-    cv::Mat u, v, score;
-  };
-  std::vector<Cand> cands;
+  std::vector<Candidate> cands;
   const int gw = bw / kGridStep + 2, gh = bh / kGridStep + 2;
   for (int c : ctx.used) {
     const Footprint& f = ctx.foot[c];
     if (f.maxx < x0 || f.minx > x1 || f.maxy < y1 || f.miny > y0) continue;
-    Cand cd;
+    Candidate cd;
     cd.c = c;
-    cv::Mat gu(gh, gw, CV_32F), gv(gh, gw, CV_32F), gs(gh, gw, CV_32F);
+    cd.u.create(gh, gw, CV_32F);
+    cd.v.create(gh, gw, CV_32F);
+    cd.score.create(gh, gw, CV_32F);
     for (int j = 0; j < gh; ++j) {
       for (int i = 0; i < gw; ++i) {
         const double x = x0 + (i * kGridStep + 0.5) * gsd, y = y0 - (j * kGridStep + 0.5) * gsd;
         double u = -1e6, v = -1e6;
         ProjectGround(b, c, x, y, &u, &v);
-        gu.at<float>(j, i) = static_cast<float>(u);
-        gv.at<float>(j, i) = static_cast<float>(v);
-        gs.at<float>(j, i) = static_cast<float>(
+        cd.u.at<float>(j, i) = static_cast<float>(u);
+        cd.v.at<float>(j, i) = static_cast<float>(v);
+        cd.score.at<float>(j, i) = static_cast<float>(
             std::hypot(x - b.cameras[c].center.x(), y - b.cameras[c].center.y()));
       }
     }
-    // Exact at the grid nodes, bilinear between (the maps are smooth).
-    UpsampleNodes(gu, bw, bh, &cd.u);
-    UpsampleNodes(gv, bw, bh, &cd.v);
-    UpsampleNodes(gs, bw, bh, &cd.score);
+    cd.image = cache.Get(c);
     cands.push_back(std::move(cd));
   }
   cv::Mat& block = *pixels;
@@ -162,52 +243,72 @@ void ComposeBlock(const BlockContext& ctx, PhotoCache& cache, int bx, int by, in
       cv::fillPoly(mask, rings, cv::Scalar(255), cv::LINE_8, 4);
     }
   }
-  std::vector<std::shared_ptr<const cv::Mat>> images(cands.size());
-  for (size_t k = 0; k < cands.size(); ++k) images[k] = cache.Get(cands[k].c);
+  const int cells_x = (bw + kGridStep - 1) / kGridStep, cells_y = (bh + kGridStep - 1) / kGridStep;
+  const std::vector<std::vector<int>> active = ActiveCandidates(cands, cells_x, cells_y, feather);
+  struct SeamAt {
+    int x, y, ka, kb;
+  };
+  std::vector<SeamAt> seam_at;
+  constexpr int kHalf = kSeamPatch / 2;
   long long seam_hits = 0;
+  std::vector<float> us(cands.size()), vs(cands.size());
   for (int y = 0; y < bh; ++y) {
     cv::Vec4b* out = block.ptr<cv::Vec4b>(y);
     for (int x = 0; x < bw; ++x) {
+      const CellWeights w = WeightsAt(x, y);
+      const std::vector<int>& list = active[static_cast<size_t>(w.j) * cells_x + w.i];
       int best = -1, second = -1;
       float s1 = 1e30f, s2 = 1e30f;
-      for (size_t k = 0; k < cands.size(); ++k) {
-        const float u = cands[k].u.at<float>(y, x), v = cands[k].v.at<float>(y, x);
-        if (u < 1.0f || v < 1.0f || u > images[k]->cols - 1.0f || v > images[k]->rows - 1.0f) {
+      for (int k : list) {
+        const Candidate& cd = cands[k];
+        const float u = Interpolate(cd.u, w), v = Interpolate(cd.v, w);
+        if (u < 1.0f || v < 1.0f || u > cd.image->cols - 1.0f || v > cd.image->rows - 1.0f) {
           continue;
         }
-        const float s = cands[k].score.at<float>(y, x);
+        us[k] = u;
+        vs[k] = v;
+        const float s = Interpolate(cd.score, w);
         if (s < s1) {
           s2 = s1;
           second = best;
           s1 = s;
-          best = static_cast<int>(k);
+          best = k;
         } else if (s < s2) {
           s2 = s;
-          second = static_cast<int>(k);
+          second = k;
         }
       }
       if (best < 0) continue;
       cv::Vec3f c1;
-      Bilinear(*images[best], cands[best].u.at<float>(y, x), cands[best].v.at<float>(y, x), &c1);
+      Bilinear(*cands[best].image, us[best], vs[best], &c1);
       const cv::Vec3d& g1 = ctx.ortho.gains[cands[best].c];
       cv::Vec3f col(static_cast<float>(c1[0] * g1[0]), static_cast<float>(c1[1] * g1[1]),
                     static_cast<float>(c1[2] * g1[2]));
       if (second >= 0 && s2 - s1 < feather) {
         const float w1 = static_cast<float>(0.5 + 0.5 * (s2 - s1) / feather);
         cv::Vec3f c2;
-        Bilinear(*images[second], cands[second].u.at<float>(y, x),
-                 cands[second].v.at<float>(y, x), &c2);
+        Bilinear(*cands[second].image, us[second], vs[second], &c2);
         const cv::Vec3d& g2 = ctx.ortho.gains[cands[second].c];
         for (int ch = 0; ch < 3; ++ch) {
           col[ch] = w1 * col[ch] + (1 - w1) * static_cast<float>(c2[ch] * g2[ch]);
         }
-        if (s2 - s1 < 2 * gsd && (++seam_hits % 97) == 0) {
-          seams->push_back({Eigen::Vector2d(x0 + (x + 0.5) * gsd, y0 - (y + 0.5) * gsd),
-                             cands[best].c, cands[second].c});
+        // Seam samples whose patch lies inside the block.
+        if (s2 - s1 < 2 * gsd && x >= kHalf && y >= kHalf && x + kHalf <= bw &&
+            y + kHalf <= bh && (++seam_hits % 97) == 0) {
+          seam_at.push_back({x, y, best, second});
         }
       }
       out[x] = cv::Vec4b(cv::saturate_cast<uchar>(col[0]), cv::saturate_cast<uchar>(col[1]),
                          cv::saturate_cast<uchar>(col[2]), 255);
+    }
+  }
+  if (!seam_at.empty()) {
+    cv::Mat hann;
+    cv::createHanningWindow(hann, cv::Size(kSeamPatch, kSeamPatch), CV_64F);
+    for (const SeamAt& s : seam_at) {
+      seams->push_back({Eigen::Vector2d(x0 + (s.x + 0.5) * gsd, y0 - (s.y + 0.5) * gsd),
+                        cands[s.ka].c, cands[s.kb].c,
+                        SeamShiftAt(cands, s.ka, s.kb, s.x, s.y, hann)});
     }
   }
   if (!ctx.area.empty()) {
@@ -250,18 +351,52 @@ std::shared_ptr<const cv::Mat> PhotoCache::Get(int photo) {
   ++decodes_;
   images_[photo] = image;
   bytes_ += static_cast<long long>(image->total() * image->elemSize());
+  // The step at which a cached photo is next needed (later goes first).
+  auto next_use = [&](size_t i) {
+    if (first_step_.empty()) return 0;
+    if (last_step_[i] < step_) return std::numeric_limits<int>::max();
+    return std::max(first_step_[i], step_);
+  };
   while (bytes_ > budget_) {
-    int oldest = -1;
+    int victim = -1;
     for (size_t i = 0; i < images_.size(); ++i) {
       if (static_cast<int>(i) == photo || !images_[i]) continue;
-      if (oldest < 0 || last_use_[i] < last_use_[oldest]) oldest = static_cast<int>(i);
+      if (victim < 0 || next_use(i) > next_use(victim) ||
+          (next_use(i) == next_use(victim) && last_use_[i] < last_use_[victim])) {
+        victim = static_cast<int>(i);
+      }
     }
-    if (oldest < 0) break;
-    bytes_ -= static_cast<long long>(images_[oldest]->total() * images_[oldest]->elemSize());
-    images_[oldest].reset();
+    if (victim < 0) break;
+    Drop(victim);
   }
   peak_bytes_ = std::max(peak_bytes_, bytes_);
   return image;
+}
+
+void PhotoCache::Drop(int photo) {
+  bytes_ -= static_cast<long long>(images_[photo]->total() * images_[photo]->elemSize());
+  images_[photo].reset();
+}
+
+void PhotoCache::Schedule(std::vector<int> first, std::vector<int> last) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  first_step_ = std::move(first);
+  last_step_ = std::move(last);
+  step_ = 0;
+}
+
+void PhotoCache::Advance(int step) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  step_ = step;
+  for (size_t i = 0; i < images_.size() && !first_step_.empty(); ++i) {
+    if (images_[i] && last_step_[i] < step_) Drop(static_cast<int>(i));
+  }
+}
+
+void PhotoCache::ClearSchedule() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  first_step_.clear();
+  last_step_.clear();
 }
 
 bool SampleGround(const BundleResult& b, const cv::Mat& image, int c, const Eigen::Vector2d& g,
@@ -410,8 +545,17 @@ OrthoResult WriteOrthomosaic(const PhotoSet& set, const BundleResult& b,
     std::vector<SeamSample> seams;
   };
   const BlockContext ctx{b, r, used, foot, area, o.feather_m};
+  // The rows of blocks each photo is needed for, so that the cache decodes
+  // each photo once when it can hold a few rows' photos.
+  std::vector<int> first_row(n, 0), last_row(n, -1);
+  for (int c : used) {
+    first_row[c] = std::max(0, static_cast<int>(std::floor((r.origin_y - foot[c].maxy) / gsd / bs)));
+    last_row[c] = static_cast<int>(std::floor((r.origin_y - foot[c].miny) / gsd / bs));
+  }
+  cache.Schedule(first_row, last_row);
   long long inside = 0, covered = 0;
   for (int by = 0; by < r.height_px; by += bs) {
+    cache.Advance(by / bs);
     // A row of blocks in parallel, written in order: deterministic.
     std::vector<Block> row;
     for (int bx = 0; bx < r.width_px; bx += bs) row.push_back({bx, by, {}, 0, 0, {}});
@@ -436,6 +580,7 @@ OrthoResult WriteOrthomosaic(const PhotoSet& set, const BundleResult& b,
     }
     if (progress) progress(std::min(by + bs, r.height_px), r.height_px);
   }
+  cache.ClearSchedule();
   r.coverage_pct = inside > 0 ? 100.0 * covered / inside : 0.0;
   ds->FlushCache();
   r.compose_time_s = SecondsSince(t0);

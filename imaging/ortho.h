@@ -18,6 +18,9 @@ namespace fleetmap::imaging {
 struct SeamSample {
   Eigen::Vector2d ground = Eigen::Vector2d::Zero();
   int a = -1, b = -1;
+  /// Misalignment of the two photos' views there (SeamShiftPx), measured
+  /// while composing, when both photos are at hand; -1: not measured.
+  double shift_px = -1.0;
 };
 
 /// What the orthorectification produced.
@@ -41,6 +44,14 @@ class PhotoCache {
   /// The photo, decoded on first use; an empty image when it cannot be
   /// decoded.
   std::shared_ptr<const cv::Mat> Get(int photo);
+  /// Tells the cache in which steps each photo is needed, `first[i]` to
+  /// `last[i]` (last < first: never). From then on, Advance(step) drops the
+  /// photos that no later step needs, and a full cache drops the photo
+  /// needed latest (Belady's rule) instead of the least recently used.
+  void Schedule(std::vector<int> first, std::vector<int> last);
+  void Advance(int step);
+  /// Back to least recently used.
+  void ClearSchedule();
   double decode_time_s() const { return decode_time_s_; }
   int decodes() const { return decodes_; }
   long long peak_bytes() const { return peak_bytes_; }
@@ -51,6 +62,9 @@ class PhotoCache {
   std::vector<std::shared_ptr<const cv::Mat>> images_;
   std::vector<long long> last_use_;
   long long clock_ = 0;
+  std::vector<int> first_step_, last_step_;  // empty: no schedule
+  int step_ = 0;
+  void Drop(int photo);
   double decode_time_s_ = 0.0;
   int decodes_ = 0;
   std::mutex mutex_;
