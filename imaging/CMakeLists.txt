@@ -13,6 +13,7 @@ add_library(fleetmap_imaging
   mosaic.cc
   mosaic_quality.cc
   ortho.cc
+  overviews.cc
   photo_effects.cc
   photo_set.cc
   seam_shift.cc

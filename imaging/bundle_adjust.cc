@@ -18,7 +18,7 @@ namespace fleetmap::imaging {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr int kMaxMatchesPerPair = 150;
+constexpr int kMaxMatchesPerPair = 80;
 constexpr int kMinObservations = 15;  // to count a photo as registered
 constexpr double kTiltSigmaRad = 0.2;
 constexpr double kFocalSigma = 0.05;  // relative prior on the focal length
@@ -391,6 +391,18 @@ void Solve(const PhotoSet& set, const std::vector<PhotoFeatures>& features,
     }
     ceres::Solver::Options so;
     so.linear_solver_type = ceres::SPARSE_SCHUR;
+    // The ground points are eliminated first: telling Ceres so spares it
+    // the search for an independent set.
+    auto ordering = std::make_shared<ceres::ParameterBlockOrdering>();
+    for (Track& t : *tracks) {
+      if (problem.HasParameterBlock(t.xy)) ordering->AddElementToGroup(t.xy, 0);
+    }
+    std::vector<double*> blocks;
+    problem.GetParameterBlocks(&blocks);
+    for (double* p : blocks) {
+      if (!ordering->IsMember(p)) ordering->AddElementToGroup(p, 1);
+    }
+    so.linear_solver_ordering = ordering;
     so.max_num_iterations = o.max_iterations;
     so.num_threads = 1;  // deterministic: the Schur sums in one order
     so.function_tolerance = 1e-7;

@@ -21,10 +21,16 @@ constexpr int kCoarseInliers = 12;
 // The guided search radius, in RANSAC thresholds.
 constexpr double kGuideRadius = 3.0;
 
-cv::Ptr<cv::Feature2D> MakeDetector(const MosaicOptions& o) {
+// ORB's FAST threshold: 20 grey levels, and 10 for a photo with too little
+// contrast to give its features at 20 (bare soil, haze).
+constexpr int kFastThreshold = 20, kLowContrastFastThreshold = 10;
+
+// Nadir photos from one altitude differ little in scale: three pyramid
+// levels (1 to 1.44) are enough, and the finest are the most accurate.
+cv::Ptr<cv::Feature2D> MakeDetector(const MosaicOptions& o, int fast_threshold = kFastThreshold) {
   if (o.features == "orb") {
-    auto orb = cv::ORB::create(o.max_features, 1.2f, 3, 31, 0, 2, cv::ORB::HARRIS_SCORE, 31, 10);
-    return orb;
+    return cv::ORB::create(o.max_features, 1.2f, 3, 31, 0, 2, cv::ORB::HARRIS_SCORE, 31,
+                           fast_threshold);
   }
   if (o.features == "akaze") return cv::AKAZE::create();
   return cv::SIFT::create(o.max_features);
@@ -256,6 +262,11 @@ std::vector<PhotoFeatures> DetectFeatures(const PhotoSet& set, const MosaicOptio
           const double sy = static_cast<double>(p.height_px) / gray.rows;
           std::vector<cv::KeyPoint> kps;
           detector->detectAndCompute(gray, cv::noArray(), kps, out[i].descriptors);
+          if (options.features == "orb" &&
+              static_cast<int>(kps.size()) < options.max_features * 4 / 5) {
+            MakeDetector(options, kLowContrastFastThreshold)
+                ->detectAndCompute(gray, cv::noArray(), kps, out[i].descriptors);
+          }
           out[i].points.reserve(kps.size());
           for (const cv::KeyPoint& k : kps) {
             out[i].points.emplace_back(static_cast<float>((k.pt.x + 0.5) * sx),

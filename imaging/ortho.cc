@@ -11,6 +11,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "imaging/gdal_output.h"
+#include "imaging/overviews.h"
 #include "imaging/projection.h"
 #include "imaging/seam_shift.h"
 #include "mission/error.h"
@@ -536,11 +537,20 @@ OrthoResult WriteOrthomosaic(const PhotoSet& set, const BundleResult& b,
   OGRSpatialReference srs;
   srs.importFromEPSG(epsg);
   ds->SetSpatialRef(&srs);
+  // The overviews are made block by block with the map, so that the COG
+  // driver copies them instead of reading the whole map again for them.
+  const std::vector<int> factors = OverviewFactors(r.width_px, r.height_px, o.block_px);
+  if (!factors.empty() &&
+      ds->BuildOverviews("NONE", static_cast<int>(factors.size()), factors.data(), 0, nullptr,
+                         nullptr, nullptr) != CE_None) {
+    FailRaster(tmp, "cannot make the overviews");
+  }
 
   const int bs = o.block_px;
   struct Block {
     int x = 0, y = 0;
     cv::Mat pixels;  // BGRA
+    std::vector<cv::Mat> pyramid;
     long long inside = 0, covered = 0;
     std::vector<SeamSample> seams;
   };
@@ -558,13 +568,14 @@ OrthoResult WriteOrthomosaic(const PhotoSet& set, const BundleResult& b,
     cache.Advance(by / bs);
     // A row of blocks in parallel, written in order: deterministic.
     std::vector<Block> row;
-    for (int bx = 0; bx < r.width_px; bx += bs) row.push_back({bx, by, {}, 0, 0, {}});
+    for (int bx = 0; bx < r.width_px; bx += bs) row.push_back({bx, by, {}, {}, 0, 0, {}});
     cv::parallel_for_(cv::Range(0, static_cast<int>(row.size())), [&](const cv::Range& range) {
       for (int k = range.start; k < range.end; ++k) {
         Block& blk = row[k];
         ComposeBlock(ctx, cache, blk.x, blk.y, std::min(bs, r.width_px - blk.x),
                      std::min(bs, r.height_px - blk.y), &blk.pixels, &blk.inside, &blk.covered,
                      &blk.seams);
+        blk.pyramid = BlockPyramid(blk.pixels, factors.size());
       }
     });
     for (Block& blk : row) {
@@ -576,6 +587,9 @@ OrthoResult WriteOrthomosaic(const PhotoSet& set, const BundleResult& b,
                        blk.pixels.cols, blk.pixels.rows, GDT_Byte, 4, bands, 4,
                        static_cast<GSpacing>(blk.pixels.step[0]), 1, nullptr) != CE_None) {
         FailRaster(tmp, "cannot write a block");
+      }
+      if (!WriteBlockPyramid(ds.get(), factors, blk.pyramid, blk.x, blk.y)) {
+        FailRaster(tmp, "cannot write a block's overviews");
       }
     }
     if (progress) progress(std::min(by + bs, r.height_px), r.height_px);
@@ -596,7 +610,7 @@ OrthoResult WriteOrthomosaic(const PhotoSet& set, const BundleResult& b,
   copt.SetNameValue("BLOCKSIZE", std::to_string(o.block_px).c_str());
   copt.SetNameValue("BIGTIFF", "IF_SAFER");
   copt.SetNameValue("NUM_THREADS", "ALL_CPUS");
-  copt.SetNameValue("OVERVIEW_RESAMPLING", "AVERAGE");
+  copt.SetNameValue("OVERVIEWS", "FORCE_USE_EXISTING");
   CPLErrorReset();
   std::unique_ptr<GDALDataset> out(
       cog->CreateCopy(path.c_str(), ds.get(), FALSE, copt.List(), nullptr, nullptr));

@@ -105,6 +105,48 @@ TEST_F(MosaicRun, WritesACloudOptimizedGeoTiffWithAlphaAndOverviews) {
   ds->GetGeoTransform(gt);
   EXPECT_NEAR(gt[1], Quality()["gsd_m"].get<double>(), 1e-5);
   EXPECT_FALSE(fs::exists(*out_ / ".map.partial"));
+  // fleetmap makes the overviews itself, block by block: each level is the
+  // map averaged down (here: the red band, where all the pixels averaged
+  // have data).
+  const int levels = ds->GetRasterBand(1)->GetOverviewCount();
+  const int width = ds->GetRasterXSize(), height = ds->GetRasterYSize();
+  std::vector<uint8_t> red(static_cast<size_t>(width) * height), alpha(red.size());
+  ASSERT_EQ(ds->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, width, height, red.data(), width,
+                                           height, GDT_Byte, 0, 0, nullptr),
+            CE_None);
+  ASSERT_EQ(ds->GetRasterBand(4)->RasterIO(GF_Read, 0, 0, width, height, alpha.data(), width,
+                                           height, GDT_Byte, 0, 0, nullptr),
+            CE_None);
+  for (int level = 0; level < levels; ++level) {
+    const int f = 2 << level;
+    GDALRasterBand* ov = ds->GetRasterBand(1)->GetOverview(level);
+    const int w = ov->GetXSize(), h = ov->GetYSize();
+    EXPECT_EQ(w, (width + f - 1) / f);
+    EXPECT_EQ(h, (height + f - 1) / f);
+    std::vector<uint8_t> ours(static_cast<size_t>(w) * h);
+    ASSERT_EQ(ov->RasterIO(GF_Read, 0, 0, w, h, ours.data(), w, h, GDT_Byte, 0, 0, nullptr),
+              CE_None);
+    double diff = 0;
+    int count = 0;
+    for (int y = 0; y < height / f; y += 3) {
+      for (int x = 0; x < width / f; x += 3) {
+        double sum = 0;
+        bool whole = true;
+        for (int j = 0; j < f && whole; ++j) {
+          for (int i = 0; i < f; ++i) {
+            const size_t at = static_cast<size_t>(y * f + j) * width + x * f + i;
+            whole = whole && alpha[at] == 255;
+            sum += red[at];
+          }
+        }
+        if (!whole) continue;
+        diff += std::abs(sum / (f * f) - ours[static_cast<size_t>(y) * w + x]);
+        ++count;
+      }
+    }
+    ASSERT_GT(count, 20) << "level " << level;
+    EXPECT_LT(diff / count, 1.0) << "level " << level;
+  }
 }
 
 TEST_F(MosaicRun, ARerunMapsThePhotosAlreadyThereIntoTheSameBytes) {
