@@ -18,7 +18,7 @@ namespace fleetmap::imaging {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr int kMaxMatchesPerPair = 80;
+constexpr int kMaxMatchesPerPair = 60;
 constexpr int kMinObservations = 15;  // to count a photo as registered
 constexpr double kTiltSigmaRad = 0.2;
 constexpr double kFocalSigma = 0.05;  // relative prior on the focal length

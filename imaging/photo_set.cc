@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
@@ -223,20 +224,28 @@ PhotoSet LoadPhotoSet(const std::filesystem::path& dir,
     Photo photo;
     Geotag tag;
   };
-  std::vector<Geo> found;
-  for (const auto& path : files) {
-    const auto side = sidecar.find(path.filename().string());
+  // Read in parallel (the checks decode a reduced copy), kept in name order.
+  struct Read {
+    std::optional<Photo> photo;
+    Geotag tag;
     std::string why;
-    Geo g;
-    std::optional<Photo> p = ReadPhoto(
-        path, side == sidecar.end() ? std::nullopt : std::optional<Geotag>(side->second),
-        fallback_camera, &g.tag, &why);
-    if (!p) {
-      set.warnings.push_back(path.filename().string() + ": skipped, " + why);
+  };
+  std::vector<Read> read(files.size());
+  cv::parallel_for_(cv::Range(0, static_cast<int>(files.size())), [&](const cv::Range& r) {
+    for (int k = r.start; k < r.end; ++k) {
+      const auto side = sidecar.find(files[k].filename().string());
+      read[k].photo = ReadPhoto(
+          files[k], side == sidecar.end() ? std::nullopt : std::optional<Geotag>(side->second),
+          fallback_camera, &read[k].tag, &read[k].why);
+    }
+  });
+  std::vector<Geo> found;
+  for (size_t k = 0; k < files.size(); ++k) {
+    if (!read[k].photo) {
+      set.warnings.push_back(files[k].filename().string() + ": skipped, " + read[k].why);
       continue;
     }
-    g.photo = std::move(*p);
-    found.push_back(std::move(g));
+    found.push_back({std::move(*read[k].photo), read[k].tag});
   }
   if (found.size() < 2) {
     std::string msg = dir.string() + ": " + std::to_string(found.size()) +
