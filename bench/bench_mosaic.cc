@@ -6,9 +6,9 @@
 //   bench_mosaic SOURCE_DIR [SUBSET]
 //
 // Makes the Belmonte photos (plan, simulate, capture without truth.tif),
-// then mosaics a subset of SUBSET photos (default 60: the stitcher matches
-// all pairs, so the whole set would take it hours) with both, and the whole
-// set with fleetmap alone.
+// then mosaics a subset of SUBSET photos (default 60, the first by name)
+// and the whole set with both. The stitcher matches all pairs, so on the
+// whole set it takes minutes and over 5 GB.
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -204,6 +204,20 @@ int main(int argc, char** argv) {
   const Run f_all = InChild(self, {"child-fleetmap", source, (work / "images").string(),
                                    (work / "fleetmap_all").string()});
   row(("fleetmap, all " + std::to_string(all.size()) + " photos").c_str(), f_all);
+  // The whole set, as the issue asks: the stitcher matches every pair, so
+  // this is minutes and gigabytes.
+  const Run s_all = InChild(self, {"child-stitcher", (work / "images").string(), work.string()});
+  row(("cv::Stitcher SCANS, all " + std::to_string(all.size()) + " photos").c_str(), s_all);
+  if (f_all.ok && s_all.ok) {
+    std::printf("fleetmap is %.1f x faster with %.0f %% of the stitcher's peak memory\n",
+                s_all.seconds / f_all.seconds, 100.0 * f_all.peak_mb / s_all.peak_mb);
+  }
+  bench::TableRow("mosaic", bench::Format("all %zu Belmonte photos, vs cv::Stitcher", all.size()),
+                  bench::Format("%.2f s, %.0f MB", f_all.seconds, f_all.peak_mb),
+                  bench::Format("cv::Stitcher SCANS: %.2f s, %.0f MB; %s", s_all.seconds,
+                                s_all.peak_mb, s_all.ok ? s_all.note.c_str() : "failed"),
+                  bench::Format("%.2f x faster, %.2f x the memory", s_all.seconds / f_all.seconds,
+                                f_all.peak_mb / s_all.peak_mb));
 
   const double floor1 = DecodeAll(all, 1);
   const double floor_n = DecodeAll(all, -1);

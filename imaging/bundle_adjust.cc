@@ -23,7 +23,12 @@ constexpr int kMinObservations = 15;  // to count a photo as registered
 constexpr double kTiltSigmaRad = 0.2;
 constexpr double kFocalSigma = 0.05;  // relative prior on the focal length
 constexpr double kPairErrorPx = 3.0;
-constexpr double kLoopErrorPx = 12.0;  // a loop of three homographies closes within this  // a pair whose median transfer error is larger is wrong
+// A loop of three homographies closes within this, in photos of
+// kLoopReferenceDiagonalPx (1280 x 960), and in proportion in larger ones
+// (a homography misses lens distortion by more pixels there); a repeated
+// vine row is several times farther.
+constexpr double kLoopErrorPx = 12.0;
+constexpr double kLoopReferenceDiagonalPx = 1600.0;
 
 struct UnionFind {
   std::vector<int> parent;
@@ -175,10 +180,12 @@ std::vector<PhotoPair> DropInconsistentLoops(std::vector<PhotoPair> pairs,
         worst = std::max(worst, std::hypot(via.x - straight.x, via.y - straight.y));
       }
       if (worst < 0) continue;  // no common ground to test
+      const double limit =
+          kLoopErrorPx * std::max(1.0, std::hypot(pb.width_px, pb.height_px) / kLoopReferenceDiagonalPx);
       const int k_bc = index[{std::min(b, c), std::max(b, c)}];
       const int k_ac = index[{std::min(a, c), std::max(a, c)}];
       for (int q : {static_cast<int>(k), k_bc, k_ac}) {
-        (worst < kLoopErrorPx ? good : bad)[q] += 1;
+        (worst < limit ? good : bad)[q] += 1;
       }
     }
   }

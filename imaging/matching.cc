@@ -243,6 +243,33 @@ bool RefitPair(const std::vector<PhotoFeatures>& features, const MosaicOptions& 
   return static_cast<int>(pair->matches.size()) >= min_inliers;
 }
 
+namespace {
+
+// Binary descriptors in two stages: a ratio-tested exhaustive match of the
+// anchors (or of every feature, `all_features`) gives a homography, which
+// guides the match of every feature; RANSAC again on those.
+void MatchTwoStage(const std::vector<PhotoFeatures>& features, const PointGrid& grid_b,
+                   const MosaicOptions& o, bool all_features, PhotoPair* pair) {
+  const PhotoFeatures& fa = features[pair->a];
+  const PhotoFeatures& fb = features[pair->b];
+  const Knn2 knn = HammingKnn2(all_features ? fa.descriptors : fa.anchor_descriptors,
+                               all_features ? fb.descriptors : fb.anchor_descriptors);
+  pair->candidates.clear();
+  for (size_t q = 0; q < knn.size(); ++q) {
+    if (knn[q][1].second < 0 || knn[q][0].first >= o.ratio * knn[q][1].first) continue;
+    const int i = static_cast<int>(q), j = knn[q][0].second;
+    pair->candidates.emplace_back(all_features ? i : fa.anchors[i], all_features ? j : fb.anchors[j]);
+  }
+  std::vector<std::pair<int, int>> guided;
+  if (RefitPair(features, o, nullptr, pair, kCoarseInliers)) {
+    guided = GuidedMatches(fa, fb, grid_b, pair->a_to_b, o.ratio);
+  }
+  pair->candidates = std::move(guided);
+  RefitPair(features, o, nullptr, pair);
+}
+
+}  // namespace
+
 std::vector<PhotoFeatures> DetectFeatures(const PhotoSet& set, const MosaicOptions& options) {
   std::vector<PhotoFeatures> out(set.photos.size());
   cv::parallel_for_(
@@ -330,7 +357,10 @@ std::vector<PhotoPair> MatchPairs(const std::vector<PhotoFeatures>& features,
                                   const MosaicOptions& o, const ProgressFn& progress) {
   std::vector<PhotoPair> result(candidates.size());
   std::atomic<long long> matched{0};
-  const bool binary = o.features == "orb" || o.features == "akaze";
+  const bool binary = (o.features == "orb" || o.features == "akaze") &&
+                      std::all_of(features.begin(), features.end(), [](const PhotoFeatures& f) {
+                        return f.descriptors.empty() || f.descriptors.cols % 8 == 0;
+                      });
   std::vector<std::unique_ptr<PointGrid>> grids(features.size());
   if (binary) {
     const float radius = static_cast<float>(kGuideRadius * o.ransac_px);
@@ -352,32 +382,47 @@ std::vector<PhotoPair> MatchPairs(const std::vector<PhotoFeatures>& features,
           const PhotoFeatures& fa = features[a];
           const PhotoFeatures& fb = features[b];
           if (fa.descriptors.rows < 8 || fb.descriptors.rows < 8) continue;
-          std::vector<std::pair<int, int>> idx;
-          if (binary && fa.descriptors.cols % 8 == 0) {
-            // Coarse: the anchors, exhaustively.
-            const Knn2 knn = HammingKnn2(fa.anchor_descriptors, fb.anchor_descriptors);
-            for (size_t q = 0; q < knn.size(); ++q) {
-              if (knn[q][1].second < 0 || knn[q][0].first >= o.ratio * knn[q][1].first) continue;
-              pair.candidates.emplace_back(fa.anchors[q], fb.anchors[knn[q][0].second]);
-            }
-            // Fine: every feature, near where the coarse homography puts it.
-            if (RefitPair(features, o, nullptr, &pair, kCoarseInliers)) {
-              idx = GuidedMatches(fa, fb, *grids[b], pair.a_to_b, o.ratio);
-            }
+          if (binary) {
+            MatchTwoStage(features, *grids[b], o, false, &pair);
           } else {
             std::vector<std::vector<cv::DMatch>> knn;
             matcher.knnMatch(fa.descriptors, fb.descriptors, knn, 2);
             for (const auto& m : knn) {
               if (m.size() < 2 || m[0].distance >= o.ratio * m[1].distance) continue;
-              idx.emplace_back(m[0].queryIdx, m[0].trainIdx);
+              pair.candidates.emplace_back(m[0].queryIdx, m[0].trainIdx);
             }
+            RefitPair(features, o, nullptr, &pair);
           }
-          pair.candidates = idx;
-          RefitPair(features, o, nullptr, &pair);
           if (progress) progress(++matched, static_cast<long long>(candidates.size()));
         }
       },
       static_cast<double>(candidates.size()));
+  // A photo that no pair ties in: its pairs again with every feature in
+  // the coarse stage (its overlaps may be too small for the anchors).
+  if (binary) {
+    auto tied = [&](const PhotoPair& p) { return static_cast<int>(p.matches.size()) >= o.min_inliers; };
+    std::vector<int> pairs_of(features.size(), 0);
+    for (const PhotoPair& p : result) {
+      if (tied(p)) {
+        ++pairs_of[p.a];
+        ++pairs_of[p.b];
+      }
+    }
+    std::vector<int> retry;
+    for (size_t c = 0; c < result.size(); ++c) {
+      const PhotoPair& p = result[c];
+      if (!tied(p) && p.a >= 0 && (pairs_of[p.a] == 0 || pairs_of[p.b] == 0) &&
+          features[p.a].descriptors.rows >= 8 && features[p.b].descriptors.rows >= 8) {
+        retry.push_back(static_cast<int>(c));
+      }
+    }
+    cv::parallel_for_(cv::Range(0, static_cast<int>(retry.size())), [&](const cv::Range& r) {
+      for (int k = r.start; k < r.end; ++k) {
+        PhotoPair& p = result[retry[k]];
+        MatchTwoStage(features, *grids[p.b], o, true, &p);
+      }
+    });
+  }
   std::vector<PhotoPair> kept;
   for (PhotoPair& p : result) {
     if (static_cast<int>(p.matches.size()) >= o.min_inliers) kept.push_back(std::move(p));

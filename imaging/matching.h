@@ -50,8 +50,9 @@ std::vector<std::pair<int, int>> CandidatePairs(const PhotoSet& set, const Mosai
 /// RANSAC homography), then every feature only against the features of the
 /// other photo within a few pixels of where that homography puts it (ratio
 /// test among those), and RANSAC again. A pair whose anchors do not agree
-/// on a homography does not overlap and costs only the first stage. SIFT
-/// is matched exhaustively through FLANN.
+/// on a homography does not overlap and costs only the first stage. The
+/// pairs of a photo that no pair ties in are matched again with every
+/// feature in the first stage. SIFT is matched exhaustively through FLANN.
 std::vector<PhotoPair> MatchPairs(const std::vector<PhotoFeatures>& features,
                                   const std::vector<std::pair<int, int>>& candidates,
                                   const MosaicOptions& options, const ProgressFn& progress = {});

@@ -410,21 +410,14 @@ bool SampleGround(const BundleResult& b, const cv::Mat& image, int c, const Eige
 std::vector<cv::Vec3d> ExposureGains(const PhotoSet& set, const BundleResult& b,
                                      const std::vector<PhotoPair>& pairs) {
   const int n = static_cast<int>(set.photos.size());
-  // Small copies are enough for mean colours (the JPEG decoder scales by 8).
-  std::vector<cv::Mat> small(n);
-  cv::parallel_for_(cv::Range(0, n), [&](const cv::Range& r) {
-    for (int i = r.start; i < r.end; ++i) {
-      if (b.cameras[i].registered) {
-        small[i] = cv::imread(set.photos[i].path.string(), cv::IMREAD_REDUCED_COLOR_8);
-      }
-    }
-  });
+  // The previews are enough for mean colours.
   auto sample = [&](int c, const Eigen::Vector2d& g, cv::Vec3f* out) {
     double u, v;
-    if (small[c].empty() || !ProjectGround(b, c, g.x(), g.y(), &u, &v)) return false;
-    const double sx = static_cast<double>(small[c].cols) / set.photos[c].width_px;
-    const double sy = static_cast<double>(small[c].rows) / set.photos[c].height_px;
-    return Bilinear(small[c], u * sx, v * sy, out);
+    const cv::Mat& small = set.photos[c].preview;
+    if (small.empty() || !ProjectGround(b, c, g.x(), g.y(), &u, &v)) return false;
+    const double sx = static_cast<double>(small.cols) / set.photos[c].width_px;
+    const double sy = static_cast<double>(small.rows) / set.photos[c].height_px;
+    return Bilinear(small, u * sx, v * sy, out);
   };
   // Normal equations of sum N_ij (g_i m_ij - g_j m_ji)^2 / sn^2 + sum (1 - g_i)^2 / sg^2
   // per channel (OpenCV's GainCompensator model).

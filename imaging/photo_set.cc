@@ -6,6 +6,7 @@
 #include <map>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <sstream>
 
 #include "imaging/exif_tags.h"
@@ -132,7 +133,7 @@ std::optional<Photo> ReadPhoto(const std::filesystem::path& path,
     *why = "the JPEG is truncated (no end-of-image marker)";
     return std::nullopt;
   }
-  const cv::Mat probe = cv::imread(path.string(), cv::IMREAD_REDUCED_GRAYSCALE_8);
+  const cv::Mat probe = cv::imread(path.string(), cv::IMREAD_REDUCED_COLOR_8);
   if (probe.empty()) {
     *why = "the image data cannot be decoded";
     return std::nullopt;
@@ -147,6 +148,12 @@ std::optional<Photo> ReadPhoto(const std::filesystem::path& path,
     *why = "its size (" + std::to_string(p.width_px) + " x " + std::to_string(p.height_px) +
            " px in the header) disagrees with the image data or is out of range";
     return std::nullopt;
+  }
+  if (probe.cols > kPreviewWidthPx) {
+    const int h = std::max(1, probe.rows * kPreviewWidthPx / probe.cols);
+    cv::resize(probe, p.preview, cv::Size(kPreviewWidthPx, h), 0, 0, cv::INTER_AREA);
+  } else {
+    p.preview = probe;
   }
   Geotag tag;
   if (sidecar) {

@@ -1,6 +1,7 @@
 #pragma once
 #include <Eigen/Core>
 #include <filesystem>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -23,7 +24,12 @@ struct Photo {
   Eigen::Vector3d gps = Eigen::Vector3d::Zero();  ///< easting, northing, altitude (m)
   bool has_heading = false;
   double heading_deg = 0.0;    ///< geotag heading, clockwise from north
+  /// The photo in colour, at most kPreviewWidthPx wide: what checking that
+  /// it decodes gave, kept for exposure compensation.
+  cv::Mat preview;
 };
+
+constexpr int kPreviewWidthPx = 160;
 
 /// A ground control point seen in a photo (OpenDroneMap gcp_list.txt).
 struct GcpObservation {
