@@ -3,6 +3,7 @@ find_package(exiv2 REQUIRED CONFIG)
 find_package(Ceres REQUIRED)
 
 add_library(fleetmap_imaging
+  block_order.cc
   bundle_adjust.cc
   camera_model.cc
   capture.cc

@@ -58,7 +58,7 @@ struct MosaicOptions {
   double feather_m = 1.0;      ///< width of the blend across a seam, m
   bool exposure_compensation = true;
   int block_px = 512;          ///< output block (and COG tile) size
-  double cache_mb = 512;       ///< decoded photos kept in memory
+  double cache_mb = 1024;      ///< decoded photos kept in memory
   std::string compress = "DEFLATE";  ///< COG compression: DEFLATE, ZSTD, LZW or NONE
   int max_iterations = 50;     ///< bundle adjustment
 

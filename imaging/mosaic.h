@@ -48,7 +48,7 @@ struct MosaicReport {
 
 /// Stitches the photos into `map_path` (a Cloud Optimized GeoTIFF) and
 /// measures its quality.
-/// `matching` and `composing` report progress (pairs, rows of pixels).
+/// `matching` and `composing` report progress (pairs, blocks).
 MosaicReport BuildMosaic(const MosaicInputs& inputs, const MosaicOptions& options,
                          const std::filesystem::path& map_path, const ProgressFn& matching = {},
                          const ProgressFn& composing = {});

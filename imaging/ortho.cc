@@ -10,6 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "imaging/block_order.h"
 #include "imaging/gdal_output.h"
 #include "imaging/overviews.h"
 #include "imaging/projection.h"
@@ -352,18 +353,12 @@ std::shared_ptr<const cv::Mat> PhotoCache::Get(int photo) {
   ++decodes_;
   images_[photo] = image;
   bytes_ += static_cast<long long>(image->total() * image->elemSize());
-  // The step at which a cached photo is next needed (later goes first).
-  auto next_use = [&](size_t i) {
-    if (first_step_.empty()) return 0;
-    if (last_step_[i] < step_) return std::numeric_limits<int>::max();
-    return std::max(first_step_[i], step_);
-  };
   while (bytes_ > budget_) {
     int victim = -1;
     for (size_t i = 0; i < images_.size(); ++i) {
       if (static_cast<int>(i) == photo || !images_[i]) continue;
-      if (victim < 0 || next_use(i) > next_use(victim) ||
-          (next_use(i) == next_use(victim) && last_use_[i] < last_use_[victim])) {
+      if (victim < 0 || NextUse(i) > NextUse(victim) ||
+          (NextUse(i) == NextUse(victim) && last_use_[i] < last_use_[victim])) {
         victim = static_cast<int>(i);
       }
     }
@@ -379,25 +374,33 @@ void PhotoCache::Drop(int photo) {
   images_[photo].reset();
 }
 
-void PhotoCache::Schedule(std::vector<int> first, std::vector<int> last) {
+// The step at which a photo is next needed (the later, the sooner it goes);
+// 0 for all without a schedule (least recently used decides).
+int PhotoCache::NextUse(size_t photo) const {
+  if (steps_.empty()) return 0;
+  const std::vector<int>& s = steps_[photo];
+  const auto it = std::lower_bound(s.begin(), s.end(), step_);
+  return it == s.end() ? std::numeric_limits<int>::max() : *it;
+}
+
+void PhotoCache::Schedule(std::vector<std::vector<int>> steps) {
   std::lock_guard<std::mutex> lock(mutex_);
-  first_step_ = std::move(first);
-  last_step_ = std::move(last);
+  steps_ = std::move(steps);
+  steps_.resize(images_.size());
   step_ = 0;
 }
 
 void PhotoCache::Advance(int step) {
   std::lock_guard<std::mutex> lock(mutex_);
   step_ = step;
-  for (size_t i = 0; i < images_.size() && !first_step_.empty(); ++i) {
-    if (images_[i] && last_step_[i] < step_) Drop(static_cast<int>(i));
+  for (size_t i = 0; i < images_.size() && !steps_.empty(); ++i) {
+    if (images_[i] && NextUse(i) == std::numeric_limits<int>::max()) Drop(static_cast<int>(i));
   }
 }
 
 void PhotoCache::ClearSchedule() {
   std::lock_guard<std::mutex> lock(mutex_);
-  first_step_.clear();
-  last_step_.clear();
+  steps_.clear();
 }
 
 bool SampleGround(const BundleResult& b, const cv::Mat& image, int c, const Eigen::Vector2d& g,
@@ -548,26 +551,47 @@ OrthoResult WriteOrthomosaic(const PhotoSet& set, const BundleResult& b,
     std::vector<SeamSample> seams;
   };
   const BlockContext ctx{b, r, used, foot, area, o.feather_m};
-  // The rows of blocks each photo is needed for, so that the cache decodes
-  // each photo once when it can hold a few rows' photos.
-  std::vector<int> first_row(n, 0), last_row(n, -1);
+  // Blocks in an order that keeps a photo's blocks together: tiles of a
+  // third of a photo's footprint (so that the photos of a tile fit the
+  // cache), batches of at least 8 blocks for the threads.
+  std::vector<double> sides;
   for (int c : used) {
-    first_row[c] = std::max(0, static_cast<int>(std::floor((r.origin_y - foot[c].maxy) / gsd / bs)));
-    last_row[c] = static_cast<int>(std::floor((r.origin_y - foot[c].miny) / gsd / bs));
+    sides.push_back(std::min(foot[c].maxx - foot[c].minx, foot[c].maxy - foot[c].miny) / gsd);
   }
-  cache.Schedule(first_row, last_row);
-  long long inside = 0, covered = 0;
-  for (int by = 0; by < r.height_px; by += bs) {
-    cache.Advance(by / bs);
-    // A row of blocks in parallel, written in order: deterministic.
+  std::nth_element(sides.begin(), sides.begin() + sides.size() / 2, sides.end());
+  const int tile = std::max(1, static_cast<int>(sides[sides.size() / 2] / bs / 3));
+  const std::vector<std::vector<BlockRect>> batches =
+      ComposeOrder(r.width_px, r.height_px, bs, tile, std::max(8, tile * tile));
+  // The batches each photo is needed in, so that the cache decodes a photo
+  // again only when it cannot hold it until then.
+  std::vector<std::vector<int>> steps(n);
+  for (size_t k = 0; k < batches.size(); ++k) {
+    for (const BlockRect& q : batches[k]) {
+      const double x0 = r.origin_x + q.x * gsd, y0 = r.origin_y - q.y * gsd;
+      const double x1 = x0 + q.width * gsd, y1 = y0 - q.height * gsd;
+      for (int c : used) {
+        const Footprint& f = foot[c];
+        if (f.maxx < x0 || f.minx > x1 || f.maxy < y1 || f.miny > y0) continue;
+        if (steps[c].empty() || steps[c].back() != static_cast<int>(k)) {
+          steps[c].push_back(static_cast<int>(k));
+        }
+      }
+    }
+  }
+  cache.Schedule(std::move(steps));
+  long long inside = 0, covered = 0, blocks_done = 0, blocks_total = 0;
+  for (const auto& batch : batches) blocks_total += static_cast<long long>(batch.size());
+  for (size_t k = 0; k < batches.size(); ++k) {
+    cache.Advance(static_cast<int>(k));
+    // A batch of blocks in parallel, written in order: deterministic.
     std::vector<Block> row;
-    for (int bx = 0; bx < r.width_px; bx += bs) row.push_back({bx, by, {}, {}, 0, 0, {}});
+    for (const BlockRect& q : batches[k]) row.push_back({q.x, q.y, {}, {}, 0, 0, {}});
     cv::parallel_for_(cv::Range(0, static_cast<int>(row.size())), [&](const cv::Range& range) {
-      for (int k = range.start; k < range.end; ++k) {
-        Block& blk = row[k];
-        ComposeBlock(ctx, cache, blk.x, blk.y, std::min(bs, r.width_px - blk.x),
-                     std::min(bs, r.height_px - blk.y), &blk.pixels, &blk.inside, &blk.covered,
-                     &blk.seams);
+      for (int m = range.start; m < range.end; ++m) {
+        Block& blk = row[m];
+        const BlockRect& q = batches[k][m];
+        ComposeBlock(ctx, cache, q.x, q.y, q.width, q.height, &blk.pixels, &blk.inside,
+                     &blk.covered, &blk.seams);
         blk.pyramid = BlockPyramid(blk.pixels, factors.size());
       }
     });
@@ -585,7 +609,8 @@ OrthoResult WriteOrthomosaic(const PhotoSet& set, const BundleResult& b,
         FailRaster(tmp, "cannot write a block's overviews");
       }
     }
-    if (progress) progress(std::min(by + bs, r.height_px), r.height_px);
+    blocks_done += static_cast<long long>(row.size());
+    if (progress) progress(blocks_done, blocks_total);
   }
   cache.ClearSchedule();
   r.coverage_pct = inside > 0 ? 100.0 * covered / inside : 0.0;

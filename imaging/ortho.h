@@ -44,11 +44,11 @@ class PhotoCache {
   /// The photo, decoded on first use; an empty image when it cannot be
   /// decoded.
   std::shared_ptr<const cv::Mat> Get(int photo);
-  /// Tells the cache in which steps each photo is needed, `first[i]` to
-  /// `last[i]` (last < first: never). From then on, Advance(step) drops the
-  /// photos that no later step needs, and a full cache drops the photo
-  /// needed latest (Belady's rule) instead of the least recently used.
-  void Schedule(std::vector<int> first, std::vector<int> last);
+  /// Tells the cache in which steps each photo is needed (`steps[i]`,
+  /// ascending; empty: never). From then on, Advance(step) drops the photos
+  /// that no later step needs, and a full cache drops the photo needed
+  /// latest (Belady's rule) instead of the least recently used.
+  void Schedule(std::vector<std::vector<int>> steps);
   void Advance(int step);
   /// Back to least recently used.
   void ClearSchedule();
@@ -62,7 +62,8 @@ class PhotoCache {
   std::vector<std::shared_ptr<const cv::Mat>> images_;
   std::vector<long long> last_use_;
   long long clock_ = 0;
-  std::vector<int> first_step_, last_step_;  // empty: no schedule
+  std::vector<std::vector<int>> steps_;  // empty: no schedule
+  int NextUse(size_t photo) const;
   int step_ = 0;
   void Drop(int photo);
   double decode_time_s_ = 0.0;

@@ -28,7 +28,7 @@ MosaicOutcome RunMosaicStage(const imaging::MosaicInputs& inputs,
                              const std::filesystem::path& out, std::ostream& log) {
   StagedDir map(out, "map");
   ProgressPrinter matching(log, "mosaic: matching", "pairs");
-  ProgressPrinter composing(log, "mosaic: composing", "rows");
+  ProgressPrinter composing(log, "mosaic: composing", "blocks");
   const imaging::MosaicReport r = imaging::BuildMosaic(inputs, options, map.path() / "mosaic.tif",
                                                        matching.Fn(), composing.Fn());
   for (const std::string& w : r.warnings) log << "warning: " << w << "\n";

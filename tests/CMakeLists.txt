@@ -18,6 +18,7 @@ add_executable(fleetmap_tests
   planning/survey_plan_test.cc
   control_sim/flight_test.cc
   imaging/capture_test.cc
+  imaging/block_order_test.cc
   imaging/matching_test.cc
   imaging/mosaic_test.cc
   imaging/photo_set_test.cc

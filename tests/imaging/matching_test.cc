@@ -104,7 +104,7 @@ TEST_F(TwoStageMatching, TheCacheDecodesEachPhotoOnceWhenItKnowsTheSchedule) {
   // Least recently used decodes photo 0 twice; the schedule does not.
   auto run = [&](bool schedule) {
     PhotoCache cache(set_, 2.0 * 1100 * 750 * 3 / 1048576.0 + 0.01);
-    if (schedule) cache.Schedule({0, 0, 1}, {2, 0, 1});
+    if (schedule) cache.Schedule({{0, 1, 2}, {0}, {1}});
     const std::vector<std::vector<int>> steps{{0, 1}, {2, 0}, {0}};
     for (size_t s = 0; s < steps.size(); ++s) {
       if (schedule) cache.Advance(static_cast<int>(s));
