@@ -18,7 +18,7 @@ namespace fleetmap::imaging {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr int kMaxMatchesPerPair = 60;
+constexpr int kMaxMatchesPerPair = 100;
 constexpr int kMinObservations = 15;  // to count a photo as registered
 constexpr double kTiltSigmaRad = 0.2;
 constexpr double kFocalSigma = 0.05;  // relative prior on the focal length
@@ -266,6 +266,38 @@ struct Track {
   double xy[2];
 };
 
+// Up to `count` of a pair's matches, spread over the first photo: taken in
+// turn from the cells of an 8 x 6 grid (so that the corners, where the lens
+// distortion shows, keep theirs), in match order within a cell.
+std::vector<size_t> SpreadMatches(const PhotoPair& pr, const PhotoFeatures& fa, int width,
+                                  int height, int count) {
+  std::vector<size_t> out;
+  if (static_cast<int>(pr.matches.size()) <= count) {
+    for (size_t k = 0; k < pr.matches.size(); ++k) out.push_back(k);
+    return out;
+  }
+  constexpr int kCols = 8, kRows = 6;
+  std::vector<std::vector<size_t>> cells(kCols * kRows);
+  for (size_t k = 0; k < pr.matches.size(); ++k) {
+    const cv::Point2f q = fa.points[pr.matches[k].first];
+    const int cx = std::clamp(static_cast<int>(q.x * kCols / std::max(1, width)), 0, kCols - 1);
+    const int cy = std::clamp(static_cast<int>(q.y * kRows / std::max(1, height)), 0, kRows - 1);
+    cells[cy * kCols + cx].push_back(k);
+  }
+  for (size_t round = 0; static_cast<int>(out.size()) < count; ++round) {
+    bool any = false;
+    for (const std::vector<size_t>& c : cells) {
+      if (round < c.size() && static_cast<int>(out.size()) < count) {
+        out.push_back(c[round]);
+        any = true;
+      }
+    }
+    if (!any) break;
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 // Tracks: features linked by matches across photos, each seen at most once
 // per photo, its ground point started from the mean back-projection.
 std::vector<Track> BuildTracks(const std::vector<PhotoPair>& pairs,
@@ -274,10 +306,14 @@ std::vector<Track> BuildTracks(const std::vector<PhotoPair>& pairs,
   std::vector<int> offset(n + 1, 0);
   for (int i = 0; i < n; ++i) offset[i + 1] = offset[i] + static_cast<int>(features[i].points.size());
   UnionFind uf(offset[n]);
+  std::vector<std::vector<size_t>> chosen(pairs.size());
+  for (size_t p = 0; p < pairs.size(); ++p) {
+    const Intrinsics& in = b.intrinsics[b.cameras[pairs[p].a].intrinsics];
+    chosen[p] = SpreadMatches(pairs[p], features[pairs[p].a], in.width, in.height, kMaxMatchesPerPair);
+  }
   auto each_match = [&](auto&& fn) {
-    for (const PhotoPair& pr : pairs) {
-      const int step = std::max<int>(1, static_cast<int>(pr.matches.size()) / kMaxMatchesPerPair);
-      for (size_t k = 0; k < pr.matches.size(); k += step) fn(pr, pr.matches[k]);
+    for (size_t p = 0; p < pairs.size(); ++p) {
+      for (size_t k : chosen[p]) fn(pairs[p], pairs[p].matches[k]);
     }
   };
   each_match([&](const PhotoPair& pr, std::pair<int, int> m) {
