@@ -1,4 +1,5 @@
 #include "imaging/bundle_adjust.h"
+#include "imaging/union_find.h"
 
 #include <algorithm>
 #include <ceres/ceres.h>
@@ -29,16 +30,6 @@ constexpr double kPairErrorPx = 3.0;
 // vine row is several times farther.
 constexpr double kLoopErrorPx = 12.0;
 constexpr double kLoopReferenceDiagonalPx = 1600.0;
-
-struct UnionFind {
-  std::vector<int> parent;
-  explicit UnionFind(int n) : parent(n) { std::iota(parent.begin(), parent.end(), 0); }
-  int Find(int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  }
-  void Join(int a, int b) { parent[Find(a)] = Find(b); }
-};
 
 double Median(std::vector<double> v) {
   if (v.empty()) return NAN;

@@ -47,6 +47,7 @@ struct MosaicOptions {
   std::string features = "orb";  ///< orb, sift or akaze
   int max_features = 2000;     ///< per photo
   int anchor_features = 800;   ///< per photo, for the coarse stage of matching
+  int pyramid_levels = 3;      ///< ORB's scale levels (1.2 apart); 8 when the block splits
   int feature_width_px = 2100; ///< detect on photos reduced to at most this width
   double ratio = 0.8;          ///< Lowe's ratio test
   double ransac_px = 3.0;      ///< RANSAC threshold, full-resolution pixels
@@ -70,6 +71,7 @@ struct MosaicOptions {
     if (!(gsd_m >= 0)) return fail("gsd_m must be >= 0");
     if (neighbours < 1) return fail("neighbours must be >= 1");
     if (anchor_features < 50) return fail("anchor_features must be >= 50");
+    if (pyramid_levels < 1 || pyramid_levels > 16) return fail("pyramid_levels must be in 1..16");
     if (!(ratio > 0 && ratio < 1)) return fail("ratio must be in (0, 1)");
     if (block_px < 64 || block_px % 16 != 0) return fail("block_px must be a multiple of 16, >= 64");
     return true;

@@ -25,14 +25,13 @@ constexpr double kGuideRadius = 3.0;
 // contrast to give its features at 20 (bare soil, haze).
 constexpr int kFastThreshold = 20, kLowContrastFastThreshold = 10;
 
-// Nadir photos from one altitude differ little in scale: two pyramid
-// levels (1 and 1.2) are enough, and the finest are the most accurate (on
-// Belmonte, with its flights at 20 and 30 m, 2 levels tied more pairs than
-// 3 or 8, with lower seam and checkpoint errors, in 70 % of 3 levels' time).
+// Nadir photos from one altitude differ little in scale: a short pyramid
+// (`pyramid_levels`, 3: 1 to 1.44) is enough, and its finest levels are the
+// most accurate.
 cv::Ptr<cv::Feature2D> MakeDetector(const MosaicOptions& o, int fast_threshold = kFastThreshold) {
   if (o.features == "orb") {
-    return cv::ORB::create(o.max_features, 1.2f, 2, 31, 0, 2, cv::ORB::HARRIS_SCORE, 31,
-                           fast_threshold);
+    return cv::ORB::create(o.max_features, 1.2f, o.pyramid_levels, 31, 0, 2,
+                           cv::ORB::HARRIS_SCORE, 31, fast_threshold);
   }
   if (o.features == "akaze") return cv::AKAZE::create();
   return cv::SIFT::create(o.max_features);

@@ -7,6 +7,11 @@
 #include "mission/stopwatch.h"
 
 namespace fleetmap::imaging {
+namespace {
+
+constexpr int kFullPyramidLevels = 8;  // ORB's default: 1 to 3.6
+
+}  // namespace
 
 MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
                          const std::filesystem::path& map_path, const ProgressFn& matching,
@@ -20,21 +25,51 @@ MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
   r.photos_input = static_cast<int>(r.photos.photos.size() + r.photos.warnings.size());
   r.timing.load_s = SecondsSince(t);
 
-  t = std::chrono::steady_clock::now();
-  const std::vector<PhotoFeatures> features = DetectFeatures(r.photos, o);
-  for (const PhotoFeatures& f : features) r.timing.feature_decode_s += f.decode_time_s;
-  r.timing.features_s = SecondsSince(t);
-
-  t = std::chrono::steady_clock::now();
   const auto candidates = CandidatePairs(r.photos, o);
   r.pairs_candidate = static_cast<int>(candidates.size());
-  std::vector<PhotoPair> pairs = MatchPairs(features, candidates, o, matching);
-  r.timing.matching_s = SecondsSince(t);
-
-  t = std::chrono::steady_clock::now();
-  r.bundle = AdjustBundle(r.photos, features, pairs, o);
+  // Features, pairs and the bundle adjustment with the given options.
+  struct Block {
+    std::vector<PhotoFeatures> features;
+    std::vector<PhotoPair> pairs;
+    BundleResult bundle;
+  };
+  auto adjust = [&](const MosaicOptions& with) {
+    Block k;
+    t = std::chrono::steady_clock::now();
+    k.features = DetectFeatures(r.photos, with);
+    for (const PhotoFeatures& p : k.features) r.timing.feature_decode_s += p.decode_time_s;
+    r.timing.features_s += SecondsSince(t);
+    t = std::chrono::steady_clock::now();
+    k.pairs = MatchPairs(k.features, candidates, with, matching);
+    r.timing.matching_s += SecondsSince(t);
+    t = std::chrono::steady_clock::now();
+    k.bundle = AdjustBundle(r.photos, k.features, k.pairs, with);
+    r.timing.bundle_s += SecondsSince(t);
+    return k;
+  };
+  Block block = adjust(o);
+  r.pyramid_levels = o.pyramid_levels;
+  // Photos from different heights (a fleet in altitude layers) can differ
+  // in scale by more than the short pyramid spans: when the block comes out
+  // in pieces (more than one photo outside the largest: a lone photo over
+  // water is no reason), again on the full pyramid, kept if that ties more
+  // together.
+  const int outside =
+      static_cast<int>(r.photos.photos.size()) - block.bundle.largest_component;
+  if (o.features == "orb" && o.pyramid_levels < kFullPyramidLevels && outside > 1) {
+    MosaicOptions full = o;
+    full.pyramid_levels = kFullPyramidLevels;
+    Block wide = adjust(full);
+    if (wide.bundle.components < block.bundle.components ||
+        (wide.bundle.components == block.bundle.components &&
+         wide.bundle.largest_component > block.bundle.largest_component)) {
+      block = std::move(wide);
+      r.pyramid_levels = kFullPyramidLevels;
+    }
+  }
+  r.bundle = std::move(block.bundle);
   for (const std::string& w : r.bundle.warnings) r.warnings.push_back(w);
-  r.timing.bundle_s = SecondsSince(t);
+  const std::vector<PhotoPair>& pairs = block.pairs;
 
   PhotoCache cache(r.photos, o.cache_mb);
   r.ortho = WriteOrthomosaic(r.photos, r.bundle, pairs, o, cache, in.clip, in.area,

@@ -36,6 +36,7 @@ struct MosaicReport {
   int photos_input = 0;
   int pairs_candidate = 0;
   std::string features;
+  int pyramid_levels = 0;  ///< ORB's, as used
   PhotoSet photos;
   BundleResult bundle;
   OrthoResult ortho;

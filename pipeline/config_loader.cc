@@ -483,6 +483,7 @@ imaging::MosaicOptions ReadMosaic(YamlMap m, YamlContext* ctx) {
   o.features = m.Choice("features", o.features, {"sift", "orb", "akaze"});
   o.max_features = m.Integer("max_features", o.max_features, {100, 100000});
   o.anchor_features = m.Integer("anchor_features", o.anchor_features, {50, 100000});
+  o.pyramid_levels = m.Integer("pyramid_levels", o.pyramid_levels, {1, 16});
   o.feature_width_px = m.Integer("feature_width_px", o.feature_width_px, {200, 20000});
   o.ratio = m.Number("ratio", o.ratio, {0, 1, true, true});
   o.ransac_px = m.Number("ransac_px", o.ransac_px, {0, 100, true});

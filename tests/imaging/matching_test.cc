@@ -98,6 +98,25 @@ TEST_F(TwoStageMatching, FindsTheOverlapBeyondTheAnchorsAndDropsThePairThatDoesN
   }
 }
 
+TEST_F(TwoStageMatching, PhotosFromHeightsFarApartNeedTheFullPyramid) {
+  // b is a's middle seen from twice nearer (a fleet at 50 and 100 m):
+  // beyond what three levels 1.2 apart span (1.44), within eight's (3.6).
+  const cv::Mat a = cv::imread(set_.photos[0].path.string());
+  cv::Mat near;
+  cv::resize(a(cv::Rect(275, 188, 550, 375)), near, cv::Size(1100, 750), 0, 0, cv::INTER_LINEAR);
+  Add("near.png", near);
+  auto matches = [&](int levels) {
+    MosaicOptions o;
+    o.pyramid_levels = levels;
+    const std::vector<PhotoFeatures> f = DetectFeatures(set_, o);
+    const std::vector<PhotoPair> pairs = MatchPairs(f, {{0, 3}}, o);
+    return pairs.empty() ? 0 : static_cast<int>(pairs[0].matches.size());
+  };
+  const int short_pyramid = matches(3), full_pyramid = matches(8);
+  EXPECT_LT(short_pyramid, 25);
+  EXPECT_GT(full_pyramid, 100);
+}
+
 TEST_F(TwoStageMatching, TheCacheDecodesEachPhotoOnceWhenItKnowsTheSchedule) {
   // Three photos of 1.6 MB, a budget of two. Photo 0 is needed in steps
   // 0-2, photo 1 in step 0, photo 2 in step 1, photo 0 again in step 2.
