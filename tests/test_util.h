@@ -12,9 +12,31 @@
 
 namespace fleetmap::testing_util {
 
-/// A fresh directory under the test temp dir, removed first if it exists.
-/// Named after the running test and the process, so that ctest -j can run
-/// tests side by side.
+/// The directories FreshDir made for the running test.
+inline std::vector<std::filesystem::path>& FreshDirs() {
+  static std::vector<std::filesystem::path> dirs;
+  return dirs;
+}
+
+/// Removes a passing test's fresh directories when it ends (a failing
+/// test's stay, to be looked at).
+class RemoveFreshDirs : public ::testing::EmptyTestEventListener {
+  void OnTestEnd(const ::testing::TestInfo& info) override {
+    if (!info.result()->Failed()) {
+      std::error_code ec;
+      for (const std::filesystem::path& d : FreshDirs()) std::filesystem::remove_all(d, ec);
+    }
+    FreshDirs().clear();
+  }
+};
+inline const bool kRemoveFreshDirs = [] {
+  ::testing::UnitTest::GetInstance()->listeners().Append(new RemoveFreshDirs);
+  return true;
+}();
+
+/// A fresh directory under the test temp dir, removed first if it exists,
+/// and again when the test passes. Named after the running test and the
+/// process, so that ctest -j can run tests side by side.
 inline std::filesystem::path FreshDir(const std::string& name) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   const std::string test =
@@ -24,6 +46,7 @@ inline std::filesystem::path FreshDir(const std::string& name) {
       ("fleetmap_" + test + "_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
+  FreshDirs().push_back(d);
   return d;
 }
 
