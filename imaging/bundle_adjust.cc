@@ -1,5 +1,4 @@
 #include "imaging/bundle_adjust.h"
-#include "imaging/union_find.h"
 
 #include <algorithm>
 #include <ceres/ceres.h>
@@ -12,7 +11,9 @@
 #include <opencv2/core.hpp>
 
 #include "imaging/camera_model.h"
+#include "imaging/grid_cell.h"
 #include "imaging/projection.h"
+#include "imaging/union_find.h"
 #include "mission/error.h"
 
 namespace fleetmap::imaging {
@@ -270,10 +271,7 @@ std::vector<size_t> SpreadMatches(const PhotoPair& pr, const PhotoFeatures& fa, 
   constexpr int kCols = 8, kRows = 6;
   std::vector<std::vector<size_t>> cells(kCols * kRows);
   for (size_t k = 0; k < pr.matches.size(); ++k) {
-    const cv::Point2f q = fa.points[pr.matches[k].first];
-    const int cx = std::clamp(static_cast<int>(q.x * kCols / std::max(1, width)), 0, kCols - 1);
-    const int cy = std::clamp(static_cast<int>(q.y * kRows / std::max(1, height)), 0, kRows - 1);
-    cells[cy * kCols + cx].push_back(k);
+    cells[GridCell(fa.points[pr.matches[k].first], width, height, kCols, kRows)].push_back(k);
   }
   for (size_t round = 0; static_cast<int>(out.size()) < count; ++round) {
     bool any = false;

@@ -13,6 +13,8 @@
 #include <memory>
 #include <set>
 
+#include "imaging/grid_cell.h"
+
 namespace fleetmap::imaging {
 namespace {
 
@@ -38,21 +40,18 @@ cv::Ptr<cv::Feature2D> MakeDetector(const MosaicOptions& o, int fast_threshold =
 }
 
 // The JPEG decoder's reduced-size flag for a width of at most `max_width`.
-int ReducedFlag(int width, int max_width, double* scale) {
-  if (width <= max_width) {
-    *scale = 1.0;
-    return cv::IMREAD_GRAYSCALE;
-  }
-  if (width / 2 <= max_width) {
-    *scale = 0.5;
-    return cv::IMREAD_REDUCED_GRAYSCALE_2;
-  }
-  if (width / 4 <= max_width) {
-    *scale = 0.25;
-    return cv::IMREAD_REDUCED_GRAYSCALE_4;
-  }
-  *scale = 0.125;
+int ReducedFlag(int width, int max_width) {
+  if (width <= max_width) return cv::IMREAD_GRAYSCALE;
+  if (width / 2 <= max_width) return cv::IMREAD_REDUCED_GRAYSCALE_2;
+  if (width / 4 <= max_width) return cv::IMREAD_REDUCED_GRAYSCALE_4;
   return cv::IMREAD_REDUCED_GRAYSCALE_8;
+}
+
+// Hamming distance of two binary descriptors of `words` 64-bit words.
+inline int HammingWords(const std::uint64_t* qa, const std::uint64_t* qb, int words) {
+  int d = 0;
+  for (int w = 0; w < words; ++w) d += __builtin_popcountll(qa[w] ^ qb[w]);
+  return d;
 }
 
 // Two nearest neighbours of each binary descriptor of `a` among those of
@@ -66,9 +65,7 @@ inline void Knn2Rows(const cv::Mat& a, const cv::Mat& b, Knn2* out) {
     const auto* qa = a.ptr<std::uint64_t>(i);
     std::pair<int, int> best{1 << 30, -1}, second{1 << 30, -1};
     for (int j = 0; j < b.rows; ++j) {
-      const auto* qb = b.ptr<std::uint64_t>(j);
-      int d = 0;
-      for (int w = 0; w < words; ++w) d += __builtin_popcountll(qa[w] ^ qb[w]);
+      const int d = HammingWords(qa, b.ptr<std::uint64_t>(j), words);
       if (d < second.first) {
         if (d < best.first) {
           second = best;
@@ -117,10 +114,9 @@ std::vector<int> PickAnchors(const std::vector<cv::KeyPoint>& kps, cv::Size imag
   std::vector<int> in_cell(kCols * kRows, 0);
   std::vector<int> picked, rest;
   for (int k : order) {
-    const int cx = std::clamp(static_cast<int>(kps[k].pt.x * kCols / image.width), 0, kCols - 1);
-    const int cy = std::clamp(static_cast<int>(kps[k].pt.y * kRows / image.height), 0, kRows - 1);
-    if (static_cast<int>(picked.size()) < count && in_cell[cy * kCols + cx] < share) {
-      ++in_cell[cy * kCols + cx];
+    const int cell = GridCell(kps[k].pt, image.width, image.height, kCols, kRows);
+    if (static_cast<int>(picked.size()) < count && in_cell[cell] < share) {
+      ++in_cell[cell];
       picked.push_back(k);
     } else {
       rest.push_back(k);
@@ -177,14 +173,6 @@ class PointGrid {
   std::vector<int> start_, index_;
 };
 
-inline int Hamming(const cv::Mat& a, int i, const cv::Mat& b, int j) {
-  const auto* qa = a.ptr<std::uint64_t>(i);
-  const auto* qb = b.ptr<std::uint64_t>(j);
-  int d = 0;
-  for (int w = 0; w < a.cols / 8; ++w) d += __builtin_popcountll(qa[w] ^ qb[w]);
-  return d;
-}
-
 // Ratio-tested matches of every feature of a among the features of b
 // within `radius` of where `h` maps it.
 __attribute__((target("popcnt"))) std::vector<std::pair<int, int>> GuidedMatches(
@@ -198,7 +186,8 @@ __attribute__((target("popcnt"))) std::vector<std::pair<int, int>> GuidedMatches
     const cv::Point2f at(static_cast<float>(q[0] / q[2]), static_cast<float>(q[1] / q[2]));
     int best = 1 << 30, second = 1 << 30, best_j = -1;
     grid.Near(at, [&](int j) {
-      const int d = Hamming(fa.descriptors, i, fb.descriptors, j);
+      const int d = HammingWords(fa.descriptors.ptr<std::uint64_t>(i),
+                                 fb.descriptors.ptr<std::uint64_t>(j), fa.descriptors.cols / 8);
       if (d < best) {
         second = best;
         best = d;
@@ -279,8 +268,7 @@ std::vector<PhotoFeatures> DetectFeatures(const PhotoSet& set, const MosaicOptio
         const cv::Ptr<cv::Feature2D> detector = MakeDetector(options);
         for (int i = r.start; i < r.end; ++i) {
           const Photo& p = set.photos[i];
-          double scale = 1.0;
-          const int flag = ReducedFlag(p.width_px, options.feature_width_px, &scale);
+          const int flag = ReducedFlag(p.width_px, options.feature_width_px);
           const auto t0 = std::chrono::steady_clock::now();
           const cv::Mat gray = cv::imread(p.path.string(), flag);
           out[i].decode_time_s =
@@ -307,7 +295,6 @@ std::vector<PhotoFeatures> DetectFeatures(const PhotoSet& set, const MosaicOptio
             out[i].descriptors.row(out[i].anchors[k])
                 .copyTo(out[i].anchor_descriptors.row(static_cast<int>(k)));
           }
-          (void)scale;
         }
       },
       static_cast<double>(set.photos.size()));

@@ -403,13 +403,6 @@ void PhotoCache::ClearSchedule() {
   steps_.clear();
 }
 
-bool SampleGround(const BundleResult& b, const cv::Mat& image, int c, const Eigen::Vector2d& g,
-                  cv::Vec3f* bgr) {
-  double u, v;
-  if (image.empty() || !ProjectGround(b, c, g.x(), g.y(), &u, &v)) return false;
-  return Bilinear(image, u, v, bgr);
-}
-
 std::vector<cv::Vec3d> ExposureGains(const PhotoSet& set, const BundleResult& b,
                                      const std::vector<PhotoPair>& pairs) {
   const int n = static_cast<int>(set.photos.size());

@@ -92,9 +92,4 @@ OrthoResult WriteOrthomosaic(const PhotoSet& set, const BundleResult& b,
                              const std::vector<mission::Polygon>& area, int epsg,
                              const std::filesystem::path& path, const ProgressFn& progress = {});
 
-/// Colour of ground point `g` in photo `c` as the mosaic samples it
-/// (bilinear, with its gain); false when the photo does not see it.
-bool SampleGround(const BundleResult& b, const cv::Mat& image, int c, const Eigen::Vector2d& g,
-                  cv::Vec3f* bgr);
-
 }  // namespace fleetmap::imaging
