@@ -270,7 +270,7 @@ std::vector<PhotoFeatures> DetectFeatures(const PhotoSet& set, const MosaicOptio
           const Photo& p = set.photos[i];
           const int flag = ReducedFlag(p.width_px, options.feature_width_px);
           const auto t0 = std::chrono::steady_clock::now();
-          const cv::Mat gray = cv::imread(p.path.string(), flag);
+          const cv::Mat gray = DecodeImage(p.path, flag);
           out[i].decode_time_s =
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
           if (gray.empty()) continue;

@@ -74,6 +74,10 @@ MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
   PhotoCache cache(r.photos, o.cache_mb);
   r.ortho = WriteOrthomosaic(r.photos, r.bundle, pairs, o, cache, in.clip, in.area,
                              r.photos.frame.epsg(), map_path, composing);
+  for (int i : cache.undecodable()) {
+    r.warnings.push_back(r.photos.photos[i].name +
+                         ": cannot be decoded at full size; the map has none of its pixels");
+  }
   r.timing.compose_s = r.ortho.compose_time_s;
   r.timing.cog_s = r.ortho.cog_time_s;
 

@@ -334,7 +334,17 @@ PhotoCache::PhotoCache(const PhotoSet& set, double budget_mb)
     : set_(set),
       budget_(static_cast<long long>(budget_mb * 1048576.0)),
       images_(set.photos.size()),
-      last_use_(set.photos.size(), 0) {}
+      last_use_(set.photos.size(), 0),
+      undecodable_(set.photos.size(), false) {}
+
+std::vector<int> PhotoCache::undecodable() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<int> out;
+  for (size_t i = 0; i < undecodable_.size(); ++i) {
+    if (undecodable_[i]) out.push_back(static_cast<int>(i));
+  }
+  return out;
+}
 
 std::shared_ptr<const cv::Mat> PhotoCache::Get(int photo) {
   {
@@ -344,13 +354,14 @@ std::shared_ptr<const cv::Mat> PhotoCache::Get(int photo) {
   }
   // Decode outside the lock so that two threads decode two photos at once.
   const auto t0 = std::chrono::steady_clock::now();
-  auto image = std::make_shared<const cv::Mat>(
-      cv::imread(set_.photos[photo].path.string(), cv::IMREAD_COLOR));
+  auto image =
+      std::make_shared<const cv::Mat>(DecodeImage(set_.photos[photo].path, cv::IMREAD_COLOR));
   const double took = SecondsSince(t0);
   std::lock_guard<std::mutex> lock(mutex_);
   if (images_[photo]) return images_[photo];  // another thread was faster
   decode_time_s_ += took;
   ++decodes_;
+  if (image->empty()) undecodable_[photo] = true;
   images_[photo] = image;
   bytes_ += static_cast<long long>(image->total() * image->elemSize());
   while (bytes_ > budget_) {

@@ -42,8 +42,10 @@ class PhotoCache {
  public:
   PhotoCache(const PhotoSet& set, double budget_mb);
   /// The photo, decoded on first use; an empty image when it cannot be
-  /// decoded.
+  /// decoded (the map then leaves its ground to the other photos).
   std::shared_ptr<const cv::Mat> Get(int photo);
+  /// The photos Get could not decode, ascending.
+  std::vector<int> undecodable() const;
   /// Tells the cache in which steps each photo is needed (`steps[i]`,
   /// ascending; empty: never). From then on, Advance(step) drops the photos
   /// that no later step needs, and a full cache drops the photo needed
@@ -68,7 +70,8 @@ class PhotoCache {
   void Drop(int photo);
   double decode_time_s_ = 0.0;
   int decodes_ = 0;
-  std::mutex mutex_;
+  std::vector<bool> undecodable_;
+  mutable std::mutex mutex_;
 };
 
 /// Per-photo gains that make overlapping photos agree in brightness and

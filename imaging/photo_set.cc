@@ -88,7 +88,8 @@ bool HasPhotoSignature(const std::filesystem::path& path) {
   in.read(reinterpret_cast<char*>(head), sizeof head);
   if (in.gcount() < 8) return false;
   const bool jpeg = head[0] == 0xFF && head[1] == 0xD8 && head[2] == 0xFF;
-  const bool png = std::equal(head, head + 8, "\x89PNG\r\n\x1a\n");
+  static constexpr unsigned char kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+  const bool png = std::equal(head, head + 8, kPng);
   const bool tiff = (head[0] == 'I' && head[1] == 'I' && (head[2] == 42 || head[2] == 43) &&
                      head[3] == 0) ||
                     (head[0] == 'M' && head[1] == 'M' && head[2] == 0 &&
@@ -103,6 +104,14 @@ bool IsJpeg(const std::filesystem::path& p) {
 }
 
 }  // namespace
+
+cv::Mat DecodeImage(const std::filesystem::path& path, int flags) {
+  try {
+    return cv::imread(path.string(), flags);
+  } catch (const cv::Exception&) {
+    return cv::Mat();
+  }
+}
 
 std::optional<Photo> ReadPhoto(const std::filesystem::path& path,
                                const std::optional<Geotag>& sidecar,
@@ -133,7 +142,7 @@ std::optional<Photo> ReadPhoto(const std::filesystem::path& path,
     *why = "the JPEG is truncated (no end-of-image marker)";
     return std::nullopt;
   }
-  const cv::Mat probe = cv::imread(path.string(), cv::IMREAD_REDUCED_COLOR_8);
+  const cv::Mat probe = DecodeImage(path, cv::IMREAD_REDUCED_COLOR_8);
   if (probe.empty()) {
     *why = "the image data cannot be decoded";
     return std::nullopt;

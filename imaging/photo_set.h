@@ -58,6 +58,11 @@ std::optional<Photo> ReadPhoto(const std::filesystem::path& path,
                                const std::optional<mission::Camera>& fallback_camera,
                                Geotag* geotag, std::string* why);
 
+/// cv::imread(path, flags), with an empty Mat where OpenCV would throw
+/// (a reduced decode of a PNG or TIFF smaller than the reduction does).
+/// Every decode of an input photo goes through here.
+cv::Mat DecodeImage(const std::filesystem::path& path, int flags);
+
 /// The photos a mosaic is made from.
 struct PhotoSet {
   mission::GeoFrame frame = mission::GeoFrame::ForZone(30, true);

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <opencv2/imgcodecs.hpp>
+
 #include "imaging/exif_tags.h"
 #include "imaging/photo_set.h"
 #include "tests/support/small_photo.h"
@@ -48,6 +50,38 @@ TEST(ReadPhoto, AFileThatIsNotAJpegPngOrTiffNeverReachesTheDecoders) {
                            std::nullopt, std::nullopt, nullptr, &why);
   EXPECT_FALSE(p);
   EXPECT_EQ(why, "not a JPEG, PNG or TIFF file (by its first bytes)");
+}
+
+// OpenCV shrinks a PNG or TIFF for a reduced decode with cv::resize, which
+// throws for an image smaller than the reduction (found by fuzz_photo).
+TEST(ReadPhoto, AnImageSmallerThanTheReducedDecodeIsAReasonNotACrash) {
+  const fs::path dir = testing_util::FreshDir("tiny");
+  const fs::path path = dir / "tiny.png";
+  ASSERT_TRUE(cv::imwrite(path.string(), cv::Mat(4, 4, CV_8UC3, cv::Scalar(90, 120, 60))));
+  std::string why;
+  const auto p = ReadPhoto(path, std::nullopt, std::nullopt, nullptr, &why);
+  EXPECT_FALSE(p);
+  EXPECT_EQ(why, "the image data cannot be decoded");
+}
+
+// A PNG without EXIF is a photo when cameras.csv and the configured camera
+// give what EXIF would (its signature was once compared as signed chars,
+// so no PNG ever passed).
+TEST(ReadPhoto, APngWithASidecarGeotagAndTheConfiguredCameraIsAPhoto) {
+  const fs::path dir = testing_util::FreshDir("png");
+  const fs::path path = dir / "a.png";
+  ASSERT_TRUE(cv::imwrite(path.string(), testing_util::SmallImage()));
+  mission::Camera camera;
+  camera.width_px = testing_util::SmallImage().cols;
+  camera.height_px = testing_util::SmallImage().rows;
+  const Geotag sidecar{40.19, -3.48, 700.0, false, 0.0};
+  std::string why;
+  Geotag tag;
+  const auto p = ReadPhoto(path, sidecar, camera, &tag, &why);
+  ASSERT_TRUE(p) << why;
+  EXPECT_EQ(p->width_px, camera.width_px);
+  EXPECT_NEAR(p->focal_px, camera.FocalPx(), 1e-9);
+  EXPECT_NEAR(tag.alt_m, 700.0, 1e-9);
 }
 
 TEST(ReadPhoto, AGeotagOutsideUtmIsRefusedWithTheValues) {
