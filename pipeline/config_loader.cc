@@ -368,6 +368,8 @@ planning::GridOptions ReadGrid(YamlMap g, YamlContext* ctx) {
                      : planning::Separation::kStrips;
   o.min_separation_m = g.Number("min_separation_m", o.min_separation_m, Range::NonNegative());
   o.layer_spacing_m = g.Number("layer_spacing_m", o.layer_spacing_m, Range::Positive());
+  o.no_fly_margin_m = g.Number("no_fly_margin_m", o.no_fly_margin_m, Range::NonNegative());
+  o.fence_margin_m = g.Number("fence_margin_m", o.fence_margin_m, Range::Positive());
   o.max_cells = g.Integer("max_cells", o.max_cells, {1, 1e9});
   g.Finish();
   std::string why;

@@ -62,7 +62,9 @@ PlanOutcome RunPlanStage(const Config& config, const std::filesystem::path& out,
   WriteFileAtomic(plan.path() / "mission.kml", planning::MissionKml(neg, survey, m.frame));
   for (const planning::VehiclePlan& v : survey.vehicles) {
     WriteFileAtomic(plan.path() / (v.id + ".plan"),
-                    planning::QgcPlan(v, v.flight.speed_mps));
+                    planning::QgcPlan(v, v.flight.speed_mps,
+                                      planning::FenceFor(v, m.field, m.frame,
+                                                         config.grid.fence_margin_m)));
   }
   nlohmann::json planning_json = reports::NegotiationSummary(neg);
   reports::AddSurveySummary(survey, &planning_json);

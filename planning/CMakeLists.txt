@@ -1,5 +1,7 @@
 add_library(fleetmap_planning
   coverage.cc
+  detour.cc
+  geofence.cc
   grid.cc
   message_bus.cc
   negotiation.cc
@@ -7,6 +9,7 @@ add_library(fleetmap_planning
   negotiation_messages.cc
   options.cc
   plan_export.cc
+  plane_geometry.cc
   slab_geometry.cc
   survey_plan.cc
 )

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "mission/error.h"
+#include "planning/plane_geometry.h"
 #include "planning/slab_geometry.h"
 
 namespace fleetmap::planning {
@@ -55,10 +56,7 @@ double BoundaryDistance(const Utm& p, const std::vector<Polygon>& polygons) {
   double best = 1e300;
   auto ring = [&](const Ring& r) {
     for (size_t i = 0; i < r.size(); ++i) {
-      const Utm a = r[i], b = r[(i + 1) % r.size()];
-      const Utm ab = b - a;
-      const double t = std::clamp(ab.squaredNorm() > 0 ? (p - a).dot(ab) / ab.squaredNorm() : 0.0, 0.0, 1.0);
-      best = std::min(best, (p - (a + t * ab)).norm());
+      best = std::min(best, PointSegmentDistanceM(p, r[i], r[(i + 1) % r.size()]));
     }
   };
   for (const Polygon& poly : polygons) {

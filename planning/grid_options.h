@@ -29,6 +29,12 @@ struct GridOptions {
   Separation separation = Separation::kStrips;
   double min_separation_m = 10.0;  ///< kAltitude: closest allowed approach
   double layer_spacing_m = 5.0;    ///< kAltitude: altitude step between layers
+  /// Closest a planned leg comes to a no-fly zone, m (less only where the
+  /// leg's own end is closer: half its distance).
+  double no_fly_margin_m = 5.0;
+  /// How far the geofence in each .plan lies outside the field and the
+  /// vehicle's flight, m.
+  double fence_margin_m = 20.0;
   long max_cells = 5'000'000;      ///< refuse grids larger than this
 
   bool IsValid(std::string* why) const;

@@ -29,6 +29,8 @@ bool GridOptions::IsValid(std::string* why) const {
   }
   if (!std::isfinite(angle_deg)) return fail("angle_deg must be finite");
   if (!(min_separation_m >= 0)) return fail("min_separation_m must be >= 0");
+  if (!(no_fly_margin_m >= 0)) return fail("no_fly_margin_m must be >= 0");
+  if (!(fence_margin_m > 0)) return fail("fence_margin_m must be > 0");
   if (max_cells < 1) return fail("max_cells must be >= 1");
   return true;
 }

@@ -53,6 +53,12 @@ std::string KmlCoordinates(const mission::Ring& ring, const mission::GeoFrame& f
   return s.str();
 }
 
+json QgcFencePolygon(const std::vector<mission::LatLon>& ring, bool inclusion) {
+  json points = json::array();
+  for (const mission::LatLon& p : ring) points.push_back({Round(p.lat_deg, 1e7), Round(p.lon_deg, 1e7)});
+  return {{"inclusion", inclusion}, {"polygon", points}, {"version", 1}};
+}
+
 }  // namespace
 
 std::string PathsGeoJson(const SurveyPlan& plan) {
@@ -93,7 +99,7 @@ std::string WaypointsCsv(const SurveyPlan& plan) {
   return s.str();
 }
 
-std::string QgcPlan(const VehiclePlan& plan, double cruise_speed_mps) {
+std::string QgcPlan(const VehiclePlan& plan, double cruise_speed_mps, const Geofence& fence) {
   // MAVLink: NAV_TAKEOFF 22, NAV_WAYPOINT 16, NAV_LAND 21,
   // IMAGE_START_CAPTURE 2000; frames: 3 = global, relative altitude,
   // 2 = mission (no position).
@@ -123,11 +129,18 @@ std::string QgcPlan(const VehiclePlan& plan, double cruise_speed_mps) {
     }
   }
   json home = json::array();
+  json rally = json::array();
   if (!wps.empty()) {
     home = {Round(wps.front().position.lat_deg, 1e7), Round(wps.front().position.lon_deg, 1e7), 0};
+    // The landing site, at the survey altitude: where a return goes.
+    rally.push_back({Round(wps.back().position.lat_deg, 1e7),
+                     Round(wps.back().position.lon_deg, 1e7), Round(plan.altitude_m, 100)});
   }
+  json polygons = json::array();
+  if (!fence.inclusion.empty()) polygons.push_back(QgcFencePolygon(fence.inclusion, true));
+  for (const auto& z : fence.exclusions) polygons.push_back(QgcFencePolygon(z, false));
   json doc = {{"fileType", "Plan"},
-              {"geoFence", {{"circles", json::array()}, {"polygons", json::array()}, {"version", 2}}},
+              {"geoFence", {{"circles", json::array()}, {"polygons", polygons}, {"version", 2}}},
               {"groundStation", "QGroundControl"},
               {"mission",
                {{"cruiseSpeed", Round(cruise_speed_mps, 100)},
@@ -138,7 +151,7 @@ std::string QgcPlan(const VehiclePlan& plan, double cruise_speed_mps) {
                 {"plannedHomePosition", home},
                 {"vehicleType", 2},
                 {"version", 2}}},
-              {"rallyPoints", {{"points", json::array()}, {"version", 2}}},
+              {"rallyPoints", {{"points", rally}, {"version", 2}}},
               {"version", 1}};
   return doc.dump(4) + "\n";
 }

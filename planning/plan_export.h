@@ -2,6 +2,7 @@
 #include <string>
 
 #include "mission/geo_frame.h"
+#include "planning/geofence.h"
 #include "planning/negotiation.h"
 #include "planning/survey_plan.h"
 
@@ -23,9 +24,11 @@ std::string WaypointsCsv(const SurveyPlan& plan);
 
 /// A QGroundControl .plan (JSON, file version 1, mission version 2):
 /// take-off, a waypoint with a camera trigger (MAV_CMD_IMAGE_START_CAPTURE)
-/// at each photo cell, plain waypoints for revisits, land; the home position
-/// is the take-off site.
-std::string QgcPlan(const VehiclePlan& plan, double cruise_speed_mps);
+/// at each photo cell, plain waypoints for revisits and detours, land; the
+/// home position is the take-off site. The geofence (version 2) holds
+/// `fence`: one inclusion polygon and an exclusion polygon per no-fly zone;
+/// the one rally point is the landing site at the survey altitude.
+std::string QgcPlan(const VehiclePlan& plan, double cruise_speed_mps, const Geofence& fence);
 
 /// KML for Google Earth / QGIS: the partition and every flight path.
 std::string MissionKml(const NegotiationResult& negotiation,

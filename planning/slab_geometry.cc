@@ -5,35 +5,14 @@
 #include <limits>
 #include <numbers>
 
+#include "planning/plane_geometry.h"
+
 namespace fleetmap::planning {
 namespace {
 
 using mission::Polygon;
 using mission::Ring;
 using mission::Utm;
-
-double Cross(const Utm& o, const Utm& a, const Utm& b) {
-  return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
-}
-
-std::vector<Utm> ConvexHull(std::vector<Utm> p) {
-  std::sort(p.begin(), p.end(), [](const Utm& a, const Utm& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
-  if (p.size() < 3) return p;
-  std::vector<Utm> h(2 * p.size());
-  size_t k = 0;
-  for (size_t i = 0; i < p.size(); ++i) {
-    while (k >= 2 && Cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
-    h[k++] = p[i];
-  }
-  for (size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
-    while (k >= t && Cross(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
-    h[k++] = p[i - 1];
-  }
-  h.resize(k - 1);
-  return h;
-}
 
 /// Signed area of the part of `ring` with x <= c (Sutherland-Hodgman).
 double ClippedArea(const std::vector<Utm>& ring, double c) {
@@ -65,27 +44,6 @@ double ClippedArea(const std::vector<Utm>& ring, double c) {
     twice += prev_out.x() * first_out.y() - first_out.x() * prev_out.y();
   }
   return 0.5 * twice;
-}
-
-double SegmentDistance(const Utm& p, const Utm& a, const Utm& b) {
-  const Utm ab = b - a;
-  const double len2 = ab.squaredNorm();
-  double t = len2 > 0 ? (p - a).dot(ab) / len2 : 0.0;
-  t = std::clamp(t, 0.0, 1.0);
-  return (p - (a + t * ab)).norm();
-}
-
-bool InsideRing(const Utm& p, const Ring& r) {
-  bool in = false;
-  for (size_t i = 0, j = r.size() - 1; i < r.size(); j = i++) {
-    if ((r[i].y() > p.y()) != (r[j].y() > p.y()) &&
-        p.x() < (r[j].x() - r[i].x()) * (p.y() - r[i].y()) /
-                        (r[j].y() - r[i].y()) +
-                    r[i].x()) {
-      in = !in;
-    }
-  }
-  return in;
 }
 
 }  // namespace
@@ -133,7 +91,7 @@ double DistanceToPolygons(const Utm& p, const std::vector<Polygon>& polygons) {
     if (inside) return 0.0;
     auto ring_distance = [&](const Ring& r) {
       for (size_t i = 0; i < r.size(); ++i) {
-        best = std::min(best, SegmentDistance(p, r[i], r[(i + 1) % r.size()]));
+        best = std::min(best, PointSegmentDistanceM(p, r[i], r[(i + 1) % r.size()]));
       }
     };
     ring_distance(poly.outer);

@@ -7,7 +7,9 @@
 #include <numbers>
 #include <sstream>
 
+#include "mission/error.h"
 #include "mission/text_format.h"
+#include "planning/detour.h"
 #include "planning/slab_geometry.h"
 
 namespace fleetmap::planning {
@@ -192,7 +194,11 @@ SurveyPlan PlanSurvey(const mission::Mission& mission,
   std::vector<int> members;
   GridInputs in;
   in.flyable = flyable;
-  for (const auto& z : mission.field.no_fly) in.no_fly.push_back(z.ring);
+  std::vector<Obstacle> obstacles;
+  for (const auto& z : mission.field.no_fly) {
+    in.no_fly.push_back(z.ring);
+    obstacles.push_back({z.name, z.ring});
+  }
   in.strips = options.separation == Separation::kStrips;
   in.max_cells = options.max_cells;
   in.cell_w_m = in.cell_h_m = std::numeric_limits<double>::infinity();
@@ -283,6 +289,37 @@ SurveyPlan PlanSurvey(const mission::Mission& mission,
     f.yaw_rad = out.grid.angle_rad + std::numbers::pi / 2;
     f.waypoints.push_back(MakeWaypoint(mission.frame, v.takeoff.utm, plan.altitude_m,
                                        WaypointAction::kTakeoff, 0.0));
+    // Every leg keeps clear of the no-fly zones: where the straight line
+    // does not, plain waypoints at the survey altitude lead around them.
+    std::string from = "its take-off site '" + v.takeoff.name + "'";
+    auto fly_to = [&](const Utm& p, double alt, WaypointAction action, double hold,
+                      const std::string& to) {
+      std::string blocking;
+      const auto via = Detour(f.waypoints.back().utm, p, obstacles, options.no_fly_margin_m,
+                              &blocking);
+      if (!via) {
+        for (const Obstacle& o : obstacles) {
+          const std::vector<mission::Polygon> zone = {{o.ring, {}}};
+          for (const auto& [end, name] : {std::pair{f.waypoints.back().utm, from}, std::pair{p, to}}) {
+            if (DistanceToPolygons(end, zone) == 0.0) {
+              throw Error("planning", v.id + ": " + name + " is inside the no-fly zone '" +
+                                          o.name + "'");
+            }
+          }
+        }
+        throw Error("planning", v.id + ": no way from " + from + " to " + to +
+                                    " keeps clear of the no-fly zone '" + blocking +
+                                    "' (grid.no_fly_margin_m = " +
+                                    Fixed(options.no_fly_margin_m, 1) + " m)");
+      }
+      for (const Utm& c : *via) {
+        f.waypoints.push_back(
+            MakeWaypoint(mission.frame, c, plan.altitude_m, WaypointAction::kFly, 0.0));
+        ++plan.detour_waypoints;
+      }
+      f.waypoints.push_back(MakeWaypoint(mission.frame, p, alt, action, hold));
+      from = to;
+    };
     std::vector<char> done(parts.size(), 0);
     for (size_t k = 0; k < parts.size(); ++k) {
       size_t next = 0;
@@ -315,9 +352,8 @@ SurveyPlan PlanSurvey(const mission::Mission& mission,
       for (int c : path.cells) {
         const bool first = !shot[c];
         shot[c] = 1;
-        f.waypoints.push_back(MakeWaypoint(mission.frame, g.Center(c), plan.altitude_m,
-                                           first ? WaypointAction::kPhoto : WaypointAction::kFly,
-                                           first ? coverage.photo_hold_s : 0.0));
+        fly_to(g.Center(c), plan.altitude_m, first ? WaypointAction::kPhoto : WaypointAction::kFly,
+               first ? coverage.photo_hold_s : 0.0, "cell " + g.CellName(c));
       }
       pos = g.Center(path.cells.back());
       plan.cells += static_cast<int>(parts[next].size());
@@ -326,8 +362,8 @@ SurveyPlan PlanSurvey(const mission::Mission& mission,
       plan.reasons.push_back(why);
       plan.parts.push_back(std::move(path));
     }
-    f.waypoints.push_back(MakeWaypoint(mission.frame, v.landing.utm, 0.0,
-                                       WaypointAction::kLand, 0.0));
+    fly_to(v.landing.utm, 0.0, WaypointAction::kLand, 0.0,
+           "its landing site '" + v.landing.name + "'");
     plan.search_complete = !plan.parts.empty();
     for (const CellPath& p : plan.parts) plan.search_complete = plan.search_complete && p.search_complete;
     std::string planners;

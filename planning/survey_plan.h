@@ -21,6 +21,7 @@ struct VehiclePlan {
   int cells = 0;          ///< photo cells
   int turns = 0;
   int revisits = 0;
+  int detour_waypoints = 0;      ///< plain waypoints leading around no-fly zones
   double path_length_m = 0.0;    ///< whole flight, take-off to landing
   std::string planner;           ///< wavefront, sweep or mixed
   bool search_complete = false;          ///< every part's min-turn search finished

@@ -78,6 +78,7 @@ void AddSurveySummary(const planning::SurveyPlan& plan, json* planning) {
       v["cells"] = vp.cells;
       v["turns"] = vp.turns;
       v["revisits"] = vp.revisits;
+      v["detour_waypoints"] = vp.detour_waypoints;
       v["path_length_m"] = Round(vp.path_length_m, 2);
       v["planner"] = vp.planner;
       v["planner_reason"] = reasons;

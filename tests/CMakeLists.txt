@@ -15,6 +15,7 @@ add_executable(fleetmap_tests
   pipeline/progress_test.cc
   planning/negotiation_test.cc
   planning/coverage_test.cc
+  planning/detour_test.cc
   planning/survey_plan_test.cc
   control_sim/flight_test.cc
   imaging/capture_test.cc

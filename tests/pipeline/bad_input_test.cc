@@ -87,6 +87,10 @@ std::vector<BadInput> Catalogue() {
       {"vehicle_that_cannot_reach_the_field",
        edit("position: [40.1889, -3.4841]", "position: [40.6889, -3.4841]"), 2,
        {"a cannot reach the field: the transit takes"}},
+      {"takeoff_site_inside_a_no_fly_zone",
+       edit("[[40.1900, -3.4830], [40.1900, -3.4829], [40.1901, -3.4829]]",
+            "[[40.1885, -3.4845], [40.1885, -3.4835], [40.1895, -3.4835], [40.1895, -3.4845]]"),
+       2, {"a: its take-off site 'base' is inside the no-fly zone 'well'"}},
       {"corrupt_field_file",
        [](const fs::path& dir) {
          WriteFile(dir / "field.geojson", "{\"type\": \"FeatureCollection\", \"features\": [{");

@@ -7,7 +7,9 @@
 
 #include "mission/error.h"
 #include "pipeline/config.h"
+#include "planning/geofence.h"
 #include "planning/plan_export.h"
+#include "planning/plane_geometry.h"
 #include "planning/slab_geometry.h"
 #include "tests/support/generated_fields.h"
 #include "tests/test_util.h"
@@ -26,6 +28,13 @@ struct Planned {
   NegotiationResult negotiation;
   SurveyPlan survey;
 };
+
+// Negotiates and plans `m` with default options but `grid`.
+SurveyPlan PlanFleet(const mission::Mission& m, const GridOptions& grid) {
+  const NegotiationResult n = Negotiate(m, grid, NegotiationOptions{});
+  EXPECT_TRUE(n.ok()) << n.message;
+  return PlanSurvey(m, n, grid, CoverageOptions{}, 0.2);
+}
 
 Planned PlanBelmonte(Separation separation) {
   Planned p{pipeline::LoadConfig(testing_util::SourcePath("datasets/belmonte/paper_grid.yaml")),
@@ -91,11 +100,32 @@ TEST(SurveyPlan, VehiclesSharingASiteTakeOffInTurn) {
   m.fleet.push_back(MakeVehicle("a", "hummingbird", site, m.frame));
   m.fleet.push_back(MakeVehicle("b", "hummingbird", site, m.frame));
   GridOptions grid;
-  const NegotiationResult n = Negotiate(m, grid, NegotiationOptions{});
-  ASSERT_TRUE(n.ok()) << n.message;
-  const SurveyPlan s = PlanSurvey(m, n, grid, CoverageOptions{}, 0.2);
+  const SurveyPlan s = PlanFleet(m, grid);
   EXPECT_GT(s.vehicles[1].flight.start_delay_s, 0.0);
   EXPECT_GE(s.min_separation_m, grid.min_separation_m);
+}
+
+// Every leg of every flight keeps grid.no_fly_margin_m from each no-fly
+// zone, or half what its own ends keep when that is less (the Detour rule).
+::testing::AssertionResult LegsKeepClear(const mission::Mission& m, const SurveyPlan& s,
+                                          double margin_m) {
+  for (const VehiclePlan& v : s.vehicles) {
+    const auto& w = v.flight.waypoints;
+    for (size_t i = 1; i < w.size(); ++i) {
+      for (const mission::NoFlyZone& z : m.field.no_fly) {
+        const std::vector<mission::Polygon> zone = {{z.ring, {}}};
+        const double need = std::min(margin_m, 0.5 * std::min(DistanceToPolygons(w[i - 1].utm, zone),
+                                                               DistanceToPolygons(w[i].utm, zone)));
+        const double d = SegmentRingDistanceM(w[i - 1].utm, w[i].utm, z.ring);
+        if (d <= 0 || d < need - 1e-6) {
+          return ::testing::AssertionFailure()
+                 << v.id << " leg " << i << " comes " << d << " m from " << z.name << " (needs "
+                 << need << " m)";
+        }
+      }
+    }
+  }
+  return ::testing::AssertionSuccess();
 }
 
 TEST(SurveyPlan, DisconnectedSubAreaIsJoinedAndNamedInAWarning) {
@@ -104,9 +134,7 @@ TEST(SurveyPlan, DisconnectedSubAreaIsJoinedAndNamedInAWarning) {
   m.field.no_fly.push_back({"canal", Rect(320, 20)});
   m.fleet.push_back(MakeVehicle("a", "hummingbird", kCentre + Utm(-180, 0), m.frame));
   GridOptions grid;
-  const NegotiationResult n = Negotiate(m, grid, NegotiationOptions{});
-  ASSERT_TRUE(n.ok()) << n.message;
-  const SurveyPlan s = PlanSurvey(m, n, grid, CoverageOptions{}, 0.2);
+  const SurveyPlan s = PlanFleet(m, grid);
   ASSERT_EQ(s.vehicles.size(), 1u);
   EXPECT_EQ(s.vehicles[0].parts.size(), 2u);
   bool warned = false;
@@ -116,11 +144,41 @@ TEST(SurveyPlan, DisconnectedSubAreaIsJoinedAndNamedInAWarning) {
   }
   EXPECT_TRUE(warned);
   EXPECT_GT(s.no_fly_cells, 0);
+  // Going from one part to the other flies round the canal's ends, 10 m
+  // outside the field.
+  EXPECT_GT(s.vehicles[0].detour_waypoints, 0);
+  EXPECT_TRUE(LegsKeepClear(m, s, grid.no_fly_margin_m));
   // No photo over the canal.
   for (const mission::Waypoint& w : s.vehicles[0].flight.waypoints) {
     if (w.action == mission::WaypointAction::kPhoto) {
       EXPECT_GT(std::abs(w.utm.y() - kCentre.y()), 10.0);
     }
+  }
+}
+
+TEST(SurveyPlan, LegsPastAPondKeepTheMargin) {
+  // A pond between the take-off site and the far side of the field.
+  mission::Mission m = MakeMission(Rect(300, 200));
+  m.field.no_fly.push_back({"pond", Rect(40, 120, kCentre + Utm(-60, 0))});
+  m.fleet.push_back(MakeVehicle("a", "hummingbird", kCentre + Utm(-180, 0), m.frame));
+  m.fleet.push_back(MakeVehicle("b", "ar100", kCentre + Utm(-180, 10), m.frame));
+  GridOptions grid;
+  grid.no_fly_margin_m = 8.0;
+  const SurveyPlan s = PlanFleet(m, grid);
+  EXPECT_TRUE(LegsKeepClear(m, s, grid.no_fly_margin_m));
+}
+
+TEST(SurveyPlan, ATakeOffSiteInsideANoFlyZoneIsAClearError) {
+  mission::Mission m = MakeMission(Rect(300, 200));
+  m.field.no_fly.push_back({"pond", Rect(40, 40, kCentre + Utm(-100, 0))});
+  m.fleet.push_back(MakeVehicle("a", "hummingbird", kCentre + Utm(-100, 5), m.frame));
+  GridOptions grid;
+  try {
+    PlanFleet(m, grid);
+    FAIL() << "expected an error";
+  } catch (const fleetmap::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("is inside the no-fly zone 'pond'"), std::string::npos)
+        << e.what();
   }
 }
 
@@ -142,7 +200,7 @@ TEST(SurveyPlan, GridBeyondTheCellLimitIsAClearError) {
 TEST(PlanExport, QgcPlanHasTakeoffCameraTriggersAndLanding) {
   const Planned p = PlanBelmonte(Separation::kStrips);
   const VehiclePlan& v = p.survey.vehicles[0];
-  const auto plan = nlohmann::json::parse(QgcPlan(v, 5.0));
+  const auto plan = nlohmann::json::parse(QgcPlan(v, 5.0, Geofence{}));
   EXPECT_EQ(plan["fileType"], "Plan");
   EXPECT_EQ(plan["version"], 1);
   const auto& items = plan["mission"]["items"];
@@ -156,6 +214,54 @@ TEST(PlanExport, QgcPlanHasTakeoffCameraTriggersAndLanding) {
   }
   EXPECT_EQ(triggers, v.cells);
   EXPECT_EQ(plan["mission"]["plannedHomePosition"].size(), 3u);
+}
+
+TEST(PlanExport, TheGeofenceHoldsEveryWaypointAndExcludesTheNoFlyZones) {
+  // What PX4 checks before it flies a mission: every item inside the
+  // inclusion fence and outside every exclusion.
+  mission::Mission m = MakeMission(Rect(300, 200));
+  m.field.no_fly.push_back({"pond", Rect(40, 120, kCentre + Utm(-60, 0))});
+  m.fleet.push_back(MakeVehicle("a", "hummingbird", kCentre + Utm(-180, 0), m.frame));
+  GridOptions grid;
+  const SurveyPlan s = PlanFleet(m, grid);
+  ASSERT_EQ(s.vehicles.size(), 1u);
+  const VehiclePlan& v = s.vehicles[0];
+  const auto plan = nlohmann::json::parse(
+      QgcPlan(v, 5.0, FenceFor(v, m.field, m.frame, grid.fence_margin_m)));
+  const auto& fence = plan["geoFence"];
+  EXPECT_EQ(fence["version"], 2);
+  ASSERT_EQ(fence["polygons"].size(), 2u);
+  std::vector<mission::Ring> rings;
+  for (const auto& p : fence["polygons"]) {
+    EXPECT_EQ(p["version"], 1);
+    ASSERT_GE(p["polygon"].size(), 3u);
+    mission::Ring r;
+    for (const auto& c : p["polygon"]) {
+      r.push_back(m.frame.ToUtm({c[0].get<double>(), c[1].get<double>()}));
+    }
+    rings.push_back(r);
+  }
+  EXPECT_TRUE(fence["polygons"][0]["inclusion"].get<bool>());
+  EXPECT_FALSE(fence["polygons"][1]["inclusion"].get<bool>());
+  int positions = 0;
+  for (const auto& it : plan["mission"]["items"]) {
+    if (it["frame"] != 3) continue;
+    const Utm p = m.frame.ToUtm({it["params"][4].get<double>(), it["params"][5].get<double>()});
+    ++positions;
+    EXPECT_TRUE(InsideRing(p, rings[0]));
+    // Well inside: the fence is the flight's hull grown by 20 m.
+    double to_edge = 1e300;
+    for (size_t i = 0; i < rings[0].size(); ++i) {
+      to_edge = std::min(to_edge, PointSegmentDistanceM(p, rings[0][i], rings[0][(i + 1) % rings[0].size()]));
+    }
+    EXPECT_GT(to_edge, 0.9 * grid.fence_margin_m);
+    EXPECT_FALSE(InsideRing(p, rings[1]));
+  }
+  EXPECT_EQ(positions, static_cast<int>(v.flight.waypoints.size()));
+  const auto& rally = plan["rallyPoints"]["points"];
+  ASSERT_EQ(rally.size(), 1u);
+  EXPECT_EQ(rally[0].size(), 3u);
+  EXPECT_NEAR(rally[0][2].get<double>(), v.altitude_m, 0.01);
 }
 
 TEST(PlanExport, WaypointsCsvHasOneLinePerWaypoint) {

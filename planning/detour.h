@@ -1,0 +1,28 @@
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "mission/polygon.h"
+
+namespace fleetmap::planning {
+
+/// An area a flight must keep clear of (a no-fly zone).
+struct Obstacle {
+  std::string name;
+  mission::Ring ring;
+};
+
+/// The corners of the shortest way from `a` to `b` that keeps `margin_m`
+/// from every obstacle, or half the distance `a` or `b` itself keeps from
+/// it when that is less (so that a photo cell next to a zone can still be
+/// reached); empty when the straight leg is clear. The way is searched on
+/// the visibility graph of the obstacles grown by a little more than the
+/// margin. nullopt when there is no such way (an end inside an obstacle,
+/// or obstacles closing it off); `blocking` then names the obstacle
+/// nearest the straight leg.
+std::optional<std::vector<mission::Utm>> Detour(const mission::Utm& a, const mission::Utm& b,
+                                                const std::vector<Obstacle>& obstacles,
+                                                double margin_m, std::string* blocking);
+
+}  // namespace fleetmap::planning
