@@ -10,6 +10,7 @@
 #include "control_sim/quadrotor.h"
 #include "control_sim/sensors.h"
 #include "control_sim/wind.h"
+#include "mission/plane_geometry.h"
 #include "mission/error.h"
 #include "mission/text_format.h"
 
@@ -449,6 +450,26 @@ FleetFlight FlyFleet(const mission::Mission& mission, const std::vector<mission:
     }
   }
   if (!std::isfinite(fleet.min_separation_m)) fleet.min_separation_m = 0.0;
+  fleet.no_fly_clearance_m = std::numeric_limits<double>::infinity();
+  for (const FlightLog& f : fleet.vehicles) {
+    for (const mission::NoFlyZone& z : mission.field.no_fly) {
+      bool entered = false;
+      for (const LogRow& r : f.rows) {
+        if (r.position.z() < 0.5) continue;
+        const double d = mission::PointRingDistanceM(f.origin + r.position.head<2>(), z.ring);
+        if (d < fleet.no_fly_clearance_m) {
+          fleet.no_fly_clearance_m = d;
+          fleet.no_fly_clearance_where = f.vehicle + " from '" + z.name + "' at t = " +
+                                         Fixed(r.t_s, 1) + " s";
+        }
+        if (d == 0.0 && !entered) {
+          entered = true;
+          fleet.warnings.push_back(f.vehicle + " flew into the no-fly zone '" + z.name +
+                                   "' at t = " + Fixed(r.t_s, 1) + " s");
+        }
+      }
+    }
+  }
   return fleet;
 }
 

@@ -82,6 +82,10 @@ struct FleetFlight {
   std::vector<FlightLog> vehicles;
   double min_separation_m = 0.0;  ///< closest approach of two airborne vehicles
   std::string min_separation_where;
+  /// Closest horizontal approach of an airborne vehicle to a no-fly zone, m
+  /// (0: one flew into it; infinity when the field has none).
+  double no_fly_clearance_m = 0.0;
+  std::string no_fly_clearance_where;
   std::vector<std::string> warnings;
 };
 
@@ -94,7 +98,9 @@ FlightLog FlyPlan(const mission::FlightPlan& plan, const mission::Vehicle& vehic
                   unsigned seed);
 
 /// Flies every plan on a common clock (each with its own wind and sensor
-/// noise streams, from the seed) and measures the fleet's separation.
+/// noise streams, from the seed) and measures the fleet's separation and
+/// how close the flights came to the field's no-fly zones (a warning for
+/// each vehicle that flew into one).
 FleetFlight FlyFleet(const mission::Mission& mission,
                      const std::vector<mission::FlightPlan>& plans,
                      const SimulationOptions& options, double reserve_fraction);

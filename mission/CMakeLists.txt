@@ -4,6 +4,7 @@ add_library(fleetmap_mission
   flight_plan.cc
   geo_frame.cc
   output_files.cc
+  plane_geometry.cc
   platform.cc
   polygon.cc
 )

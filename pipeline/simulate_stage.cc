@@ -1,6 +1,7 @@
 #include "pipeline/simulate_stage.h"
 
 #include <chrono>
+#include <cmath>
 #include <iomanip>
 
 #include "mission/output_files.h"
@@ -32,6 +33,10 @@ FlightOutcome RunSimulateStage(const Config& config, const PlanOutcome& plan,
   }
   log << "  closest approach " << std::setprecision(1) << result.fleet.min_separation_m << " m ("
       << result.fleet.min_separation_where << ")\n";
+  if (std::isfinite(result.fleet.no_fly_clearance_m)) {
+    log << "  closest to a no-fly zone " << result.fleet.no_fly_clearance_m << " m ("
+        << result.fleet.no_fly_clearance_where << ")\n";
+  }
   log.unsetf(std::ios::fixed);
   result.summary = reports::FlightSummary(result.fleet);
   if (!write) return result;

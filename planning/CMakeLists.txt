@@ -9,7 +9,6 @@ add_library(fleetmap_planning
   negotiation_messages.cc
   options.cc
   plan_export.cc
-  plane_geometry.cc
   slab_geometry.cc
   survey_plan.cc
 )

@@ -5,8 +5,7 @@
 #include <memory>
 #include <ogr_geometry.h>
 
-#include "planning/plane_geometry.h"
-#include "planning/slab_geometry.h"
+#include "mission/plane_geometry.h"
 
 namespace fleetmap::planning {
 namespace {
@@ -22,7 +21,7 @@ constexpr double kGrowth = 1.25;
 constexpr double kGrowthM = 1.0;
 
 double PointDistanceM(const Utm& p, const Obstacle& o) {
-  return DistanceToPolygons(p, {mission::Polygon{o.ring, {}}});
+  return mission::PointRingDistanceM(p, o.ring);
 }
 
 }  // namespace
@@ -49,7 +48,7 @@ std::optional<std::vector<Utm>> Detour(const Utm& a, const Utm& b,
           std::min(u.y(), v.y()) > bounds[k].max.y() + c) {
         continue;
       }
-      const double d = SegmentRingDistanceM(u, v, obstacles[k].ring);
+      const double d = mission::SegmentRingDistanceM(u, v, obstacles[k].ring);
       if (d <= 0.0 || d < c - 1e-9) return false;
     }
     return true;
@@ -102,7 +101,7 @@ std::optional<std::vector<Utm>> Detour(const Utm& a, const Utm& b,
   if (prev[1] < 0) {
     double nearest = std::numeric_limits<double>::infinity();
     for (size_t k = 0; k < z; ++k) {
-      const double d = SegmentRingDistanceM(a, b, obstacles[k].ring);
+      const double d = mission::SegmentRingDistanceM(a, b, obstacles[k].ring);
       if (d < nearest) {
         nearest = d;
         if (blocking) *blocking = obstacles[k].name;

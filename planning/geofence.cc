@@ -3,7 +3,7 @@
 #include <memory>
 #include <ogr_geometry.h>
 
-#include "planning/plane_geometry.h"
+#include "mission/plane_geometry.h"
 
 namespace fleetmap::planning {
 namespace {
@@ -25,7 +25,7 @@ Geofence FenceFor(const VehiclePlan& plan, const mission::Field& field,
                   const mission::GeoFrame& frame, double margin_m) {
   std::vector<mission::Utm> points = field.boundary;
   for (const mission::Waypoint& w : plan.flight.waypoints) points.push_back(w.utm);
-  const mission::Ring hull = ConvexHull(points);
+  const mission::Ring hull = mission::ConvexHull(points);
   Geofence fence;
   const std::unique_ptr<OGRGeometry> shape = mission::ToOgr(mission::Polygon{hull, {}});
   const std::unique_ptr<OGRGeometry> grown(shape->Buffer(margin_m, kQuarterSegments));

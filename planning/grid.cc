@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "mission/error.h"
-#include "planning/plane_geometry.h"
+#include "mission/plane_geometry.h"
 #include "planning/slab_geometry.h"
 
 namespace fleetmap::planning {
@@ -56,7 +56,7 @@ double BoundaryDistance(const Utm& p, const std::vector<Polygon>& polygons) {
   double best = 1e300;
   auto ring = [&](const Ring& r) {
     for (size_t i = 0; i < r.size(); ++i) {
-      best = std::min(best, PointSegmentDistanceM(p, r[i], r[(i + 1) % r.size()]));
+      best = std::min(best, mission::PointSegmentDistanceM(p, r[i], r[(i + 1) % r.size()]));
     }
   };
   for (const Polygon& poly : polygons) {

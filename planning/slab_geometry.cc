@@ -5,7 +5,7 @@
 #include <limits>
 #include <numbers>
 
-#include "planning/plane_geometry.h"
+#include "mission/plane_geometry.h"
 
 namespace fleetmap::planning {
 namespace {
@@ -56,7 +56,7 @@ double LongAxisAngle(const std::vector<Polygon>& polygons) {
   if (pts.empty()) return 0.0;
   const Utm o = pts[0];
   for (Utm& q : pts) q -= o;
-  const std::vector<Utm> hull = ConvexHull(pts);
+  const std::vector<Utm> hull = mission::ConvexHull(pts);
   double best_area = std::numeric_limits<double>::infinity();
   double best_angle = 0.0;
   for (size_t i = 0; i < hull.size(); ++i) {
@@ -86,12 +86,12 @@ double LongAxisAngle(const std::vector<Polygon>& polygons) {
 double DistanceToPolygons(const Utm& p, const std::vector<Polygon>& polygons) {
   double best = std::numeric_limits<double>::infinity();
   for (const Polygon& poly : polygons) {
-    bool inside = InsideRing(p, poly.outer);
-    for (const Ring& h : poly.holes) inside = inside && !InsideRing(p, h);
+    bool inside = mission::InsideRing(p, poly.outer);
+    for (const Ring& h : poly.holes) inside = inside && !mission::InsideRing(p, h);
     if (inside) return 0.0;
     auto ring_distance = [&](const Ring& r) {
       for (size_t i = 0; i < r.size(); ++i) {
-        best = std::min(best, PointSegmentDistanceM(p, r[i], r[(i + 1) % r.size()]));
+        best = std::min(best, mission::PointSegmentDistanceM(p, r[i], r[(i + 1) % r.size()]));
       }
     };
     ring_distance(poly.outer);

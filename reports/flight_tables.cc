@@ -88,6 +88,9 @@ json FlightSummary(const control_sim::FleetFlight& fleet) {
   }
   return {{"vehicles", vehicles},
           {"min_separation_m", Round(fleet.min_separation_m, 2)},
+          {"no_fly_clearance_m", std::isfinite(fleet.no_fly_clearance_m)
+                                     ? json(Round(fleet.no_fly_clearance_m, 2))
+                                     : json()},
           {"warnings", fleet.warnings}};
 }
 

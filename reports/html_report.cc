@@ -121,7 +121,11 @@ std::string HtmlReport(const ReportInputs& in) {
     ++k;
   }
   h << "</table>\n<p>Closest approach of two vehicles: "
-    << Num(flight.value("min_separation_m", json()), 1) << " m.</p>\n";
+    << Num(flight.value("min_separation_m", json()), 1) << " m.";
+  if (flight.contains("no_fly_clearance_m") && !flight["no_fly_clearance_m"].is_null()) {
+    h << " Closest approach to a no-fly zone: " << Num(flight["no_fly_clearance_m"], 1) << " m.";
+  }
+  h << "</p>\n";
 
   // Table A.1: controllers.
   h << "<h2>Controllers (seed Table A.1): position error on a 25 m circle at 20 m in 10 m/s "

@@ -132,6 +132,49 @@ TEST(Flight, BelmonteMissionTakesEveryPhotoAndLands) {
   EXPECT_GT(f.fleet.min_separation_m, f.config.grid.min_separation_m);
 }
 
+// A 10 m square no-fly zone around vehicle 0's fifth photo waypoint.
+mission::NoFlyZone ZoneOnThePath(const planning::SurveyPlan& plan) {
+  int photos = 0;
+  for (const mission::Waypoint& w : plan.vehicles[0].flight.waypoints) {
+    if (w.action != mission::WaypointAction::kPhoto || ++photos < 5) continue;
+    const mission::Utm c = w.utm;
+    return {"shed", {c + mission::Utm(-5, -5), c + mission::Utm(5, -5), c + mission::Utm(5, 5),
+                     c + mission::Utm(-5, 5)}};
+  }
+  ADD_FAILURE() << "vehicle 0 has fewer than 5 photos";
+  return {};
+}
+
+TEST(Flight, AFlightIntoANoFlyZoneIsAWarning) {
+  // The zone is added after planning, so the flight goes straight through.
+  Flown f = FlyBelmonte();
+  f.config.mission.field.no_fly.push_back(ZoneOnThePath(f.plan));
+  std::vector<mission::FlightPlan> plans;
+  for (const auto& v : f.plan.vehicles) plans.push_back(v.flight);
+  const FleetFlight fleet = FlyFleet(f.config.mission, plans, f.config.simulation,
+                                     f.config.negotiation.reserve_fraction);
+  EXPECT_EQ(fleet.no_fly_clearance_m, 0.0);
+  bool warned = false;
+  for (const std::string& w : fleet.warnings) {
+    warned = warned || w.find(f.plan.vehicles[0].id + " flew into the no-fly zone 'shed'") == 0;
+  }
+  EXPECT_TRUE(warned);
+}
+
+TEST(Flight, APlanMadeWithTheZoneStaysClearOfItUnderWind) {
+  Flown first = FlyBelmonte();
+  pipeline::Config c = first.config;
+  c.mission.field.no_fly.push_back(ZoneOnThePath(first.plan));
+  const auto neg = planning::Negotiate(c.mission, c.grid, c.negotiation);
+  const auto plan = planning::PlanSurvey(c.mission, neg, c.grid, c.coverage,
+                                         c.negotiation.reserve_fraction);
+  std::vector<mission::FlightPlan> plans;
+  for (const auto& v : plan.vehicles) plans.push_back(v.flight);
+  const FleetFlight fleet = FlyFleet(c.mission, plans, c.simulation, c.negotiation.reserve_fraction);
+  EXPECT_GT(fleet.no_fly_clearance_m, 1.0) << fleet.no_fly_clearance_where;
+  for (const std::string& w : fleet.warnings) EXPECT_EQ(w.find("flew into"), std::string::npos) << w;
+}
+
 TEST(Flight, IsDeterministicForASeed) {
   const Flown a = FlyBelmonte(), b = FlyBelmonte();
   for (size_t i = 0; i < a.fleet.vehicles.size(); ++i) {

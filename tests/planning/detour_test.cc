@@ -2,12 +2,13 @@
 
 #include <gtest/gtest.h>
 
-#include "planning/plane_geometry.h"
+#include "mission/plane_geometry.h"
 #include "tests/support/generated_fields.h"
 
 namespace fleetmap::planning {
 namespace {
 
+using mission::SegmentRingDistanceM;
 using mission::Utm;
 using testing_support::Rect;
 

@@ -9,7 +9,7 @@
 #include "pipeline/config.h"
 #include "planning/geofence.h"
 #include "planning/plan_export.h"
-#include "planning/plane_geometry.h"
+#include "mission/plane_geometry.h"
 #include "planning/slab_geometry.h"
 #include "tests/support/generated_fields.h"
 #include "tests/test_util.h"
@@ -17,6 +17,9 @@
 namespace fleetmap::planning {
 namespace {
 
+using mission::InsideRing;
+using mission::PointSegmentDistanceM;
+using mission::SegmentRingDistanceM;
 using mission::Utm;
 using testing_support::kCentre;
 using testing_support::MakeMission;

@@ -1,12 +1,10 @@
-#include "planning/plane_geometry.h"
+#include "mission/plane_geometry.h"
 
 #include <algorithm>
 #include <limits>
 
-namespace fleetmap::planning {
+namespace fleetmap::mission {
 
-using mission::Ring;
-using mission::Utm;
 
 double Cross(const Utm& o, const Utm& a, const Utm& b) {
   return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
@@ -28,6 +26,16 @@ bool InsideRing(const Utm& p, const Ring& r) {
     }
   }
   return in;
+}
+
+double PointRingDistanceM(const Utm& p, const Ring& ring) {
+  if (ring.empty()) return std::numeric_limits<double>::infinity();
+  if (InsideRing(p, ring)) return 0.0;
+  double best = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < ring.size(); ++i) {
+    best = std::min(best, PointSegmentDistanceM(p, ring[i], ring[(i + 1) % ring.size()]));
+  }
+  return best;
 }
 
 double SegmentSegmentDistanceM(const Utm& a, const Utm& b, const Utm& c, const Utm& d) {
@@ -69,4 +77,4 @@ std::vector<Utm> ConvexHull(std::vector<Utm> p) {
   return h;
 }
 
-}  // namespace fleetmap::planning
+}  // namespace fleetmap::mission
