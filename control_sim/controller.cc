@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <Eigen/Geometry>
 
 #include "control_sim/quadrotor.h"
 #include "mission/error.h"
@@ -30,6 +31,23 @@ double Wrap(double a) {
   return a;
 }
 
+Eigen::Matrix3d RotationOf(const Eigen::Vector3d& rpy) {
+  return (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+/// The rotation from the attitude `rpy` to `rpy_d`, as a rotation vector in
+/// the body frame (what body rates would turn the body there); for small
+/// angles it is rpy_d - rpy, the per-axis error of the seed's eqs. 7-12.
+/// Euler-angle differences are not body rates once roll and pitch are
+/// large, which coupled the axes in big manoeuvres.
+Eigen::Vector3d AttitudeError(const Eigen::Vector3d& rpy_d, const Eigen::Vector3d& rpy) {
+  const Eigen::AngleAxisd e(RotationOf(rpy).transpose() * RotationOf(rpy_d));
+  return e.angle() * e.axis();
+}
+
 /// Thrust and attitude that produce acceleration `a` (world) with yaw.
 void AttitudeFor(const Eigen::Vector3d& a, double yaw, double mass, double* thrust,
                  Eigen::Vector3d* rpy) {
@@ -47,6 +65,16 @@ void AttitudeFor(const Eigen::Vector3d& a, double yaw, double mass, double* thru
   R << xb, yb, zb;
   *rpy = Eigen::Vector3d(std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)),
                          std::atan2(R(1, 0), R(0, 0)));
+}
+
+/// The attitude set-point for acceleration `a`: roll and pitch that tilt
+/// the thrust along it at the vehicle's present yaw, so that the thrust
+/// points where the position loop wants even while the yaw lags (the yaw
+/// has the least torque authority), and `yaw` as the yaw set-point.
+void TiltFor(const Eigen::Vector3d& a, const Estimate& est, double yaw, double mass,
+             double* thrust, Eigen::Vector3d* rpy) {
+  AttitudeFor(a, est.rpy.z(), mass, thrust, rpy);
+  rpy->z() = yaw;
 }
 
 /// Shared outer loop: PD + integral on position; `feedforward` adds the
@@ -92,17 +120,19 @@ class PidController : public Controller {
   std::string name() const override { return "pid"; }
   void Outer(double t, const Estimate& est, const ReferenceFn& ref, double dt) override {
     const Reference r = ref(t);
-    AttitudeFor(outer_.Acceleration(est, r, dt, false), r.yaw, outer_.mass(), &thrust_, &rpy_d_);
+    TiltFor(outer_.Acceleration(est, r, dt, false), est, r.yaw, outer_.mass(), &thrust_, &rpy_d_);
   }
   Command Inner(const Estimate& est, double dt) override {
     // Cascade: attitude error -> rate set-point -> rate PI -> torque.
-    Eigen::Vector3d e;
-    for (int i = 0; i < 3; ++i) e[i] = Wrap(rpy_d_[i] - est.rpy[i]);
+    const Eigen::Vector3d e = AttitudeError(rpy_d_, est.rpy);
     const Eigen::Vector3d rate_cmd = ClampEach(k_att_ * e, kMaxRateRadps);
     const Eigen::Vector3d rate_err = rate_cmd - est.rates;
-    integral_ += rate_err * dt;
-    integral_ = ClampEach(integral_, 1.0);
-    const Eigen::Vector3d alpha = ClampEach(k_rate_ * rate_err + ki_ * integral_, max_alpha_);
+    const Eigen::Vector3d raw = k_rate_ * rate_err + ki_ * integral_;
+    const Eigen::Vector3d alpha = ClampEach(raw, max_alpha_);
+    // Anti-windup: integrate only on the axes the rotors are not saturating.
+    for (int i = 0; i < 3; ++i) {
+      if (alpha[i] == raw[i]) integral_[i] = std::clamp(integral_[i] + rate_err[i] * dt, -1.0, 1.0);
+    }
     return {thrust_, J_.cwiseProduct(alpha)};
   }
   void Reset() override {
@@ -140,7 +170,7 @@ class BacksteppingFstController : public Controller {
   std::string name() const override { return "backstepping_fst"; }
   void Outer(double t, const Estimate& est, const ReferenceFn& ref, double dt) override {
     const Reference r = ref(t);
-    AttitudeFor(outer_.Acceleration(est, r, dt, true), r.yaw, outer_.mass(), &thrust_, &rpy_d_);
+    TiltFor(outer_.Acceleration(est, r, dt, true), est, r.yaw, outer_.mass(), &thrust_, &rpy_d_);
     // FST: desired angular rates and accelerations of the trajectory frame.
     constexpr double h = 0.1;
     Eigen::Vector3d a[3];
@@ -158,8 +188,9 @@ class BacksteppingFstController : public Controller {
   }
   Command Inner(const Estimate& est, double dt) override {
     Eigen::Vector3d alpha;
+    const Eigen::Vector3d err = AttitudeError(rpy_d_, est.rpy);
     for (int i = 0; i < 3; ++i) {
-      const double e1 = Wrap(rpy_d_[i] - est.rpy[i]);
+      const double e1 = err[i];
       const double wd_raw = c1_ * e1 + rate_d_[i] + lambda_ * chi_[i];
       const double wd = std::clamp(wd_raw, -kMaxRateRadps, kMaxRateRadps);
       // Anti-windup: integrate only while the virtual rate is not limited;

@@ -31,7 +31,11 @@ struct SensorOptions {
 /// three times the attitude loop).
 struct GainOptions {
   double position_hz = 0.5;   ///< outer (position) loop
-  double attitude_hz = 2.0;   ///< inner (attitude) loop
+  /// Inner (attitude) loop. 2 Hz was at the edge of what the motors' lag
+  /// and the 100 Hz AHRS allow: with sensor noise the attitude fell into
+  /// 30-degree oscillations that pumped the thrust (climbs of up to 49 m
+  /// on the shipped fields); 3 Hz diverges. 1.5 Hz keeps a margin.
+  double attitude_hz = 1.5;
   double integral = 0.15;     ///< integral action, fraction of the bandwidth
 };
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "control_sim/battery.h"
 #include "control_sim/trajectories.h"
@@ -173,6 +174,36 @@ TEST(Flight, APlanMadeWithTheZoneStaysClearOfItUnderWind) {
   const FleetFlight fleet = FlyFleet(c.mission, plans, c.simulation, c.negotiation.reserve_fraction);
   EXPECT_GT(fleet.no_fly_clearance_m, 1.0) << fleet.no_fly_clearance_where;
   for (const std::string& w : fleet.warnings) EXPECT_EQ(w.find("flew into"), std::string::npos) << w;
+}
+
+// With attitude_hz 2 (the old default) the sensor noise drove the attitude
+// into 30-degree oscillations on the Mendoza fleet's long legs and hovers,
+// and the mixer's added thrust made one vehicle climb 49 m above its 40 m.
+TEST(Flight, EveryVehicleHoldsItsAltitudeOnTheMendozaFleet) {
+  pipeline::Config c =
+      pipeline::LoadConfig(testing_util::SourcePath("datasets/mendoza_pivots/mission.yaml"));
+  const auto neg = planning::Negotiate(c.mission, c.grid, c.negotiation);
+  const auto plan = planning::PlanSurvey(c.mission, neg, c.grid, c.coverage,
+                                         c.negotiation.reserve_fraction);
+  std::vector<mission::FlightPlan> plans;
+  for (const auto& v : plan.vehicles) plans.push_back(v.flight);
+  for (const char* controller : {"pid", "backstepping_fst"}) {
+    c.simulation.controller = controller;
+    const FleetFlight fleet = FlyFleet(c.mission, plans, c.simulation,
+                                       c.negotiation.reserve_fraction);
+    for (const FlightLog& log : fleet.vehicles) {
+      double worst_m = 0.0, tilt_deg = 0.0;
+      for (const LogRow& r : log.rows) {
+        if (r.phase != "leg" && r.phase != "hover") continue;
+        worst_m = std::max(worst_m, std::abs(r.position.z() - r.reference.z()));
+        tilt_deg = std::max({tilt_deg, std::abs(r.rpy.x()) * 180 / std::numbers::pi,
+                             std::abs(r.rpy.y()) * 180 / std::numbers::pi});
+      }
+      EXPECT_LT(worst_m, 1.5) << controller << " " << log.vehicle;
+      // No wind: nothing needs the 35-degree tilt limit.
+      EXPECT_LT(tilt_deg, 34.0) << controller << " " << log.vehicle;
+    }
+  }
 }
 
 TEST(Flight, IsDeterministicForASeed) {
