@@ -22,6 +22,8 @@ using Eigen::Vector3d;
 constexpr double kVerticalSpeedMps = 2.0;
 constexpr double kLandingSpeedMps = 1.0;
 constexpr double kSettleTimeoutS = 20.0;
+/// A simulated vehicle this far off its planned altitude is warned about.
+constexpr double kAltitudeWarningM = 3.0;
 
 /// A straight segment from a to b on a trapezoidal speed profile, starting
 /// at t0; a hold keeps b.
@@ -366,6 +368,10 @@ FlightLog FlyPlan(const mission::FlightPlan& plan, const mission::Vehicle& vehic
         m.position_error_max_m = std::max(m.position_error_max_m, e);
         alt_err_sum += he;
         alt_err_sq += he * he;
+        if (he > m.altitude_error_max_m) {
+          m.altitude_error_max_m = he;
+          m.altitude_error_max_at_s = t;
+        }
         alt_sum += s.position.z();
         ++err_n;
       }
@@ -409,6 +415,14 @@ FlightLog FlyPlan(const mission::FlightPlan& plan, const mission::Vehicle& vehic
     m.altitude_error_rmse_m = std::sqrt(alt_err_sq / err_n);
     m.altitude_error_pct = 100.0 * (alt_err_sum / err_n) / altitude;
     m.position_error_pct = 100.0 * m.position_error_mean_m / altitude;
+  }
+  // Even a controller that does not diverge can leave its altitude (an
+  // attitude oscillation makes the mixer add thrust): say so.
+  if (m.altitude_error_max_m > kAltitudeWarningM) {
+    log.warnings.push_back(vehicle.id + " left its planned altitude by " +
+                           Fixed(m.altitude_error_max_m, 1) + " m at t = " +
+                           Fixed(m.altitude_error_max_at_s, 1) +
+                           " s; the controller is near its limits (simulation.gains)");
   }
   m.mean_speed_mps = speed_n ? speed_sum / speed_n : 0.0;
   m.wind_mean_mps = wind_n ? wind_sum / wind_n : 0.0;

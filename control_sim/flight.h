@@ -49,6 +49,8 @@ struct VehicleMetrics {
   double position_error_max_m = 0.0;
   double altitude_error_pct = 0.0;   ///< HE: mean |h - h_ref| / h_ref
   double altitude_error_rmse_m = 0.0;
+  double altitude_error_max_m = 0.0;
+  double altitude_error_max_at_s = 0.0;  ///< when it was largest
   double mean_altitude_m = 0.0;
   double mean_speed_mps = 0.0;       ///< V during legs
   double wind_mean_mps = 0.0;        ///< VW

@@ -22,6 +22,7 @@ std::vector<std::pair<std::string, double>> MetricColumns(const control_sim::Veh
           {"position_error_max_m", m.position_error_max_m},
           {"altitude_error_pct", m.altitude_error_pct},
           {"altitude_error_rmse_m", m.altitude_error_rmse_m},
+          {"altitude_error_max_m", m.altitude_error_max_m},
           {"mean_altitude_m", m.mean_altitude_m},
           {"mean_speed_mps", m.mean_speed_mps},
           {"wind_mean_mps", m.wind_mean_mps},

@@ -200,10 +200,29 @@ TEST(Flight, EveryVehicleHoldsItsAltitudeOnTheMendozaFleet) {
                              std::abs(r.rpy.y()) * 180 / std::numbers::pi});
       }
       EXPECT_LT(worst_m, 1.5) << controller << " " << log.vehicle;
+      EXPECT_NEAR(log.metrics.altitude_error_max_m, worst_m, 0.3) << controller << " " << log.vehicle;
       // No wind: nothing needs the 35-degree tilt limit.
       EXPECT_LT(tilt_deg, 34.0) << controller << " " << log.vehicle;
     }
   }
+}
+
+TEST(Flight, AVehicleFarOffItsAltitudeIsAWarning) {
+  // A sluggish position loop in a strong slope stream (vertical wind): the
+  // three vehicles end 9 to 20 m off their altitude.
+  SimulationOptions o =
+      pipeline::LoadConfig(testing_util::SourcePath("datasets/belmonte/mission.yaml")).simulation;
+  o.gains.position_hz = 0.05;
+  o.wind.slope_stream_mps = 10.0;
+  const Flown f = FlyBelmonte(&o);
+  bool warned = false;
+  for (const FlightLog& log : f.fleet.vehicles) {
+    if (log.metrics.altitude_error_max_m <= 3.0) continue;
+    for (const std::string& w : log.warnings) {
+      warned = warned || w.find(log.vehicle + " left its planned altitude by ") == 0;
+    }
+  }
+  EXPECT_TRUE(warned);
 }
 
 TEST(Flight, IsDeterministicForASeed) {
