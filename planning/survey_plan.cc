@@ -233,6 +233,18 @@ SurveyPlan PlanSurvey(const mission::Mission& mission,
   }
   const Grid& g = out.grid;
   out.security_cells = g.Count(CellState::kSecurity);
+  // Photo centres on the two sides of a one-cell strip are two cells apart:
+  // their footprints, a cell / (1 - overlap) long, overlap only when the
+  // overlap is above one half.
+  const double least_overlap = std::min(options.front_overlap, options.side_overlap);
+  if (out.security_cells > 0 && options.mode == GridMode::kFootprint && least_overlap <= 0.5) {
+    out.warnings.push_back(
+        "photos on the two sides of a security strip may not overlap (front_overlap " +
+        Fixed(options.front_overlap, 2) + ", side_overlap " + Fixed(options.side_overlap, 2) +
+        "; across a one-cell strip they overlap only above 0.5), so the map may not tie "
+        "the vehicles' blocks together and then places them by GPS alone; "
+        "grid.separation: altitude flies no strips");
+  }
   out.no_fly_cells = g.Count(CellState::kNoFly);
   out.target_cells = g.Count(CellState::kTarget) + out.security_cells;
 

@@ -15,6 +15,6 @@ fleet:
 grid:
   mode: footprint
   front_overlap: 0.6
-  side_overlap: 0.4
+  side_overlap: 0.6   # above 0.5, so photos overlap across the security strips and the map is one block
   angle_deg: auto
   separation: strips

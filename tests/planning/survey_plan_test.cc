@@ -185,6 +185,26 @@ TEST(SurveyPlan, ATakeOffSiteInsideANoFlyZoneIsAClearError) {
   }
 }
 
+TEST(SurveyPlan, StripsThatPhotosCannotSpanAreAWarning) {
+  // Across a one-cell strip the photo centres are two cells apart: with 40 %
+  // overlap the footprints leave a gap, with 60 % they overlap.
+  mission::Mission m = MakeMission(Rect(300, 200));
+  m.fleet.push_back(MakeVehicle("a", "hummingbird", kCentre + Utm(-180, 0), m.frame));
+  m.fleet.push_back(MakeVehicle("b", "hummingbird", kCentre + Utm(180, 0), m.frame));
+  auto warned = [&](double side_overlap) {
+    GridOptions grid;
+    grid.side_overlap = side_overlap;
+    const SurveyPlan s = PlanFleet(m, grid);
+    EXPECT_GT(s.security_cells, 0);
+    for (const std::string& w : s.warnings) {
+      if (w.find("photos on the two sides of a security strip may not overlap") == 0) return true;
+    }
+    return false;
+  };
+  EXPECT_TRUE(warned(0.4));
+  EXPECT_FALSE(warned(0.6));
+}
+
 TEST(SurveyPlan, GridBeyondTheCellLimitIsAClearError) {
   mission::Mission m = MakeMission(Rect(300, 200));
   m.fleet.push_back(MakeVehicle("a", "hummingbird", kCentre + Utm(-180, 0), m.frame));
