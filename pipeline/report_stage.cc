@@ -200,6 +200,34 @@ json TableA1() {
   return rows;
 }
 
+// The geofences of every vehicle's .plan as GeoJSON: each inclusion
+// polygon, and the exclusions (the no-fly zones, the same in every plan)
+// once. Vehicles without a .plan are left out.
+json Geofences(const fs::path& plan_dir, const json& paths) {
+  json features = json::array();
+  bool zones_done = false;
+  for (const json& f : paths.value("features", json::array())) {
+    const std::string vehicle = f.value("/properties/vehicle"_json_pointer, std::string());
+    const json plan = ReadJson(plan_dir / (vehicle + ".plan"));
+    const json polygons = plan.value("/geoFence/polygons"_json_pointer, json::array());
+    bool had_zone = false;
+    for (const json& p : polygons) {
+      const bool inclusion = p.value("inclusion", true);
+      if (!inclusion && zones_done) continue;
+      had_zone = had_zone || !inclusion;
+      json ring = json::array();
+      for (const json& c : p.value("polygon", json::array())) ring.push_back({c[1], c[0]});
+      if (ring.empty()) continue;
+      ring.push_back(ring.front());
+      features.push_back({{"type", "Feature"},
+                          {"properties", {{"vehicle", inclusion ? vehicle : ""}, {"inclusion", inclusion}}},
+                          {"geometry", {{"type", "Polygon"}, {"coordinates", {ring}}}}});
+    }
+    zones_done = zones_done || had_zone;
+  }
+  return {{"type", "FeatureCollection"}, {"features", features}};
+}
+
 }  // namespace
 
 void RunReportStage(const Config& config, const fs::path& out, std::ostream& log) {
@@ -214,6 +242,7 @@ void RunReportStage(const Config& config, const fs::path& out, std::ostream& log
   in.partition = ReadJson(out / "plan" / "partition.geojson");
   in.paths = ReadJson(out / "plan" / "paths.geojson");
   in.footprints = Footprints(config, out / "images" / "cameras.csv");
+  in.fences = Geofences(out / "plan", in.paths);
   in.series = ReadSeries(config, out / "flight");
   Overview(config, out / "map" / "mosaic.tif", &in);
   in.table_a1 = TableA1();

@@ -187,6 +187,7 @@ std::string HtmlReport(const ReportInputs& in) {
   }
   const json data = {{"partition", in.partition}, {"paths", in.paths},
                      {"footprints", in.footprints}, {"series", series},
+                     {"fences", in.fences.is_null() ? json::object() : in.fences},
                      {"overview", in.overview_png_base64.empty() ? json() : json("data:image/png;base64," + in.overview_png_base64)},
                      {"bounds", {{in.overview_bounds[0], in.overview_bounds[1]},
                                  {in.overview_bounds[2], in.overview_bounds[3]}}}};
@@ -212,6 +213,11 @@ std::string HtmlReport(const ReportInputs& in) {
   layers['paths'] = L.geoJSON(FLEETMAP.paths, {style: style}).addTo(map);
   layers['footprints'] = L.geoJSON(FLEETMAP.footprints, {
     style: (f) => ({color: colour(f.properties.vehicle), weight: 0.5, fillOpacity: 0})});
+  const isZone = (f) => !f.properties.inclusion;
+  layers['no-fly zones'] = L.geoJSON(FLEETMAP.fences, {filter: isZone,
+    style: () => ({color: '#b00000', weight: 2, fillColor: '#ff0000', fillOpacity: 0.35})}).addTo(map);
+  layers['geofences'] = L.geoJSON(FLEETMAP.fences, {filter: (f) => !isZone(f),
+    style: (f) => ({color: colour(f.properties.vehicle), weight: 1.5, dashArray: '6 4', fillOpacity: 0})});
   const waypoints = L.layerGroup();
   (FLEETMAP.paths.features || []).forEach((f) => {
     (f.geometry.coordinates || []).forEach((c) => {

@@ -18,6 +18,9 @@ struct ReportInputs {
   nlohmann::json partition;   ///< OUT/plan/partition.geojson
   nlohmann::json paths;       ///< OUT/plan/paths.geojson
   nlohmann::json footprints;  ///< GeoJSON polygons of the photos
+  /// GeoJSON polygons of the .plan geofences: `vehicle` and `inclusion`
+  /// (the no-fly zones, once, with inclusion false).
+  nlohmann::json fences;
   std::vector<VehicleSeries> series;
   std::string overview_png_base64;  ///< the mosaic, reduced; empty when there is none
   double overview_bounds[4] = {0, 0, 0, 0};  ///< south, west, north, east (degrees)
@@ -26,7 +29,8 @@ struct ReportInputs {
 };
 
 /// OUT/report/index.html: one self-contained page with a Leaflet map (the
-/// mosaic under the partition, paths, waypoints and photo footprints),
+/// mosaic under the partition, paths, no-fly zones, and, to switch on, the
+/// geofences, waypoints and photo footprints),
 /// Chart.js charts per vehicle (altitude, speed, battery, tracking error,
 /// wind), the seed's Tables II, VI, VII, VIII and A.1 beside fleetmap's
 /// figures, QoS and timing.

@@ -303,6 +303,8 @@ TEST_F(MosaicRun, TheReportOpensInChromiumWithoutConsoleErrors) {
   EXPECT_NE(page.find("L.map("), std::string::npos);
   EXPECT_EQ(page.find("<script src="), std::string::npos);
   EXPECT_NE(page.find("data:image/png;base64,"), std::string::npos);
+  // Each vehicle's geofence, from its .plan.
+  EXPECT_NE(page.find("\"inclusion\":true"), std::string::npos);
   for (const char* table : {"Tables II and VI", "Tables VII and VIII", "Table A.1"}) {
     EXPECT_NE(page.find(table), std::string::npos) << table;
   }
