@@ -6,7 +6,9 @@ namespace fleetmap::imaging {
 /// Options of the synthetic photos (YAML section `imaging`).
 struct CaptureOptions {
   // Ground truth.
-  double truth_gsd_m = 0.01;     ///< ground-truth raster resolution
+  /// Ground-truth raster resolution, m; 0 (`auto`): half the finest GSD
+  /// the fleet's photos have, which is all the raster can show of them.
+  double truth_gsd_m = 0.0;
   bool write_truth = true;       ///< write OUT/images/truth.tif
   double row_spacing_m = 2.5;    ///< vine row spacing
   double row_angle_deg = 0.0;    ///< row direction, clockwise from north
@@ -30,7 +32,7 @@ struct CaptureOptions {
       if (why) *why = m;
       return false;
     };
-    if (!(truth_gsd_m > 0)) return fail("truth_gsd_m must be > 0");
+    if (!(truth_gsd_m >= 0)) return fail("truth_gsd_m must be > 0 or auto");
     if (!(row_spacing_m > 0)) return fail("row_spacing_m must be > 0");
     if (jpeg_quality < 1 || jpeg_quality > 100) {
       return fail("jpeg_quality must be in 1..100");

@@ -19,6 +19,22 @@ namespace {
 constexpr double kTruthMarginM = 5.0;
 
 
+// imaging.truth_gsd_m, or half the finest GSD of the fleet's photos (as
+// flown: altitude layers may raise a vehicle), at least 1 mm.
+double TruthGsdM(const Config& config, const PlanOutcome& plan) {
+  if (config.imaging.truth_gsd_m > 0) return config.imaging.truth_gsd_m;
+  double finest = 0.02;  // no vehicle flies: 1 cm, the former default
+  bool any = false;
+  for (const planning::VehiclePlan& vp : plan.survey.vehicles) {
+    if (const mission::Vehicle* v = config.mission.FindVehicle(vp.id)) {
+      const double gsd = v->camera.GsdAt(vp.altitude_m);
+      finest = any ? std::min(finest, gsd) : gsd;
+      any = true;
+    }
+  }
+  return std::max(0.001, 0.5 * finest);
+}
+
 // Warnings with the numbers: photos that leave gaps between them, a GSD
 // coarser than the map asks for, a truth coarser than the photos.
 std::vector<std::string> CaptureWarnings(const Config& config, const PlanOutcome& plan) {
@@ -42,7 +58,7 @@ std::vector<std::string> CaptureWarnings(const Config& config, const PlanOutcome
                   Fixed(gsd * 100, 2) + " cm/px, coarser than mosaic.gsd_m = " +
                   Fixed(config.mosaic.gsd_m * 100, 2) + " cm");
     }
-    if (config.imaging.truth_gsd_m > gsd) {
+    if (config.imaging.truth_gsd_m > 0 && config.imaging.truth_gsd_m > gsd) {
       w.push_back(vp.id + ": imaging.truth_gsd_m = " + Fixed(config.imaging.truth_gsd_m * 100, 2) +
                   " cm is coarser than the photos' " + Fixed(gsd * 100, 2) +
                   " cm/px: the photos will look blurred");
@@ -98,7 +114,7 @@ CaptureOutcome RunCaptureStage(const Config& config, const PlanOutcome& plan,
                                    margin);
   StagedDir images(out, "images");
   double truth_time = 0.0;
-  const double gsd = config.imaging.truth_gsd_m;
+  const double gsd = TruthGsdM(config, plan);
   // truth.tif covers the field and a little more; the photos see further,
   // but the map is judged inside the field.
   mission::Box extent = config.mission.field.Bounds();

@@ -354,14 +354,9 @@ planning::GridOptions ReadGrid(YamlMap g, YamlContext* ctx) {
   o.cols = g.Integer("cols", o.cols, {1, 100000});
   o.front_overlap = g.Number("front_overlap", o.front_overlap, Range::Fraction());
   o.side_overlap = g.Number("side_overlap", o.side_overlap, Range::Fraction());
-  YAML::Node angle = g.Raw("angle_deg");
-  if (angle.IsDefined()) {
-    if (angle.IsScalar() && angle.Scalar() == "auto") {
-      o.optimise_angle = true;
-    } else if (auto a = YamlMap::NumberOf(angle, g.PathOf("angle_deg"), {-360, 360}, ctx)) {
-      o.optimise_angle = false;
-      o.angle_deg = *a;
-    }
+  if (auto a = g.NumberOrAuto("angle_deg", {-360, 360})) {
+    o.optimise_angle = false;
+    o.angle_deg = *a;
   }
   o.separation = g.Choice("separation", "strips", {"strips", "altitude"}) == "altitude"
                      ? planning::Separation::kAltitude
@@ -455,7 +450,7 @@ control_sim::SimulationOptions ReadSimulation(YamlMap s, YamlContext* ctx) {
 
 imaging::CaptureOptions ReadImaging(YamlMap m, YamlContext* ctx) {
   imaging::CaptureOptions o;
-  o.truth_gsd_m = m.Number("truth_gsd_m", o.truth_gsd_m, {0.001, 1});
+  if (auto g = m.NumberOrAuto("truth_gsd_m", {0.001, 1})) o.truth_gsd_m = *g;
   o.write_truth = m.Bool("write_truth", o.write_truth);
   o.row_spacing_m = m.Number("row_spacing_m", o.row_spacing_m, {0.5, 20});
   o.row_angle_deg = m.Number("row_angle_deg", o.row_angle_deg, {-360, 360});

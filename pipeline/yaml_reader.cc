@@ -208,6 +208,28 @@ YamlMap YamlMap::Map(const std::string& key) {
 
 YAML::Node YamlMap::Raw(const std::string& key) { return Lookup(key); }
 
+std::optional<double> YamlMap::NumberOrAuto(const std::string& key, Range range) {
+  const YAML::Node n = Lookup(key);
+  if (!n.IsDefined() || (n.IsScalar() && n.Scalar() == "auto")) return std::nullopt;
+  if (n.IsScalar()) {
+    char* end = nullptr;
+    const std::string& text = n.Scalar();
+    std::strtod(text.c_str(), &end);
+    bool numeric = !text.empty() && end == text.c_str() + text.size();
+    if (!numeric) {
+      try {
+        (void)n.as<double>();  // YAML's own forms: .nan, .inf
+        numeric = true;
+      } catch (const YAML::Exception&) {
+      }
+    }
+    if (numeric) return NumberOf(n, PathOf(key), range, context_);
+  }
+  context_->Add(n, PathOf(key),
+                "expected a number " + range.ToString() + " or auto, got " + Describe(n));
+  return std::nullopt;
+}
+
 void YamlMap::Finish() {
   if (!valid_ || !node_.IsMap()) return;
   std::vector<std::string> known(known_.begin(), known_.end());

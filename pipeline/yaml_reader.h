@@ -52,6 +52,9 @@ class YamlMap {
   double Number(const std::string& key, double fallback, Range range = {});
   double RequiredNumber(const std::string& key, Range range = {});
   std::optional<double> OptionalNumber(const std::string& key, Range range = {});
+  /// A number in `range` or the word `auto`: nullopt when the key is absent,
+  /// `auto`, or bad (a diagnostic then says both are allowed).
+  std::optional<double> NumberOrAuto(const std::string& key, Range range = {});
   long Integer(const std::string& key, long fallback, Range range = {});
   bool Bool(const std::string& key, bool fallback);
   std::string String(const std::string& key, const std::string& fallback);

@@ -95,6 +95,18 @@ TEST(Config, OverlapOfOneIsReported) {
                         21));
 }
 
+TEST(Config, TruthGsdIsANumberOrAuto) {
+  const auto dir = FreshDir("truth_gsd");
+  const auto load = [&](const std::string& value) {
+    return LoadConfig(WriteFile(dir / "mission.yaml",
+                                std::string(kValid) + "imaging: {truth_gsd_m: " + value + "}\n"));
+  };
+  EXPECT_EQ(load("auto").imaging.truth_gsd_m, 0.0);
+  EXPECT_EQ(load("0.02").imaging.truth_gsd_m, 0.02);
+  EXPECT_TRUE(FailsWith(std::string(kValid) + "imaging: {truth_gsd_m: fine}\n",
+                        "imaging.truth_gsd_m: expected a number [0.001, 1] or auto, got 'fine'", 22));
+}
+
 TEST(Config, NanIsReported) {
   EXPECT_TRUE(FailsWith(Replace(kValid, "front_overlap: 0.6", "front_overlap: .nan"),
                         "grid.front_overlap: expected a finite number, got '.nan'",
