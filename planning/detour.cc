@@ -33,8 +33,8 @@ std::optional<std::vector<Utm>> Detour(const Utm& a, const Utm& b,
   std::vector<double> clearance(z);
   std::vector<mission::Box> bounds(z);
   for (size_t k = 0; k < z; ++k) {
-    clearance[k] = std::min(margin_m, 0.5 * std::min(PointDistanceM(a, obstacles[k]),
-                                                     PointDistanceM(b, obstacles[k])));
+    clearance[k] = std::min(margin_m, kEndClearanceShare * std::min(PointDistanceM(a, obstacles[k]),
+                                                                    PointDistanceM(b, obstacles[k])));
     bounds[k] = mission::BoundsOf(obstacles[k].ring);
   }
   // A leg is clear when it keeps each obstacle's clearance, and never

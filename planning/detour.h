@@ -13,10 +13,15 @@ struct Obstacle {
   mission::Ring ring;
 };
 
+/// Where an end of a leg is closer to an obstacle than the margin, the leg
+/// must keep this share of that end's distance (a little under 1, so that
+/// a leg can leave its end).
+constexpr double kEndClearanceShare = 0.999;
+
 /// The corners of the shortest way from `a` to `b` that keeps `margin_m`
-/// from every obstacle, or half the distance `a` or `b` itself keeps from
-/// it when that is less (so that a photo cell next to a zone can still be
-/// reached); empty when the straight leg is clear. The way is searched on
+/// from every obstacle, or (nearly) the distance `a` or `b` itself keeps
+/// from it when that is less (so that a photo cell next to a zone can
+/// still be reached); empty when the straight leg is clear. The way is searched on
 /// the visibility graph of the obstacles grown by a little more than the
 /// margin. nullopt when there is no such way (an end inside an obstacle,
 /// or obstacles closing it off); `blocking` then names the obstacle

@@ -30,8 +30,10 @@ struct GridOptions {
   double min_separation_m = 10.0;  ///< kAltitude: closest allowed approach
   double layer_spacing_m = 5.0;    ///< kAltitude: altitude step between layers
   /// Closest a planned leg comes to a no-fly zone, m (less only where the
-  /// leg's own end is closer: half its distance).
-  double no_fly_margin_m = 5.0;
+  /// leg's own end is closer: then no closer than that end). 10 m: GPS
+  /// error (1.5 m, 1 sigma, slowly varying) and tracking took a Mendoza
+  /// vehicle 4 m inside a 5 m margin in simulation.
+  double no_fly_margin_m = 10.0;
   /// How far the geofence in each .plan lies outside the field and the
   /// vehicle's flight, m.
   double fence_margin_m = 20.0;

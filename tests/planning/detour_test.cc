@@ -57,14 +57,15 @@ TEST(Detour, ALegThroughAZoneGoesAroundItKeepingTheMargin) {
   EXPECT_LT(len, 112.0);
 }
 
-TEST(Detour, AnEndNearAZoneHalvesTheMarginThere) {
-  // b is 2 m from the pond: the leg may come 1 m from it, not 5.
+TEST(Detour, AnEndNearAZoneLowersTheMarginToItsOwnDistance) {
+  // b is 2 m from the pond: the leg may come 2 m from it, not 5, and no
+  // closer.
   const std::vector<Obstacle> pond = {{"pond", Rect(20, 20, kOrigin)}};
   const Utm a(-50, 0), b(12, 0);
   const auto via = Detour(a, b, pond, 5.0, nullptr);
   ASSERT_TRUE(via);
   ASSERT_FALSE(via->empty());
-  EXPECT_GE(ClosestM(a, *via, b, pond[0].ring), 1.0 - 1e-6);
+  EXPECT_GE(ClosestM(a, *via, b, pond[0].ring), kEndClearanceShare * 2.0 - 1e-6);
 }
 
 TEST(Detour, AnEndInsideAZoneHasNoWayAndNamesIt) {

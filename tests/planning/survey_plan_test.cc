@@ -7,6 +7,7 @@
 
 #include "mission/error.h"
 #include "pipeline/config.h"
+#include "planning/detour.h"
 #include "planning/geofence.h"
 #include "planning/plan_export.h"
 #include "mission/plane_geometry.h"
@@ -109,7 +110,7 @@ TEST(SurveyPlan, VehiclesSharingASiteTakeOffInTurn) {
 }
 
 // Every leg of every flight keeps grid.no_fly_margin_m from each no-fly
-// zone, or half what its own ends keep when that is less (the Detour rule).
+// zone, or what its own ends keep when that is less (the Detour rule).
 ::testing::AssertionResult LegsKeepClear(const mission::Mission& m, const SurveyPlan& s,
                                           double margin_m) {
   for (const VehiclePlan& v : s.vehicles) {
@@ -117,8 +118,9 @@ TEST(SurveyPlan, VehiclesSharingASiteTakeOffInTurn) {
     for (size_t i = 1; i < w.size(); ++i) {
       for (const mission::NoFlyZone& z : m.field.no_fly) {
         const std::vector<mission::Polygon> zone = {{z.ring, {}}};
-        const double need = std::min(margin_m, 0.5 * std::min(DistanceToPolygons(w[i - 1].utm, zone),
-                                                               DistanceToPolygons(w[i].utm, zone)));
+        const double need =
+            std::min(margin_m, kEndClearanceShare * std::min(DistanceToPolygons(w[i - 1].utm, zone),
+                                                             DistanceToPolygons(w[i].utm, zone)));
         const double d = SegmentRingDistanceM(w[i - 1].utm, w[i].utm, z.ring);
         if (d <= 0 || d < need - 1e-6) {
           return ::testing::AssertionFailure()
