@@ -77,13 +77,14 @@ FieldInput ReadField(YamlMap field, const std::filesystem::path& base_dir,
   in.elevation_m = field.Number("elevation_m", 0.0, {-500, 9000});
   const std::string file = field.String("file", "");
   const std::string layer = field.String("layer", "");
+  const std::string feature = field.String("feature", "");
   in.boundary.path = field.PathOf(file.empty() ? "boundary" : "file");
   if (!file.empty()) {
     std::filesystem::path p = file;
     if (p.is_relative()) p = base_dir / p;
     in.boundary.node = field.Raw("file");
     try {
-      FieldFileContents c = ReadFieldFile(p, layer);
+      FieldFileContents c = ReadFieldFile(p, layer, feature);
       in.boundary.ring = c.boundary;
       if (!field.Has("name") && !c.name.empty()) in.name = c.name;
       for (auto& z : c.no_fly) {

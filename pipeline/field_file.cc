@@ -3,6 +3,7 @@
 #include <gdal_priv.h>
 #include <ogrsf_frmts.h>
 
+#include <algorithm>
 #include <memory>
 
 #include "mission/error.h"
@@ -36,8 +37,8 @@ struct RawPolygon {
 
 }  // namespace
 
-FieldFileContents ReadFieldFile(const std::filesystem::path& path,
-                                const std::string& layer) {
+FieldFileContents ReadFieldFile(const std::filesystem::path& path, const std::string& layer,
+                                const std::string& feature_name) {
   GDALAllRegister();
   const std::string file = path.string();
   std::error_code ec;
@@ -100,8 +101,19 @@ FieldFileContents ReadFieldFile(const std::filesystem::path& path,
     throw Error("config", file + ": has no layer named '" + layer + "'");
   }
   const RawPolygon* boundary = nullptr;
+  if (!feature_name.empty()) {
+    std::string names;
+    for (const RawPolygon& p : polygons) {
+      if (p.name == feature_name && !boundary) boundary = &p;
+      if (!p.name.empty()) names += (names.empty() ? "'" : ", '") + p.name + "'";
+    }
+    if (!boundary) {
+      throw Error("config", file + ": has no polygon named '" + feature_name + "' (field.feature)" +
+                                (names.empty() ? "" : "; its polygons are " + names));
+    }
+  }
   for (const RawPolygon& p : polygons) {
-    if (p.role == "boundary") boundary = &p;
+    if (!boundary && p.role == "boundary") boundary = &p;
   }
   for (const RawPolygon& p : polygons) {
     if (!boundary && p.role != "no_fly") boundary = &p;
@@ -109,6 +121,24 @@ FieldFileContents ReadFieldFile(const std::filesystem::path& path,
   if (!boundary) {
     throw Error("config", file + ": holds no polygon to use as the field "
                                  "boundary");
+  }
+  // Polygons without a role that do not touch the boundary are other
+  // fields, not no-fly zones.
+  std::vector<const RawPolygon*> apart;
+  for (const RawPolygon& p : polygons) {
+    if (&p != boundary && p.role.empty() && !p.polygon->Intersects(boundary->polygon)) {
+      apart.push_back(&p);
+    }
+  }
+  if (!apart.empty() && feature_name.empty()) {
+    std::string names = "'" + (boundary->name.empty() ? std::string("(unnamed)") : boundary->name) + "'";
+    for (const RawPolygon* p : apart) {
+      names += ", '" + (p->name.empty() ? std::string("(unnamed)") : p->name) + "'";
+    }
+    throw Error("config", file + ": holds " + std::to_string(apart.size() + 1) +
+                              " separate fields (" + names +
+                              "); say which to survey with field.feature: NAME, or give it "
+                              "the property role: boundary");
   }
   out.name = boundary->name;
   out.boundary = RingOf(*boundary->polygon->getExteriorRing());
@@ -118,7 +148,7 @@ FieldFileContents ReadFieldFile(const std::filesystem::path& path,
   }
   int unnamed = 0;
   for (const RawPolygon& p : polygons) {
-    if (&p == boundary) continue;
+    if (&p == boundary || std::find(apart.begin(), apart.end(), &p) != apart.end()) continue;
     out.no_fly.push_back(
         {p.name.empty() ? "zone " + std::to_string(++unnamed) : p.name,
          RingOf(*p.polygon->getExteriorRing())});

@@ -27,13 +27,18 @@ struct FieldFileContents {
   std::vector<Point> sites;
 };
 
-/// Reads a field file through OGR. The boundary is the polygon feature whose
-/// `role` is "boundary", else the first polygon that is not a no-fly zone;
-/// polygons with `role: no_fly` (or `no_fly: true`) and the boundary's holes
-/// are no-fly zones; point features are sites named by their `name`. Throws
-/// fleetmap::Error naming the file when it is missing, unreadable or holds no
-/// polygon. `layer` empty = every layer.
-FieldFileContents ReadFieldFile(const std::filesystem::path& path,
-                                const std::string& layer);
+/// Reads a field file through OGR. The boundary is the polygon feature
+/// named `feature` when that is given, else the one whose `role` is
+/// "boundary", else the first polygon that is not a no-fly zone. Polygons
+/// with `role: no_fly` (or `no_fly: true`), the boundary's holes and other
+/// polygons overlapping the boundary are no-fly zones; with `feature`
+/// given, polygons apart from it are other fields and are left out, and
+/// without it they are an error listing their names (a farm file with
+/// several fields: say which). Point features are sites named by their
+/// `name`. Throws fleetmap::Error naming the file when it is missing,
+/// unreadable, holds no polygon or no feature named `feature`. `layer`
+/// empty = every layer.
+FieldFileContents ReadFieldFile(const std::filesystem::path& path, const std::string& layer,
+                                const std::string& feature = "");
 
 }  // namespace fleetmap::pipeline

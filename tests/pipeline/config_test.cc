@@ -220,6 +220,52 @@ TEST(Config, ReadsGeoPackageFields) {
   EXPECT_EQ(c.mission.field.no_fly.size(), 2u);
 }
 
+// A farm's Shapefile in UTM with two fields and a pond in one of them.
+TEST(Config, AShapefileWithSeveralFieldsNeedsFieldFeature) {
+  GDALAllRegister();
+  const auto dir = FreshDir("shp");
+  {
+    GDALDriver* drv = GetGDALDriverManager()->GetDriverByName("ESRI Shapefile");
+    ASSERT_NE(drv, nullptr);
+    std::unique_ptr<GDALDataset> ds(
+        drv->Create((dir / "farm.shp").string().c_str(), 0, 0, 0, GDT_Unknown, nullptr));
+    OGRSpatialReference wgs84, utm;
+    wgs84.importFromEPSG(4326);
+    wgs84.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);
+    utm.importFromEPSG(32630);
+    OGRLayer* l = ds->CreateLayer("farm", &utm, wkbPolygon, nullptr);
+    OGRFieldDefn name("name", OFTString);
+    l->CreateField(&name);
+    auto add = [&](const char* n, const char* wkt) {
+      OGRFeature f(l->GetLayerDefn());
+      f.SetField("name", n);
+      OGRGeometry* g = nullptr;
+      OGRGeometryFactory::createFromWkt(wkt, &wgs84, &g);
+      ASSERT_EQ(g->transformTo(&utm), OGRERR_NONE);
+      f.SetGeometryDirectly(g);
+      ASSERT_EQ(l->CreateFeature(&f), OGRERR_NONE);
+    };
+    add("North", "POLYGON((-3.484 40.189,-3.480 40.189,-3.480 40.191,-3.484 40.191,-3.484 40.189))");
+    add("South", "POLYGON((-3.484 40.185,-3.480 40.185,-3.480 40.187,-3.484 40.187,-3.484 40.185))");
+    add("pond", "POLYGON((-3.482 40.1895,-3.4817 40.1895,-3.4817 40.1897,-3.482 40.1897,-3.482 40.1895))");
+  }
+  const std::string square = "  boundary:\n    - [40.1890, -3.4840]\n    - [40.1890, -3.4800]\n"
+                             "    - [40.1910, -3.4800]\n    - [40.1910, -3.4840]\n";
+  auto yaml = [&](const std::string& feature) {
+    return Replace(kValid, square, "  file: " + (dir / "farm.shp").string() + "\n" + feature);
+  };
+  EXPECT_TRUE(FailsWith(yaml(""), "farm.shp: holds 2 separate fields ('North', 'South'); say "
+                                  "which to survey with field.feature: NAME", 0));
+  EXPECT_TRUE(FailsWith(yaml("  feature: West\n"),
+                        "has no polygon named 'West' (field.feature); its polygons are 'North', "
+                        "'South', 'pond'", 0));
+  const Config c = LoadConfig(WriteFile(dir / "m.yaml", yaml("  feature: North\n")));
+  EXPECT_NEAR(c.mission.field.GrossAreaM2(), 340.7 * 222.1, 400.0);
+  // The pond, and the YAML's well; South is another field.
+  EXPECT_EQ(c.mission.field.no_fly.size(), 2u);
+  EXPECT_EQ(c.mission.field.name, "North");
+}
+
 TEST(Config, ShippedDatasetsLoad) {
   Config b = LoadConfig(testing_util::SourcePath("datasets/belmonte/mission.yaml"));
   EXPECT_EQ(b.mission.fleet.size(), 3u);
