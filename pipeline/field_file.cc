@@ -86,12 +86,16 @@ FieldFileContents ReadFieldFile(const std::filesystem::path& path, const std::st
         out.sites.push_back(
             {name.empty() ? "site" + std::to_string(out.sites.size() + 1) : name,
              {p->getY(), p->getX()}});
-      } else if (type == wkbPolygon) {
-        polygons.push_back({name, role, geom->toPolygon()});
-      } else if (type == wkbMultiPolygon) {
-        const OGRMultiPolygon* m = geom->toMultiPolygon();
-        for (int i = 0; i < m->getNumGeometries(); ++i) {
-          polygons.push_back({name, role, m->getGeometryRef(i)});
+      } else if (type == wkbPolygon || type == wkbMultiPolygon) {
+        // An empty polygon (a KML <Polygon/>) has no exterior ring at all.
+        auto add = [&](const OGRPolygon* p) {
+          if (p && !p->IsEmpty() && p->getExteriorRing()) polygons.push_back({name, role, p});
+        };
+        if (type == wkbPolygon) {
+          add(geom->toPolygon());
+        } else {
+          const OGRMultiPolygon* m = geom->toMultiPolygon();
+          for (int i = 0; i < m->getNumGeometries(); ++i) add(m->getGeometryRef(i));
         }
       }
       keep.push_back(std::move(geom));

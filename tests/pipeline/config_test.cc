@@ -266,6 +266,20 @@ TEST(Config, AShapefileWithSeveralFieldsNeedsFieldFeature) {
   EXPECT_EQ(c.mission.field.name, "North");
 }
 
+// Found by fuzz_field_file: an empty <Polygon> has no exterior ring.
+TEST(Config, AnEmptyPolygonInAFieldFileIsNoBoundary) {
+  const auto dir = FreshDir("empty_polygon");
+  WriteFile(dir / "field.kml",
+            "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+            "<kml xmlns=\"http://www.opengis.net/kml/2.2\"><Document>\n"
+            "<Placemark><name>plot</name><Polygon></Polygon></Placemark>\n"
+            "</Document></kml>\n");
+  const std::string square = "  boundary:\n    - [40.1890, -3.4840]\n    - [40.1890, -3.4800]\n"
+                             "    - [40.1910, -3.4800]\n    - [40.1910, -3.4840]\n";
+  EXPECT_TRUE(FailsWith(Replace(kValid, square, "  file: " + (dir / "field.kml").string() + "\n"),
+                        "field.kml: holds no polygon to use as the field boundary", 0));
+}
+
 TEST(Config, ShippedDatasetsLoad) {
   Config b = LoadConfig(testing_util::SourcePath("datasets/belmonte/mission.yaml"));
   EXPECT_EQ(b.mission.fleet.size(), 3u);
