@@ -20,10 +20,6 @@ constexpr int kQuarterSegments = 2;
 constexpr double kGrowth = 1.25;
 constexpr double kGrowthM = 1.0;
 
-double PointDistanceM(const Utm& p, const Obstacle& o) {
-  return mission::PointRingDistanceM(p, o.ring);
-}
-
 }  // namespace
 
 std::optional<std::vector<Utm>> Detour(const Utm& a, const Utm& b,
@@ -33,8 +29,9 @@ std::optional<std::vector<Utm>> Detour(const Utm& a, const Utm& b,
   std::vector<double> clearance(z);
   std::vector<mission::Box> bounds(z);
   for (size_t k = 0; k < z; ++k) {
-    clearance[k] = std::min(margin_m, kEndClearanceShare * std::min(PointDistanceM(a, obstacles[k]),
-                                                                    PointDistanceM(b, obstacles[k])));
+    const mission::Ring& ring = obstacles[k].ring;
+    clearance[k] = std::min(margin_m, kEndClearanceShare * std::min(mission::PointRingDistanceM(a, ring),
+                                                                    mission::PointRingDistanceM(b, ring)));
     bounds[k] = mission::BoundsOf(obstacles[k].ring);
   }
   // A leg is clear when it keeps each obstacle's clearance, and never
@@ -67,7 +64,7 @@ std::optional<std::vector<Utm>> Detour(const Utm& a, const Utm& b,
       for (const Utm& c : p.outer) {
         bool ok = true;
         for (size_t j = 0; j < z && ok; ++j) {
-          ok = PointDistanceM(c, obstacles[j]) >= std::max(clearance[j], 1e-6);
+          ok = mission::PointRingDistanceM(c, obstacles[j].ring) >= std::max(clearance[j], 1e-6);
         }
         if (ok) node.push_back(c);
       }

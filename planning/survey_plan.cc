@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "mission/error.h"
+#include "mission/plane_geometry.h"
 #include "mission/text_format.h"
 #include "planning/detour.h"
 #include "planning/slab_geometry.h"
@@ -311,9 +312,8 @@ SurveyPlan PlanSurvey(const mission::Mission& mission,
                               &blocking);
       if (!via) {
         for (const Obstacle& o : obstacles) {
-          const std::vector<mission::Polygon> zone = {{o.ring, {}}};
           for (const auto& [end, name] : {std::pair{f.waypoints.back().utm, from}, std::pair{p, to}}) {
-            if (DistanceToPolygons(end, zone) == 0.0) {
+            if (mission::InsideRing(end, o.ring)) {
               throw Error("planning", v.id + ": " + name + " is inside the no-fly zone '" +
                                           o.name + "'");
             }
