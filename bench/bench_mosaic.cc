@@ -110,7 +110,7 @@ int ChildFleetmap(const std::string& source, const fs::path& images, const fs::p
   in.gcp_file = images / "gcp_list.txt";
   in.markers_file = images / "markers.csv";
   std::ostringstream log;
-  const pipeline::MosaicOutcome m = pipeline::RunMosaicStage(in, config.mosaic, out, log);
+  const pipeline::MosaicOutcome m = pipeline::RunMosaicStage(in, config.mosaic, out, config.digest, log);
   const nlohmann::json& q = m.summary;
   const nlohmann::json& t = m.timing;
   std::printf("%d/%d registered, %d component(s), checkpoints %s m RMS (%s GSD), seams %s px "

@@ -13,6 +13,7 @@
 #include "imaging/exif_tags.h"
 #include "imaging/photo_effects.h"
 #include "mission/output_files.h"
+#include "mission/safe_name.h"
 #include "mission/text_format.h"
 
 namespace fleetmap::imaging {
@@ -117,7 +118,7 @@ CaptureReport WritePhotos(const GroundTruth& truth, const std::vector<Shot>& sho
             tags.has_heading = true;
             tags.heading_deg = AircraftAnglesDeg(s.measured_rpy).x();
             const std::vector<unsigned char> tagged = WithExif(jpeg, tags);
-            WriteFileAtomic(dir / PhotoName(s), std::string(tagged.begin(), tagged.end()));
+            WriteFileAtomic(OutputPath(dir, PhotoName(s)), std::string(tagged.begin(), tagged.end()));
             sizes[i] = static_cast<long long>(tagged.size());
             if (progress) progress(++rendered, static_cast<long long>(shots.size()));
           } catch (...) {

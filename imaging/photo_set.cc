@@ -11,6 +11,7 @@
 
 #include "imaging/exif_tags.h"
 #include "mission/error.h"
+#include "mission/text_format.h"
 
 namespace fleetmap::imaging {
 namespace {
@@ -228,11 +229,34 @@ PhotoSet LoadPhotoSet(const std::filesystem::path& dir,
   if (!std::filesystem::is_directory(dir, ec)) {
     throw Error("mosaic", dir.string() + ": not a folder of photos");
   }
+  // A folder is whatever a user copied there: unreadable entries, links
+  // that loop or lead nowhere. Each is a warning naming it, never the end.
   std::vector<std::filesystem::path> files;
-  for (const auto& e : std::filesystem::directory_iterator(dir)) {
-    if (e.is_regular_file() && IsImage(e.path()) && e.path().filename() != "truth.tif") {
-      files.push_back(e.path());
+  std::filesystem::directory_iterator listing(dir, ec);
+  if (ec) {
+    throw Error("mosaic", Printable(dir.string(), 400) + ": cannot read the photo folder (" +
+                              ec.message() + ")");
+  }
+  for (const std::filesystem::directory_iterator end; listing != end; listing.increment(ec)) {
+    const std::filesystem::directory_entry& e = *listing;
+    if (!IsImage(e.path()) || e.path().filename() == "truth.tif") continue;
+    std::error_code entry_ec;
+    const bool regular = e.is_regular_file(entry_ec);
+    if (entry_ec) {
+      set.warnings.push_back(Printable(e.path().filename().string()) + ": skipped, " +
+                             entry_ec.message());
+      continue;
     }
+    if (regular) {
+      files.push_back(e.path());
+    } else {
+      set.warnings.push_back(Printable(e.path().filename().string()) +
+                             ": skipped, not a file (a folder, or a link that leads nowhere)");
+    }
+  }
+  if (ec) {
+    throw Error("mosaic", Printable(dir.string(), 400) + ": the photo folder cannot be read to "
+                              "its end (" + ec.message() + ")");
   }
   std::sort(files.begin(), files.end());
   const std::map<std::string, Geotag> sidecar = ReadSidecar(dir / "cameras.csv");
@@ -258,7 +282,8 @@ PhotoSet LoadPhotoSet(const std::filesystem::path& dir,
   std::vector<Geo> found;
   for (size_t k = 0; k < files.size(); ++k) {
     if (!read[k].photo) {
-      set.warnings.push_back(files[k].filename().string() + ": skipped, " + read[k].why);
+      set.warnings.push_back(Printable(files[k].filename().string()) + ": skipped, " +
+                             read[k].why);
       continue;
     }
     found.push_back({std::move(*read[k].photo), read[k].tag});

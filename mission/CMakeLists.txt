@@ -4,6 +4,8 @@ add_library(fleetmap_mission
   flight_plan.cc
   geo_frame.cc
   output_files.cc
+  output_root.cc
+  safe_name.cc
   plane_geometry.cc
   platform.cc
   polygon.cc

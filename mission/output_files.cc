@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "mission/error.h"
+#include "mission/output_root.h"
 
 namespace fleetmap {
 namespace {
@@ -62,9 +63,13 @@ std::string DiskFullHint(const std::filesystem::path& path) {
   return "; the disk is full (" + std::to_string(space.available / 1024) + " KiB free)";
 }
 
-StagedDir::StagedDir(const std::filesystem::path& out_root,
-                     const std::string& name)
-    : final_(out_root / name), partial_(out_root / ("." + name + ".partial")) {
+StagedDir::StagedDir(const std::filesystem::path& out_root, const std::string& name,
+                     const std::string& digest)
+    : root_(out_root),
+      name_(name),
+      digest_(digest),
+      final_(out_root / name),
+      partial_(out_root / ("." + name + ".partial")) {
   std::error_code ec;
   std::filesystem::remove_all(partial_, ec);
   std::filesystem::create_directories(partial_, ec);
@@ -78,12 +83,14 @@ StagedDir::~StagedDir() {
 }
 
 void StagedDir::Commit() {
+  CheckReplaceable(root_, name_);
   std::error_code ec;
   std::filesystem::remove_all(final_, ec);
   if (ec) IoError(final_, ec.message());
   std::filesystem::rename(partial_, final_, ec);
   if (ec) IoError(final_, ec.message());
   committed_ = true;
+  RecordWritten(root_, name_, digest_);
 }
 
 }  // namespace fleetmap

@@ -112,7 +112,7 @@ CaptureOutcome RunCaptureStage(const Config& config, const PlanOutcome& plan,
   const auto t0 = std::chrono::steady_clock::now();
   const imaging::GroundTruth truth(config.mission.field, config.imaging, config.mission.seed,
                                    margin);
-  StagedDir images(out, "images");
+  StagedDir images(out, "images", config.digest);
   double truth_time = 0.0;
   const double gsd = TruthGsdM(config, plan);
   // truth.tif covers the field and a little more; the photos see further,

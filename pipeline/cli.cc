@@ -7,7 +7,10 @@
 #include <algorithm>
 #include <fstream>
 
+#include "mission/digest.h"
 #include "mission/error.h"
+#include "mission/output_root.h"
+#include "mission/text_format.h"
 #include "mission/version.h"
 #include "pipeline/config.h"
 #include "pipeline/capture_stage.h"
@@ -24,19 +27,26 @@
 namespace fleetmap::pipeline {
 namespace {
 
-// FNV-1a of the mission file and the version: photos made from the same
-// file by the same fleetmap can be reused.
-std::string MissionDigest(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::uint64_t h = 1469598103934665603ull;
-  const std::string text = std::string(std::istreambuf_iterator<char>(in), {}) + kVersion;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ull;
+// What `mosaic --images` makes its map from: the photo folder and the
+// options, by this fleetmap.
+std::string ImagesDigest(const std::filesystem::path& images, const imaging::MosaicOptions& o) {
+  std::error_code ec;
+  const std::filesystem::path abs = std::filesystem::weakly_canonical(images, ec);
+  return DigestHex("--images\0" + (ec ? images : abs).string() + '\0' + std::to_string(o.gsd_m) +
+                   '\0' + std::to_string(o.max_features) + '\0' + kVersion);
+}
+
+// `mosaic --images` into a folder that holds a mission's stages would leave
+// a map beside another mission's plan and photos.
+void RefuseMissionOutputs(const std::filesystem::path& out, const std::string& digest) {
+  for (const std::string& folder : StageFolders()) {
+    if (folder == "map") continue;
+    if (StateOf(out, folder, digest) != EntryState::kAbsent) {
+      throw Error("output", (out / folder).string() +
+                                ": this folder holds a mission's outputs; give mosaic --images an "
+                                "output folder of its own");
+    }
   }
-  char buf[20];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
 }
 
 }  // namespace
@@ -133,19 +143,22 @@ int RunCli(int argc, const char* const* argv, std::ostream& out,
         err << "fleetmap mosaic: give MISSION.yaml or --images, not both\n";
         return 1;
       }
-      CheckWritableDir(out_dir);
       imaging::MosaicInputs inputs;
       inputs.images = images_dir;
       inputs.gcp_file = std::filesystem::path(images_dir) / "gcp_list.txt";
       inputs.markers_file = std::filesystem::path(images_dir) / "markers.csv";
+      ClaimOutputFolder(out_dir, {inputs.images, inputs.gcp_file, inputs.markers_file});
+      const std::string digest = ImagesDigest(inputs.images, images_options);
+      RefuseMissionOutputs(out_dir, digest);
+      MarkReplaced(out_dir, StageIndex("mosaic"), StageIndex("mosaic"), digest);
       nlohmann::json summary;
       const nlohmann::json timing = {{"mosaic", TimeStage([&] {
                                         MosaicOutcome m = RunMosaicStage(
-                                            inputs, images_options, out_dir, out);
+                                            inputs, images_options, out_dir, digest, out);
                                         summary["mosaic"] = m.summary;
                                         return m.timing;
                                       })}};
-      WriteSummaryAndTiming(out_dir, summary, timing);
+      WriteSummaryAndTiming(out_dir, summary, timing, digest);
       out << "mosaic: map in " << out_dir << "/map/mosaic.tif\n";
       return 0;
     }
@@ -157,9 +170,7 @@ int RunCli(int argc, const char* const* argv, std::ostream& out,
       if (!c->parsed()) continue;
       Config config = LoadConfig(mission_path);  // bad input first
       const std::filesystem::path out_path(out_dir);
-      CheckWritableDir(out_path);  // before minutes of work, not after
-      const std::string digest = MissionDigest(mission_path);
-      const nlohmann::json earlier = ReadEarlierSummary(out_path);
+      ClaimOutputFolder(out_path, config.inputs);  // before minutes of work, not after
       const std::string stage = c->get_name();
       int first = 0, last = StageIndex(stage);
       if (c == run_cmd) {
@@ -167,8 +178,7 @@ int RunCli(int argc, const char* const* argv, std::ostream& out,
         if (!only_stage.empty()) first = last = StageIndex(only_stage);
         if (!from_stage.empty()) first = StageIndex(from_stage);
       } else if (c == mosaic && std::filesystem::exists(out_path / "images" / "cameras.csv") &&
-                 earlier.is_object() &&
-                 earlier.value("mission_digest", "") == digest) {
+                 StateOf(out_path, "images", config.digest) == EntryState::kCurrent) {
         // The photos of this very mission are there from an earlier run:
         // map them again.
         out << "mosaic: using the photos in " << (out_path / "images").string()
@@ -178,7 +188,7 @@ int RunCli(int argc, const char* const* argv, std::ostream& out,
         RunReportStage(config, out_dir, out);
         return 0;
       }
-      RunStages(config, digest, first, last, out_path, out);
+      RunStages(config, first, last, out_path, out);
       out << stage << ": outputs in " << out_dir << ", summary in " << out_dir
           << "/summary.json\n";
       return 0;
@@ -186,6 +196,21 @@ int RunCli(int argc, const char* const* argv, std::ostream& out,
   } catch (const Error& e) {
     err << "error: " << e.what() << "\n";
     return e.exit_code();
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A folder that vanished or cannot be read mid-run: one line, as any
+    // other I/O failure.
+    err << "error: io: " << Printable(e.what(), 400) << "\n";
+    return 3;
+  } catch (const std::bad_alloc&) {
+    err << "error: out of memory; use a coarser grid or map (grid.max_cells, mosaic.gsd_m)\n";
+    return 4;
+  } catch (const std::exception& e) {
+    err << "error: internal: " << Printable(e.what(), 400)
+        << " (a fleetmap bug: please report it with the mission file)\n";
+    return 4;
+  } catch (...) {
+    err << "error: internal: an unknown exception (a fleetmap bug: please report it)\n";
+    return 4;
   }
   return 1;
 }

@@ -1,5 +1,7 @@
 #pragma once
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "control_sim/simulation_options.h"
 #include "imaging/imaging_options.h"
@@ -19,6 +21,12 @@ struct Config {
   control_sim::SimulationOptions simulation;
   imaging::CaptureOptions imaging;
   imaging::MosaicOptions mosaic;
+  /// Fingerprint of the mission file, its field file and the fleetmap
+  /// version: what OUT records each stage folder as made from.
+  std::string digest;
+  /// The files this mission reads (the mission file, its field file): the
+  /// output folder may hold none of them.
+  std::vector<std::filesystem::path> inputs;
 };
 
 /// Reads and validates a mission file. Throws ConfigError listing every

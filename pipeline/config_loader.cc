@@ -7,7 +7,11 @@
 #include <map>
 #include <sstream>
 
+#include "mission/digest.h"
 #include "mission/error.h"
+#include "mission/safe_name.h"
+#include "mission/text_format.h"
+#include "mission/version.h"
 #include "pipeline/config.h"
 #include "pipeline/field_file.h"
 #include "pipeline/yaml_reader.h"
@@ -32,6 +36,7 @@ struct SiteInput {
 
 struct FieldInput {
   std::string name;
+  std::filesystem::path file;  ///< the field file, when the boundary comes from one
   double elevation_m = 0.0;
   RingInput boundary;
   std::vector<RingInput> no_fly;
@@ -82,6 +87,7 @@ FieldInput ReadField(YamlMap field, const std::filesystem::path& base_dir,
   if (!file.empty()) {
     std::filesystem::path p = file;
     if (p.is_relative()) p = base_dir / p;
+    in.file = p;
     in.boundary.node = field.Raw("file");
     try {
       FieldFileContents c = ReadFieldFile(p, layer, feature);
@@ -308,7 +314,7 @@ std::vector<VehicleInput> ReadFleet(const YAML::Node& fleet,
   std::vector<std::string> platform_names, camera_names;
   for (auto& [k, p] : platforms) platform_names.push_back(k);
   for (auto& [k, c] : cameras) camera_names.push_back(k);
-  std::map<std::string, int> seen;
+  std::map<std::string, int> seen;  // folded id -> its index
   for (size_t i = 0; i < fleet.size(); ++i) {
     VehicleInput in;
     in.path = "fleet[" + std::to_string(i) + "]";
@@ -316,8 +322,21 @@ std::vector<VehicleInput> ReadFleet(const YAML::Node& fleet,
     YamlMap v(fleet[i], in.path, ctx);
     mission::Vehicle& veh = in.vehicle;
     veh.id = v.RequiredString("id");
-    if (!veh.id.empty() && seen[veh.id]++) {
-      ctx->Add(v.Raw("id"), v.PathOf("id"), "duplicate vehicle id '" + veh.id + "'");
+    if (v.Has("id")) {
+      // Ids name files (<id>.plan, <id>.csv, <id>_001.jpg): one rule keeps
+      // them inside OUT and apart from each other.
+      const std::string why = SafeNameProblem(veh.id);
+      const auto [first, fresh] = seen.emplace(FoldCase(veh.id), static_cast<int>(i));
+      if (!why.empty()) {
+        ctx->Add(v.Raw("id"), v.PathOf("id"),
+                 "'" + Printable(veh.id) + "' " + why + "; a vehicle id names its files, so it " +
+                     "must be " + kSafeNameRule + ", and not a name fleetmap uses");
+      } else if (!fresh) {
+        ctx->Add(v.Raw("id"), v.PathOf("id"),
+                 "duplicate vehicle id '" + veh.id + "' (fleet[" + std::to_string(first->second) +
+                     "] is '" + out[first->second].vehicle.id +
+                     "'; ids are compared without regard to case, as they name files)");
+      }
     }
     const std::string platform = v.Choice("platform", "hummingbird", platform_names);
     if (v.valid() && !v.Has("platform")) {
@@ -646,6 +665,14 @@ Config LoadConfigFromString(const std::string& yaml, const std::string& file_nam
   ctx.ThrowIfAny();
   BuildGeometry(field, vehicles, &cfg, &ctx);
   ctx.ThrowIfAny();
+  cfg.inputs = {cfg.mission.source};
+  std::string fingerprint = yaml + '\0' + kVersion;
+  if (!field.file.empty()) {
+    cfg.inputs.push_back(field.file);
+    std::ifstream f(field.file, std::ios::binary);
+    fingerprint += '\0' + std::string(std::istreambuf_iterator<char>(f), {});
+  }
+  cfg.digest = DigestHex(fingerprint);
   return cfg;
 }
 

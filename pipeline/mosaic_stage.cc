@@ -3,6 +3,7 @@
 #include <iomanip>
 #include <sstream>
 
+#include "mission/json_text.h"
 #include "mission/output_files.h"
 #include "mission/text_format.h"
 #include "pipeline/progress.h"
@@ -25,15 +26,16 @@ imaging::MosaicInputs MissionMosaicInputs(const Config& config, const std::files
 
 MosaicOutcome RunMosaicStage(const imaging::MosaicInputs& inputs,
                              const imaging::MosaicOptions& options,
-                             const std::filesystem::path& out, std::ostream& log) {
-  StagedDir map(out, "map");
+                             const std::filesystem::path& out, const std::string& digest,
+                             std::ostream& log) {
+  StagedDir map(out, "map", digest);
   ProgressPrinter matching(log, "mosaic: matching", "pairs");
   ProgressPrinter composing(log, "mosaic: composing", "blocks");
   const imaging::MosaicReport r = imaging::BuildMosaic(inputs, options, map.path() / "mosaic.tif",
                                                        matching.Fn(), composing.Fn());
   for (const std::string& w : r.warnings) log << "warning: " << w << "\n";
   const nlohmann::json summary = reports::MosaicSummary(r);
-  WriteFileAtomic(map.path() / "quality.json", summary.dump(2) + "\n");
+  WriteFileAtomic(map.path() / "quality.json", JsonText(summary, 2) + "\n");
   map.Commit();
   const imaging::BundleResult& b = r.bundle;
   log << "mosaic: " << b.registered << " of " << r.photos.photos.size() << " photos registered, "

@@ -19,9 +19,12 @@ struct MosaicOutcome {
 /// OUT/map/quality.json. Photos that cannot
 /// be used are skipped with a warning; fewer than two usable photos, or a
 /// map that cannot be written, is an Error and OUT/map is left as it was.
+/// `digest` identifies what the map is made from (Config::digest, or the
+/// photo folder's for `mosaic --images`).
 MosaicOutcome RunMosaicStage(const imaging::MosaicInputs& inputs,
                              const imaging::MosaicOptions& options,
-                             const std::filesystem::path& out, std::ostream& log);
+                             const std::filesystem::path& out, const std::string& digest,
+                             std::ostream& log);
 
 /// The inputs of a mission's own photos (OUT/images from `fleetmap
 /// capture`): its GCPs and markers, its camera, the field as clip and

@@ -4,6 +4,7 @@
 
 #include "mission/error.h"
 #include "mission/output_files.h"
+#include "mission/safe_name.h"
 #include "planning/plan_export.h"
 #include "reports/summary_json.h"
 
@@ -54,14 +55,14 @@ PlanOutcome RunPlanStage(const Config& config, const std::filesystem::path& out,
   log.unsetf(std::ios::fixed);
 
   if (!write) return {std::move(neg), std::move(survey), {}, {}};
-  StagedDir plan(out, "plan");
+  StagedDir plan(out, "plan", config.digest);
   WriteFileAtomic(plan.path() / "partition.geojson",
                   planning::PartitionGeoJson(neg, m.frame));
   WriteFileAtomic(plan.path() / "paths.geojson", planning::PathsGeoJson(survey));
   WriteFileAtomic(plan.path() / "waypoints.csv", planning::WaypointsCsv(survey));
   WriteFileAtomic(plan.path() / "mission.kml", planning::MissionKml(neg, survey, m.frame));
   for (const planning::VehiclePlan& v : survey.vehicles) {
-    WriteFileAtomic(plan.path() / (v.id + ".plan"),
+    WriteFileAtomic(OutputPath(plan.path(), v.id + ".plan"),
                     planning::QgcPlan(v, v.flight.speed_mps,
                                       planning::FenceFor(v, m.field, m.frame,
                                                          config.grid.fence_margin_m)));

@@ -12,6 +12,8 @@
 #include "control_sim/trajectories.h"
 #include "mission/error.h"
 #include "mission/output_files.h"
+#include "mission/output_root.h"
+#include "pipeline/run_stages.h"
 #include "reports/html_report.h"
 #include "reports/report_tables.h"
 
@@ -231,6 +233,14 @@ json Geofences(const fs::path& plan_dir, const json& paths) {
 }  // namespace
 
 void RunReportStage(const Config& config, const fs::path& out, std::ostream& log) {
+  // A report of another mission's outputs, or of folders a failed run left
+  // stale, would describe what no one flew.
+  const std::string rerun = "run fleetmap run " + config.mission.source.string() + " -o " +
+                            out.string() + " to make them again";
+  RequireCurrentOrAbsent(out, "summary.json", config.digest, rerun);
+  for (const std::string& folder : StageFolders()) {
+    if (folder != "report") RequireCurrentOrAbsent(out, folder, config.digest, rerun);
+  }
   reports::ReportInputs in;
   in.summary = ReadJson(out / "summary.json");
   if (in.summary.empty()) {
@@ -262,7 +272,7 @@ void RunReportStage(const Config& config, const fs::path& out, std::ostream& log
     }
   }
   in.chart_js = ReadText(js / "chart.js" / "chart.min.js", true);
-  StagedDir report(out, "report");
+  StagedDir report(out, "report", config.digest);
   WriteFileAtomic(report.path() / "index.html", reports::HtmlReport(in));
   WriteFileAtomic(report.path() / "partition.csv", reports::PartitionCsv(in.summary));
   WriteFileAtomic(report.path() / "paths.csv", reports::PathsCsv(in.summary));

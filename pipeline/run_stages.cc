@@ -7,8 +7,10 @@
 #include <fstream>
 #include <sstream>
 
+#include "mission/json_text.h"
 #include "mission/error.h"
 #include "mission/output_files.h"
+#include "mission/output_root.h"
 #include "mission/stopwatch.h"
 #include "pipeline/capture_stage.h"
 #include "pipeline/mosaic_stage.h"
@@ -23,6 +25,11 @@ namespace fleetmap::pipeline {
 const std::vector<std::string>& StageNames() {
   static const std::vector<std::string> names = {"plan", "simulate", "capture", "mosaic", "report"};
   return names;
+}
+
+const std::vector<std::string>& StageFolders() {
+  static const std::vector<std::string> folders = {"plan", "flight", "images", "map", "report"};
+  return folders;
 }
 
 int StageIndex(const std::string& name) {
@@ -56,28 +63,48 @@ nlohmann::json TimeStage(const std::function<nlohmann::json()>& body) {
 }
 
 void WriteSummaryAndTiming(const std::filesystem::path& out, const nlohmann::json& summary,
-                           const nlohmann::json& timing) {
+                           const nlohmann::json& timing, const std::string& digest) {
   // summary.json last: it is what marks the folder complete.
-  WriteFileAtomic(out / "timing.json", timing.dump(2) + "\n");
-  WriteFileAtomic(out / "summary.json", summary.dump(2) + "\n");
+  WriteOwnedFile(out, "timing.json", JsonText(timing, 2) + "\n", digest);
+  WriteOwnedFile(out, "summary.json", JsonText(summary, 2) + "\n", digest);
 }
 
-nlohmann::json RunStages(const Config& config, const std::string& digest, int first, int last,
+void MarkReplaced(const std::filesystem::path& out, int first, int last,
+                  const std::string& digest) {
+  std::vector<std::string> replaced = {"timing.json"};
+  for (int s = first; s < static_cast<int>(StageFolders().size()); ++s) {
+    const std::string& folder = StageFolders()[s];
+    if (s <= last || StateOf(out, folder, digest) != EntryState::kCurrent) {
+      replaced.push_back(folder);
+    }
+  }
+  MarkStale(out, replaced);
+  RemoveWritten(out, "summary.json");
+}
+
+nlohmann::json RunStages(const Config& config, int first, int last,
                          const std::filesystem::path& out, std::ostream& log) {
   enum { kPlan, kSimulate, kCapture, kMosaic, kReport };
+  const std::string& digest = config.digest;
   nlohmann::json summary = {{"mission", reports::MissionSummary(config.mission)}};
   nlohmann::json timing = nlohmann::json::object();
   if (first > kPlan) {
+    // What a rerun keeps must be this mission's, or it would mix two.
+    const std::string rerun =
+        "run every stage (without --from or --only) into " + out.string();
     const nlohmann::json earlier = ReadEarlierSummary(out);
-    if (!earlier.is_object() || earlier.value("mission_digest", "") != digest) {
+    if (!earlier.is_object() || StateOf(out, "summary.json", digest) != EntryState::kCurrent) {
       throw Error("pipeline", (out / "summary.json").string() +
-                                  ": missing, or made from another mission file; run every "
-                                  "stage (without --from or --only) into " + out.string());
+                                  ": missing, or made from another mission file; " + rerun);
+    }
+    for (int s = kPlan; s < first; ++s) {
+      RequireCurrentOrAbsent(out, StageFolders()[s], digest, rerun);
     }
     summary = earlier;
     const nlohmann::json earlier_timing = ReadEarlierJson(out / "timing.json");
     if (earlier_timing.is_object()) timing = earlier_timing;
   }
+  MarkReplaced(out, first, last, digest);
   summary["mission_digest"] = digest;
   auto runs = [&](int stage) { return first <= stage && stage <= last; };
   // Each stage's wall time, its steps' times and the process's peak memory
@@ -85,7 +112,7 @@ nlohmann::json RunStages(const Config& config, const std::string& digest, int fi
   auto timed = [&](int stage, const std::function<nlohmann::json()>& body) {
     timing[StageNames()[stage]] = TimeStage(body);
   };
-  auto save = [&] { WriteSummaryAndTiming(out, summary, timing); };
+  auto save = [&] { WriteSummaryAndTiming(out, summary, timing, digest); };
   std::ostringstream quiet;  // the log of stages recomputed in memory
   const bool need_flight = runs(kCapture);
   const bool need_plan = runs(kSimulate) || need_flight;
@@ -119,7 +146,8 @@ nlohmann::json RunStages(const Config& config, const std::string& digest, int fi
   }
   if (runs(kMosaic)) {
     timed(kMosaic, [&] {
-      MosaicOutcome mosaic = RunMosaicStage(MissionMosaicInputs(config, out), config.mosaic, out, log);
+      MosaicOutcome mosaic = RunMosaicStage(MissionMosaicInputs(config, out), config.mosaic, out,
+                                            config.digest, log);
       summary["mosaic"] = mosaic.summary;
       return mosaic.timing;
     });

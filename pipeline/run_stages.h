@@ -14,6 +14,9 @@ namespace fleetmap::pipeline {
 const std::vector<std::string>& StageNames();
 /// Index of a stage in StageNames(), or -1.
 int StageIndex(const std::string& name);
+/// The folder of OUT each stage writes, in the same order: plan, flight,
+/// images, map, report.
+const std::vector<std::string>& StageFolders();
 
 /// A JSON file as an earlier run left it; null when there is none or it is
 /// not valid JSON.
@@ -26,19 +29,28 @@ nlohmann::json ReadEarlierSummary(const std::filesystem::path& out);
 /// returns.
 nlohmann::json TimeStage(const std::function<nlohmann::json()>& body);
 
-/// Writes OUT/timing.json, then OUT/summary.json. summary.json holds results
-/// only, the same bytes on every run with the same mission and seed;
-/// wall-clock times and memory are in timing.json.
+/// Writes OUT/timing.json, then OUT/summary.json, as made from `digest`.
+/// summary.json holds results only, the same bytes on every run with the
+/// same mission and seed; wall-clock times and memory are in timing.json.
 void WriteSummaryAndTiming(const std::filesystem::path& out, const nlohmann::json& summary,
-                           const nlohmann::json& timing);
+                           const nlohmann::json& timing, const std::string& digest);
 
-/// Runs stages `first`..`last` (indices into StageNames()) into `out` and
-/// returns the new summary.json (also written). Stages before `first` that
-/// a running stage needs in memory (the plan and the flights for capture)
-/// are recomputed without writing: they are deterministic, so they equal
-/// what is on disk. With `first` > 0, OUT/summary.json must come from the
-/// same mission file (`digest`), or it is an Error naming the folder.
-nlohmann::json RunStages(const Config& config, const std::string& digest, int first, int last,
+/// Before a run writes into `out`: marks what it replaces (the stages from
+/// `first` on that it runs, the later ones that are not of `digest`, and
+/// timing.json) as stale, and removes summary.json, so that a run that fails
+/// leaves no summary and says which folders no longer match.
+void MarkReplaced(const std::filesystem::path& out, int first, int last,
+                  const std::string& digest);
+
+/// Runs stages `first`..`last` (indices into StageNames()) into `out`, a
+/// claimed output folder (ClaimOutputFolder), and returns the new
+/// summary.json (also written). Stages before `first` that a running stage
+/// needs in memory (the plan and the flights for capture) are recomputed
+/// without writing: they are deterministic, so they equal what is on disk.
+/// With `first` > 0, OUT/summary.json and the stage folders before `first`
+/// must come from this mission file (Config::digest), or it is an Error
+/// naming the folder.
+nlohmann::json RunStages(const Config& config, int first, int last,
                          const std::filesystem::path& out, std::ostream& log);
 
 }  // namespace fleetmap::pipeline

@@ -5,6 +5,7 @@
 #include <iomanip>
 
 #include "mission/output_files.h"
+#include "mission/safe_name.h"
 #include "reports/flight_tables.h"
 
 namespace fleetmap::pipeline {
@@ -40,9 +41,9 @@ FlightOutcome RunSimulateStage(const Config& config, const PlanOutcome& plan,
   log.unsetf(std::ios::fixed);
   result.summary = reports::FlightSummary(result.fleet);
   if (!write) return result;
-  StagedDir flight(out, "flight");
+  StagedDir flight(out, "flight", config.digest);
   for (const control_sim::FlightLog& v : result.fleet.vehicles) {
-    WriteFileAtomic(flight.path() / (v.vehicle + ".csv"),
+    WriteFileAtomic(OutputPath(flight.path(), v.vehicle + ".csv"),
                     reports::FlightCsv(v, config.mission.frame));
   }
   WriteFileAtomic(flight.path() / "metrics.csv", reports::MetricsCsv(result.fleet));

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <nlohmann/json.hpp>
 
+#include "mission/json_text.h"
 #include "mission/text_format.h"
 
 namespace fleetmap::planning {
@@ -79,7 +80,7 @@ std::string PathsGeoJson(const SurveyPlan& plan) {
          {"geometry", {{"type", "LineString"}, {"coordinates", coords}}}});
   }
   json doc = {{"type", "FeatureCollection"}, {"name", "paths"}, {"features", features}};
-  return doc.dump(1) + "\n";
+  return JsonText(doc, 1) + "\n";
 }
 
 std::string WaypointsCsv(const SurveyPlan& plan) {
@@ -153,7 +154,7 @@ std::string QgcPlan(const VehiclePlan& plan, double cruise_speed_mps, const Geof
                 {"version", 2}}},
               {"rallyPoints", {{"points", rally}, {"version", 2}}},
               {"version", 1}};
-  return doc.dump(4) + "\n";
+  return JsonText(doc, 4) + "\n";
 }
 
 std::string MissionKml(const NegotiationResult& negotiation, const SurveyPlan& plan,
@@ -225,7 +226,7 @@ std::string PartitionGeoJson(const NegotiationResult& result,
   json doc = {{"type", "FeatureCollection"},
               {"name", "partition"},
               {"features", features}};
-  return doc.dump(1) + "\n";
+  return JsonText(doc, 1) + "\n";
 }
 
 }  // namespace fleetmap::planning

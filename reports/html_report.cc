@@ -2,6 +2,7 @@
 
 #include <sstream>
 
+#include "mission/json_text.h"
 #include "mission/text_format.h"
 
 namespace fleetmap::reports {
@@ -13,7 +14,7 @@ std::string Escape(const std::string& s) { return XmlEscape(s); }
 
 // JSON safe inside a <script> element.
 std::string ScriptJson(const json& j) {
-  std::string s = j.dump();
+  std::string s = JsonText(j);
   std::string out;
   for (size_t i = 0; i < s.size(); ++i) {
     if (s[i] == '<' && i + 1 < s.size() && s[i + 1] == '/') {

@@ -1,5 +1,7 @@
 #include "reports/report_tables.h"
 
+#include "mission/json_text.h"
+
 #include <sstream>
 
 namespace fleetmap::reports {
@@ -10,7 +12,7 @@ using nlohmann::json;
 std::string Cell(const json& j) {
   if (j.is_string()) return j.get<std::string>();
   if (j.is_null()) return "";
-  return j.dump();
+  return JsonText(j);
 }
 
 // One CSV row per element of `rows`, the columns taken by name.

@@ -9,9 +9,11 @@ add_executable(fleetmap_tests
   mission/geo_frame_test.cc
   mission/field_test.cc
   mission/camera_test.cc
+  mission/output_root_test.cc
   pipeline/config_test.cc
   pipeline/cli_test.cc
   pipeline/bad_input_test.cc
+  pipeline/output_folder_test.cc
   pipeline/progress_test.cc
   planning/negotiation_test.cc
   planning/coverage_test.cc

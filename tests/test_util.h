@@ -68,6 +68,22 @@ inline std::string ReadFile(const std::filesystem::path& path) {
   return text.str();
 }
 
+/// What a failed run left in `out`, by name: everything but fleetmap's
+/// record of the folder (.fleetmap.json) when it records nothing written.
+inline std::vector<std::string> LeftBehind(const std::filesystem::path& out) {
+  std::vector<std::string> left;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(out, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name == ".fleetmap.json") {
+      const std::string text = ReadFile(e.path());
+      if (text.find("\"entries\": {}") != std::string::npos) continue;
+    }
+    left.push_back(name);
+  }
+  return left;
+}
+
 /// Result of running the CLI in-process.
 struct CliResult {
   int exit_code;

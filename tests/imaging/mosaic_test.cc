@@ -176,17 +176,25 @@ TEST_F(MosaicRun, BadPhotosAreSkippedByNameAndTheRestMapped) {
   testing_util::WriteFile(dir / "corrupt.jpg", "\xff\xd8\xff\xe0 this is not a JPEG");
   testing_util::WriteFile(dir / "truncated.jpg", good.substr(0, good.size() / 3));
   cv::imwrite((dir / "untagged.jpg").string(), cv::imread((dir / "av1_002.jpg").string()));
+  // Names and links a copied folder may hold (issue 14: each once ended
+  // the run with an uncaught exception): a name that is not UTF-8, a link
+  // to itself, a link to nothing.
+  testing_util::WriteFile(dir / "caf\xe9.jpg", "not a photo");
+  fs::create_symlink("loop.jpg", dir / "loop.jpg");
+  fs::create_symlink("nowhere.jpg", dir / "gone.jpg");
   const fs::path out = testing_util::FreshDir("bad_photos_out");
   auto r = RunFleetmap({"mosaic", "--images", dir.string(), "-o", out.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* name : {"corrupt.jpg: skipped", "truncated.jpg: skipped, the JPEG is truncated",
-                           "untagged.jpg: skipped, no GPS geotag"}) {
+                           "untagged.jpg: skipped, no GPS geotag", "caf\\xe9.jpg: skipped",
+                           "loop.jpg: skipped, Too many levels of symbolic links",
+                           "gone.jpg: skipped, No such file or directory"}) {
     EXPECT_NE(r.out.find(name), std::string::npos) << name << "\n" << r.out;
   }
   std::ifstream in(out / "map" / "quality.json");
   const nlohmann::json q = nlohmann::json::parse(in);
   EXPECT_EQ(q["photos_usable"].get<int>(), copied);
-  EXPECT_EQ(q["photos_input"].get<int>(), copied + 3);
+  EXPECT_EQ(q["photos_input"].get<int>(), copied + 6);  // the links count as skipped
   EXPECT_EQ(q["components"], 1);
 }
 
@@ -435,8 +443,7 @@ TEST_F(MosaicRun, ADiskThatFillsUpWhileTheMapIsWrittenIsAClearError) {
     ::setrlimit(RLIMIT_FSIZE, &small);
   }
   auto r = RunFleetmap({"mosaic", "--images", (*out_ / "images").string(), "-o", out.string()});
-  std::vector<std::string> left;
-  for (const auto& e : fs::directory_iterator(out)) left.push_back(e.path().filename());
+  const std::vector<std::string> left = testing_util::LeftBehind(out);
   if (mounted) {
     ::umount(out.c_str());
   } else {

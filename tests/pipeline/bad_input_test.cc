@@ -91,6 +91,24 @@ std::vector<BadInput> Catalogue() {
        edit("[[40.1900, -3.4830], [40.1900, -3.4829], [40.1901, -3.4829]]",
             "[[40.1885, -3.4845], [40.1885, -3.4835], [40.1895, -3.4835], [40.1895, -3.4845]]"),
        2, {"a: its take-off site 'base' is inside the no-fly zone 'well'"}},
+      // Issue 14: names that would become paths outside OUT, or clash.
+      {"id_that_climbs_out_of_out", edit("id: a\n", "id: ../../x\n"), 2,
+       {":14: fleet[0].id: '../../x' holds '.'; a vehicle id names its files, so it must be 1 "
+        "to 32 of the characters A-Z a-z 0-9 _ -"}},
+      {"id_that_is_an_absolute_path", edit("id: a\n", "id: /some/abs/x\n"), 2,
+       {":14: fleet[0].id: '/some/abs/x' holds '/'"}},
+      {"empty_id", edit("id: a\n", "id: ''\n"), 2, {":14: fleet[0].id: '' is empty"}},
+      {"id_of_a_file_fleetmap_writes", edit("id: a\n", "id: Metrics\n"), 2,
+       {":14: fleet[0].id: 'Metrics' is a name fleetmap or Windows keeps for itself ('metrics')"}},
+      {"id_with_a_comma", edit("id: a\n", "id: 'a,b'\n"), 2,
+       {":14: fleet[0].id: 'a,b' holds ','"}},
+      {"id_with_a_newline", edit("id: a\n", "id: \"a\\nb\"\n"), 2,
+       {":14: fleet[0].id: 'a\\x0ab' holds byte 0x0a"}},
+      {"ids_that_differ_only_in_case",
+       edit("    takeoff: base\n",
+            "    takeoff: base\n  - id: A\n    platform: hummingbird\n    takeoff: base\n"),
+       2, {":19: fleet[1].id: duplicate vehicle id 'A' (fleet[0] is 'a'; ids are compared without "
+           "regard to case"}},
       {"corrupt_field_file",
        [](const fs::path& dir) {
          WriteFile(dir / "field.geojson", "{\"type\": \"FeatureCollection\", \"features\": [{");
@@ -102,9 +120,8 @@ std::vector<BadInput> Catalogue() {
 
 // What a failed run may leave in OUT: nothing a user could take for output.
 void ExpectNothingThatLooksComplete(const fs::path& out) {
-  if (!fs::exists(out)) return;
-  for (const auto& e : fs::directory_iterator(out)) {
-    ADD_FAILURE() << "left behind: " << e.path();
+  for (const std::string& name : testing_util::LeftBehind(out)) {
+    ADD_FAILURE() << "left behind: " << (out / name);
   }
 }
 

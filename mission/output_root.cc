@@ -1,0 +1,275 @@
+#include "mission/output_root.h"
+
+#include <sys/stat.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <nlohmann/json.hpp>
+
+#include "mission/json_text.h"
+#include "mission/error.h"
+#include "mission/output_files.h"
+
+namespace fleetmap {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+/// Every file and folder below an entry, by path relative to it ("" for a
+/// top-level file), with its size (-1 for a folder) and modification time.
+using Listing = std::map<std::string, std::pair<long long, long long>>;
+
+[[noreturn]] void Refuse(const fs::path& out, const std::string& why) {
+  throw Error("output", out.string() + ": " + why, 2);
+}
+
+// A relative path as a JSON key that survives any bytes: every byte that is
+// not printable ASCII, and '%', as %XX.
+std::string KeyOf(const std::string& rel) {
+  std::string k;
+  for (unsigned char c : rel) {
+    if (c >= 0x20 && c < 0x7f && c != '%') {
+      k += static_cast<char>(c);
+    } else {
+      static const char* kHex = "0123456789ABCDEF";
+      k += '%';
+      k += kHex[c >> 4];
+      k += kHex[c & 15];
+    }
+  }
+  return k;
+}
+
+void ListInto(const fs::path& p, const std::string& rel, int depth, Listing* listing) {
+  struct stat st {};
+  if (::lstat(p.c_str(), &st) != 0) return;
+  const long long mtime = static_cast<long long>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec;
+  if (!S_ISDIR(st.st_mode)) {
+    (*listing)[KeyOf(rel)] = {static_cast<long long>(st.st_size), mtime};
+    return;
+  }
+  if (!rel.empty()) (*listing)[KeyOf(rel + "/")] = {-1, 0};
+  std::error_code ec;
+  fs::directory_iterator it(p, ec);
+  if (ec || depth > 32) {
+    (*listing)[KeyOf(rel + "/(unreadable)")] = {-2, 0};
+    return;
+  }
+  for (const fs::directory_entry& e : it) {
+    const std::string name = e.path().filename().string();
+    ListInto(e.path(), rel.empty() ? name : rel + "/" + name, depth + 1, listing);
+  }
+}
+
+Listing ListEntry(const fs::path& p) {
+  Listing l;
+  ListInto(p, "", 0, &l);
+  return l;
+}
+
+json ToJson(const Listing& l) {
+  json files = json::object();
+  for (const auto& [k, v] : l) files[k] = {v.first, v.second};
+  return files;
+}
+
+// The first file of `now` that `recorded` does not hold as it is (none when
+// all are), and whether it was changed rather than added.
+std::optional<std::string> FirstForeign(const Listing& now, const json& recorded, bool* changed) {
+  for (const auto& [k, v] : now) {
+    if (!recorded.is_object() || !recorded.contains(k)) {
+      *changed = false;
+      return k;
+    }
+    const json& r = recorded[k];
+    if (!r.is_array() || r.size() != 2 || r[0] != v.first || (v.first >= 0 && r[1] != v.second)) {
+      *changed = true;
+      return k;
+    }
+  }
+  return std::nullopt;
+}
+
+bool Exists(const fs::path& p) {
+  struct stat st {};
+  return ::lstat(p.c_str(), &st) == 0;
+}
+
+/// The marker as JSON; null when there is none. A marker that is not
+/// fleetmap's is refused.
+json ReadMarker(const fs::path& out) {
+  const fs::path file = out / kOutputMarker;
+  if (!Exists(file)) return nullptr;
+  std::ifstream in(file, std::ios::binary);
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::exception&) {
+    j = nullptr;
+  }
+  if (!j.is_object() || j.value("written_by", "") != "fleetmap" || !j.contains("entries") ||
+      !j["entries"].is_object()) {
+    Refuse(file, "not the record fleetmap keeps of what it wrote; fleetmap will not write into " +
+                     out.string() + " (move the file away, or choose another output folder)");
+  }
+  return j;
+}
+
+json NewMarker() { return {{"written_by", "fleetmap"}, {"entries", json::object()}}; }
+
+void WriteMarker(const fs::path& out, const json& marker) {
+  WriteFileAtomic(out / kOutputMarker, JsonText(marker, 1) + "\n");
+}
+
+fs::path Normal(const fs::path& p) {
+  std::error_code ec;
+  fs::path abs = fs::absolute(p, ec);
+  if (ec) abs = p;
+  fs::path c = fs::weakly_canonical(abs, ec);
+  return (ec ? abs : c).lexically_normal();
+}
+
+// Whether `inner` is `outer` or lies below it.
+bool Within(const fs::path& inner, const fs::path& outer) {
+  auto i = inner.begin();
+  for (auto o = outer.begin(); o != outer.end(); ++o, ++i) {
+    if (o->empty() && std::next(o) == outer.end()) break;  // a trailing '/'
+    if (i == inner.end() || *i != *o) return false;
+  }
+  return true;
+}
+
+void RefuseUnlessEmpty(const fs::path& out) {
+  std::error_code ec;
+  fs::directory_iterator it(out, ec);
+  if (ec) Refuse(out, "cannot be read (" + ec.message() + ")");
+  std::string first;
+  for (const fs::directory_entry& e : it) {
+    const std::string name = e.path().filename().string();
+    if (first.empty() || name < first) first = name;
+  }
+  if (!first.empty()) {
+    Refuse(out, "is not empty and fleetmap did not make it (it holds '" + KeyOf(first) +
+                    "', and no " + kOutputMarker +
+                    "); fleetmap writes only into a new or empty folder, or one it made");
+  }
+}
+
+}  // namespace
+
+void ClaimOutputFolder(const fs::path& out, const std::vector<fs::path>& inputs) {
+  const fs::path abs = Normal(out);
+  if (abs == abs.root_path()) Refuse(out, "is the root folder; give fleetmap a folder of its own, e.g. -o out");
+  if (const char* home = std::getenv("HOME"); home && *home && Normal(home) == abs) {
+    Refuse(out, "is your home folder; give fleetmap a folder of its own, e.g. -o out");
+  }
+  std::error_code ec;
+  if (Normal(fs::current_path(ec)) == abs && !ec) {
+    Refuse(out, "is the working folder; give fleetmap a folder of its own, e.g. -o out");
+  }
+  for (const fs::path& input : inputs) {
+    if (input.empty()) continue;
+    if (Within(Normal(input), abs)) {
+      Refuse(out, "holds the input " + input.string() +
+                      "; choose an output folder that holds none of the inputs");
+    }
+  }
+  if (fs::is_directory(abs, ec) && ReadMarker(out).is_null()) RefuseUnlessEmpty(out);
+  CheckWritableDir(out);
+  if (ReadMarker(out).is_null()) WriteMarker(out, NewMarker());
+}
+
+void CheckReplaceable(const fs::path& out, const std::string& name) {
+  const fs::path p = out / name;
+  if (!Exists(p)) return;
+  const json marker = ReadMarker(out);
+  const json* recorded = nullptr;
+  if (marker.is_object() && marker["entries"].contains(name)) {
+    recorded = &marker["entries"][name]["files"];
+  }
+  bool changed = false;
+  const std::optional<std::string> first =
+      FirstForeign(ListEntry(p), recorded ? *recorded : json(nullptr), &changed);
+  if (!first) return;
+  Refuse(first->empty() ? p : p / *first,
+         std::string(changed ? "changed since fleetmap wrote it" : "fleetmap did not write this") +
+             ", and would be lost when fleetmap replaces " + p.string() +
+             "; move it away, or choose another output folder");
+}
+
+void RecordWritten(const fs::path& out, const std::string& name, const std::string& digest) {
+  json marker = ReadMarker(out);
+  if (marker.is_null()) marker = NewMarker();
+  marker["entries"][name] = {
+      {"mission_digest", digest}, {"stale", false}, {"files", ToJson(ListEntry(out / name))}};
+  WriteMarker(out, marker);
+}
+
+void MarkStale(const fs::path& out, const std::vector<std::string>& names) {
+  json marker = ReadMarker(out);
+  if (marker.is_null()) return;
+  bool any = false;
+  for (const std::string& n : names) {
+    if (!marker["entries"].contains(n)) continue;
+    marker["entries"][n]["stale"] = true;
+    any = true;
+  }
+  if (any) WriteMarker(out, marker);
+}
+
+EntryState StateOf(const fs::path& out, const std::string& name, const std::string& digest) {
+  const fs::path p = out / name;
+  if (!Exists(p)) return EntryState::kAbsent;
+  const json marker = ReadMarker(out);
+  if (!marker.is_object() || !marker["entries"].contains(name)) return EntryState::kNotOurs;
+  const json& e = marker["entries"][name];
+  bool changed = false;
+  if (FirstForeign(ListEntry(p), e["files"], &changed)) return EntryState::kNotOurs;
+  if (e.value("stale", false)) return EntryState::kStale;
+  if (e.value("mission_digest", "") != digest) return EntryState::kOtherMission;
+  return EntryState::kCurrent;
+}
+
+void RequireCurrentOrAbsent(const fs::path& out, const std::string& name,
+                            const std::string& digest, const std::string& rerun) {
+  const EntryState s = StateOf(out, name, digest);
+  const char* why = nullptr;
+  switch (s) {
+    case EntryState::kAbsent:
+    case EntryState::kCurrent:
+      return;
+    case EntryState::kStale:
+      why = "is stale: a later run that was to replace it failed";
+      break;
+    case EntryState::kOtherMission:
+      why = "was made from another mission file";
+      break;
+    case EntryState::kNotOurs:
+      why = "was not written by fleetmap, or changed since";
+      break;
+  }
+  Refuse(out / name, std::string(why) + "; " + rerun);
+}
+
+void RemoveWritten(const fs::path& out, const std::string& name) {
+  CheckReplaceable(out, name);
+  std::error_code ec;
+  fs::remove_all(out / name, ec);
+  if (ec) throw Error("io", "cannot remove " + (out / name).string() + ": " + ec.message(), 3);
+  json marker = ReadMarker(out);
+  if (marker.is_null() || !marker["entries"].contains(name)) return;
+  marker["entries"].erase(name);
+  WriteMarker(out, marker);
+}
+
+void WriteOwnedFile(const fs::path& out, const std::string& name, const std::string& content,
+                    const std::string& digest) {
+  CheckReplaceable(out, name);
+  WriteFileAtomic(out / name, content);
+  RecordWritten(out, name, digest);
+}
+
+}  // namespace fleetmap

@@ -1,0 +1,63 @@
+#pragma once
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace fleetmap {
+
+/// The file in OUT that records what fleetmap wrote there: for each entry
+/// (a stage folder such as `plan`, or a top-level file such as
+/// `summary.json`) the mission digest that made it, whether it is stale, and
+/// every file in it with its size and time. It is what lets a stage replace
+/// its folder: fleetmap replaces only what this file says it wrote, unchanged.
+inline constexpr const char* kOutputMarker = ".fleetmap.json";
+
+/// Checks, before any work, that fleetmap may write into `out`. Refused
+/// with fleetmap::Error (exit 2), naming the folder and the reason: `/`, the
+/// home folder or the working folder; a folder holding any of `inputs` (the
+/// mission file, field file, photo folder, GCP file) or being one; a
+/// non-empty folder without fleetmap's marker (naming its first file); a
+/// marker that is not fleetmap's. Writes nothing.
+void ClaimOutputFolder(const std::filesystem::path& out,
+                       const std::vector<std::filesystem::path>& inputs);
+
+/// fleetmap::Error (exit 2) unless OUT/<name> is absent, or fleetmap wrote
+/// it and nothing in it has changed since: the message names the first file
+/// that fleetmap did not write, or that was changed.
+void CheckReplaceable(const std::filesystem::path& out, const std::string& name);
+
+/// Records OUT/<name>, just written, as fleetmap's, made from the mission
+/// with `digest`, and not stale.
+void RecordWritten(const std::filesystem::path& out, const std::string& name,
+                   const std::string& digest);
+
+/// Marks the recorded entries among `names` as stale: a run is about to
+/// replace them, and until it does they no longer match the mission.
+void MarkStale(const std::filesystem::path& out, const std::vector<std::string>& names);
+
+/// What OUT/<name> is, for the mission with `digest`.
+enum class EntryState {
+  kAbsent,        ///< not there
+  kCurrent,       ///< fleetmap wrote it from this mission, unchanged since
+  kStale,         ///< a later run that would have replaced it failed
+  kOtherMission,  ///< fleetmap wrote it from another mission file
+  kNotOurs,       ///< not recorded, or changed since fleetmap wrote it
+};
+EntryState StateOf(const std::filesystem::path& out, const std::string& name,
+                   const std::string& digest);
+
+/// fleetmap::Error (exit 2) unless OUT/<name> is absent or kCurrent: the
+/// message names the folder, says why, and tells the user to `rerun`.
+void RequireCurrentOrAbsent(const std::filesystem::path& out, const std::string& name,
+                            const std::string& digest, const std::string& rerun);
+
+/// Removes OUT/<name> and its record, after CheckReplaceable: for the
+/// summary a run replaces, so that a failed run leaves none.
+void RemoveWritten(const std::filesystem::path& out, const std::string& name);
+
+/// Writes a top-level file OUT/<name> atomically (WriteFileAtomic) after
+/// CheckReplaceable, and records it (RecordWritten).
+void WriteOwnedFile(const std::filesystem::path& out, const std::string& name,
+                    const std::string& content, const std::string& digest);
+
+}  // namespace fleetmap

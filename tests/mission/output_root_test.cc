@@ -1,0 +1,190 @@
+// The output layer: names that become files, and an OUT in which fleetmap
+// replaces only what it wrote (issue 14).
+#include "mission/output_root.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "mission/error.h"
+#include "mission/output_files.h"
+#include "mission/safe_name.h"
+#include "tests/test_util.h"
+
+namespace fleetmap {
+namespace {
+
+namespace fs = std::filesystem;
+using testing_util::FreshDir;
+using testing_util::ReadFile;
+using testing_util::WriteFile;
+
+TEST(SafeName, AcceptsPlainIdsAndRefusesPathsControlBytesAndFleetmapsOwnNames) {
+  for (const std::string& ok : std::vector<std::string>{"u1", "Hummingbird-2_a", "A", std::string(32, 'x')}) {
+    EXPECT_EQ(SafeNameProblem(ok), "") << ok;
+  }
+  const std::pair<std::string, std::string> bad[] = {
+      {"", "is empty"},
+      {"../../x", "holds '.'"},
+      {"/some/abs/x", "holds '/'"},
+      {"sub/../a", "holds '/'"},
+      {"a,b", "holds ','"},
+      {"a\nb", "holds byte 0x0a"},
+      {"vi\xc3\xb1" "a", "holds byte 0xc3"},
+      {"metrics", "is a name fleetmap or Windows keeps for itself ('metrics')"},
+      {"Cameras", "('cameras')"},
+      {"NUL", "('nul')"},
+      {std::string(33, 'x'), "is 33 characters long"},
+  };
+  for (const auto& [name, why] : bad) {
+    EXPECT_NE(SafeNameProblem(name).find(why), std::string::npos)
+        << "'" << name << "': " << SafeNameProblem(name);
+  }
+  EXPECT_EQ(FoldCase("Ab-C_1"), "ab-c_1");
+}
+
+TEST(OutputPath, RefusesEveryNameThatIsNotOnePlainFileInside) {
+  const fs::path dir = FreshDir("out");
+  EXPECT_EQ(OutputPath(dir, "u1.plan"), dir / "u1.plan");
+  for (const std::string& name : std::vector<std::string>
+       {"", ".", "..", "../x.plan", "/etc/x.plan", "a/b.plan", std::string("a\0b", 3)}) {
+    try {
+      OutputPath(dir, name);
+      ADD_FAILURE() << "accepted '" << name << "'";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.exit_code(), 3);
+      EXPECT_NE(std::string(e.what()).find("not a plain file name inside the output folder"),
+                std::string::npos);
+    }
+  }
+}
+
+// The message of the Error `f` throws, "" when it throws none.
+template <typename F>
+std::string ErrorOf(F f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.exit_code(), 2) << e.what();
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ClaimOutputFolder, TakesANewOrEmptyFolderAndRefusesAFolderOfUserFiles) {
+  const fs::path dir = FreshDir("claim");
+  ClaimOutputFolder(dir / "new", {});
+  EXPECT_TRUE(fs::exists(dir / "new" / kOutputMarker));
+  fs::create_directories(dir / "empty");
+  ClaimOutputFolder(dir / "empty", {});
+  ClaimOutputFolder(dir / "empty", {});  // its own again
+  fs::create_directories(dir / "user" / "images");
+  WriteFile(dir / "user" / "images" / "DJI_0001.JPG", "photo");
+  WriteFile(dir / "user" / "b.txt", "notes");
+  const std::string why = ErrorOf([&] { ClaimOutputFolder(dir / "user", {}); });
+  EXPECT_NE(why.find("is not empty and fleetmap did not make it (it holds 'b.txt'"),
+            std::string::npos) << why;
+  EXPECT_FALSE(fs::exists(dir / "user" / kOutputMarker));
+  WriteFile(dir / "bad_marker" / kOutputMarker, "{}");
+  fs::create_directories(dir / "bad_marker");
+  WriteFile(dir / "bad_marker" / kOutputMarker, "{\"x\": 1}");
+  EXPECT_NE(ErrorOf([&] { ClaimOutputFolder(dir / "bad_marker", {}); })
+                .find("not the record fleetmap keeps of what it wrote"),
+            std::string::npos);
+}
+
+TEST(ClaimOutputFolder, RefusesTheRootTheHomeAndTheWorkingFolderAndAnyFolderHoldingAnInput) {
+  const fs::path dir = FreshDir("places");
+  EXPECT_NE(ErrorOf([] { ClaimOutputFolder("/", {}); }).find("is the root folder"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([] { ClaimOutputFolder("/tmp/..", {}); }).find("is the root folder"),
+            std::string::npos);
+  const char* old_home = std::getenv("HOME");
+  const std::string saved = old_home ? old_home : "";
+  ::setenv("HOME", (dir / "home").c_str(), 1);
+  fs::create_directories(dir / "home");
+  const std::string home = ErrorOf([&] { ClaimOutputFolder(dir / "home" / ".", {}); });
+  if (old_home) ::setenv("HOME", saved.c_str(), 1); else ::unsetenv("HOME");
+  EXPECT_NE(home.find("is your home folder"), std::string::npos) << home;
+  const fs::path cwd = fs::current_path();
+  fs::create_directories(dir / "work");
+  fs::current_path(dir / "work");
+  const std::string here = ErrorOf([] { ClaimOutputFolder(".", {}); });
+  fs::current_path(cwd);
+  EXPECT_NE(here.find("is the working folder"), std::string::npos) << here;
+  const fs::path mission = WriteFile(dir / "project" / "mission.yaml", "x");
+  fs::create_directories(dir / "project");
+  WriteFile(mission, "name: x\n");
+  for (const fs::path& out : {dir / "project", dir, dir / "project" / ".." / "project"}) {
+    const std::string why = ErrorOf([&] { ClaimOutputFolder(out, {mission}); });
+    EXPECT_NE(why.find("holds the input " + mission.string()), std::string::npos) << why;
+  }
+  // A photo folder given as the output folder, and one inside it.
+  EXPECT_NE(ErrorOf([&] { ClaimOutputFolder(dir / "project", {dir / "project"}); }), "");
+  ClaimOutputFolder(dir / "project" / "out", {mission});  // beside the input is fine
+}
+
+TEST(StagedDir, ReplacesOnlyWhatFleetmapWroteAndKeepsAUserFileByteForByte) {
+  const fs::path out = FreshDir("stage");
+  ClaimOutputFolder(out, {});
+  {
+    StagedDir plan(out, "plan", "m1");
+    WriteFileAtomic(plan.path() / "a.plan", "one");
+    plan.Commit();
+  }
+  EXPECT_EQ(StateOf(out, "plan", "m1"), EntryState::kCurrent);
+  EXPECT_EQ(StateOf(out, "plan", "m2"), EntryState::kOtherMission);
+  {
+    StagedDir plan(out, "plan", "m2");  // fleetmap's own folder: replaced
+    WriteFileAtomic(plan.path() / "b.plan", "two");
+    plan.Commit();
+  }
+  EXPECT_FALSE(fs::exists(out / "plan" / "a.plan"));
+  EXPECT_EQ(ReadFile(out / "plan" / "b.plan"), "two");
+  WriteFile(out / "plan" / "final.docx", "the user's report");
+  EXPECT_EQ(StateOf(out, "plan", "m2"), EntryState::kNotOurs);
+  const std::string why = ErrorOf([&] {
+    StagedDir plan(out, "plan", "m2");
+    WriteFileAtomic(plan.path() / "c.plan", "three");
+    plan.Commit();
+  });
+  EXPECT_NE(why.find((out / "plan" / "final.docx").string() + ": fleetmap did not write this"),
+            std::string::npos) << why;
+  EXPECT_EQ(ReadFile(out / "plan" / "final.docx"), "the user's report");
+  EXPECT_EQ(ReadFile(out / "plan" / "b.plan"), "two");
+  EXPECT_FALSE(fs::exists(out / ".plan.partial"));
+  // A file of fleetmap's that the user changed is kept too.
+  fs::remove(out / "plan" / "final.docx");
+  WriteFile(out / "plan" / "b.plan", "edited by hand");
+  EXPECT_NE(ErrorOf([&] { CheckReplaceable(out, "plan"); }).find("changed since fleetmap wrote it"),
+            std::string::npos);
+}
+
+TEST(OutputRecord, StaleEntriesAndOwnedFilesAreTracked) {
+  const fs::path out = FreshDir("record");
+  ClaimOutputFolder(out, {});
+  WriteOwnedFile(out, "summary.json", "{}\n", "m1");
+  EXPECT_EQ(StateOf(out, "summary.json", "m1"), EntryState::kCurrent);
+  MarkStale(out, {"summary.json", "plan"});
+  EXPECT_EQ(StateOf(out, "summary.json", "m1"), EntryState::kStale);
+  EXPECT_NE(ErrorOf([&] { RequireCurrentOrAbsent(out, "summary.json", "m1", "rerun"); })
+                .find("is stale"), std::string::npos);
+  RequireCurrentOrAbsent(out, "plan", "m1", "rerun");  // absent
+  RemoveWritten(out, "summary.json");
+  EXPECT_EQ(StateOf(out, "summary.json", "m1"), EntryState::kAbsent);
+  WriteFile(out / "summary.json", "{\"not\": \"ours\"}");
+  EXPECT_NE(ErrorOf([&] { WriteOwnedFile(out, "summary.json", "{}", "m1"); }), "");
+  EXPECT_EQ(ReadFile(out / "summary.json"), "{\"not\": \"ours\"}");
+  // A file name that is not UTF-8 is recorded and compared like any other.
+  fs::create_directories(out / "images");
+  WriteFile(out / "images" / "caf\xe9.jpg", "x");
+  RecordWritten(out, "images", "m1");
+  EXPECT_EQ(StateOf(out, "images", "m1"), EntryState::kCurrent);
+}
+
+}  // namespace
+}  // namespace fleetmap
