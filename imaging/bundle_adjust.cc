@@ -13,7 +13,7 @@
 #include "imaging/camera_model.h"
 #include "imaging/grid_cell.h"
 #include "imaging/projection.h"
-#include "imaging/union_find.h"
+#include "mission/union_find.h"
 #include "mission/error.h"
 
 namespace fleetmap::imaging {

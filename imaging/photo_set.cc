@@ -83,11 +83,15 @@ bool JpegIsComplete(const std::filesystem::path& path) {
 // file: only these three formats reach it.
 constexpr double kMaxPhotoPixels = 250e6;
 
-bool HasPhotoSignature(const std::filesystem::path& path) {
+enum class PhotoFormat { kNone, kJpeg, kPng, kTiff };
+
+// What a file is by its first bytes, whatever its name says (a PNG renamed
+// .jpg is a PNG).
+PhotoFormat FormatOf(const std::filesystem::path& path) {
   unsigned char head[8] = {};
   std::ifstream in(path, std::ios::binary);
   in.read(reinterpret_cast<char*>(head), sizeof head);
-  if (in.gcount() < 8) return false;
+  if (in.gcount() < 8) return PhotoFormat::kNone;
   const bool jpeg = head[0] == 0xFF && head[1] == 0xD8 && head[2] == 0xFF;
   static constexpr unsigned char kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
   const bool png = std::equal(head, head + 8, kPng);
@@ -95,13 +99,8 @@ bool HasPhotoSignature(const std::filesystem::path& path) {
                      head[3] == 0) ||
                     (head[0] == 'M' && head[1] == 'M' && head[2] == 0 &&
                      (head[3] == 42 || head[3] == 43));
-  return jpeg || png || tiff;
-}
-
-bool IsJpeg(const std::filesystem::path& p) {
-  std::string e = p.extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
-  return e == ".jpg" || e == ".jpeg";
+  return jpeg ? PhotoFormat::kJpeg : png ? PhotoFormat::kPng : tiff ? PhotoFormat::kTiff
+                                                                : PhotoFormat::kNone;
 }
 
 }  // namespace
@@ -119,7 +118,8 @@ std::optional<Photo> ReadPhoto(const std::filesystem::path& path,
                                const std::optional<mission::Camera>& fallback_camera,
                                Geotag* geotag, std::string* why) {
   const std::string name = path.filename().string();
-  if (!HasPhotoSignature(path)) {
+  const PhotoFormat format = FormatOf(path);
+  if (format == PhotoFormat::kNone) {
     *why = "not a JPEG, PNG or TIFF file (by its first bytes)";
     return std::nullopt;
   }
@@ -139,7 +139,7 @@ std::optional<Photo> ReadPhoto(const std::filesystem::path& path,
   }
   // A header can be fine while the data is truncated: decode a reduced
   // copy to be sure (cheap: the JPEG decoder scales by 8).
-  if (IsJpeg(path) && !JpegIsComplete(path)) {
+  if (format == PhotoFormat::kJpeg && !JpegIsComplete(path)) {
     *why = "the JPEG is truncated (no end-of-image marker)";
     return std::nullopt;
   }
@@ -309,6 +309,20 @@ PhotoSet LoadPhotoSet(const std::filesystem::path& dir,
     index[g.photo.name] = static_cast<int>(set.photos.size());
     set.photos.push_back(g.photo);
   }
+  // The map's scale and place come from the spread of the geotags: photos
+  // all tagged at one spot (a camera that kept its first fix) give none.
+  Eigen::Vector2d lo = set.photos.front().gps.head<2>(), hi = lo;
+  for (const Photo& p : set.photos) {
+    lo = lo.cwiseMin(p.gps.head<2>());
+    hi = hi.cwiseMax(p.gps.head<2>());
+  }
+  if ((hi - lo).norm() < 1.0) {
+    throw Error("mosaic", Printable(dir.string(), 400) + ": the geotags of all " +
+                              std::to_string(set.photos.size()) + " photos lie within " +
+                              Fixed((hi - lo).norm(), 2) +
+                              " m of each other, so they give no baseline to scale and place "
+                              "the map by (did the camera keep one GPS fix?)");
+  }
 
   // Ground control, OpenDroneMap's format: a CRS line, then
   // geo_x geo_y geo_z im_x im_y image [name].
@@ -337,6 +351,18 @@ PhotoSet LoadPhotoSet(const std::filesystem::path& dir,
           continue;
         }
         s >> o.name;
+        // A UTM easting and northing, a height on Earth, a pixel: anything
+        // else is a typo that would wreck the bundle adjustment.
+        const bool plausible = std::abs(o.world.x()) < 1e7 && std::abs(o.world.y()) < 2e7 &&
+                               std::abs(o.world.z()) < 1e4 && std::isfinite(o.u_px) &&
+                               std::isfinite(o.v_px) && o.u_px >= 0 && o.v_px >= 0 &&
+                               o.u_px < 1e5 && o.v_px < 1e5;
+        if (!plausible) {
+          set.warnings.push_back(gcp_file.filename().string() + ":" + std::to_string(n) +
+                                 ": the values are not a UTM point (|x| < 1e7 m, |y| < 2e7 m, "
+                                 "|z| < 1e4 m) and a pixel; line ignored");
+          continue;
+        }
         const auto it = index.find(image);
         if (it == index.end()) continue;
         o.photo = it->second;

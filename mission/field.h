@@ -20,6 +20,14 @@ struct NoFlyZone {
   Ring ring;
 };
 
+/// `zones` with each group of zones that overlap or touch replaced by one
+/// zone, their union (GEOS), named "a + b + ...": the boolean operations of
+/// planning need zones apart. Holes a union would enclose are no-fly too.
+/// Each merge is described in `merged` (may be null). Zones whose bounds do
+/// not overlap are never compared, so 10 000 scattered zones are quick.
+std::vector<NoFlyZone> MergeOverlappingZones(const std::vector<NoFlyZone>& zones,
+                                             std::vector<std::string>* merged);
+
 /// The surveyed crop field in UTM metres: an outer ring, no-fly zones and the
 /// sites vehicles can take off from and land at.
 struct Field {

@@ -2,7 +2,12 @@
 
 #include <ogr_geometry.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <optional>
+#include <utility>
+#include <vector>
 #include <numbers>
 #include <sstream>
 
@@ -57,6 +62,98 @@ std::vector<Polygon> Boolean(const std::vector<Polygon>& a,
                                " failed (is GDAL built with GEOS?)", 4);
   }
   return PolygonsOf(*r);
+}
+
+// Whether edges i and j of the ring touch or cross (adjacent edges share a
+// vertex and do not count).
+bool EdgesTouch(const Ring& ring, size_t i, size_t j) {
+  const size_t n = ring.size();
+  if (i == j || (j + 1) % n == i || (i + 1) % n == j) return false;
+  auto cross = [](const Utm& a, const Utm& b, const Utm& c) {
+    return (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
+  };
+  auto on_segment = [&](const Utm& a, const Utm& b, const Utm& p) {
+    return std::abs(cross(a, b, p)) < 1e-9 && p.x() >= std::min(a.x(), b.x()) - 1e-9 &&
+           p.x() <= std::max(a.x(), b.x()) + 1e-9 && p.y() >= std::min(a.y(), b.y()) - 1e-9 &&
+           p.y() <= std::max(a.y(), b.y()) + 1e-9;
+  };
+  const Utm &a = ring[i], &b = ring[(i + 1) % n];
+  const Utm &c = ring[j], &d = ring[(j + 1) % n];
+  const double d1 = cross(c, d, a), d2 = cross(c, d, b);
+  const double d3 = cross(a, b, c), d4 = cross(a, b, d);
+  const bool proper = ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0)) && d1 != 0 && d2 != 0 &&
+                      d3 != 0 && d4 != 0;
+  return proper || on_segment(c, d, a) || on_segment(c, d, b) || on_segment(a, b, c) ||
+         on_segment(a, b, d);
+}
+
+// The first pair (i < j, in that order) of edges that touch, if any. Edges
+// are bucketed in a uniform grid whose cells are about as large as a
+// typical edge, and only edges sharing a cell are compared: near-linear for
+// a digitised or surveyed boundary, where edges are short against the
+// field, instead of all n^2 / 2 pairs (a 50 000-vertex field took 13 s).
+std::optional<std::pair<size_t, size_t>> FirstTouchingEdges(const Ring& ring) {
+  const size_t n = ring.size();
+  std::optional<std::pair<size_t, size_t>> first;
+  auto consider = [&](size_t i, size_t j) {
+    if (i > j) std::swap(i, j);
+    if (first && std::make_pair(i, j) >= *first) return;
+    if (EdgesTouch(ring, i, j)) first = std::make_pair(i, j);
+  };
+  if (n < 64) {
+    for (size_t i = 0; i < n; ++i) {
+      for (size_t j = i + 1; j < n; ++j) consider(i, j);
+    }
+    return first;
+  }
+  std::vector<double> extent(n);
+  Box box = BoundsOf(ring);
+  for (size_t i = 0; i < n; ++i) {
+    const Utm d = (ring[(i + 1) % n] - ring[i]).cwiseAbs();
+    extent[i] = std::max(d.x(), d.y());
+  }
+  std::vector<double> sorted = extent;
+  std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
+  const double span = std::max(box.WidthM(), box.HeightM());
+  double cell = std::max({sorted[n / 2], span / 1e6, 1e-6});
+  // (cell key, edge): one entry per cell an edge's box covers. Coarser
+  // cells when a few long edges would cover too many.
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> entries;
+  for (int attempt = 0; attempt < 40; ++attempt, cell *= 2) {
+    entries.clear();
+    size_t budget = 16 * n;
+    bool fits = true;
+    for (size_t i = 0; i < n && fits; ++i) {
+      const Utm& a = ring[i];
+      const Utm& b = ring[(i + 1) % n];
+      const auto x0 = static_cast<std::uint64_t>((std::min(a.x(), b.x()) - box.min.x()) / cell);
+      const auto x1 = static_cast<std::uint64_t>((std::max(a.x(), b.x()) - box.min.x()) / cell);
+      const auto y0 = static_cast<std::uint64_t>((std::min(a.y(), b.y()) - box.min.y()) / cell);
+      const auto y1 = static_cast<std::uint64_t>((std::max(a.y(), b.y()) - box.min.y()) / cell);
+      const std::uint64_t cells = (x1 - x0 + 1) * (y1 - y0 + 1);
+      if (cells > budget) {
+        fits = false;
+        break;
+      }
+      budget -= cells;
+      for (std::uint64_t x = x0; x <= x1; ++x) {
+        for (std::uint64_t y = y0; y <= y1; ++y) {
+          entries.emplace_back((x << 32) | y, static_cast<std::uint32_t>(i));
+        }
+      }
+    }
+    if (fits) break;
+  }
+  std::sort(entries.begin(), entries.end());
+  for (size_t run = 0; run < entries.size();) {
+    size_t end = run;
+    while (end < entries.size() && entries[end].first == entries[run].first) ++end;
+    for (size_t p = run; p < end; ++p) {
+      for (size_t q = p + 1; q < end; ++q) consider(entries[p].second, entries[q].second);
+    }
+    run = end;
+  }
+  return first;
 }
 
 }  // namespace
@@ -125,34 +222,12 @@ std::string RingProblem(const Ring& ring) {
            " distinct vertices; a polygon needs at least 3";
   }
   // Any two non-adjacent edges that touch make the ring self-intersecting.
-  const size_t n = distinct.size();
-  auto cross = [](const Utm& a, const Utm& b, const Utm& c) {
-    return (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
-  };
-  auto on_segment = [&](const Utm& a, const Utm& b, const Utm& p) {
-    return std::abs(cross(a, b, p)) < 1e-9 &&
-           p.x() >= std::min(a.x(), b.x()) - 1e-9 &&
-           p.x() <= std::max(a.x(), b.x()) + 1e-9 &&
-           p.y() >= std::min(a.y(), b.y()) - 1e-9 &&
-           p.y() <= std::max(a.y(), b.y()) + 1e-9;
-  };
-  for (size_t i = 0; i < n; ++i) {
-    const Utm &a = distinct[i], &b = distinct[(i + 1) % n];
-    for (size_t j = i + 1; j < n; ++j) {
-      if (j == i || (j + 1) % n == i || (i + 1) % n == j) continue;
-      const Utm &c = distinct[j], &d = distinct[(j + 1) % n];
-      const double d1 = cross(c, d, a), d2 = cross(c, d, b);
-      const double d3 = cross(a, b, c), d4 = cross(a, b, d);
-      const bool proper = ((d1 > 0) != (d2 > 0)) && ((d3 > 0) != (d4 > 0)) &&
-                          d1 != 0 && d2 != 0 && d3 != 0 && d4 != 0;
-      if (proper || on_segment(c, d, a) || on_segment(c, d, b) ||
-          on_segment(a, b, c) || on_segment(a, b, d)) {
-        std::ostringstream s;
-        s << "is self-intersecting: edge " << i + 1 << "-" << (i + 1) % n + 1
-          << " crosses edge " << j + 1 << "-" << (j + 1) % n + 1;
-        return s.str();
-      }
-    }
+  if (const auto pair = FirstTouchingEdges(distinct)) {
+    const size_t n = distinct.size(), i = pair->first, j = pair->second;
+    std::ostringstream s;
+    s << "is self-intersecting: edge " << i + 1 << "-" << (i + 1) % n + 1 << " crosses edge "
+      << j + 1 << "-" << (j + 1) % n + 1;
+    return s.str();
   }
   // Isoperimetric quotient 4 pi A / L^2: 1 for a disc, 0.785 for a square,
   // below 1e-3 only for slivers thinner than about 1:3000.

@@ -7,6 +7,10 @@
 
 namespace fleetmap::mission {
 
+/// The highest survey altitude fleetmap plans for, m above the take-off
+/// point (the `altitude_m` key's maximum).
+inline constexpr double kMaxAltitudeM = 500.0;
+
 /// One member of the fleet, as configured.
 struct Vehicle {
   std::string id;

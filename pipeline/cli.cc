@@ -134,6 +134,7 @@ int RunCli(int argc, const char* const* argv, std::ostream& out,
   try {
     if (validate->parsed()) {
       Config config = LoadConfig(mission_path);
+      for (const std::string& w : config.warnings) out << "warning: " << w << "\n";
       PrintMissionSummary(config, out);
       out << "ok: " << mission_path << " is valid\n";
       return 0;
@@ -169,6 +170,7 @@ int RunCli(int argc, const char* const* argv, std::ostream& out,
     for (CLI::App* c : stage_commands) {
       if (!c->parsed()) continue;
       Config config = LoadConfig(mission_path);  // bad input first
+      for (const std::string& w : config.warnings) out << "warning: " << w << "\n";
       const std::filesystem::path out_path(out_dir);
       ClaimOutputFolder(out_path, config.inputs);  // before minutes of work, not after
       const std::string stage = c->get_name();

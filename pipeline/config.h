@@ -27,6 +27,9 @@ struct Config {
   /// The files this mission reads (the mission file, its field file): the
   /// output folder may hold none of them.
   std::vector<std::filesystem::path> inputs;
+  /// What the file asks that fleetmap does differently (overlapping no-fly
+  /// zones flown round as one), for `warning:` lines.
+  std::vector<std::string> warnings;
 };
 
 /// Reads and validates a mission file. Throws ConfigError listing every

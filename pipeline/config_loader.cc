@@ -15,6 +15,7 @@
 #include "pipeline/config.h"
 #include "pipeline/field_file.h"
 #include "pipeline/yaml_reader.h"
+#include "planning/survey_plan.h"
 
 namespace fleetmap::pipeline {
 namespace {
@@ -228,7 +229,7 @@ std::map<std::string, mission::Platform> ReadPlatforms(YamlMap m, YamlContext* c
 }
 
 void ReadPair(YamlMap& m, const std::string& key, double* a, double* b,
-              Range range, YamlContext* ctx) {
+              Range range, YamlContext* ctx, bool whole = false) {
   YAML::Node n = m.Raw(key);
   if (!n.IsDefined()) return;
   if (!n.IsSequence() || n.size() != 2) {
@@ -237,6 +238,13 @@ void ReadPair(YamlMap& m, const std::string& key, double* a, double* b,
   }
   auto x = YamlMap::NumberOf(n[0], m.PathOf(key) + "[0]", range, ctx);
   auto y = YamlMap::NumberOf(n[1], m.PathOf(key) + "[1]", range, ctx);
+  for (int i = 0; i < 2 && whole; ++i) {
+    const std::optional<double>& v = i == 0 ? x : y;
+    if (v && std::floor(*v) != *v) {
+      ctx->Add(n[i], m.PathOf(key) + "[" + std::to_string(i) + "]",
+               "expected a whole number of pixels, got " + n[i].Scalar());
+    }
+  }
   if (x) *a = *x;
   if (y) *b = *y;
 }
@@ -255,7 +263,7 @@ std::map<std::string, mission::Camera> ReadCameras(YamlMap m, YamlContext* ctx) 
     cam.make = c.String("make", cam.make);
     cam.model = c.String("model", cam.model);
     double w = cam.width_px, h = cam.height_px;
-    ReadPair(c, "resolution_px", &w, &h, {16, 20000}, ctx);
+    ReadPair(c, "resolution_px", &w, &h, {16, 20000}, ctx, true);
     cam.width_px = static_cast<int>(w);
     cam.height_px = static_cast<int>(h);
     cam.focal_length_mm = c.Number("focal_length_mm", cam.focal_length_mm, {0, 1000, true});
@@ -344,7 +352,7 @@ std::vector<VehicleInput> ReadFleet(const YAML::Node& fleet,
     }
     veh.platform = platforms.at(platform);
     veh.camera = cameras.at(v.Choice("camera", "default", camera_names));
-    veh.altitude_m = v.Number("altitude_m", veh.altitude_m, {0, 500, true, false});
+    veh.altitude_m = v.Number("altitude_m", veh.altitude_m, {0, mission::kMaxAltitudeM, true, false});
     veh.speed_mps = v.Number("speed_mps", veh.speed_mps, {0, 100, true, false});
     if (veh.speed_mps > veh.platform.max_speed_mps + 1e-9) {
       ctx->Add(v.Raw("speed_mps"), v.PathOf("speed_mps"),
@@ -522,6 +530,38 @@ imaging::MosaicOptions ReadMosaic(YamlMap m, YamlContext* ctx) {
   return o;
 }
 
+/// Limits of the negotiation's encoding and of altitude layers, checked
+/// here so that `validate` says so rather than a stage, later.
+void CheckFleetLimits(const YAML::Node& fleet_node, const std::vector<VehicleInput>& fleet,
+                      const planning::GridOptions& grid, const YAML::Node& grid_node,
+                      YamlContext* ctx) {
+  // Agent ids are one byte on the bus; 254 and 255 address all agents and
+  // the ground station.
+  constexpr size_t kMaxVehicles = 254;
+  if (fleet.size() > kMaxVehicles) {
+    ctx->Add(fleet_node, "fleet",
+             std::to_string(fleet.size()) + " vehicles; the negotiation names each vehicle in "
+             "one byte, so a fleet has at most " + std::to_string(kMaxVehicles) +
+             ": split the field into several missions");
+    return;
+  }
+  if (grid.separation != planning::Separation::kAltitude || fleet.size() < 2) return;
+  std::vector<double> asked;
+  for (const VehicleInput& v : fleet) asked.push_back(v.vehicle.altitude_m);
+  std::vector<int> order;
+  const double step = std::max(grid.layer_spacing_m, grid.min_separation_m);
+  const std::vector<double> layer = planning::LayerAltitudesM(asked, step, &order);
+  const int top = order.back();
+  if (layer[top] > mission::kMaxAltitudeM) {
+    ctx->Add(grid_node, "grid.separation",
+             "altitude layers " + Fixed(step, 1) + " m apart for " + std::to_string(fleet.size()) +
+                 " vehicles reach " + Fixed(layer[top], 1) + " m (" + fleet[top].vehicle.id +
+                 "), above the " + Fixed(mission::kMaxAltitudeM, 0) +
+                 " m that altitude_m allows; fly fewer vehicles, a smaller grid.layer_spacing_m, "
+                 "or separation: strips");
+  }
+}
+
 mission::Ring ToUtmRing(const LatLonRing& ring, const mission::GeoFrame& f) {
   mission::Ring out;
   for (const LatLon& p : ring) out.push_back(f.ToUtm(p));
@@ -544,7 +584,26 @@ void BuildGeometry(const FieldInput& in, std::vector<VehicleInput>& vehicles,
   }
   const double n = static_cast<double>(in.boundary.ring.size());
   mission::Mission& m = cfg->mission;
-  m.frame = mission::GeoFrame::ForCentroid({lat / n, lon / n});
+  double lon_min = 180, lon_max = -180;
+  for (const LatLon& p : in.boundary.ring) {
+    lon_min = std::min(lon_min, p.lon_deg);
+    lon_max = std::max(lon_max, p.lon_deg);
+  }
+  if (lon_max - lon_min > 180) {
+    ctx->Add(in.boundary.node, in.boundary.path,
+             "the field spans longitudes " + Fixed(lon_min, 4) + " to " + Fixed(lon_max, 4) +
+                 ": it crosses the antimeridian (180 deg), which fleetmap does not support; "
+                 "split the field at 180 deg and survey each part as its own mission");
+    return;
+  }
+  try {
+    m.frame = mission::GeoFrame::ForCentroid({lat / n, lon / n});
+  } catch (const Error& e) {
+    ctx->Add(in.boundary.node, in.boundary.path,
+             e.message() + "; fleetmap plans in UTM, which covers 84 deg S to 84 deg N" +
+                 (in.file.empty() ? "" : " (is " + in.file.string() + " in another CRS?)"));
+    return;
+  }
   mission::Field& field = m.field;
   field.name = in.name;
   field.elevation_m = in.elevation_m;
@@ -563,8 +622,17 @@ void BuildGeometry(const FieldInput& in, std::vector<VehicleInput>& vehicles,
     }
     field.no_fly.push_back(zone);
   }
+  field.no_fly = mission::MergeOverlappingZones(field.no_fly, &cfg->warnings);
   for (const std::string& p : field.Problems()) ctx->Add(in.node, "field", p);
   for (const SiteInput& s : in.sites) {
+    // A name given twice would silently mean the first of two places.
+    if (const mission::Site* earlier = field.FindSite(s.name)) {
+      const double apart_m = (earlier->utm - m.frame.ToUtm(s.position)).norm();
+      ctx->Add(in.node, "field.sites",
+               "the site name '" + Printable(s.name) + "' is given twice, " + Fixed(apart_m, 0) +
+                   " m apart; give each site its own name");
+      continue;
+    }
     field.sites.push_back(MakeSite(s.name, s.position, m.frame));
   }
   std::vector<std::string> site_names;
@@ -584,7 +652,7 @@ void BuildGeometry(const FieldInput& in, std::vector<VehicleInput>& vehicles,
       }
       const std::string hint = DidYouMean(site, site_names);
       ctx->Add(v.node, v.path + "." + key,
-               "no site named '" + site + "' in field.sites" +
+               "no site named '" + Printable(site) + "' in field.sites" +
                    (hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
       return false;
     };
@@ -633,7 +701,16 @@ Config LoadConfigFromString(const std::string& yaml, const std::string& file_nam
   }
   YAML::Node root;
   try {
-    root = YAML::Load(yaml);
+    const std::vector<YAML::Node> documents = YAML::LoadAll(yaml);
+    if (documents.size() > 1) {
+      ctx.Add(documents[1], "",
+              "the file holds " + std::to_string(documents.size()) +
+                  " YAML documents (the second starts here, after '---'); a mission file is "
+                  "one mapping");
+      ctx.ThrowIfAny();
+    }
+    if (!documents.empty()) root = documents.front();
+    ApplyMergeKeys(root);
   } catch (const YAML::ParserException& e) {
     ctx.diagnostics.push_back({file_name, e.mark.line + 1, "", "malformed YAML: " + e.msg});
     ctx.ThrowIfAny();
@@ -653,6 +730,7 @@ Config LoadConfigFromString(const std::string& yaml, const std::string& file_nam
   auto cameras = ReadCameras(top.Map("cameras"), &ctx);
   auto vehicles = ReadFleet(top.Raw("fleet"), platforms, cameras, &ctx);
   cfg.grid = ReadGrid(top.Map("grid"), &ctx);
+  CheckFleetLimits(root["fleet"], vehicles, cfg.grid, root["grid"], &ctx);
   cfg.coverage = ReadCoverage(top.Map("coverage"), &ctx);
   cfg.negotiation = ReadNegotiation(top.Map("negotiation"), &ctx);
   cfg.simulation = ReadSimulation(top.Map("simulation"), &ctx);
@@ -677,6 +755,10 @@ Config LoadConfigFromString(const std::string& yaml, const std::string& file_nam
 }
 
 Config LoadConfig(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw Error("config", path.string() + ": is a folder; give the mission file in it (a .yaml)");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw Error("config", path.string() + ": cannot open the mission file (" +

@@ -46,8 +46,13 @@ ConfigError::ConfigError(std::vector<Diagnostic> diagnostics)
 std::string DidYouMean(const std::string& word,
                        const std::vector<std::string>& candidates) {
   std::string best;
+  // Bounded: no suggestion for a word longer than any key or name could be,
+  // and none for a candidate whose length alone puts it too far away.
+  if (word.size() > 64) return best;
   size_t best_d = std::max<size_t>(2, word.size() / 3) + 1;
   for (const std::string& c : candidates) {
+    const size_t gap = c.size() > word.size() ? c.size() - word.size() : word.size() - c.size();
+    if (gap >= best_d || c.size() > 64) continue;
     const size_t d = EditDistance(word, c);
     if (d < best_d) {
       best_d = d;

@@ -4,6 +4,7 @@
 #include <ogrsf_frmts.h>
 
 #include <algorithm>
+#include <cmath>
 #include <memory>
 
 #include "mission/error.h"
@@ -80,22 +81,25 @@ FieldFileContents ReadFieldFile(const std::filesystem::path& path, const std::st
       const std::string name = FieldOr(*feature, "name", "");
       std::string role = FieldOr(*feature, "role", "");
       if (role.empty() && FieldOr(*feature, "no_fly", "") == "1") role = "no_fly";
-      const auto type = wkbFlatten(geom->getGeometryType());
-      if (type == wkbPoint) {
-        const OGRPoint* p = geom->toPoint();
-        out.sites.push_back(
-            {name.empty() ? "site" + std::to_string(out.sites.size() + 1) : name,
-             {p->getY(), p->getX()}});
-      } else if (type == wkbPolygon || type == wkbMultiPolygon) {
-        // An empty polygon (a KML <Polygon/>) has no exterior ring at all.
-        auto add = [&](const OGRPolygon* p) {
-          if (p && !p->IsEmpty() && p->getExteriorRing()) polygons.push_back({name, role, p});
-        };
-        if (type == wkbPolygon) {
-          add(geom->toPolygon());
-        } else {
-          const OGRMultiPolygon* m = geom->toMultiPolygon();
-          for (int i = 0; i < m->getNumGeometries(); ++i) add(m->getGeometryRef(i));
+      // Points are sites, polygons are the field or its zones, at any depth
+      // of a collection (a KML MultiGeometry, a GeoJSON GeometryCollection).
+      std::vector<const OGRGeometry*> todo{geom.get()};
+      while (!todo.empty()) {
+        const OGRGeometry* part = todo.back();
+        todo.pop_back();
+        const auto type = wkbFlatten(part->getGeometryType());
+        if (type == wkbPoint) {
+          const OGRPoint* p = part->toPoint();
+          out.sites.push_back(
+              {name.empty() ? "site" + std::to_string(out.sites.size() + 1) : name,
+               {p->getY(), p->getX()}});
+        } else if (type == wkbPolygon) {
+          // An empty polygon (a KML <Polygon/>) has no exterior ring at all.
+          const OGRPolygon* p = part->toPolygon();
+          if (!p->IsEmpty() && p->getExteriorRing()) polygons.push_back({name, role, p});
+        } else if (OGR_GT_IsSubClassOf(type, wkbGeometryCollection)) {
+          const OGRGeometryCollection* c = part->toGeometryCollection();
+          for (int i = c->getNumGeometries() - 1; i >= 0; --i) todo.push_back(c->getGeometryRef(i));
         }
       }
       keep.push_back(std::move(geom));
@@ -146,6 +150,18 @@ FieldFileContents ReadFieldFile(const std::filesystem::path& path, const std::st
   }
   out.name = boundary->name;
   out.boundary = RingOf(*boundary->polygon->getExteriorRing());
+  // Without a CRS (a Shapefile without its .prj) OGR hands over projected
+  // metres as they are: they are no latitudes and longitudes.
+  for (const mission::LatLon& p : out.boundary) {
+    if (std::abs(p.lat_deg) > 90 || std::abs(p.lon_deg) > 180 || !std::isfinite(p.lat_deg) ||
+        !std::isfinite(p.lon_deg)) {
+      throw Error("config", file + ": its coordinates, such as (" + std::to_string(p.lon_deg) +
+                                ", " + std::to_string(p.lat_deg) +
+                                "), are not longitude and latitude in degrees, and the file says "
+                                "no other CRS (a Shapefile without its .prj?); add the .prj, or "
+                                "save the field as WGS84 (EPSG:4326)");
+    }
+  }
   for (int i = 0; i < boundary->polygon->getNumInteriorRings(); ++i) {
     out.no_fly.push_back({"hole " + std::to_string(i + 1),
                           RingOf(*boundary->polygon->getInteriorRing(i))});

@@ -90,6 +90,55 @@ YAML::Node YamlMap::Lookup(const std::string& key) {
   return node_[key];
 }
 
+YAML::Node YamlMap::LookupValue(const std::string& key) {
+  if (valid_ && node_.IsMap() && node_[key].IsDefined() && node_[key].IsNull()) {
+    known_.insert(key);
+    context_->Add(node_[key], PathOf(key),
+                  "the key is given without a value ('~', 'null' or nothing); give a value, or "
+                  "remove the key for the default");
+    return YAML::Node(YAML::NodeType::Undefined);
+  }
+  return Lookup(key);
+}
+
+void ApplyMergeKeys(YAML::Node node) {
+  // An explicit stack, not recursion: a hostile file may nest deeply.
+  std::vector<YAML::Node> todo{node};
+  // Aliases share nodes, so a hostile file can make the tree exponential:
+  // the walk stops after a bounded number of nodes.
+  long visits = 0;
+  while (!todo.empty() && ++visits < 1000000) {
+    YAML::Node n = todo.back();
+    todo.pop_back();
+    if (n.IsSequence()) {
+      for (YAML::Node child : n) todo.push_back(child);
+      continue;
+    }
+    if (!n.IsMap()) continue;
+    if (n["<<"].IsDefined()) {
+      YAML::Node merge = n["<<"];
+      std::vector<YAML::Node> sources;
+      if (merge.IsMap()) sources.push_back(merge);
+      if (merge.IsSequence()) {
+        for (YAML::Node m : merge) {
+          if (m.IsMap()) sources.push_back(m);
+        }
+      }
+      if (!sources.empty()) {
+        n.remove("<<");
+        for (const YAML::Node& src : sources) {
+          for (const auto& kv : src) {
+            if (kv.first.IsScalar() && !n[kv.first.Scalar()].IsDefined()) {
+              n[kv.first.Scalar()] = kv.second;
+            }
+          }
+        }
+      }
+    }
+    for (const auto& kv : n) todo.push_back(kv.second);
+  }
+}
+
 std::optional<double> YamlMap::NumberOf(const YAML::Node& n,
                                         const std::string& path, Range range,
                                         YamlContext* context) {
@@ -124,7 +173,7 @@ std::optional<double> YamlMap::NumberOf(const YAML::Node& n,
 
 std::optional<double> YamlMap::OptionalNumber(const std::string& key,
                                               Range range) {
-  YAML::Node n = Lookup(key);
+  YAML::Node n = LookupValue(key);
   if (!n.IsDefined()) return std::nullopt;
   return NumberOf(n, PathOf(key), range, context_);
 }
@@ -144,7 +193,7 @@ double YamlMap::RequiredNumber(const std::string& key, Range range) {
 }
 
 long YamlMap::Integer(const std::string& key, long fallback, Range range) {
-  YAML::Node n = Lookup(key);
+  YAML::Node n = LookupValue(key);
   if (!n.IsDefined()) return fallback;
   auto v = NumberOf(n, PathOf(key), range, context_);
   if (!v) return fallback;
@@ -156,7 +205,7 @@ long YamlMap::Integer(const std::string& key, long fallback, Range range) {
 }
 
 bool YamlMap::Bool(const std::string& key, bool fallback) {
-  YAML::Node n = Lookup(key);
+  YAML::Node n = LookupValue(key);
   if (!n.IsDefined()) return fallback;
   try {
     if (n.IsScalar()) return n.as<bool>();
@@ -168,7 +217,7 @@ bool YamlMap::Bool(const std::string& key, bool fallback) {
 
 std::string YamlMap::String(const std::string& key,
                             const std::string& fallback) {
-  YAML::Node n = Lookup(key);
+  YAML::Node n = LookupValue(key);
   if (!n.IsDefined()) return fallback;
   if (!n.IsScalar()) {
     context_->Add(n, PathOf(key), "expected text, got " + Describe(n));
@@ -209,7 +258,7 @@ YamlMap YamlMap::Map(const std::string& key) {
 YAML::Node YamlMap::Raw(const std::string& key) { return Lookup(key); }
 
 std::optional<double> YamlMap::NumberOrAuto(const std::string& key, Range range) {
-  const YAML::Node n = Lookup(key);
+  const YAML::Node n = LookupValue(key);
   if (!n.IsDefined() || (n.IsScalar() && n.Scalar() == "auto")) return std::nullopt;
   if (n.IsScalar()) {
     char* end = nullptr;
@@ -236,6 +285,8 @@ void YamlMap::Finish() {
   for (auto it = node_.begin(); it != node_.end(); ++it) {
     const std::string key = it->first.Scalar();
     if (known_.count(key)) continue;
+    // x-anything holds YAML anchors for merge keys, as in Compose files.
+    if (key.rfind("x-", 0) == 0) continue;
     const std::string hint = DidYouMean(key, known);
     context_->Add(it->first, PathOf(key),
                   "unknown key" +

@@ -35,6 +35,12 @@ struct Range {
   std::string ToString() const;
 };
 
+/// Applies YAML merge keys (`<<: *anchor`, or a list of anchors) in place,
+/// everywhere below `node`: the merged map's keys are added where the map
+/// does not give them itself, and the `<<` key is removed. yaml-cpp 0.7
+/// parses `<<` as a plain key.
+void ApplyMergeKeys(YAML::Node node);
+
 /// Reads one YAML mapping with typed, range-checked accessors. Every key an
 /// accessor asks for becomes known; Finish() reports the keys nobody asked
 /// for, with a did-you-mean. Bad values become diagnostics and the default is
@@ -76,6 +82,9 @@ class YamlMap {
 
  private:
   YAML::Node Lookup(const std::string& key);
+  /// Lookup for a key that must hold a value: a key given with nothing
+  /// (`key: ~`, `key:`) is a diagnostic, not the default.
+  YAML::Node LookupValue(const std::string& key);
 
   YAML::Node node_;
   std::string path_;

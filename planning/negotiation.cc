@@ -217,6 +217,18 @@ NegotiationResult Negotiate(const mission::Mission& mission,
         if (!s.note.empty()) result.message += "; " + s.id + " " + s.note;
       }
     }
+    // A field far beyond the fleet's reach is the likely cause: say so.
+    double capacity = 0.0;
+    for (const VehicleShare& s : result.shares) capacity += s.capacity_m2;
+    if (capacity < result.field_area_m2) {
+      std::ostringstream msg;
+      msg.precision(2);
+      msg << std::fixed << "; the fleet can survey about " << capacity / 1e4 << " ha of the field's "
+          << result.field_area_m2 / 1e4
+          << " ha (add vehicles, fly higher or faster, lower the overlap, or survey part of "
+             "the field)";
+      result.message += msg.str();
+    }
   } else {
     result.status = NegotiationStatus::kAgreement;
     std::ostringstream msg;

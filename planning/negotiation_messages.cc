@@ -14,10 +14,26 @@ class Writer {
     U8(v & 0xff);
     U8(v >> 8);
   }
+  void U32(std::uint32_t v) {
+    U16(v & 0xffff);
+    U16(v >> 16);
+  }
   void F32(float v) {
     std::uint32_t u;
     std::memcpy(&u, &v, 4);
-    for (int i = 0; i < 4; ++i) U8((u >> (8 * i)) & 0xff);
+    U32(u);
+  }
+  // A count in one byte (or two), as the seed's messages count; a larger
+  // one, which a field of many zones or vertices needs, after an escape.
+  void Count8(size_t n) {
+    if (n < 0xff) return U8(static_cast<std::uint8_t>(n));
+    U8(0xff);
+    U32(static_cast<std::uint32_t>(n));
+  }
+  void Count16(size_t n) {
+    if (n < 0xffff) return U16(static_cast<std::uint16_t>(n));
+    U16(0xffff);
+    U32(static_cast<std::uint32_t>(n));
   }
   std::vector<std::uint8_t> Take() { return std::move(out_); }
 
@@ -39,16 +55,38 @@ class Reader {
     const std::uint16_t lo = U8();
     return static_cast<std::uint16_t>(lo | (U8() << 8));
   }
+  std::uint32_t U32() {
+    const std::uint32_t lo = U16();
+    return lo | (static_cast<std::uint32_t>(U16()) << 16);
+  }
   float F32() {
-    std::uint32_t u = 0;
-    for (int i = 0; i < 4; ++i) u |= static_cast<std::uint32_t>(U8()) << (8 * i);
+    const std::uint32_t u = U32();
     float v;
     std::memcpy(&v, &u, 4);
     return v;
   }
+  // Counts as Writer writes them; a count of more items than bytes left is
+  // a broken message, not an allocation.
+  size_t Count8() {
+    const size_t n = U8();
+    return Checked(n == 0xff ? U32() : n);
+  }
+  size_t Count16() {
+    const size_t n = U16();
+    return Checked(n == 0xffff ? U32() : n);
+  }
   bool done() const { return pos_ == in_.size(); }
 
  private:
+  size_t Checked(size_t n) const {
+    if (n > in_.size() - pos_) {
+      throw Error("planning", "truncated negotiation message (a count of " + std::to_string(n) +
+                                  " with " + std::to_string(in_.size() - pos_) + " bytes left)");
+    }
+    return n;
+  }
+
+
   const std::vector<std::uint8_t>& in_;
   size_t pos_ = 0;
 };
@@ -83,15 +121,15 @@ std::vector<std::uint8_t> Encode(const Message& m, const mission::Utm& origin) {
   w.U16(m.round);
   w.U16(m.clock);
   w.U8(static_cast<std::uint8_t>(m.direction | (m.flag << 1)));
-  w.U8(static_cast<std::uint8_t>(m.ids.size()));
+  w.Count8(m.ids.size());
   for (std::uint8_t id : m.ids) w.U8(id);
-  w.U8(static_cast<std::uint8_t>(m.values.size()));
+  w.Count8(m.values.size());
   for (float v : m.values) w.F32(v);
-  w.U8(static_cast<std::uint8_t>(m.polygons.size()));
+  w.Count8(m.polygons.size());
   for (const mission::Polygon& p : m.polygons) {
-    w.U8(static_cast<std::uint8_t>(1 + p.holes.size()));
+    w.Count8(1 + p.holes.size());
     auto ring = [&](const mission::Ring& r) {
-      w.U16(static_cast<std::uint16_t>(r.size()));
+      w.Count16(r.size());
       for (const mission::Utm& q : r) {
         w.F32(static_cast<float>(q.x() - origin.x()));
         w.F32(static_cast<float>(q.y() - origin.y()));
@@ -123,15 +161,15 @@ Message Decode(const std::vector<std::uint8_t>& bytes,
   const std::uint8_t bits = r.U8();
   m.direction = bits & 1;
   m.flag = (bits >> 1) & 1;
-  m.ids.resize(r.U8());
+  m.ids.resize(r.Count8());
   for (auto& id : m.ids) id = r.U8();
-  m.values.resize(r.U8());
+  m.values.resize(r.Count8());
   for (auto& v : m.values) v = r.F32();
-  m.polygons.resize(r.U8());
+  m.polygons.resize(r.Count8());
   for (mission::Polygon& p : m.polygons) {
-    const int rings = r.U8();
-    for (int k = 0; k < rings; ++k) {
-      mission::Ring ring(r.U16());
+    const size_t rings = r.Count8();
+    for (size_t k = 0; k < rings; ++k) {
+      mission::Ring ring(r.Count16());
       for (auto& q : ring) {
         const double x = r.F32();
         q = mission::Utm(x + origin.x(), r.F32() + origin.y());

@@ -1,6 +1,7 @@
 #include "planning/survey_plan.h"
 
 #include <algorithm>
+#include <numeric>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -183,6 +184,19 @@ Eigen::Vector3d PlannedPosition(const mission::FlightPlan& plan, double t_s) {
   return prev;
 }
 
+std::vector<double> LayerAltitudesM(const std::vector<double>& asked_m, double step_m,
+                                    std::vector<int>* order) {
+  order->resize(asked_m.size());
+  std::iota(order->begin(), order->end(), 0);
+  std::stable_sort(order->begin(), order->end(),
+                   [&](int a, int b) { return asked_m[a] < asked_m[b]; });
+  std::vector<double> layer = asked_m;
+  for (size_t k = 1; k < order->size(); ++k) {
+    layer[(*order)[k]] = std::max(layer[(*order)[k]], layer[(*order)[k - 1]] + step_m);
+  }
+  return layer;
+}
+
 SurveyPlan PlanSurvey(const mission::Mission& mission,
                       const NegotiationResult& negotiation,
                       const GridOptions& options, const CoverageOptions& coverage,
@@ -253,20 +267,28 @@ SurveyPlan PlanSurvey(const mission::Mission& mission,
   std::vector<double> altitude(mission.fleet.size());
   for (size_t i = 0; i < mission.fleet.size(); ++i) altitude[i] = mission.fleet[i].altitude_m;
   if (options.separation == Separation::kAltitude) {
-    std::vector<int> order = members;
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-      return mission.fleet[a].altitude_m < mission.fleet[b].altitude_m;
-    });
     const double step = std::max(options.layer_spacing_m, options.min_separation_m);
-    for (size_t k = 1; k < order.size(); ++k) {
-      const double need = altitude[order[k - 1]] + step;
-      if (altitude[order[k]] < need) {
-        out.warnings.push_back(mission.fleet[order[k]].id + " flies at " + Fixed(need, 1) +
-                               " m instead of " + Fixed(altitude[order[k]], 1) +
-                               " m to keep its own altitude layer " + Fixed(step, 1) +
-                               " m from the next");
-        altitude[order[k]] = need;
-      }
+    std::vector<double> asked;
+    for (int vi : members) asked.push_back(altitude[vi]);
+    std::vector<int> order;
+    const std::vector<double> layer = LayerAltitudesM(asked, step, &order);
+    for (int k : order) {
+      const int vi = members[k];
+      if (layer[k] == asked[k]) continue;
+      out.warnings.push_back(mission.fleet[vi].id + " flies at " + Fixed(layer[k], 1) +
+                             " m instead of " + Fixed(asked[k], 1) +
+                             " m to keep its own altitude layer " + Fixed(step, 1) +
+                             " m from the next");
+      altitude[vi] = layer[k];
+    }
+    const int top = order.empty() ? -1 : members[order.back()];
+    const double top_m = top < 0 ? 0.0 : altitude[top];
+    if (top_m > mission::kMaxAltitudeM) {
+      throw Error("planning", "altitude layers " + Fixed(step, 1) + " m apart put " +
+                                  mission.fleet[top].id + " at " + Fixed(top_m, 1) +
+                                  " m, above the " + Fixed(mission::kMaxAltitudeM, 0) +
+                                  " m that fleetmap plans for; fly fewer vehicles, a smaller "
+                                  "grid.layer_spacing_m, or grid.separation: strips");
     }
   }
 
@@ -409,10 +431,23 @@ SurveyPlan PlanSurvey(const mission::Mission& mission,
                              " s after the fleet's start to keep clear of the others");
     }
   }
+  // Plans that pass with a warning would be flown: what cannot be flown
+  // safely, or photographs nothing, is an error.
   if (out.vehicles.size() > 1 && out.min_separation_m < options.min_separation_m) {
-    out.warnings.push_back("planned flights come within " + Fixed(out.min_separation_m, 1) +
-                           " m of each other (" + where + "), closer than grid.min_separation_m = " +
-                           Fixed(options.min_separation_m, 1) + " m");
+    throw Error("planning", "planned flights come within " + Fixed(out.min_separation_m, 1) +
+                                " m of each other (" + where +
+                                "), closer than grid.min_separation_m = " +
+                                Fixed(options.min_separation_m, 1) +
+                                " m; fly fewer vehicles, or separate them (grid.separation: "
+                                "strips or altitude, grid.layer_spacing_m)");
+  }
+  if (out.target_cells > 0 && out.sampled_cells == 0) {
+    throw Error("planning",
+                "the plans photograph none of the field's " + std::to_string(out.target_cells) +
+                    " target cells (QoS 0 %): " + std::to_string(out.security_cells) +
+                    " of them are security strips between " +
+                    std::to_string(mission.fleet.size()) +
+                    " vehicles' shares; fly fewer vehicles, or grid.separation: altitude");
   }
   out.planning_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

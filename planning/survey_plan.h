@@ -48,6 +48,13 @@ struct SurveyPlan {
 /// Samples the negotiated sub-areas and plans a coverage path and a flight
 /// plan for every participating vehicle. Throws fleetmap::Error for a grid
 /// beyond grid.max_cells.
+/// The altitudes of grid.separation: altitude, m: each vehicle at its own
+/// altitude_m, raised where needed to stand `step_m` above the layer below
+/// (vehicles taken from the lowest asked altitude up; ties keep fleet
+/// order). `order` receives the fleet indices from the lowest layer up.
+std::vector<double> LayerAltitudesM(const std::vector<double>& asked_m, double step_m,
+                                    std::vector<int>* order);
+
 SurveyPlan PlanSurvey(const mission::Mission& mission,
                       const NegotiationResult& negotiation,
                       const GridOptions& grid, const CoverageOptions& coverage,

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace fleetmap::mission {
 namespace {
 
@@ -27,6 +29,47 @@ TEST(Field, ReportsSelfIntersectingBoundary) {
   auto p = f.Problems();
   ASSERT_EQ(p.size(), 1u);
   EXPECT_NE(p[0].find("self-intersecting"), std::string::npos) << p[0];
+}
+
+// A 1 km circle of `n` vertices.
+Ring Circle(int n) {
+  Ring r;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * 3.141592653589793 * i / n;
+    r.push_back({1000 * std::cos(a), 1000 * std::sin(a)});
+  }
+  return r;
+}
+
+TEST(Polygon, ALargeRingIsCheckedEdgeAgainstNearbyEdgesAndTheFirstCrossingNamed) {
+  Ring ring = Circle(4000);
+  EXPECT_EQ(RingProblem(ring), "");
+  // Vertex 1001 (1-based) pulled across the field to just outside vertex
+  // 3001: edge 1000-1001 crosses the boundary there, and no earlier edge
+  // crosses anything.
+  ring[1000] = ring[3000] * 1.01;
+  const std::string why = RingProblem(ring);
+  EXPECT_EQ(why.rfind("is self-intersecting: edge 1000-1001 crosses edge 300", 0), 0u) << why;
+  // A vertex that touches another edge, far along the ring.
+  ring = Circle(4000);
+  ring[2000] = (ring[10] + ring[11]) / 2;
+  EXPECT_EQ(RingProblem(ring).rfind("is self-intersecting: edge 11-12 crosses edge 2000-2001", 0),
+            0u) << RingProblem(ring);
+}
+
+TEST(Polygon, ACombOfLongEdgesIsCheckedToo) {
+  // 30 teeth 1 km long on a spine at x = 0: every tooth's edges span the
+  // field, the case a grid of small cells handles worst.
+  Ring comb{{0, 0}};
+  for (int k = 0; k < 30; ++k) {
+    const double y = 40.0 * k;
+    comb.insert(comb.end(), {{1000, y}, {1000, y + 20}, {10, y + 20}, {10, y + 40}});
+  }
+  comb.back() = {0, 1200};  // the last gap's top closes onto the spine
+  EXPECT_EQ(RingProblem(comb), "");
+  comb[8] = {0, 60};  // a gap's corner on the spine
+  EXPECT_EQ(RingProblem(comb).rfind("is self-intersecting: edge 8-9 crosses edge", 0), 0u)
+      << RingProblem(comb);
 }
 
 TEST(Field, ReportsTooFewVerticesAndZeroArea) {

@@ -216,8 +216,11 @@ TEST(Config, ReadsGeoPackageFields) {
                              "  file: field.gpkg\n");
   Config c = LoadConfig(WriteFile(dir / "m.yaml", yaml));
   EXPECT_NEAR(c.mission.field.GrossAreaM2(), 340.7 * 222.1, 400.0);
-  // The polygon's hole plus the YAML's well.
-  EXPECT_EQ(c.mission.field.no_fly.size(), 2u);
+  // The polygon's hole and the YAML's well are the same triangle: one zone.
+  ASSERT_EQ(c.mission.field.no_fly.size(), 1u);
+  EXPECT_EQ(c.mission.field.no_fly[0].name, "hole 1 + well");
+  ASSERT_EQ(c.warnings.size(), 1u);
+  EXPECT_NE(c.warnings[0].find("overlap and are flown round as one"), std::string::npos);
 }
 
 // A farm's Shapefile in UTM with two fields and a pond in one of them.

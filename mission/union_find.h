@@ -2,7 +2,7 @@
 #include <numeric>
 #include <vector>
 
-namespace fleetmap::imaging {
+namespace fleetmap {
 
 /// Disjoint sets of 0..n-1 (path halving).
 struct UnionFind {
@@ -15,4 +15,4 @@ struct UnionFind {
   void Join(int a, int b) { parent[Find(a)] = Find(b); }
 };
 
-}  // namespace fleetmap::imaging
+}  // namespace fleetmap
