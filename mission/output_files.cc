@@ -7,6 +7,7 @@
 
 #include "mission/error.h"
 #include "mission/output_root.h"
+#include "mission/safe_name.h"
 
 namespace fleetmap {
 namespace {
@@ -68,8 +69,8 @@ StagedDir::StagedDir(const std::filesystem::path& out_root, const std::string& n
     : root_(out_root),
       name_(name),
       digest_(digest),
-      final_(out_root / name),
-      partial_(out_root / ("." + name + ".partial")) {
+      final_(OutputPath(out_root, name)),
+      partial_(OutputPath(out_root, "." + name + ".partial")) {
   std::error_code ec;
   std::filesystem::remove_all(partial_, ec);
   std::filesystem::create_directories(partial_, ec);

@@ -11,6 +11,7 @@
 #include "mission/json_text.h"
 #include "mission/error.h"
 #include "mission/output_files.h"
+#include "mission/safe_name.h"
 
 namespace fleetmap {
 namespace {
@@ -183,7 +184,7 @@ void ClaimOutputFolder(const fs::path& out, const std::vector<fs::path>& inputs)
 }
 
 void CheckReplaceable(const fs::path& out, const std::string& name) {
-  const fs::path p = out / name;
+  const fs::path p = OutputPath(out, name);
   if (!Exists(p)) return;
   const json marker = ReadMarker(out);
   const json* recorded = nullptr;
@@ -204,7 +205,7 @@ void RecordWritten(const fs::path& out, const std::string& name, const std::stri
   json marker = ReadMarker(out);
   if (marker.is_null()) marker = NewMarker();
   marker["entries"][name] = {
-      {"mission_digest", digest}, {"stale", false}, {"files", ToJson(ListEntry(out / name))}};
+      {"mission_digest", digest}, {"stale", false}, {"files", ToJson(ListEntry(OutputPath(out, name)))}};
   WriteMarker(out, marker);
 }
 
@@ -221,7 +222,7 @@ void MarkStale(const fs::path& out, const std::vector<std::string>& names) {
 }
 
 EntryState StateOf(const fs::path& out, const std::string& name, const std::string& digest) {
-  const fs::path p = out / name;
+  const fs::path p = OutputPath(out, name);
   if (!Exists(p)) return EntryState::kAbsent;
   const json marker = ReadMarker(out);
   if (!marker.is_object() || !marker["entries"].contains(name)) return EntryState::kNotOurs;
@@ -251,14 +252,14 @@ void RequireCurrentOrAbsent(const fs::path& out, const std::string& name,
       why = "was not written by fleetmap, or changed since";
       break;
   }
-  Refuse(out / name, std::string(why) + "; " + rerun);
+  Refuse(OutputPath(out, name), std::string(why) + "; " + rerun);
 }
 
 void RemoveWritten(const fs::path& out, const std::string& name) {
   CheckReplaceable(out, name);
   std::error_code ec;
-  fs::remove_all(out / name, ec);
-  if (ec) throw Error("io", "cannot remove " + (out / name).string() + ": " + ec.message(), 3);
+  fs::remove_all(OutputPath(out, name), ec);
+  if (ec) throw Error("io", "cannot remove " + OutputPath(out, name).string() + ": " + ec.message(), 3);
   json marker = ReadMarker(out);
   if (marker.is_null() || !marker["entries"].contains(name)) return;
   marker["entries"].erase(name);
@@ -268,7 +269,7 @@ void RemoveWritten(const fs::path& out, const std::string& name) {
 void WriteOwnedFile(const fs::path& out, const std::string& name, const std::string& content,
                     const std::string& digest) {
   CheckReplaceable(out, name);
-  WriteFileAtomic(out / name, content);
+  WriteFileAtomic(OutputPath(out, name), content);
   RecordWritten(out, name, digest);
 }
 

@@ -71,6 +71,11 @@ void WriteSummaryAndTiming(const std::filesystem::path& out, const nlohmann::jso
 
 void MarkReplaced(const std::filesystem::path& out, int first, int last,
                   const std::string& digest) {
+  // Refused before any work, not when the stage commits: each folder the
+  // run will replace must be fleetmap's.
+  for (int s = first; s <= last; ++s) CheckReplaceable(out, StageFolders()[s]);
+  CheckReplaceable(out, "summary.json");
+  CheckReplaceable(out, "timing.json");
   std::vector<std::string> replaced = {"timing.json"};
   for (int s = first; s < static_cast<int>(StageFolders().size()); ++s) {
     const std::string& folder = StageFolders()[s];

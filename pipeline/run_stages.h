@@ -35,7 +35,9 @@ nlohmann::json TimeStage(const std::function<nlohmann::json()>& body);
 void WriteSummaryAndTiming(const std::filesystem::path& out, const nlohmann::json& summary,
                            const nlohmann::json& timing, const std::string& digest);
 
-/// Before a run writes into `out`: marks what it replaces (the stages from
+/// Before a run writes into `out`: refuses (fleetmap::Error, exit 2) a stage
+/// folder it runs, or a summary, that fleetmap did not write; marks what it
+/// replaces (the stages from
 /// `first` on that it runs, the later ones that are not of `digest`, and
 /// timing.json) as stale, and removes summary.json, so that a run that fails
 /// leaves no summary and says which folders no longer match.

@@ -221,6 +221,10 @@ NegotiationResult Negotiate(const mission::Mission& mission,
     double capacity = 0.0;
     for (const VehicleShare& s : result.shares) capacity += s.capacity_m2;
     if (capacity < result.field_area_m2) {
+      // Not a protocol fault but a field too large for the fleet: bad input.
+      if (result.status == NegotiationStatus::kFailed) {
+        result.status = NegotiationStatus::kInsufficientCapacity;
+      }
       std::ostringstream msg;
       msg.precision(2);
       msg << std::fixed << "; the fleet can survey about " << capacity / 1e4 << " ha of the field's "

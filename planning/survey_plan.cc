@@ -421,6 +421,14 @@ SurveyPlan PlanSurvey(const mission::Mission& mission,
     out.vehicles.push_back(std::move(plan));
   }
   out.qos = out.target_cells > 0 ? static_cast<double>(out.sampled_cells) / out.target_cells : 0.0;
+  if (out.target_cells > 0 && out.sampled_cells == 0) {
+    throw Error("planning",
+                "the plans photograph none of the field's " + std::to_string(out.target_cells) +
+                    " target cells (QoS 0 %): " + std::to_string(out.security_cells) +
+                    " of them are security strips between " +
+                    std::to_string(mission.fleet.size()) +
+                    " vehicles' shares; fly fewer vehicles, or grid.separation: altitude");
+  }
   std::string where;
   out.min_separation_m = out.vehicles.size() > 1
                              ? Deconflict(out.vehicles, options.min_separation_m, &where)
@@ -440,14 +448,6 @@ SurveyPlan PlanSurvey(const mission::Mission& mission,
                                 Fixed(options.min_separation_m, 1) +
                                 " m; fly fewer vehicles, or separate them (grid.separation: "
                                 "strips or altitude, grid.layer_spacing_m)");
-  }
-  if (out.target_cells > 0 && out.sampled_cells == 0) {
-    throw Error("planning",
-                "the plans photograph none of the field's " + std::to_string(out.target_cells) +
-                    " target cells (QoS 0 %): " + std::to_string(out.security_cells) +
-                    " of them are security strips between " +
-                    std::to_string(mission.fleet.size()) +
-                    " vehicles' shares; fly fewer vehicles, or grid.separation: altitude");
   }
   out.planning_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

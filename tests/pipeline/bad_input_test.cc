@@ -10,10 +10,15 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <algorithm>
+#include <cstdlib>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
+#include "imaging/exif_tags.h"
+#include "tests/support/small_photo.h"
 #include "tests/support/square_mission.h"
 #include "tests/test_util.h"
 
@@ -39,9 +44,36 @@ struct BadInput {
   std::vector<std::string> message;  // each must be in stderr
 };
 
+const char* kVehicle =
+    "  - id: a\n    platform: hummingbird\n    altitude_m: 20\n    speed_mps: 5\n"
+    "    takeoff: base\n";
+
+// The fixture with `n` vehicles v0, v1, ... instead of its one.
+std::string Fleet(int n, const std::string& grid = "") {
+  std::string fleet;
+  for (int i = 0; i < n; ++i) {
+    fleet += "  - {id: v" + std::to_string(i) + ", platform: hummingbird, altitude_m: 20, "
+             "takeoff: base}\n";
+  }
+  return Replace(Replace(kValid, kVehicle, fleet), "grid:\n", "grid:\n" + grid);
+}
+
+const char* kZone =
+    "  no_fly:\n    - name: well\n      boundary: [[40.1900, -3.4830], [40.1900, -3.4829], "
+    "[40.1901, -3.4829]]\n";
+
 std::vector<BadInput> Catalogue() {
   auto edit = [](std::string from, std::string to) {
     return [from, to](const fs::path&) { return Replace(kValid, from, to); };
+  };
+  auto boundary = [](const std::string& a, const std::string& b, const std::string& c,
+                     const std::string& d) {
+    return [=](const fs::path&) {
+      return Replace(Replace(kValid, kBoundary,
+                             "  boundary:\n    - " + a + "\n    - " + b + "\n    - " + c +
+                                 "\n    - " + d + "\n"),
+                     kZone, "");
+    };
   };
   return {
       {"malformed_yaml", edit("grid:\n", "grid: [\n"), 2, {"malformed YAML"}},
@@ -109,6 +141,74 @@ std::vector<BadInput> Catalogue() {
             "    takeoff: base\n  - id: A\n    platform: hummingbird\n    takeoff: base\n"),
        2, {":19: fleet[1].id: duplicate vehicle id 'A' (fleet[0] is 'a'; ids are compared without "
            "regard to case"}},
+      {"id_with_a_nul", edit("id: a\n", "id: \"a\\0b\"\n"), 2,
+       {":14: fleet[0].id: 'a\\x00b' holds byte 0x00"}},
+      {"id_too_long", edit("id: a\n", "id: " + std::string(33, 'u') + "\n"), 2,
+       {":14: fleet[0].id: '" + std::string(33, 'u') + "' is 33 characters long"}},
+      {"id_of_a_windows_device", edit("id: a\n", "id: con\n"), 2,
+       {":14: fleet[0].id: 'con' is a name fleetmap or Windows keeps for itself ('con')"}},
+      // Issue 14: what YAML says that was silently taken another way.
+      {"key_without_a_value", edit("altitude_m: 20", "altitude_m: ~"), 2,
+       {":16: fleet[0].altitude_m: the key is given without a value ('~', 'null' or nothing); "
+        "give a value, or remove the key for the default"}},
+      {"second_yaml_document", [](const fs::path&) { return std::string(kValid) + "---\nname: b\n"; },
+       2, {"the file holds 2 YAML documents (the second starts here, after '---'); a mission "
+           "file is one mapping"}},
+      {"fractional_pixels",
+       [](const fs::path&) {
+         return Replace(Replace(kValid, "fleet:\n",
+                                "cameras:\n  cam:\n    resolution_px: [640.7, 480.2]\nfleet:\n"),
+                        "    takeoff: base\n", "    takeoff: base\n    camera: cam\n");
+       },
+       2, {"cameras.cam.resolution_px[0]: expected a whole number of pixels, got 640.7",
+           "cameras.cam.resolution_px[1]: expected a whole number of pixels, got 480.2"}},
+      {"site_name_given_twice",
+       edit("    - {name: base, position: [40.1889, -3.4841]}\n",
+            "    - {name: base, position: [40.1889, -3.4841]}\n"
+            "    - {name: base, position: [40.3889, -3.4841]}\n"),
+       2, {":3: field.sites: the site name 'base' is given twice, 22200 m apart; give each site its "
+           "own name"}},
+      {"takeoff_name_of_a_megabyte", edit("takeoff: base", "takeoff: " + std::string(1 << 20, 'b')),
+       2, {":14: fleet[0].takeoff: no site named 'bbbb", "... (1048576 bytes)' in field.sites"}},
+      // Issue 14: geometry that UTM or the planner cannot take.
+      {"field_across_the_antimeridian",
+       boundary("[-17.10, 179.998]", "[-17.10, -179.998]", "[-17.12, -179.998]",
+                "[-17.12, 179.998]"),
+       2, {":4: field.boundary: the field spans longitudes -179.9980 to 179.9980: it crosses the "
+           "antimeridian (180 deg), which fleetmap does not support"}},
+      {"field_near_the_pole",
+       boundary("[88.1890, -3.4840]", "[88.1890, -3.4800]", "[88.1910, -3.4800]",
+                "[88.1910, -3.4840]"),
+       2, {":4: field.boundary: field centroid latitude", "is outside UTM's range [-84, 84]; "
+           "fleetmap plans in UTM, which covers 84 deg S to 84 deg N"}},
+      {"field_of_one_square_metre",
+       boundary("[40.190000, -3.480000]", "[40.190000, -3.479988]", "[40.190009, -3.479988]",
+                "[40.190009, -3.480000]"),
+       2, {":3: field: the field is 1.0 m^2: too small to survey"}},
+      {"field_far_beyond_the_fleet",
+       boundary("[40.0, -3.5]", "[40.0, -2.3]", "[40.9, -2.3]", "[40.9, -3.5]"), 2,
+       {"the fleet can survey about", "ha of the field's 1016515.20 ha (add vehicles"}},
+      {"field_file_in_metres_without_a_crs",
+       [](const fs::path& dir) {
+         WriteFile(dir / "field.geojson",
+                   R"({"type": "Feature", "properties": {}, "geometry": {"type": "Polygon",
+                     "coordinates": [[[450000, 4449000], [450300, 4449000], [450300, 4449200],
+                     [450000, 4449200], [450000, 4449000]]]}})");
+         return Replace(Replace(kValid, kBoundary, "  file: field.geojson\n"), kZone, "");
+       },
+       2, {"field.geojson: its coordinates, such as (450000.000000, 4449000.000000), are not "
+           "longitude and latitude in degrees", "(a Shapefile without its .prj?)"}},
+      // Issue 14: limits of the encodings and of the plans, said at once.
+      {"fleet_of_300_vehicles", [](const fs::path&) { return Fleet(300); }, 2,
+       {":14: fleet: 300 vehicles; the negotiation names each vehicle in one byte, so a fleet has "
+        "at most 254: split the field into several missions"}},
+      {"altitude_layers_above_the_maximum",
+       [](const fs::path&) { return Fleet(60, "  separation: altitude\n"); }, 2,
+       {"grid.separation: altitude layers 10.0 m apart for 60 vehicles reach 610.0 m (v59), "
+        "above the 500 m that altitude_m allows"}},
+      {"strips_that_leave_nothing_to_photograph", [](const fs::path&) { return Fleet(40); }, 2,
+       {"the plans photograph none of the field's 587 target cells (QoS 0 %): 587 of them are "
+        "security strips between 40 vehicles' shares"}},
       {"corrupt_field_file",
        [](const fs::path& dir) {
          WriteFile(dir / "field.geojson", "{\"type\": \"FeatureCollection\", \"features\": [{");
@@ -139,9 +239,8 @@ TEST_P(BadInputRun, GivesOneClearErrorAndNoOutput) {
     EXPECT_NE(r.err.find(m), std::string::npos) << "stderr lacks '" << m << "':\n" << r.err;
   }
   // The file is named (the field file's errors name that file instead).
-  EXPECT_NE(r.err.find(c.name == std::string("corrupt_field_file") ? "field.geojson"
-                                                                    : mission.string()),
-            std::string::npos)
+  const bool field_file = std::string(c.name).find("field_file") != std::string::npos;
+  EXPECT_NE(r.err.find(field_file ? "field.geojson" : mission.string()), std::string::npos)
       << r.err;
   ExpectNothingThatLooksComplete(out);
 }
@@ -182,6 +281,237 @@ TEST(BadInput, AReadOnlyOutputFolderIsRefusedBeforeAnyWork) {
   EXPECT_EQ(r.out.find("negotiation:"), std::string::npos) << "it planned first:\n" << r.out;
   ExpectNothingThatLooksComplete(out);
 }
+
+// Issue 14: commands given an output folder that is not theirs to write,
+// or photo folders that once ended the run with an uncaught exception.
+struct BadCommand {
+  const char* name;
+  // Sets the scene in `dir`, where the valid mission is mission.yaml, and
+  // returns the command's arguments.
+  std::function<std::vector<std::string>(const fs::path& dir)> args;
+  int exit_code;
+  std::function<std::vector<std::string>(const fs::path& dir)> message;  // each in stderr
+};
+
+// A folder as a user keeps one.
+void PutUserFiles(const fs::path& dir) {
+  for (const char* rel : {"images/DJI_0001.JPG", "report/final.docx", "notes.txt"}) {
+    fs::create_directories((dir / rel).parent_path());
+    WriteFile(dir / rel, std::string("the user's ") + rel);
+  }
+}
+
+// A photo as a drone writes it, at `lat`.
+void PutPhoto(const fs::path& path, double lat) {
+  imaging::PhotoTags tags = testing_util::SmallPhotoTags();
+  tags.lat_deg = lat;
+  const std::vector<unsigned char> jpeg = imaging::WithExif(testing_util::SmallJpeg(), tags);
+  fs::create_directories(path.parent_path());
+  WriteFile(path, std::string(jpeg.begin(), jpeg.end()));
+}
+
+std::vector<std::string> Args(std::initializer_list<std::string> a) { return a; }
+
+std::vector<BadCommand> CommandCatalogue() {
+  auto m = [](const fs::path& d) { return (d / "mission.yaml").string(); };
+  auto over_user_files = [m](std::vector<std::string> head) {
+    return [m, head](const fs::path& d) {
+      PutUserFiles(d / "project");
+      std::vector<std::string> a = head;
+      if (a.size() == 1) a.push_back(m(d));
+      if (a[0] == "mosaic" && a.size() == 2 && a[1] == "--images") {
+        PutPhoto(d / "photos" / "a.jpg", 40.19);
+        a.push_back((d / "photos").string());
+      }
+      a.insert(a.end(), {"-o", (d / "project").string()});
+      return a;
+    };
+  };
+  auto foreign = [](const fs::path& d) {
+    return std::vector<std::string>{(d / "project").string() +
+                                    ": is not empty and fleetmap did not make it (it holds "
+                                    "'images', and no .fleetmap.json)"};
+  };
+  auto plan_first = [m](const fs::path& d, const std::string& mission) {
+    EXPECT_EQ(RunFleetmap({"plan", mission, "-o", (d / "out").string()}).exit_code, 0);
+  };
+  return {
+      {"out_is_the_root", [m](const fs::path& d) { return Args({"run", m(d), "-o", "/"}); }, 2,
+       [](const fs::path&) { return Args({"error: output: /: is the root folder"}); }},
+      {"out_is_the_home_folder",
+       [m](const fs::path& d) {
+         fs::create_directories(d / "home");
+         ::setenv("HOME", (d / "home").c_str(), 1);
+         return Args({"plan", m(d), "-o", (d / "home").string()});
+       },
+       2, [](const fs::path& d) { return Args({(d / "home").string() + ": is your home folder"}); }},
+      {"out_is_the_working_folder",
+       [m](const fs::path& d) {
+         fs::create_directories(d / "work");
+         fs::current_path(d / "work");
+         return Args({"plan", m(d), "-o", "."});
+       },
+       2, [](const fs::path&) { return Args({".: is the working folder"}); }},
+      {"plan_over_user_files", over_user_files({"plan"}), 2, foreign},
+      {"capture_over_user_files", over_user_files({"capture"}), 2, foreign},
+      {"run_over_user_files", over_user_files({"run"}), 2, foreign},
+      {"report_over_user_files", over_user_files({"report"}), 2, foreign},
+      {"mosaic_images_over_user_files", over_user_files({"mosaic", "--images"}), 2, foreign},
+      {"out_holds_the_mission_file",
+       [m](const fs::path& d) { return Args({"plan", m(d), "-o", d.string()}); }, 2,
+       [m](const fs::path& d) { return Args({d.string() + ": holds the input " + m(d)}); }},
+      {"out_holds_the_field_file",
+       [](const fs::path& d) {
+         WriteFile(d / "fields" / "field.geojson", "{}");
+         WriteFile(d / "m2.yaml", Replace(kValid, kBoundary, "  file: fields/field.geojson\n"));
+         return Args({"plan", (d / "m2.yaml").string(), "-o", (d / "fields").string()});
+       },
+       2, [](const fs::path&) { return Args({"field.geojson"}); }},
+      {"out_above_the_photo_folder",
+       [](const fs::path& d) {
+         PutPhoto(d / "x" / "map" / "a.jpg", 40.19);
+         return Args({"mosaic", "--images", (d / "x" / "map").string(), "-o", (d / "x").string()});
+       },
+       2,
+       [](const fs::path& d) {
+         return Args({(d / "x").string() + ": holds the input " + (d / "x" / "map").string()});
+       }},
+      {"out_record_that_is_not_fleetmaps",
+       [m](const fs::path& d) {
+         fs::create_directories(d / "out");
+         WriteFile(d / "out" / ".fleetmap.json", "{\"entries\": 1}");
+         return Args({"plan", m(d), "-o", (d / "out").string()});
+       },
+       2,
+       [](const fs::path& d) {
+         return Args({(d / "out" / ".fleetmap.json").string() +
+                      ": not the record fleetmap keeps of what it wrote"});
+       }},
+      {"file_put_in_a_stage_folder",
+       [m, plan_first](const fs::path& d) {
+         plan_first(d, m(d));
+         WriteFile(d / "out" / "plan" / "mine.kml", "the user's");
+         return Args({"plan", m(d), "-o", (d / "out").string()});
+       },
+       2,
+       [](const fs::path& d) {
+         return Args({(d / "out" / "plan" / "mine.kml").string() +
+                      ": fleetmap did not write this, and would be lost"});
+       }},
+      {"report_of_another_missions_outputs",
+       [m, plan_first](const fs::path& d) {
+         plan_first(d, m(d));
+         WriteFile(d / "b.yaml", Replace(kValid, "altitude_m: 20", "altitude_m: 25"));
+         return Args({"report", (d / "b.yaml").string(), "-o", (d / "out").string()});
+       },
+       2,
+       [](const fs::path& d) {
+         return Args({(d / "out" / "summary.json").string() +
+                      ": was made from another mission file; run fleetmap run"});
+       }},
+      {"rerun_from_a_stage_of_another_mission",
+       [m, plan_first](const fs::path& d) {
+         plan_first(d, m(d));
+         WriteFile(d / "b.yaml", Replace(kValid, "altitude_m: 20", "altitude_m: 25"));
+         return Args({"run", (d / "b.yaml").string(), "--from", "simulate", "-o",
+                      (d / "out").string()});
+       },
+       2,
+       [](const fs::path& d) {
+         return Args({(d / "out" / "summary.json").string() +
+                      ": missing, or made from another mission file"});
+       }},
+      {"report_after_a_failed_run",
+       [m, plan_first](const fs::path& d) {
+         plan_first(d, m(d));
+         WriteFile(d / "far.yaml", Replace(kValid, "position: [40.1889, -3.4841]",
+                                           "position: [40.6889, -3.4841]"));
+         EXPECT_NE(RunFleetmap({"run", (d / "far.yaml").string(), "-o", (d / "out").string()})
+                       .exit_code, 0);
+         return Args({"report", m(d), "-o", (d / "out").string()});
+       },
+       2,
+       [](const fs::path& d) {
+         return Args({(d / "out" / "plan").string() +
+                      ": is stale: a later run that was to replace it failed; run fleetmap run"});
+       }},
+      {"mosaic_images_into_a_missions_outputs",
+       [m, plan_first](const fs::path& d) {
+         plan_first(d, m(d));
+         PutPhoto(d / "photos" / "a.jpg", 40.19);
+         PutPhoto(d / "photos" / "b.jpg", 40.1901);
+         return Args({"mosaic", "--images", (d / "photos").string(), "-o", (d / "out").string()});
+       },
+       2,
+       [](const fs::path& d) {
+         return Args({(d / "out" / "plan").string() + ": this folder holds a mission's outputs"});
+       }},
+      {"mission_path_that_is_a_folder",
+       [](const fs::path& d) { return Args({"validate", d.string()}); }, 2,
+       [](const fs::path& d) { return Args({d.string() + ": is a folder; give the mission file"}); }},
+      {"photos_all_tagged_at_one_spot",
+       [](const fs::path& d) {
+         PutPhoto(d / "photos" / "a.jpg", 40.19);
+         PutPhoto(d / "photos" / "b.jpg", 40.19);
+         return Args({"mosaic", "--images", (d / "photos").string(), "-o", (d / "out").string()});
+       },
+       2,
+       [](const fs::path& d) {
+         return Args({(d / "photos").string() + ": the geotags of all 2 photos lie within 0.00 m "
+                      "of each other, so they give no baseline"});
+       }},
+      {"photo_folder_with_a_link_loop",
+       [](const fs::path& d) {
+         PutPhoto(d / "photos" / "a.jpg", 40.19);
+         fs::create_symlink("loop.jpg", d / "photos" / "loop.jpg");
+         return Args({"mosaic", "--images", (d / "photos").string(), "-o", (d / "out").string()});
+       },
+       2,
+       [](const fs::path&) {
+         return Args({"1 usable photo(s) of 1 image file(s)",
+                      "loop.jpg: skipped, Too many levels of symbolic links"});
+       }},
+  };
+}
+
+// Every file below `dir` with its bytes, but fleetmap's own records.
+std::map<fs::path, std::string> Snapshot(const fs::path& dir) {
+  std::map<fs::path, std::string> files;
+  std::error_code ec;
+  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator();
+       it.increment(ec)) {
+    if (it->is_symlink() || !it->is_regular_file() || it->path().filename() == ".fleetmap.json") {
+      continue;
+    }
+    files[it->path()] = testing_util::ReadFile(it->path());
+  }
+  return files;
+}
+
+class BadCommandRun : public ::testing::TestWithParam<BadCommand> {};
+
+TEST_P(BadCommandRun, GivesOneClearErrorAndTouchesNoFile) {
+  const BadCommand& c = GetParam();
+  const fs::path dir = FreshDir(c.name);
+  WriteFile(dir / "mission.yaml", kValid);
+  const fs::path cwd = fs::current_path();
+  const char* home = std::getenv("HOME");
+  const std::string saved_home = home ? home : "";
+  const std::vector<std::string> args = c.args(dir);
+  const auto before = Snapshot(dir);
+  const auto r = RunFleetmap(args);
+  fs::current_path(cwd);
+  if (home) ::setenv("HOME", saved_home.c_str(), 1); else ::unsetenv("HOME");
+  EXPECT_EQ(r.exit_code, c.exit_code) << r.err;
+  EXPECT_EQ(r.err.rfind("error: ", 0), 0u) << r.err;
+  for (const std::string& m : c.message(dir)) {
+    EXPECT_NE(r.err.find(m), std::string::npos) << "stderr lacks '" << m << "':\n" << r.err;
+  }
+  EXPECT_EQ(Snapshot(dir), before) << "a file was added, changed or removed";
+}
+
+INSTANTIATE_TEST_SUITE_P(Catalogue, BadCommandRun, ::testing::ValuesIn(CommandCatalogue()),
+                         [](const ::testing::TestParamInfo<BadCommand>& i) { return i.param.name; });
 
 }  // namespace
 }  // namespace fleetmap::pipeline
