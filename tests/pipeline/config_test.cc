@@ -310,3 +310,73 @@ TEST(Config, ShippedDatasetsLoad) {
 
 }  // namespace
 }  // namespace fleetmap::pipeline
+
+namespace fleetmap::pipeline {
+namespace {
+
+// Issue 14: standard YAML that was refused, and valid fields that failed
+// later with internal messages.
+TEST(Config, MergeKeysAreStandardYaml) {
+  const std::string yaml = Replace(
+      Replace(kValid, "fleet:\n",
+              "x-vehicle: &vehicle {platform: hummingbird, altitude_m: 30, takeoff: base}\nfleet:\n"),
+      "  - id: a\n    platform: hummingbird\n    altitude_m: 20\n    speed_mps: 5\n    takeoff: base\n",
+      "  - {<<: *vehicle, id: a}\n  - <<: *vehicle\n    id: b\n    altitude_m: 20\n");
+  const auto dir = FreshDir("merge");
+  const Config c = LoadConfig(WriteFile(dir / "m.yaml", yaml));
+  ASSERT_EQ(c.mission.fleet.size(), 2u);
+  EXPECT_EQ(c.mission.fleet[0].altitude_m, 30);
+  EXPECT_EQ(c.mission.fleet[1].altitude_m, 20);  // its own key wins
+  EXPECT_EQ(c.mission.fleet[1].platform.name, "hummingbird");
+  EXPECT_EQ(c.mission.fleet[1].takeoff.name, "base");
+}
+
+TEST(Config, PartlyOverlappingNoFlyZonesAreMergedAndPlanned) {
+  const std::string yaml = Replace(
+      kValid,
+      "  no_fly:\n    - name: well\n      boundary: [[40.1900, -3.4830], [40.1900, -3.4829], "
+      "[40.1901, -3.4829]]\n",
+      "  no_fly:\n"
+      "    - {name: a, boundary: [[40.1900, -3.4830], [40.1900, -3.4825], [40.1904, -3.4825], "
+      "[40.1904, -3.4830]]}\n"
+      "    - {name: b, boundary: [[40.1902, -3.4827], [40.1902, -3.4822], [40.1906, -3.4822], "
+      "[40.1906, -3.4827]]}\n"
+      "    - {name: c, boundary: [[40.1903, -3.4829], [40.1903, -3.4824], [40.1908, -3.4824], "
+      "[40.1908, -3.4829]]}\n");
+  const auto dir = FreshDir("overlap");
+  const auto file = WriteFile(dir / "m.yaml", yaml);
+  const Config c = LoadConfig(file);
+  ASSERT_EQ(c.mission.field.no_fly.size(), 1u);
+  EXPECT_EQ(c.mission.field.no_fly[0].name, "a + b + c");
+  // Before: exit 4, "polygon difference failed (is GDAL built with GEOS?)".
+  const auto r = RunFleetmap({"plan", file.string(), "-o", (dir / "out").string()});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("warning: no-fly zones a + b + c overlap and are flown round as one"),
+            std::string::npos) << r.out;
+}
+
+TEST(Config, PolygonsInsideAKmlMultiGeometryOrAGeoJsonGeometryCollection) {
+  const auto dir = FreshDir("collections");
+  WriteFile(dir / "field.kml", R"(<?xml version="1.0" encoding="UTF-8"?>
+<kml xmlns="http://www.opengis.net/kml/2.2"><Document><Placemark><name>plot</name>
+<MultiGeometry><Point><coordinates>-3.4841,40.1889</coordinates></Point>
+<Polygon><outerBoundaryIs><LinearRing><coordinates>-3.484,40.189 -3.480,40.189 -3.480,40.191
+-3.484,40.191 -3.484,40.189</coordinates></LinearRing></outerBoundaryIs></Polygon>
+</MultiGeometry></Placemark></Document></kml>)");
+  WriteFile(dir / "field.geojson", R"({"type": "Feature", "properties": {"name": "plot"},
+    "geometry": {"type": "GeometryCollection", "geometries": [{"type": "Polygon",
+    "coordinates": [[[-3.484, 40.189], [-3.480, 40.189], [-3.480, 40.191], [-3.484, 40.191],
+    [-3.484, 40.189]]]}]}})");
+  for (const char* file : {"field.kml", "field.geojson"}) {
+    const std::string yaml = Replace(kValid,
+        "  boundary:\n    - [40.1890, -3.4840]\n    - [40.1890, -3.4800]\n"
+        "    - [40.1910, -3.4800]\n    - [40.1910, -3.4840]\n",
+        std::string("  file: ") + file + "\n");
+    const Config c = LoadConfig(WriteFile(dir / "m.yaml", yaml));
+    EXPECT_NEAR(c.mission.field.GrossAreaM2(), 340.7 * 222.1, 400.0) << file;
+    EXPECT_EQ(c.mission.field.name, "plot") << file;
+  }
+}
+
+}  // namespace
+}  // namespace fleetmap::pipeline

@@ -6,6 +6,7 @@
 
 #include "pipeline/config.h"
 #include "planning/negotiation_messages.h"
+#include "mission/error.h"
 #include "planning/slab_geometry.h"
 #include "tests/support/generated_fields.h"
 #include "tests/test_util.h"
@@ -253,6 +254,42 @@ TEST(NegotiationMessages, RoundTripThroughBytes) {
   EXPECT_LT(bytes.size(), 13u + 9u + 2u * 4u + 2u + 2u * (4u * 8u) + 6u + 4u);
   std::vector<std::uint8_t> truncated(bytes.begin(), bytes.end() - 3);
   EXPECT_THROW(Decode(truncated, kCentre), std::exception);
+}
+
+// Issue 14: 260 no-fly zones (holes) or a 70 000-vertex boundary once gave
+// "negotiation message has trailing bytes": the counts were 8 and 16 bits.
+TEST(NegotiationMessages, CountsPastOneAndTwoBytesRoundTrip) {
+  Message m;
+  m.type = MessageType::kReport;
+  Polygon p{Rect(1000, 1000), {}};
+  for (int k = 0; k < 300; ++k) p.holes.push_back(Rect(1, 1, kCentre + Utm(3 * k - 450, 0)));
+  Ring big;
+  for (int i = 0; i < 70000; ++i) {
+    const double a = 2 * 3.141592653589793 * i / 70000;
+    big.push_back(kCentre + Utm(500 * std::cos(a), 500 * std::sin(a)));
+  }
+  m.polygons = {p, Polygon{big, {}}};
+  m.values.assign(300, 1.5f);
+  const Message d = Decode(Encode(m, kCentre), kCentre);
+  ASSERT_EQ(d.polygons.size(), 2u);
+  EXPECT_EQ(d.polygons[0].holes.size(), 300u);
+  EXPECT_EQ(d.polygons[1].outer.size(), 70000u);
+  EXPECT_EQ(d.values.size(), 300u);
+  EXPECT_NEAR(d.polygons[1].AreaM2(), mission::AreaM2({Polygon{big, {}}}), 1.0);
+  // A count larger than the bytes that follow is a broken message, not an
+  // allocation of gigabytes.
+  Message small;
+  small.type = MessageType::kReport;
+  std::vector<std::uint8_t> bytes = Encode(small, kCentre);
+  bytes.resize(11);  // type .. bits, and the count of ids
+  bytes.insert(bytes.end(), {0xff, 0xff, 0xff, 0xff, 0x7f});  // 2^31 values
+  try {
+    Decode(bytes, kCentre);
+    ADD_FAILURE() << "decoded";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("truncated negotiation message (a count of 2147483647"),
+              std::string::npos) << e.what();
+  }
 }
 
 TEST(SlabGeometry, AreasMatchGeosAndCutsInvertThem) {
