@@ -67,6 +67,44 @@ TEST(ReadPhoto, AnImageSmallerThanTheReducedDecodeIsAReasonNotACrash) {
 // A PNG without EXIF is a photo when cameras.csv and the configured camera
 // give what EXIF would (its signature was once compared as signed chars,
 // so no PNG ever passed).
+// Issue 14: a PNG renamed .jpg was "the JPEG is truncated"; the bytes say
+// what it is.
+TEST(ReadPhoto, APngNamedJpgIsReadAsThePngItIs) {
+  const fs::path dir = testing_util::FreshDir("png_as_jpg");
+  ASSERT_TRUE(cv::imwrite((dir / "a.png").string(), testing_util::SmallImage()));
+  fs::rename(dir / "a.png", dir / "a.jpg");
+  mission::Camera camera;
+  camera.width_px = testing_util::SmallImage().cols;
+  camera.height_px = testing_util::SmallImage().rows;
+  std::string why;
+  Geotag tag;
+  const auto p = ReadPhoto(dir / "a.jpg", Geotag{40.19, -3.48, 700.0, false, 0.0}, camera, &tag,
+                           &why);
+  ASSERT_TRUE(p) << why;
+  EXPECT_EQ(p->width_px, camera.width_px);
+}
+
+// Issue 14: a GCP line with z = 1e300 reached the bundle adjustment and
+// ended in a page of Ceres diagnostics.
+TEST(LoadPhotoSet, AGcpLineWithAbsurdValuesIsIgnoredWithAWarning) {
+  const fs::path dir = testing_util::FreshDir("gcp");
+  TaggedPhoto(dir, "a.jpg");
+  TaggedPhoto(dir, "b.jpg", [](PhotoTags* t) { t->lat_deg += 0.0001; });
+  const PhotoSet first = LoadPhotoSet(dir, std::nullopt, "");
+  const std::string crs = "EPSG:" + std::to_string(first.frame.epsg());
+  testing_util::WriteFile(dir / "gcp_list.txt", crs + "\n"
+                          "440000 4449000 1e300 10 10 a.jpg gcp1\n"
+                          "440000 4449000 700 10 10 a.jpg gcp2\n");
+  const PhotoSet set = LoadPhotoSet(dir, std::nullopt, dir / "gcp_list.txt");
+  ASSERT_EQ(set.gcps.size(), 1u);
+  EXPECT_EQ(set.gcps[0].name, "gcp2");
+  bool warned = false;
+  for (const std::string& w : set.warnings) {
+    warned |= w.find("gcp_list.txt:2: the values are not a UTM point") != std::string::npos;
+  }
+  EXPECT_TRUE(warned);
+}
+
 TEST(ReadPhoto, APngWithASidecarGeotagAndTheConfiguredCameraIsAPhoto) {
   const fs::path dir = testing_util::FreshDir("png");
   const fs::path path = dir / "a.png";
