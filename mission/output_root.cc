@@ -152,11 +152,17 @@ void RefuseUnlessEmpty(const fs::path& out) {
     const std::string name = e.path().filename().string();
     if (first.empty() || name < first) first = name;
   }
-  if (!first.empty()) {
-    Refuse(out, "is not empty and fleetmap did not make it (it holds '" + KeyOf(first) +
-                    "', and no " + kOutputMarker +
-                    "); fleetmap writes only into a new or empty folder, or one it made");
-  }
+  if (first.empty()) return;
+  // An earlier fleetmap kept no record: its folders cannot be told from a
+  // user's, so they are not replaced either, but the message says so.
+  const bool earlier_fleetmap = Exists(out / "summary.json") && Exists(out / "plan");
+  Refuse(out, "is not empty and fleetmap did not make it (it holds '" + KeyOf(first) +
+                  "', and no " + kOutputMarker +
+                  "); fleetmap writes only into a new or empty folder, or one it made" +
+                  (earlier_fleetmap ? " (it looks like the outputs of an earlier fleetmap, "
+                                      "which kept no record: remove the folder yourself, or "
+                                      "choose another)"
+                                    : ""));
 }
 
 }  // namespace
@@ -243,7 +249,7 @@ void RequireCurrentOrAbsent(const fs::path& out, const std::string& name,
     case EntryState::kCurrent:
       return;
     case EntryState::kStale:
-      why = "is stale: a later run that was to replace it failed";
+      why = "is stale: it no longer matches the stages before it (a later run made them again, or failed before it made this again)";
       break;
     case EntryState::kOtherMission:
       why = "was made from another mission file";

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <numeric>
 
+#include "mission/text_format.h"
+
 namespace fleetmap::pipeline {
 namespace {
 
@@ -35,7 +37,7 @@ std::string Diagnostic::ToString() const {
   std::string out = file;
   if (line > 0) out += ":" + std::to_string(line);
   out += ": ";
-  if (!key.empty()) out += key + ": ";
+  if (!key.empty()) out += Printable(key, 200) + ": ";  // a key is whatever the file says
   return out + message;
 }
 

@@ -4,6 +4,8 @@
 #include <map>
 #include <sstream>
 
+#include "mission/text_format.h"
+
 namespace fleetmap::pipeline {
 namespace {
 
@@ -246,7 +248,7 @@ std::string YamlMap::Choice(const std::string& key, const std::string& fallback,
   for (const std::string& c : choices) list += (list.empty() ? "" : ", ") + c;
   std::string hint = DidYouMean(v, choices);
   context_->Add(n, PathOf(key),
-                "expected one of " + list + ", got '" + v + "'" +
+                "expected one of " + list + ", got '" + Printable(v) + "'" +
                     (hint.empty() ? "" : " (did you mean '" + hint + "'?)"));
   return fallback;
 }

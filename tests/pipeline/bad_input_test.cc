@@ -185,9 +185,20 @@ std::vector<BadInput> Catalogue() {
        boundary("[40.190000, -3.480000]", "[40.190000, -3.479988]", "[40.190009, -3.479988]",
                 "[40.190009, -3.480000]"),
        2, {":3: field: the field is 1.0 m^2: too small to survey"}},
+      // 10 000 km^2 for two vehicles: the negotiation never agreed, and said
+      // only "no agreement after 3 restarts" (exit 4).
       {"field_far_beyond_the_fleet",
-       boundary("[40.0, -3.5]", "[40.0, -2.3]", "[40.9, -2.3]", "[40.9, -3.5]"), 2,
-       {"the fleet can survey about", "ha of the field's 1016515.20 ha (add vehicles"}},
+       [](const fs::path&) {
+         return Replace(Replace(Replace(kValid, kBoundary,
+                                        "  boundary:\n    - [40.0, -3.5]\n    - [40.0, -2.3]\n"
+                                        "    - [40.9, -2.3]\n    - [40.9, -3.5]\n"),
+                                kZone, ""),
+                        kVehicle,
+                        "  - {id: a, platform: hummingbird, takeoff: base, altitude_m: 100}\n"
+                        "  - {id: b, platform: hummingbird, takeoff: base, altitude_m: 100}\n");
+       },
+       2, {"no agreement after 3 restarts", "; the fleet can survey about 72.39 ha of the field's "
+           "1016515.20 ha (add vehicles"}},
       {"field_file_in_metres_without_a_crs",
        [](const fs::path& dir) {
          WriteFile(dir / "field.geojson",
@@ -332,7 +343,7 @@ std::vector<BadCommand> CommandCatalogue() {
                                     ": is not empty and fleetmap did not make it (it holds "
                                     "'images', and no .fleetmap.json)"};
   };
-  auto plan_first = [m](const fs::path& d, const std::string& mission) {
+  auto plan_first = [](const fs::path& d, const std::string& mission) {
     EXPECT_EQ(RunFleetmap({"plan", mission, "-o", (d / "out").string()}).exit_code, 0);
   };
   return {
@@ -362,11 +373,19 @@ std::vector<BadCommand> CommandCatalogue() {
        [m](const fs::path& d) { return Args({d.string() + ": holds the input " + m(d)}); }},
       {"out_holds_the_field_file",
        [](const fs::path& d) {
-         WriteFile(d / "fields" / "field.geojson", "{}");
+         fs::create_directories(d / "fields");
+         WriteFile(d / "fields" / "field.geojson",
+                   R"({"type": "Feature", "properties": {}, "geometry": {"type": "Polygon",
+                     "coordinates": [[[-3.4840, 40.1890], [-3.4800, 40.1890], [-3.4800, 40.1910],
+                     [-3.4840, 40.1910], [-3.4840, 40.1890]]]}})");
          WriteFile(d / "m2.yaml", Replace(kValid, kBoundary, "  file: fields/field.geojson\n"));
          return Args({"plan", (d / "m2.yaml").string(), "-o", (d / "fields").string()});
        },
-       2, [](const fs::path&) { return Args({"field.geojson"}); }},
+       2,
+       [](const fs::path& d) {
+         return Args({(d / "fields").string() + ": holds the input " +
+                      (d / "fields" / "field.geojson").string()});
+       }},
       {"out_above_the_photo_folder",
        [](const fs::path& d) {
          PutPhoto(d / "x" / "map" / "a.jpg", 40.19);
@@ -409,17 +428,20 @@ std::vector<BadCommand> CommandCatalogue() {
          return Args({(d / "out" / "summary.json").string() +
                       ": was made from another mission file; run fleetmap run"});
        }},
-      {"rerun_from_a_stage_of_another_mission",
-       [m, plan_first](const fs::path& d) {
-         plan_first(d, m(d));
+      // Another mission's plan over A's flights: the report once showed B's
+      // plan with A's flights.
+      {"report_of_a_plan_over_another_missions_flights",
+       [m](const fs::path& d) {
+         EXPECT_EQ(RunFleetmap({"simulate", m(d), "-o", (d / "out").string()}).exit_code, 0);
          WriteFile(d / "b.yaml", Replace(kValid, "altitude_m: 20", "altitude_m: 25"));
-         return Args({"run", (d / "b.yaml").string(), "--from", "simulate", "-o",
-                      (d / "out").string()});
+         EXPECT_EQ(RunFleetmap({"plan", (d / "b.yaml").string(), "-o", (d / "out").string()})
+                       .exit_code, 0);
+         return Args({"report", (d / "b.yaml").string(), "-o", (d / "out").string()});
        },
        2,
        [](const fs::path& d) {
-         return Args({(d / "out" / "summary.json").string() +
-                      ": missing, or made from another mission file"});
+         return Args({(d / "out" / "flight").string() + ": is stale: it no longer matches the "
+                      "stages before it"});
        }},
       {"report_after_a_failed_run",
        [m, plan_first](const fs::path& d) {
@@ -433,7 +455,7 @@ std::vector<BadCommand> CommandCatalogue() {
        2,
        [](const fs::path& d) {
          return Args({(d / "out" / "plan").string() +
-                      ": is stale: a later run that was to replace it failed; run fleetmap run"});
+                      ": is stale: it no longer matches the stages before it (a later run made them again, or failed before it made this again); run fleetmap run"});
        }},
       {"mosaic_images_into_a_missions_outputs",
        [m, plan_first](const fs::path& d) {
