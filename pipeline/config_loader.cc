@@ -393,7 +393,7 @@ planning::GridOptions ReadGrid(YamlMap g, YamlContext* ctx) {
   o.layer_spacing_m = g.Number("layer_spacing_m", o.layer_spacing_m, Range::Positive());
   o.no_fly_margin_m = g.Number("no_fly_margin_m", o.no_fly_margin_m, Range::NonNegative());
   o.fence_margin_m = g.Number("fence_margin_m", o.fence_margin_m, Range::Positive());
-  o.max_cells = g.Integer("max_cells", o.max_cells, {1, 1e9});
+  o.max_cells = g.Integer("max_cells", o.max_cells, {1, 5e7});
   g.Finish();
   std::string why;
   if (!o.IsValid(&why)) ctx->Add(g.node(), "grid", why);
@@ -403,7 +403,7 @@ planning::GridOptions ReadGrid(YamlMap g, YamlContext* ctx) {
 planning::CoverageOptions ReadCoverage(YamlMap c, YamlContext* ctx) {
   planning::CoverageOptions o;
   o.planner = c.Choice("planner", o.planner, {"auto", "wavefront", "sweep"});
-  o.node_budget = c.Integer("node_budget", o.node_budget, {1, 1e12});
+  o.node_budget = c.Integer("node_budget", o.node_budget, {1, 1e9});
   o.turn_time_s = c.Number("turn_time_s", o.turn_time_s, Range::NonNegative());
   o.photo_hold_s = c.Number("photo_hold_s", o.photo_hold_s, Range::NonNegative());
   c.Finish();

@@ -217,6 +217,9 @@ std::vector<BadInput> Catalogue() {
        [](const fs::path&) { return Fleet(60, "  separation: altitude\n"); }, 2,
        {"grid.separation: altitude layers 10.0 m apart for 60 vehicles reach 610.0 m (v59), "
         "above the 500 m that altitude_m allows"}},
+      {"search_budget_past_its_maximum",
+       edit("grid:\n", "coverage:\n  node_budget: 1000000000000\ngrid:\n"), 2,
+       {":20: coverage.node_budget: expected a number [1, 1e+09], got 1000000000000"}},
       {"strips_that_leave_nothing_to_photograph", [](const fs::path&) { return Fleet(40); }, 2,
        {"the plans photograph none of the field's 587 target cells (QoS 0 %): 587 of them are "
         "security strips between 40 vehicles' shares"}},
