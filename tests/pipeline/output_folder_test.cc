@@ -25,7 +25,7 @@ using testing_util::WriteFile;
 // A project folder as a user keeps one: their photos, their report, notes.
 std::map<fs::path, std::string> UserFiles(const fs::path& dir) {
   const std::map<std::string, std::string> files = {
-      {"images/DJI_0001.JPG", std::string("\xff\xd8\xff\xe0 a photo", 14)},
+      {"images/DJI_0001.JPG", "\xff\xd8\xff\xe0 a photo"},
       {"report/final.docx", "the agronomist's report"},
       {"plan/field.plan", "{\"hand\": \"made\"}"},
       {"map/mosaic.tif", "their own map"},
