@@ -5,7 +5,11 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
+
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
 
 #include "mission/digest.h"
 #include "mission/error.h"
@@ -664,6 +668,42 @@ void BuildGeometry(const FieldInput& in, std::vector<VehicleInput>& vehicles,
   }
 }
 
+/// Counts documents and remembers where the second starts.
+class DocumentCounter : public YAML::EventHandler {
+ public:
+  void OnDocumentStart(const YAML::Mark& mark) override {
+    if (++documents == 2) second_line = mark.line + 1;
+  }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+
+  int documents = 0;
+  int second_line = 0;
+};
+
+/// The line where a second YAML document starts, if the text has one. At
+/// most two documents are parsed: yaml-cpp 0.7's LoadAll can loop forever on
+/// a malformed input (found by fuzz_mission_yaml).
+std::optional<int> SecondDocumentLine(const std::string& yaml) {
+  std::istringstream in(yaml);
+  YAML::Parser parser(in);
+  DocumentCounter counter;
+  for (int call = 0; call < 3 && counter.documents < 2 && parser.HandleNextDocument(counter);
+       ++call) {
+  }
+  if (counter.documents < 2) return std::nullopt;
+  return counter.second_line;
+}
+
 /// Why `text` is not a text file ("" when it is): a NUL or a control byte,
 /// or bytes that are not UTF-8, with where they are.
 std::string NotText(const std::string& text) {
@@ -701,15 +741,13 @@ Config LoadConfigFromString(const std::string& yaml, const std::string& file_nam
   }
   YAML::Node root;
   try {
-    const std::vector<YAML::Node> documents = YAML::LoadAll(yaml);
-    if (documents.size() > 1) {
-      ctx.Add(documents[1], "",
-              "the file holds " + std::to_string(documents.size()) +
-                  " YAML documents (the second starts here, after '---'); a mission file is "
-                  "one mapping");
+    root = YAML::Load(yaml);
+    if (const std::optional<int> line = SecondDocumentLine(yaml)) {
+      ctx.diagnostics.push_back({file_name, *line, "",
+                                 "the file holds more than one YAML document (the second starts "
+                                 "here); a mission file is one mapping"});
       ctx.ThrowIfAny();
     }
-    if (!documents.empty()) root = documents.front();
     ApplyMergeKeys(root);
   } catch (const YAML::ParserException& e) {
     ctx.diagnostics.push_back({file_name, e.mark.line + 1, "", "malformed YAML: " + e.msg});

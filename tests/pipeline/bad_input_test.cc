@@ -152,7 +152,7 @@ std::vector<BadInput> Catalogue() {
        {":16: fleet[0].altitude_m: the key is given without a value ('~', 'null' or nothing); "
         "give a value, or remove the key for the default"}},
       {"second_yaml_document", [](const fs::path&) { return std::string(kValid) + "---\nname: b\n"; },
-       2, {"the file holds 2 YAML documents (the second starts here, after '---'); a mission "
+       2, {":22: the file holds more than one YAML document (the second starts here); a mission "
            "file is one mapping"}},
       {"fractional_pixels",
        [](const fs::path&) {
