@@ -380,3 +380,19 @@ TEST(Config, PolygonsInsideAKmlMultiGeometryOrAGeoJsonGeometryCollection) {
 
 }  // namespace
 }  // namespace fleetmap::pipeline
+
+namespace fleetmap::pipeline {
+namespace {
+
+// fuzz_mission_yaml's input on which yaml-cpp 0.7's LoadAll never returned:
+// a mission file that yaml-cpp reads as two documents.
+TEST(Config, AFileYamlCppReadsAsTwoDocumentsIsOneClearError) {
+  const auto r = RunFleetmap(
+      {"validate", testing_util::SourcePath("tests/data/yaml_cpp_loadall_loop.yaml")});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("yaml_cpp_loadall_loop.yaml:8: the file holds more than one YAML document"),
+            std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace fleetmap::pipeline
