@@ -26,6 +26,18 @@ inline std::string XmlEscape(const std::string& in) {
   return out;
 }
 
+/// Length in bytes of the UTF-8 sequence that starts at `in[i]`, or 0 when
+/// the bytes there are not UTF-8 (a stray continuation byte, a sequence cut
+/// short).
+inline int Utf8Length(const std::string& in, size_t i) {
+  const unsigned char c = static_cast<unsigned char>(in[i]);
+  const int n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+  for (int k = 1; k < n; ++k) {
+    if (i + k >= in.size() || (static_cast<unsigned char>(in[i + k]) >> 6) != 0x2) return 0;
+  }
+  return n;
+}
+
 /// `in` as a message can show it: control bytes and bytes that are not
 /// UTF-8 as \xNN, and cut after `max_chars` bytes with the length said, so
 /// that a hostile name cannot flood or garble the terminal.
@@ -33,20 +45,16 @@ inline std::string Printable(const std::string& in, size_t max_chars = 64) {
   std::string out;
   for (size_t i = 0; i < in.size() && i < max_chars;) {
     const unsigned char c = static_cast<unsigned char>(in[i]);
-    const int extra = c < 0x80 ? 0 : (c >> 5) == 0x6 ? 1 : (c >> 4) == 0xE ? 2 : (c >> 3) == 0x1E ? 3 : -1;
-    bool utf8 = extra >= 0 && i + extra < in.size();
-    for (int k = 1; utf8 && k <= extra; ++k) {
-      utf8 = (static_cast<unsigned char>(in[i + k]) >> 6) == 0x2;
-    }
-    if (c < 0x20 || c == 0x7f || !utf8) {
+    const int n = Utf8Length(in, i);
+    if (c < 0x20 || c == 0x7f || n == 0) {
       char hex[8];
       std::snprintf(hex, sizeof hex, "\\x%02x", c);
       out += hex;
       ++i;
       continue;
     }
-    out.append(in, i, 1 + extra);
-    i += 1 + extra;
+    out.append(in, i, n);
+    i += n;
   }
   if (in.size() > max_chars) out += "... (" + std::to_string(in.size()) + " bytes)";
   return out;

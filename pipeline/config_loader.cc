@@ -710,12 +710,9 @@ std::string NotText(const std::string& text) {
   int line = 1;
   for (size_t i = 0; i < text.size();) {
     const unsigned char c = static_cast<unsigned char>(text[i]);
-    int extra = c < 0x80 ? 0 : (c >> 5) == 0x6 ? 1 : (c >> 4) == 0xE ? 2 : (c >> 3) == 0x1E ? 3 : -1;
+    const int length = Utf8Length(text, i);
     const bool control = (c < 0x20 && c != '\n' && c != '\r' && c != '\t') || c == 0x7f;
-    bool not_utf8 = extra < 0;
-    for (int k = 1; !not_utf8 && k <= extra; ++k) {
-      not_utf8 = i + k >= text.size() || (static_cast<unsigned char>(text[i + k]) >> 6) != 0x2;
-    }
+    const bool not_utf8 = length == 0;
     if (control || not_utf8) {
       char hex[8];
       std::snprintf(hex, sizeof hex, "0x%02x", c);
@@ -725,7 +722,7 @@ std::string NotText(const std::string& text) {
                      : "not UTF-8 text: " + where + "; save the file as UTF-8";
     }
     if (c == '\n') ++line;
-    i += 1 + extra;
+    i += length;
   }
   return "";
 }

@@ -326,6 +326,11 @@ void PutPhoto(const fs::path& path, double lat) {
 
 std::vector<std::string> Args(std::initializer_list<std::string> a) { return a; }
 
+// Another valid mission beside the fixture's, as d/b.yaml; its path.
+std::string OtherMission(const fs::path& d) {
+  return WriteFile(d / "b.yaml", Replace(kValid, "altitude_m: 20", "altitude_m: 25")).string();
+}
+
 std::vector<BadCommand> CommandCatalogue() {
   auto m = [](const fs::path& d) { return (d / "mission.yaml").string(); };
   auto over_user_files = [m](std::vector<std::string> head) {
@@ -423,8 +428,7 @@ std::vector<BadCommand> CommandCatalogue() {
       {"report_of_another_missions_outputs",
        [m, plan_first](const fs::path& d) {
          plan_first(d, m(d));
-         WriteFile(d / "b.yaml", Replace(kValid, "altitude_m: 20", "altitude_m: 25"));
-         return Args({"report", (d / "b.yaml").string(), "-o", (d / "out").string()});
+         return Args({"report", OtherMission(d), "-o", (d / "out").string()});
        },
        2,
        [](const fs::path& d) {
@@ -436,10 +440,8 @@ std::vector<BadCommand> CommandCatalogue() {
       {"report_of_a_plan_over_another_missions_flights",
        [m](const fs::path& d) {
          EXPECT_EQ(RunFleetmap({"simulate", m(d), "-o", (d / "out").string()}).exit_code, 0);
-         WriteFile(d / "b.yaml", Replace(kValid, "altitude_m: 20", "altitude_m: 25"));
-         EXPECT_EQ(RunFleetmap({"plan", (d / "b.yaml").string(), "-o", (d / "out").string()})
-                       .exit_code, 0);
-         return Args({"report", (d / "b.yaml").string(), "-o", (d / "out").string()});
+         EXPECT_EQ(RunFleetmap({"plan", OtherMission(d), "-o", (d / "out").string()}).exit_code, 0);
+         return Args({"report", OtherMission(d), "-o", (d / "out").string()});
        },
        2,
        [](const fs::path& d) {
@@ -458,7 +460,7 @@ std::vector<BadCommand> CommandCatalogue() {
        2,
        [](const fs::path& d) {
          return Args({(d / "out" / "plan").string() +
-                      ": is stale: it no longer matches the stages before it (a later run made them again, or failed before it made this again); run fleetmap run"});
+                      ": is stale: it no longer matches the stages before it"});
        }},
       {"mosaic_images_into_a_missions_outputs",
        [m, plan_first](const fs::path& d) {
