@@ -80,6 +80,7 @@ int main(int argc, char** argv) {
   const double t_jpeg = Since(t0) / reps;
   imaging::PhotoTags tags;
   tags.has_gps = true;
+  tags.has_altitude = true;
   t0 = Clock::now();
   for (int r = 0; r < reps; ++r) imaging::WithExif(jpeg, tags);
   const double t_exif = Since(t0) / reps;

@@ -19,7 +19,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       fleetmap::fuzz::WriteInput(std::string("photo") + kExt[data[0] % 3], data + 1, size - 1);
   std::string why;
   fleetmap::imaging::Geotag tag;
-  const auto photo = fleetmap::imaging::ReadPhoto(path, std::nullopt, std::nullopt, &tag, &why);
+  const auto photo = fleetmap::imaging::ReadPhoto(path, std::nullopt, std::nullopt, 0.0, &tag, &why);
   if (photo) {
     const cv::Mat full = cv::imread(path.string(), cv::IMREAD_COLOR);
     (void)full;

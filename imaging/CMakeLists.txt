@@ -8,6 +8,7 @@ add_library(fleetmap_imaging
   camera_model.cc
   capture.cc
   exif_tags.cc
+  flight_heights.cc
   gdal_output.cc
   ground_truth.cc
   matching.cc
@@ -16,6 +17,8 @@ add_library(fleetmap_imaging
   ortho.cc
   overviews.cc
   photo_effects.cc
+  camera_table.cc
+  photo_intrinsics.cc
   photo_set.cc
   seam_shift.cc
   truth_raster.cc

@@ -8,13 +8,16 @@
 #include <cstdlib>
 #include <map>
 #include <numeric>
+#include <tuple>
 #include <opencv2/core.hpp>
 
 #include "imaging/camera_model.h"
+#include "imaging/flight_heights.h"
 #include "imaging/grid_cell.h"
 #include "imaging/projection.h"
 #include "mission/union_find.h"
 #include "mission/error.h"
+#include "mission/text_format.h"
 
 namespace fleetmap::imaging {
 namespace {
@@ -80,7 +83,7 @@ struct GpsPrior {
   bool operator()(const T* c, T* r) const {
     r[0] = (c[0] - T(gps.x())) / T(sh);
     r[1] = (c[1] - T(gps.y())) / T(sh);
-    r[2] = (c[2] - T(gps.z())) / T(sv);
+    r[2] = sv > 0 ? (c[2] - T(gps.z())) / T(sv) : T(0);  // sv 0: no altitude
     return true;
   }
   Eigen::Vector3d gps;
@@ -112,8 +115,8 @@ struct FocalPrior {
   double f0;
 };
 
-Eigen::Vector3d AngleAxisFor(const Eigen::Vector3d& center, double yaw_enu) {
-  const CameraPose pose = NadirCameraPose(center, Eigen::Vector3d(0, 0, yaw_enu));
+Eigen::Vector3d AngleAxisFor(const Eigen::Vector3d& center, double yaw_enu, double pitch_rad) {
+  const CameraPose pose = NadirCameraPose(center, Eigen::Vector3d(0, pitch_rad, yaw_enu));
   const Eigen::Matrix3d r = pose.world_from_camera.transpose();
   Eigen::Vector3d aa;
   ceres::RotationMatrixToAngleAxis(ceres::ColumnMajorAdapter3x3(r.data()), aa.data());
@@ -406,7 +409,10 @@ void Solve(const PhotoSet& set, const std::vector<PhotoFeatures>& features,
     }
     for (int i = 0; i < n; ++i) {
       problem.AddResidualBlock(new ceres::AutoDiffCostFunction<GpsPrior, 3, 3>(new GpsPrior(
-                                   set.photos[i].gps, o.gps_sigma_m, o.gps_vertical_sigma_m)),
+                                   Eigen::Vector3d(set.photos[i].gps.x(), set.photos[i].gps.y(),
+                                                   b.cameras[i].altitude_prior_m),
+                                   o.gps_sigma_m,
+                                   set.photos[i].has_altitude ? o.gps_vertical_sigma_m : 0.0)),
                                nullptr, b.cameras[i].center.data());
       problem.AddResidualBlock(new ceres::AutoDiffCostFunction<TiltPrior, 2, 3>(new TiltPrior),
                                nullptr, b.cameras[i].angle_axis.data());
@@ -498,17 +504,15 @@ Eigen::Vector2d BackProject(const BundleResult& b, int c, double u, double v) {
   return {cam.center.x() + t * ray_w[0], cam.center.y() + t * ray_w[1]};
 }
 
-BundleResult AdjustBundle(const PhotoSet& set, const std::vector<PhotoFeatures>& features,
-                          std::vector<PhotoPair> pairs, const MosaicOptions& o) {
-  BundleResult b;
-  const int n = static_cast<int>(set.photos.size());
-  b.pairs_matched = static_cast<int>(pairs.size());
-  // Intrinsics per camera key.
+namespace {
+
+// Step 1: one set of intrinsics per camera key, every camera at its geotag.
+void StartCameras(const PhotoSet& set, BundleResult* b) {
   std::map<std::string, int> key_index;
-  b.cameras.resize(n);
-  for (int i = 0; i < n; ++i) {
+  b->cameras.resize(set.photos.size());
+  for (size_t i = 0; i < set.photos.size(); ++i) {
     const Photo& p = set.photos[i];
-    auto [it, added] = key_index.try_emplace(p.camera_key, static_cast<int>(b.intrinsics.size()));
+    auto [it, added] = key_index.try_emplace(p.camera_key, static_cast<int>(b->intrinsics.size()));
     if (added) {
       Intrinsics in;
       in.key = p.camera_key;
@@ -518,15 +522,37 @@ BundleResult AdjustBundle(const PhotoSet& set, const std::vector<PhotoFeatures>&
       in.cy = p.height_px / 2.0;
       in.width = p.width_px;
       in.height = p.height_px;
-      b.intrinsics.push_back(in);
+      b->intrinsics.push_back(in);
     }
-    b.cameras[i].intrinsics = it->second;
-    b.cameras[i].center = p.gps;
+    b->cameras[i].intrinsics = it->second;
+    b->cameras[i].center = p.gps;
   }
+}
 
-  // Ground height from each pair's image scale against its GPS baseline.
-  std::vector<double> ground;
-  std::vector<std::vector<std::pair<double, double>>> yaw_votes(n);  // (angle, weight)
+// What the pairs' image motion says against their GPS baselines: each
+// photo's height above the ground (from the scale) and heading.
+struct PairVotes {
+  std::vector<std::vector<double>> heights;                      // per photo, m
+  std::vector<double> grounds;                                   // altitude - height, per vote
+  std::vector<std::vector<std::pair<double, double>>> yaw;       // (angle, weight)
+};
+
+// How much a homography magnifies around `p`: the square root of its
+// Jacobian's determinant there (the projective terms included: a tilted
+// camera's homography scales differently across the image).
+double LocalScale(const cv::Matx33d& h, cv::Point2d p) {
+  const double w = h(2, 0) * p.x + h(2, 1) * p.y + h(2, 2);
+  const cv::Point2d q = Apply(h, p);
+  const cv::Matx22d j((h(0, 0) - q.x * h(2, 0)) / w, (h(0, 1) - q.x * h(2, 1)) / w,
+                      (h(1, 0) - q.y * h(2, 0)) / w, (h(1, 1) - q.y * h(2, 1)) / w);
+  return std::sqrt(std::fabs(cv::determinant(j)));
+}
+
+// Step 2.
+PairVotes VotesFromPairs(const PhotoSet& set, const std::vector<PhotoPair>& pairs) {
+  PairVotes v;
+  v.heights.resize(set.photos.size());
+  v.yaw.resize(set.photos.size());
   for (const PhotoPair& pr : pairs) {
     const Photo& pa = set.photos[pr.a];
     const Photo& pb = set.photos[pr.b];
@@ -536,52 +562,122 @@ BundleResult AdjustBundle(const PhotoSet& set, const std::vector<PhotoFeatures>&
     const cv::Point2d D = ca - hc;  // b's displacement, in b's pixels
     const double shift = std::hypot(D.x, D.y);
     if (d.norm() < 4.0 || shift < 20.0) continue;
-    const cv::Matx22d j(pr.a_to_b(0, 0), pr.a_to_b(0, 1), pr.a_to_b(1, 0), pr.a_to_b(1, 1));
-    const double scale = std::sqrt(std::fabs(cv::determinant(j)));  // gsd_a / gsd_b, roughly
+    const double scale = LocalScale(pr.a_to_b, ca);  // gsd_a / gsd_b
     const double gsd_b = d.norm() / shift;
     const double gsd_a = gsd_b * scale;
-    ground.push_back(pb.gps.z() - gsd_b * pb.focal_px);
-    ground.push_back(pa.gps.z() - gsd_a * pa.focal_px);
+    v.heights[pr.b].push_back(gsd_b * pb.focal_px);
+    v.heights[pr.a].push_back(gsd_a * pa.focal_px);
+    v.grounds.push_back(pb.gps.z() - gsd_b * pb.focal_px);
+    v.grounds.push_back(pa.gps.z() - gsd_a * pa.focal_px);
     // Heading votes: the world angle of d against its angle in b's image.
     const double world_angle = std::atan2(d.y(), d.x());
     const double image_angle = std::atan2(-D.y, D.x);
-    yaw_votes[pr.b].push_back({world_angle - image_angle + kPi / 2, d.norm()});
+    v.yaw[pr.b].push_back({world_angle - image_angle + kPi / 2, d.norm()});
     // And in a's image: a's displacement seen from b, mapped back.
     const cv::Point2d cb(pb.width_px / 2.0, pb.height_px / 2.0);
     const cv::Point2d ha = Apply(pr.a_to_b.inv(), cb);
     const cv::Point2d Da = cb - ha;
-    yaw_votes[pr.a].push_back({world_angle + kPi - std::atan2(-Da.y, Da.x) + kPi / 2, d.norm()});
+    v.yaw[pr.a].push_back({world_angle + kPi - std::atan2(-Da.y, Da.x) + kPi / 2, d.norm()});
   }
-  b.ground_z_m = Median(ground);
-  if (!std::isfinite(b.ground_z_m)) {
-    double alt = 0;
-    for (const Photo& p : set.photos) alt += p.gps.z() / n;
-    b.ground_z_m = alt - 30.0;
-    b.warnings.push_back("no pair gave the ground height; assumed 30 m below the photos");
-  }
-  const std::vector<double> yaw = InitialYaws(set, pairs, yaw_votes);
+  return v;
+}
+
+// The photos in capture order: EXIF time, then name.
+std::vector<int> CaptureOrder(const PhotoSet& set) {
+  std::vector<int> order(set.photos.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return std::tie(set.photos[a].capture_time, set.photos[a].name) <
+           std::tie(set.photos[b].capture_time, set.photos[b].name);
+  });
+  return order;
+}
+
+constexpr double kMaxGimbalTiltDeg = 20.0;  // from nadir: an oblique photo beyond
+
+// Step 3: the ground, each camera's height and attitude. The heights come
+// from the image scale wherever the altitudes disagree with it by more
+// than their stated accuracy (consumer altitudes drift), and photos taken
+// far from the survey's height or pointed obliquely are left out
+// (`left_out[i]` non-empty, the reason).
+std::vector<std::string> PlaceCameras(const PhotoSet& set, const std::vector<PhotoPair>& pairs,
+                                      const PairVotes& votes, const MosaicOptions& o,
+                                      bool survey_photos_only, BundleResult* b) {
+  const int n = static_cast<int>(set.photos.size());
+  std::vector<HeightClues> clues(n);
   for (int i = 0; i < n; ++i) {
     const Photo& p = set.photos[i];
-    if (p.gps.z() - b.ground_z_m < 1.0) {
-      throw Error("mosaic", p.name + ": its altitude " + std::to_string(p.gps.z()) +
-                                " m is not above the ground (" + std::to_string(b.ground_z_m) +
-                                " m) found from the photos", 4);
-    }
-    b.cameras[i].angle_axis = AngleAxisFor(p.gps, yaw[i]);
+    clues[i] = {p.has_altitude, p.gps.z(), p.has_relative_altitude, p.relative_altitude_m,
+                votes.heights[i]};
   }
+  FlightHeights h = EstimateHeights(clues, CaptureOrder(set));
+  if (survey_photos_only) h.left_out.assign(n, "");
+  std::vector<std::string> left_out = h.left_out;
+  bool all_altitudes = true;
+  for (const Photo& p : set.photos) all_altitudes = all_altitudes && p.has_altitude;
+  b->altitude_drift_m = h.altitude_drift_m;
+  for (int i = 0; i < n; ++i) b->cameras[i].altitude_prior_m = set.photos[i].gps.z();
+  const bool trust_altitudes = all_altitudes && h.altitude_drift_m <= 3.0 * o.gps_vertical_sigma_m;
+  if (!h.known) {
+    double alt = 0;
+    for (const Photo& p : set.photos) alt += p.gps.z() / n;
+    b->ground_z_m = alt - 30.0;
+    b->warnings.push_back("no pair gave the ground height; assumed 30 m below the photos");
+  } else if (trust_altitudes) {
+    b->ground_z_m = Median(votes.grounds);
+  } else {
+    // The altitudes drift or are missing: heights from the image scale,
+    // and the altitudes, less their drift, as the prior.
+    b->ground_z_m = h.ground_z_m;
+    for (int i = 0; i < n; ++i) {
+      b->cameras[i].altitude_prior_m = set.photos[i].gps.z() - h.drift_m[i];
+      if (left_out[i].empty()) b->cameras[i].center.z() = h.ground_z_m + h.height_m[i];
+    }
+    if (all_altitudes) {
+      b->warnings.push_back("the geotags' altitudes drift by " + Fixed(h.altitude_drift_m, 1) +
+                            " m over the flight: the cameras' heights are solved from the image "
+                            "scale, with the altitudes less their drift as the prior");
+    }
+  }
+  const std::vector<double> yaw = InitialYaws(set, pairs, votes.yaw);
+  for (int i = 0; i < n; ++i) {
+    const Photo& p = set.photos[i];
+    const double tilt = p.pitch_deg + 90.0;
+    if (p.has_attitude && std::fabs(tilt) > kMaxGimbalTiltDeg && left_out[i].empty()) {
+      left_out[i] = "an oblique photo (gimbal pitch " + Fixed(p.pitch_deg, 1) + " degrees; -90 is "
+                    "straight down)";
+    }
+    if (b->cameras[i].center.z() - b->ground_z_m < 1.0 && left_out[i].empty()) {
+      left_out[i] = "its altitude " + Fixed(p.gps.z(), 1) + " m is not above the ground (" +
+                    Fixed(b->ground_z_m, 1) + " m) found from the photos";
+    }
+    // The gimbal's tilt, where the drone wrote it, starts the attitude:
+    // an aircraft pitched up by `tilt` looks that far ahead of nadir.
+    const double pitch_rad = p.has_attitude ? -tilt * kPi / 180.0 : 0.0;
+    b->cameras[i].angle_axis = AngleAxisFor(b->cameras[i].center, yaw[i], pitch_rad);
+  }
+  return left_out;
+}
 
-  // Pairs that disagree with the geotags (the centre of a, mapped to b by
-  // the matches, against where the geotags put it) are fitted again on the
-  // candidate matches that agree with the geotags, and dropped when too few
-  // do: repeated vine rows can fool RANSAC by a row or more.
+// Step 4: pairs that disagree with the geotags (the centre of a, mapped to
+// b by the matches, against where the geotags put it) are fitted again on
+// the candidate matches that agree with the geotags, and dropped when too
+// few do: repeated vine rows can fool RANSAC by a row or more. Then the
+// pairs that break loops of three.
+std::vector<PhotoPair> CheckAgainstGeotags(const PhotoSet& set,
+                                           const std::vector<PhotoFeatures>& features,
+                                           const MosaicOptions& o, std::vector<PhotoPair> pairs,
+                                           BundleResult* result) {
+  const BundleResult& b = *result;
   const double tol = o.geotag_tolerance_sigma * std::sqrt(2.0) * o.gps_sigma_m;
+  auto height = [&](int c) { return b.cameras[c].center.z() - b.ground_z_m; };
   auto predict = [&](const PhotoPair& pr, cv::Point2d in_a, bool* ok) {
     const Eigen::Vector2d g = BackProject(b, pr.a, in_a.x, in_a.y);
     return ProjectD(b, pr.b, Eigen::Vector3d(g.x(), g.y(), b.ground_z_m), ok);
   };
   auto disagreement_m = [&](const PhotoPair& pr, double* allowed) {
     const Photo& pa = set.photos[pr.a];
-    const double h_b = set.photos[pr.b].gps.z() - b.ground_z_m;
+    const double h_b = height(pr.b);
     const double gsd_b = h_b / set.photos[pr.b].focal_px;
     *allowed = tol + 0.1 * h_b;  // and the attitude's share
     const cv::Point2d ca(pa.width_px / 2.0, pa.height_px / 2.0);
@@ -597,9 +693,8 @@ BundleResult AdjustBundle(const PhotoSet& set, const std::vector<PhotoFeatures>&
       kept.push_back(std::move(pr));
       continue;
     }
-    ++b.pairs_refitted;
-    const double gsd_b = (set.photos[pr.b].gps.z() - b.ground_z_m) / set.photos[pr.b].focal_px;
-    const double tol_px = allowed / gsd_b;
+    ++result->pairs_refitted;
+    const double tol_px = allowed / (height(pr.b) / set.photos[pr.b].focal_px);
     const bool refit = RefitPair(features, o, [&](cv::Point2f p, cv::Point2f q) {
       bool ok = false;
       const cv::Point2d e = predict(pr, cv::Point2d(p.x, p.y), &ok);
@@ -608,50 +703,62 @@ BundleResult AdjustBundle(const PhotoSet& set, const std::vector<PhotoFeatures>&
     if (refit && disagreement_m(pr, &allowed) <= allowed) {
       kept.push_back(std::move(pr));
     } else {
-      ++b.pairs_rejected_geotag;
+      ++result->pairs_rejected_geotag;
     }
   }
-  pairs = DropInconsistentLoops(std::move(kept), features, set, &b.pairs_rejected_loops);
+  return DropInconsistentLoops(std::move(kept), features, set, &result->pairs_rejected_loops);
+}
 
-  // Components of the pair graph.
-  {
-    UnionFind uf(n);
-    for (const PhotoPair& pr : pairs) uf.Join(pr.a, pr.b);
-    std::map<int, int> size;
-    for (int i = 0; i < n; ++i) ++size[uf.Find(i)];
-    b.components = static_cast<int>(size.size());
-    int largest_root = -1;
-    for (auto [root, s] : size) {
-      if (s > b.largest_component) {
-        b.largest_component = s;
-        largest_root = root;
-      }
-    }
-    std::map<int, std::vector<std::string>> others;
-    for (int i = 0; i < n; ++i) {
-      if (uf.Find(i) != largest_root) others[uf.Find(i)].push_back(set.photos[i].name);
-    }
-    for (const auto& [root, names] : others) {
-      std::string list;
-      for (size_t k = 0; k < names.size() && k < 6; ++k) list += (k ? ", " : "") + names[k];
-      if (names.size() > 6) list += ", ...";
-      b.warnings.push_back("a group of " + std::to_string(names.size()) +
-                           " photo(s) matches none of the main block (" + list +
-                           "); it is placed by its geotags alone");
+// Step 5: the connected groups of the pair graph, and a warning for each
+// group outside the largest.
+void CountComponents(const PhotoSet& set, const std::vector<PhotoPair>& pairs,
+                     const std::vector<std::string>& left_out, BundleResult* b) {
+  const int n = static_cast<int>(set.photos.size());
+  UnionFind uf(n);
+  for (const PhotoPair& pr : pairs) uf.Join(pr.a, pr.b);
+  std::map<int, int> size;
+  for (int i = 0; i < n; ++i) {
+    if (left_out[i].empty()) ++size[uf.Find(i)];
+  }
+  b->components = static_cast<int>(size.size());
+  int largest_root = -1;
+  for (auto [root, s] : size) {
+    if (s > b->largest_component) {
+      b->largest_component = s;
+      largest_root = root;
     }
   }
+  std::map<int, std::vector<std::string>> others;
+  for (int i = 0; i < n; ++i) {
+    if (uf.Find(i) != largest_root && left_out[i].empty()) {
+      others[uf.Find(i)].push_back(set.photos[i].name);
+    }
+  }
+  for (const auto& [root, names] : others) {
+    std::string list;
+    for (size_t k = 0; k < names.size() && k < 6; ++k) list += (k ? ", " : "") + names[k];
+    if (names.size() > 6) list += ", ...";
+    b->warnings.push_back("a group of " + std::to_string(names.size()) +
+                          " photo(s) matches none of the main block (" + list +
+                          "); it is placed by its geotags alone");
+  }
+}
 
-
-  // Adjust, then drop the pairs the adjusted block disagrees with (their
-  // median transfer error is large: a wrong homography that fooled the
-  // checks above) and adjust again from the initial poses.
+// Step 6: adjust, then drop the pairs the adjusted block disagrees with
+// (their median transfer error is large: a wrong homography that fooled
+// the checks above) and adjust again from the starting poses.
+std::vector<Track> AdjustRounds(const PhotoSet& set, const std::vector<PhotoFeatures>& features,
+                                const MosaicOptions& o, std::vector<PhotoPair>* pairs,
+                                BundleResult* result) {
+  BundleResult& b = *result;
+  const int n = static_cast<int>(set.photos.size());
   const std::vector<CameraEstimate> initial = b.cameras;
   std::vector<std::array<double, 3>> intr(b.intrinsics.size());
   std::vector<Track> tracks;
   for (int round = 0; round < 3; ++round) {
     b.cameras = initial;
     for (size_t k = 0; k < b.intrinsics.size(); ++k) intr[k] = {b.intrinsics[k].f, 0.0, 0.0};
-    tracks = BuildTracks(pairs, features, b, n);
+    tracks = BuildTracks(*pairs, features, b, n);
     Solve(set, features, o, &tracks, &intr, &b);
     BundleResult view = b;
     for (size_t k = 0; k < intr.size(); ++k) {
@@ -660,28 +767,37 @@ BundleResult AdjustBundle(const PhotoSet& set, const std::vector<PhotoFeatures>&
       view.intrinsics[k].k2 = intr[k][2];
     }
     std::vector<PhotoPair> agreeing;
-    for (PhotoPair& pr : pairs) {
-      const double e = PairMedianError(pr, features, view);
-      if (e <= kPairErrorPx) agreeing.push_back(std::move(pr));
+    for (PhotoPair& pr : *pairs) {
+      if (PairMedianError(pr, features, view) <= kPairErrorPx) agreeing.push_back(std::move(pr));
     }
-    const int dropped = static_cast<int>(pairs.size() - agreeing.size());
-    pairs = std::move(agreeing);
+    const int dropped = static_cast<int>(pairs->size() - agreeing.size());
+    *pairs = std::move(agreeing);
     b.pairs_rejected_bundle += dropped;
     if (dropped == 0) break;
   }
-  b.pairs_used = static_cast<int>(pairs.size());
   for (size_t k = 0; k < intr.size(); ++k) b.intrinsics[k].f = intr[k][0];
-  b.tracks = static_cast<int>(tracks.size());
+  return tracks;
+}
+
+// Step 7: which photos are registered, and the residuals.
+void Summarize(const PhotoSet& set, const MosaicOptions& o, const std::vector<std::string>& left_out,
+               BundleResult* result) {
+  BundleResult& b = *result;
+  const int n = static_cast<int>(set.photos.size());
   double gh = 0, gv = 0;
+  int with_altitude = 0;
   for (int i = 0; i < n; ++i) {
     CameraEstimate& c = b.cameras[i];
-    c.registered = c.observations >= kMinObservations;
+    c.registered = c.observations >= kMinObservations && left_out[i].empty();
     b.registered += c.registered ? 1 : 0;
     gh += (c.center.head<2>() - set.photos[i].gps.head<2>()).squaredNorm();
-    gv += std::pow(c.center.z() - set.photos[i].gps.z(), 2);
+    if (set.photos[i].has_altitude) {
+      gv += std::pow(c.center.z() - set.photos[i].gps.z(), 2);
+      ++with_altitude;
+    }
   }
   b.gps_residual_rms_m = std::sqrt(gh / n);
-  b.gps_vertical_rms_m = std::sqrt(gv / n);
+  b.gps_vertical_rms_m = with_altitude ? std::sqrt(gv / with_altitude) : 0.0;
   if (o.use_gcps && !set.gcps.empty()) {
     double sq = 0;
     for (const GcpObservation& g : set.gcps) {
@@ -692,12 +808,38 @@ BundleResult AdjustBundle(const PhotoSet& set, const std::vector<PhotoFeatures>&
     b.gcp_rms_px = std::sqrt(sq / set.gcps.size());
   }
   for (int i = 0; i < n; ++i) {
-    if (!b.cameras[i].registered) {
+    if (!left_out[i].empty()) {
+      ++b.left_out;
+      b.warnings.push_back(set.photos[i].name + ": " + left_out[i] + "; left out of the map");
+    } else if (!b.cameras[i].registered) {
       b.warnings.push_back(set.photos[i].name + ": matches too few others (" +
                            std::to_string(b.cameras[i].observations) +
                            " tie points); left out of the map");
     }
   }
+}
+
+}  // namespace
+
+BundleResult AdjustBundle(const PhotoSet& set, const std::vector<PhotoFeatures>& features,
+                          std::vector<PhotoPair> pairs, const MosaicOptions& o,
+                          bool survey_photos_only) {
+  BundleResult b;
+  b.pairs_matched = static_cast<int>(pairs.size());
+  StartCameras(set, &b);
+  const PairVotes votes = VotesFromPairs(set, pairs);
+  const std::vector<std::string> left_out =
+      PlaceCameras(set, pairs, votes, o, survey_photos_only, &b);
+  std::vector<PhotoPair> kept;
+  for (PhotoPair& pr : pairs) {
+    if (left_out[pr.a].empty() && left_out[pr.b].empty()) kept.push_back(std::move(pr));
+  }
+  pairs = CheckAgainstGeotags(set, features, o, std::move(kept), &b);
+  CountComponents(set, pairs, left_out, &b);
+  const std::vector<Track> tracks = AdjustRounds(set, features, o, &pairs, &b);
+  b.pairs_used = static_cast<int>(pairs.size());
+  b.tracks = static_cast<int>(tracks.size());
+  Summarize(set, o, left_out, &b);
   return b;
 }
 

@@ -16,6 +16,9 @@ struct CameraEstimate {
   int intrinsics = 0;       ///< index into BundleResult::intrinsics
   bool registered = false;  ///< tied to the others by enough observations
   int observations = 0;
+  /// The altitude the adjustment's prior pulls towards: the geotag's, less
+  /// its drift when the altitudes drift.
+  double altitude_prior_m = 0.0;
 };
 
 /// Intrinsics shared by the photos of one camera.
@@ -45,6 +48,10 @@ struct BundleResult {
   double reprojection_rms_px = 0.0;
   double gps_residual_rms_m = 0.0;    ///< horizontal, adjusted centre - geotag
   double gps_vertical_rms_m = 0.0;
+  /// How far the geotags' altitudes drift against the image scale over the
+  /// flight, m (a consumer GPS: tens of metres).
+  double altitude_drift_m = 0.0;
+  int left_out = 0;                   ///< photos left out: climb, descent, oblique
   int gcp_observations = 0;
   double gcp_rms_px = 0.0;
   int iterations = 0;
@@ -59,8 +66,12 @@ struct BundleResult {
 /// plane, per-camera focal length and radial distortion, GPS priors weighted
 /// by their accuracy, GCP residuals, a Huber loss, sparse Schur solver,
 /// and a second pass without the outliers of the first.
+/// Photos taken far from the survey's height (the climb after take-off,
+/// the descent) or obliquely are left out, with a warning naming each,
+/// unless `survey_photos_only` (fleetmap's own capture).
 BundleResult AdjustBundle(const PhotoSet& set, const std::vector<PhotoFeatures>& features,
-                          std::vector<PhotoPair> pairs, const MosaicOptions& options);
+                          std::vector<PhotoPair> pairs, const MosaicOptions& options,
+                          bool survey_photos_only = false);
 
 /// Ground point (on z = ground_z) that pixel (u, v) of camera `c` sees.
 Eigen::Vector2d BackProject(const BundleResult& b, int camera, double u, double v);

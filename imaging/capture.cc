@@ -112,6 +112,7 @@ CaptureReport WritePhotos(const GroundTruth& truth, const std::vector<Shot>& sho
                                std::to_string(s.index + 1);
             const mission::LatLon ll = frame.ToLatLon(s.measured_utm);
             tags.has_gps = true;
+            tags.has_altitude = true;
             tags.lat_deg = ll.lat_deg;
             tags.lon_deg = ll.lon_deg;
             tags.alt_m = ground_elevation_m + s.measured_height_m;

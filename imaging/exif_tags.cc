@@ -52,6 +52,74 @@ long AsInt(const Exiv2::Exifdatum& d) {
 #endif
 }
 
+// DJI's XMP namespace under the prefix DJI writes; exiv2 registers it
+// when it parses a packet that uses it, and writing needs it registered.
+void RegisterDjiNamespace() {
+  static const bool once = [] {
+    Exiv2::XmpProperties::registerNs(kDjiXmpNamespace, "drone-dji");
+    return true;
+  }();
+  (void)once;
+}
+
+// A number written as XMP text ("+60.20", "-89.90"); NaN when it is not one.
+double XmpNumber(const Exiv2::XmpData& xmp, const char* key) {
+  const auto it = xmp.findKey(Exiv2::XmpKey(key));
+  if (it == xmp.end()) return NAN;
+  const std::string text = it->toString();
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  return end != text.c_str() && std::isfinite(v) ? v : NAN;
+}
+
+// The DJI XMP fields of `t` that are set.
+void WriteDjiXmp(const PhotoTags& t, Exiv2::XmpData* xmp) {
+  RegisterDjiNamespace();
+  auto put = [&](const char* key, double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%+.2f", v);
+    (*xmp)[key] = std::string(text);
+  };
+  if (t.has_relative_altitude) put("Xmp.drone-dji.RelativeAltitude", t.relative_altitude_m);
+  if (t.has_altitude && t.has_relative_altitude) put("Xmp.drone-dji.AbsoluteAltitude", t.alt_m);
+  if (t.has_gimbal) {
+    put("Xmp.drone-dji.GimbalYawDegree", t.gimbal_yaw_deg);
+    put("Xmp.drone-dji.GimbalPitchDegree", t.gimbal_pitch_deg);
+    put("Xmp.drone-dji.GimbalRollDegree", t.gimbal_roll_deg);
+  }
+  if (t.has_flight_yaw) put("Xmp.drone-dji.FlightYawDegree", t.flight_yaw_deg);
+}
+
+void ReadDjiXmp(const Exiv2::XmpData& xmp, PhotoTags* t) {
+  RegisterDjiNamespace();  // an XmpKey with an unknown prefix throws
+  const double rel = XmpNumber(xmp, "Xmp.drone-dji.RelativeAltitude");
+  t->has_relative_altitude = std::isfinite(rel);
+  if (t->has_relative_altitude) t->relative_altitude_m = rel;
+  const double yaw = XmpNumber(xmp, "Xmp.drone-dji.GimbalYawDegree");
+  const double pitch = XmpNumber(xmp, "Xmp.drone-dji.GimbalPitchDegree");
+  const double roll = XmpNumber(xmp, "Xmp.drone-dji.GimbalRollDegree");
+  t->has_gimbal = std::isfinite(yaw) && std::isfinite(pitch);
+  if (t->has_gimbal) {
+    t->gimbal_yaw_deg = yaw;
+    t->gimbal_pitch_deg = pitch;
+    t->gimbal_roll_deg = std::isfinite(roll) ? roll : 0.0;
+  }
+  const double flight = XmpNumber(xmp, "Xmp.drone-dji.FlightYawDegree");
+  t->has_flight_yaw = std::isfinite(flight);
+  if (t->has_flight_yaw) t->flight_yaw_deg = flight;
+}
+
+// Millimetres per unit of FocalPlaneResolutionUnit: 2 inch (also the
+// default), 3 cm, 4 mm, 5 micrometre.
+double FocalPlaneUnitMm(long unit) {
+  switch (unit) {
+    case 3: return 10.0;
+    case 4: return 1.0;
+    case 5: return 0.001;
+    default: return 25.4;
+  }
+}
+
 double ToDouble(const Exiv2::Value& v) {
   if (v.count() < 1) return NAN;  // a tag with no value (exiv2 would throw)
   const Exiv2::Rational r = v.toRational(0);
@@ -94,6 +162,7 @@ std::vector<unsigned char> WithExif(const std::vector<unsigned char>& jpeg,
       exif["Exif.Photo.FocalPlaneYResolution"] = yres;
       exif["Exif.Photo.FocalPlaneResolutionUnit"] = static_cast<uint16_t>(3);  // cm
     }
+    if (t.orientation != 1) exif["Exif.Image.Orientation"] = static_cast<uint16_t>(t.orientation);
     if (t.has_gps) {
       Exiv2::DataValue version(Exiv2::unsignedByte);
       version.read("2 3 0 0");
@@ -106,10 +175,12 @@ std::vector<unsigned char> WithExif(const std::vector<unsigned char>& jpeg,
       exif["Exif.GPSInfo.GPSLatitude"] = lat;
       exif["Exif.GPSInfo.GPSLongitudeRef"] = t.lon_deg >= 0 ? "E" : "W";
       exif["Exif.GPSInfo.GPSLongitude"] = lon;
-      Exiv2::DataValue alt_ref(Exiv2::unsignedByte);
-      alt_ref.read(t.alt_m >= 0 ? "0" : "1");
-      exif["Exif.GPSInfo.GPSAltitudeRef"] = alt_ref;
-      exif["Exif.GPSInfo.GPSAltitude"] = alt;
+      if (t.has_altitude) {
+        Exiv2::DataValue alt_ref(Exiv2::unsignedByte);
+        alt_ref.read(t.alt_m >= 0 ? "0" : "1");
+        exif["Exif.GPSInfo.GPSAltitudeRef"] = alt_ref;
+        exif["Exif.GPSInfo.GPSAltitude"] = alt;
+      }
       exif["Exif.GPSInfo.GPSMapDatum"] = "WGS-84";
     }
     if (t.has_heading) {
@@ -119,6 +190,11 @@ std::vector<unsigned char> WithExif(const std::vector<unsigned char>& jpeg,
       exif["Exif.GPSInfo.GPSImgDirection"] = dir;
     }
     image->setExifData(exif);
+    if (t.has_relative_altitude || t.has_gimbal || t.has_flight_yaw) {
+      Exiv2::XmpData xmp;
+      WriteDjiXmp(t, &xmp);
+      image->setXmpData(xmp);
+    }
     image->writeMetadata();
     Exiv2::BasicIo& io = image->io();
     io.seek(0, Exiv2::BasicIo::beg);
@@ -157,7 +233,11 @@ std::optional<PhotoTags> ReadPhotoTags(const std::filesystem::path& path, std::s
     const auto* fpx = find("Exif.Photo.FocalPlaneXResolution");
     const auto* fpy = find("Exif.Photo.FocalPlaneYResolution");
     const auto* unit = find("Exif.Photo.FocalPlaneResolutionUnit");
-    const double unit_mm = unit && AsInt(*unit) == 3 ? 10.0 : 25.4;  // cm or inch
+    const double unit_mm = FocalPlaneUnitMm(unit ? AsInt(*unit) : 2);
+    if (auto* o = find("Exif.Image.Orientation")) {
+      const long v = AsInt(*o);
+      t.orientation = v >= 1 && v <= 8 ? static_cast<int>(v) : 1;
+    }
     if (fpx && t.width_px > 0) {
       const double per_unit = ToDouble(fpx->value());
       if (per_unit > 0) t.sensor_width_mm = t.width_px / per_unit * unit_mm;
@@ -176,11 +256,13 @@ std::optional<PhotoTags> ReadPhotoTags(const std::filesystem::path& path, std::s
       if (auto* a = find("Exif.GPSInfo.GPSAltitude")) {
         t.alt_m = ToDouble(a->value());
         if (auto* r = find("Exif.GPSInfo.GPSAltitudeRef"); r && AsInt(*r) == 1) t.alt_m *= -1;
+        t.has_altitude = std::isfinite(t.alt_m);
       }
       t.has_gps = std::isfinite(t.lat_deg) && std::isfinite(t.lon_deg) &&
                   std::fabs(t.lat_deg) <= 90 && std::fabs(t.lon_deg) <= 180;
       if (!std::isfinite(t.alt_m)) t.alt_m = 0.0;
     }
+    ReadDjiXmp(image->xmpData(), &t);
     if (auto* d = find("Exif.GPSInfo.GPSImgDirection")) {
       t.heading_deg = ToDouble(d->value());
       t.has_heading = std::isfinite(t.heading_deg);

@@ -20,7 +20,7 @@ MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
   r.features = o.features;
   const auto start = std::chrono::steady_clock::now();
   auto t = start;
-  r.photos = LoadPhotoSet(in.images, in.camera, in.gcp_file);
+  r.photos = LoadPhotoSet(in.images, in.camera, o.sensor_width_mm, in.gcp_file);
   r.warnings = r.photos.warnings;
   r.photos_input = static_cast<int>(r.photos.photos.size() + r.photos.warnings.size());
   r.timing.load_s = SecondsSince(t);
@@ -43,7 +43,7 @@ MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
     k.pairs = MatchPairs(k.features, candidates, with, matching);
     r.timing.matching_s += SecondsSince(t);
     t = std::chrono::steady_clock::now();
-    k.bundle = AdjustBundle(r.photos, k.features, k.pairs, with);
+    k.bundle = AdjustBundle(r.photos, k.features, k.pairs, with, in.survey_photos_only);
     r.timing.bundle_s += SecondsSince(t);
     return k;
   };

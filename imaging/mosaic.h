@@ -17,6 +17,9 @@ struct MosaicInputs {
   std::filesystem::path gcp_file;        ///< OpenDroneMap gcp_list.txt, optional
   std::filesystem::path markers_file;    ///< markers.csv (synthetic runs), optional
   std::optional<mission::Camera> camera; ///< intrinsics when EXIF has none
+  /// Every photo was taken on a survey leg (fleetmap's own capture, a
+  /// fleet in altitude layers among them): none is left out for its height.
+  bool survey_photos_only = false;
   std::optional<mission::Box> clip;      ///< bounds of the canvas
   std::vector<mission::Polygon> area;    ///< coverage is measured over it
 };

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "imaging/exif_tags.h"
+#include "imaging/photo_intrinsics.h"
 #include "mission/error.h"
 #include "mission/text_format.h"
 
@@ -116,7 +117,7 @@ cv::Mat DecodeImage(const std::filesystem::path& path, int flags) {
 std::optional<Photo> ReadPhoto(const std::filesystem::path& path,
                                const std::optional<Geotag>& sidecar,
                                const std::optional<mission::Camera>& fallback_camera,
-                               Geotag* geotag, std::string* why) {
+                               double sensor_width_mm, Geotag* geotag, std::string* why) {
   const std::string name = path.filename().string();
   const PhotoFormat format = FormatOf(path);
   if (format == PhotoFormat::kNone) {
@@ -148,15 +149,20 @@ std::optional<Photo> ReadPhoto(const std::filesystem::path& path,
     *why = "the image data cannot be decoded";
     return std::nullopt;
   }
+  // The size the decoders give: the data's, turned by the Orientation
+  // tag (5 to 8 swap the sides). EXIF's pixel dimensions are the camera's
+  // and often outlive a resize.
+  const bool turned = tags->orientation >= 5;
   Photo p;
   p.path = path;
   p.name = name;
-  p.width_px = tags->width_px;
-  p.height_px = tags->height_px;
+  p.width_px = turned ? tags->data_height_px : tags->data_width_px;
+  p.height_px = turned ? tags->data_width_px : tags->data_height_px;
   if (p.width_px < 16 || p.height_px < 16 || p.width_px > 100000 || p.height_px > 100000 ||
       std::abs(probe.cols * 8 - p.width_px) > 8 || std::abs(probe.rows * 8 - p.height_px) > 8) {
-    *why = "its size (" + std::to_string(p.width_px) + " x " + std::to_string(p.height_px) +
-           " px in the header) disagrees with the image data or is out of range";
+    *why = "its image data (" + std::to_string(probe.cols) + " x " + std::to_string(probe.rows) +
+           " px at 1/8) disagrees with its header (" + std::to_string(p.width_px) + " x " +
+           std::to_string(p.height_px) + " px) or is out of range";
     return std::nullopt;
   }
   if (probe.cols > kPreviewWidthPx) {
@@ -169,7 +175,8 @@ std::optional<Photo> ReadPhoto(const std::filesystem::path& path,
   if (sidecar) {
     tag = *sidecar;
   } else if (tags->has_gps) {
-    tag = {tags->lat_deg, tags->lon_deg, tags->alt_m, tags->has_heading, tags->heading_deg};
+    tag = {tags->lat_deg, tags->lon_deg, tags->alt_m, tags->has_heading, tags->heading_deg,
+           tags->has_altitude};
   } else {
     *why = "no GPS geotag in EXIF or cameras.csv";
     return std::nullopt;
@@ -184,27 +191,32 @@ std::optional<Photo> ReadPhoto(const std::filesystem::path& path,
     return std::nullopt;
   }
   p.gps.z() = tag.alt_m;
+  p.has_altitude = tag.has_altitude;
   p.has_heading = tag.has_heading;
   p.heading_deg = tag.heading_deg;
-  // Intrinsics: EXIF first, the configured camera otherwise.
-  const double diag_px = std::hypot(p.width_px, p.height_px);
-  if (tags->focal_length_mm > 0 && tags->sensor_width_mm > 0) {
-    p.focal_px = tags->focal_length_mm / tags->sensor_width_mm * p.width_px;
-    if (tags->sensor_height_mm > 0) {
-      p.aspect = (tags->focal_length_mm / tags->sensor_height_mm * p.height_px) / p.focal_px;
-    }
-  } else if (tags->focal_length_35mm > 0) {
-    p.focal_px = tags->focal_length_35mm / 43.2666 * diag_px;
-  } else if (fallback_camera && fallback_camera->width_px == p.width_px) {
-    p.focal_px = fallback_camera->FocalPx();
-    p.aspect = (fallback_camera->focal_length_mm / fallback_camera->sensor_height_mm *
-                fallback_camera->height_px) / p.focal_px;
-  } else {
-    *why = "no focal length in EXIF and no camera configured";
-    return std::nullopt;
+  // The camera's heading: GPSImgDirection, else the gimbal's yaw, else the
+  // aircraft's (a fixed camera looks where the drone does).
+  if (!p.has_heading && (tags->has_gimbal || tags->has_flight_yaw)) {
+    p.has_heading = true;
+    p.heading_deg = tags->has_gimbal ? tags->gimbal_yaw_deg : tags->flight_yaw_deg;
   }
+  p.has_attitude = tags->has_gimbal;
+  p.pitch_deg = tags->gimbal_pitch_deg;
+  p.roll_deg = tags->gimbal_roll_deg;
+  p.has_relative_altitude = tags->has_relative_altitude;
+  p.relative_altitude_m = tags->relative_altitude_m;
+  p.capture_time = tags->date_time;
+  // Intrinsics for the stored pixels, then turned with them.
+  const std::optional<FocalEstimate> focal =
+      EstimateFocal(*tags, tags->data_width_px, tags->data_height_px, sensor_width_mm,
+                    fallback_camera, why);
+  if (!focal) return std::nullopt;
+  p.focal_px = turned ? focal->focal_px * focal->aspect : focal->focal_px;
+  p.aspect = turned ? 1.0 / focal->aspect : focal->aspect;
+  p.focal_source = focal->source;
   // A focal length from 1/20 to 20 times the diagonal: anything else is a
   // broken tag, not a lens.
+  const double diag_px = std::hypot(p.width_px, p.height_px);
   if (!std::isfinite(p.focal_px) || p.focal_px < diag_px / 20 || p.focal_px > diag_px * 20 ||
       !std::isfinite(p.aspect) || p.aspect < 0.5 || p.aspect > 2) {
     std::ostringstream s;
@@ -223,7 +235,7 @@ std::optional<Photo> ReadPhoto(const std::filesystem::path& path,
 
 PhotoSet LoadPhotoSet(const std::filesystem::path& dir,
                       const std::optional<mission::Camera>& fallback_camera,
-                      const std::filesystem::path& gcp_file) {
+                      double sensor_width_mm, const std::filesystem::path& gcp_file) {
   PhotoSet set;
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) {
@@ -276,7 +288,7 @@ PhotoSet LoadPhotoSet(const std::filesystem::path& dir,
       const auto side = sidecar.find(files[k].filename().string());
       read[k].photo = ReadPhoto(
           files[k], side == sidecar.end() ? std::nullopt : std::optional<Geotag>(side->second),
-          fallback_camera, &read[k].tag, &read[k].why);
+          fallback_camera, sensor_width_mm, &read[k].tag, &read[k].why);
     }
   });
   std::vector<Geo> found;

@@ -22,8 +22,18 @@ struct Photo {
   double aspect = 1.0;         ///< fy / fx (1 for square pixels)
   std::string camera_key;      ///< photos with the same key share intrinsics
   Eigen::Vector3d gps = Eigen::Vector3d::Zero();  ///< easting, northing, altitude (m)
+  bool has_altitude = true;    ///< false: gps.z() is not known (no GPSAltitude)
   bool has_heading = false;
   double heading_deg = 0.0;    ///< geotag heading, clockwise from north
+  /// The camera's tilt from the drone's own sensors (DJI XMP gimbal
+  /// angles): pitch -90 is straight down.
+  bool has_attitude = false;
+  double pitch_deg = -90.0;
+  double roll_deg = 0.0;
+  bool has_relative_altitude = false;
+  double relative_altitude_m = 0.0;  ///< above the take-off point (DJI XMP)
+  std::string capture_time;    ///< EXIF DateTimeOriginal, "" when none
+  std::string focal_source;    ///< where focal_px came from (photo_intrinsics.h)
   /// The photo in colour, at most kPreviewWidthPx wide: what checking that
   /// it decodes gave, kept for exposure compensation.
   cv::Mat preview;
@@ -44,6 +54,7 @@ struct Geotag {
   double lat_deg = 0.0, lon_deg = 0.0, alt_m = 0.0;
   bool has_heading = false;
   double heading_deg = 0.0;
+  bool has_altitude = true;
 };
 
 /// One image file as a mosaic input: EXIF (exiv2), a reduced decode to prove
@@ -53,10 +64,14 @@ struct Geotag {
 /// geotag or one out of range, or has no plausible focal length. `geotag`,
 /// when not null, receives the geotag of a usable photo. Never throws for a
 /// bad file (fuzzed by fuzz/fuzz_photo.cc).
+/// The image's size is what its data holds, turned by the EXIF
+/// Orientation as every decode here turns it; `sensor_width_mm` (0 =
+/// none) is the user's figure for a camera EXIF and the table do not
+/// describe (photo_intrinsics.h).
 std::optional<Photo> ReadPhoto(const std::filesystem::path& path,
                                const std::optional<Geotag>& sidecar,
                                const std::optional<mission::Camera>& fallback_camera,
-                               Geotag* geotag, std::string* why);
+                               double sensor_width_mm, Geotag* geotag, std::string* why);
 
 /// cv::imread(path, flags), with an empty Mat where OpenCV would throw
 /// (a reduced decode of a PNG or TIFF smaller than the reduction does).
@@ -81,6 +96,6 @@ struct PhotoSet {
 /// than two photos are usable.
 PhotoSet LoadPhotoSet(const std::filesystem::path& dir,
                       const std::optional<mission::Camera>& fallback_camera,
-                      const std::filesystem::path& gcp_file);
+                      double sensor_width_mm, const std::filesystem::path& gcp_file);
 
 }  // namespace fleetmap::imaging

@@ -33,7 +33,8 @@ std::string ImagesDigest(const std::filesystem::path& images, const imaging::Mos
   std::error_code ec;
   const std::filesystem::path abs = std::filesystem::weakly_canonical(images, ec);
   return DigestHex("--images\0" + (ec ? images : abs).string() + '\0' + std::to_string(o.gsd_m) +
-                   '\0' + std::to_string(o.max_features) + '\0' + kVersion);
+                   '\0' + std::to_string(o.max_features) + '\0' +
+                   std::to_string(o.sensor_width_mm) + '\0' + kVersion);
 }
 
 // `mosaic --images` into a folder that holds a mission's stages would leave
@@ -105,6 +106,11 @@ int RunCli(int argc, const char* const* argv, std::ostream& out,
                             ->check(CLI::Range(100, 100000))
                             ->capture_default_str()
                             ->needs(images);
+      c->add_option("--sensor-width-mm", images_options.sensor_width_mm,
+                    "with --images: the sensor's width, mm, for photos whose EXIF gives a focal "
+                    "length but no sensor size (a camera not in fleetmap's table)")
+          ->check(CLI::Range(0.5, 100.0))
+          ->needs(images);
       c->footer("Either MISSION.yaml (its photos, made by earlier stages as needed) or --images.");
     } else {
       m->required();

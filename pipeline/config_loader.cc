@@ -528,6 +528,7 @@ imaging::MosaicOptions ReadMosaic(YamlMap m, YamlContext* ctx) {
   o.cache_mb = m.Number("cache_mb", o.cache_mb, {16, 1e6});
   o.compress = m.Choice("compress", o.compress, {"DEFLATE", "ZSTD", "LZW", "NONE"});
   o.max_iterations = m.Integer("max_iterations", o.max_iterations, {1, 1000});
+  o.sensor_width_mm = m.Number("sensor_width_mm", o.sensor_width_mm, {0, 100});
   m.Finish();
   std::string why;
   if (!o.IsValid(&why)) ctx->Add(m.node(), "mosaic", why);

@@ -16,6 +16,7 @@ imaging::MosaicInputs MissionMosaicInputs(const Config& config, const std::files
   in.gcp_file = in.images / "gcp_list.txt";
   in.markers_file = in.images / "markers.csv";
   if (!config.mission.fleet.empty()) in.camera = config.mission.fleet.front().camera;
+  in.survey_photos_only = true;
   mission::Box clip = config.mission.field.Bounds();
   clip.min -= mission::Utm(10, 10);
   clip.max += mission::Utm(10, 10);

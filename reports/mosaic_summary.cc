@@ -39,6 +39,8 @@ json MosaicSummary(const imaging::MosaicReport& r) {
       {"photos_input", r.photos_input},
       {"photos_usable", static_cast<int>(r.photos.photos.size())},
       {"photos_registered", b.registered},
+      {"photos_left_out", b.left_out},
+      {"altitude_drift_m", Round(b.altitude_drift_m, 2)},
       {"photos_in_map", o.photos_used},
       {"components", b.components},
       {"largest_component", b.largest_component},

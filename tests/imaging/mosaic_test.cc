@@ -16,6 +16,7 @@
 #include <sstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "imaging/exif_tags.h"
 #include "tests/test_util.h"
@@ -226,6 +227,70 @@ TEST_F(MosaicRun, PhotosWithOnlyPositionAndFocalLengthInExif) {
   const nlohmann::json q = nlohmann::json::parse(in);
   EXPECT_EQ(q["photos_registered"].get<int>(), copied);
   EXPECT_EQ(q["components"], 1);
+  EXPECT_LT(q["seam_misalignment_px"]["rms"].get<double>(), 0.5);
+}
+
+// A consumer set: the GPS altitudes drift up by 100 m from the first photo
+// to the last, and two photos of the climb (taken at half the survey's
+// height: the centre of a survey photo, enlarged twice) come first.
+// Before, the run stopped with exit 4: "its altitude ... is not above the
+// ground found from the photos".
+TEST_F(MosaicRun, AConsumerSetWithDriftingAltitudesAndClimbPhotosMapsWithoutManualSteps) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  const fs::path dir = testing_util::FreshDir("drifting");
+  std::vector<fs::path> photos;
+  for (const auto& e : fs::directory_iterator(*out_ / "images")) {
+    if (e.path().extension() == ".jpg") photos.push_back(e.path());
+  }
+  std::vector<std::pair<std::string, fs::path>> by_time;
+  for (const fs::path& p : photos) {
+    std::string why;
+    by_time.push_back({ReadPhotoTags(p, &why)->date_time + p.filename().string(), p});
+  }
+  std::sort(by_time.begin(), by_time.end());
+  const size_t n = by_time.size();
+  ASSERT_GT(n, 20u);
+  auto write = [&](const fs::path& to, const cv::Mat& image, const PhotoTags& tags) {
+    std::vector<unsigned char> plain;
+    cv::imencode(".jpg", image, plain, {cv::IMWRITE_JPEG_QUALITY, 92});
+    const std::vector<unsigned char> tagged = WithExif(plain, tags);
+    testing_util::WriteFile(to, std::string(tagged.begin(), tagged.end()));
+  };
+  double first_alt = 0;
+  for (size_t k = 0; k < n; ++k) {
+    std::string why;
+    PhotoTags tags = *ReadPhotoTags(by_time[k].second, &why);
+    tags.has_heading = false;
+    if (k == 0) first_alt = tags.alt_m;
+    tags.alt_m += 100.0 * k / (n - 1);
+    write(dir / by_time[k].second.filename(), cv::imread(by_time[k].second.string()), tags);
+  }
+  // The climb: the first photo's view from half its height, before it.
+  std::string why;
+  PhotoTags climb = *ReadPhotoTags(by_time[0].second, &why);
+  climb.has_heading = false;
+  const cv::Mat full = cv::imread(by_time[0].second.string());
+  const cv::Rect centre(full.cols / 4, full.rows / 4, full.cols / 2, full.rows / 2);
+  cv::Mat closer;
+  cv::resize(full(centre), closer, full.size(), 0, 0, cv::INTER_CUBIC);
+  for (int c = 0; c < 2; ++c) {
+    PhotoTags t = climb;
+    t.date_time = "0000:00:00 00:00:0" + std::to_string(c);  // before the survey
+    t.alt_m = first_alt - (c == 0 ? 30.0 : 25.0);  // 25-30 m below the survey's height
+    write(dir / ("AAA_climb_" + std::to_string(c) + ".jpg"), closer, t);
+  }
+  const fs::path out = testing_util::FreshDir("drifting_out");
+  auto r = RunFleetmap({"mosaic", "--images", dir.string(), "-o", out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string said = r.out + r.err;
+  EXPECT_NE(said.find("AAA_climb_0.jpg: taken"), std::string::npos) << said;
+  EXPECT_NE(said.find("AAA_climb_1.jpg: taken"), std::string::npos) << said;
+  EXPECT_NE(said.find("altitudes drift by"), std::string::npos) << said;
+  std::ifstream in(out / "map" / "quality.json");
+  const nlohmann::json q = nlohmann::json::parse(in);
+  EXPECT_EQ(q["photos_left_out"].get<int>(), 2);
+  EXPECT_EQ(q["photos_registered"].get<int>(), static_cast<int>(n));
+  EXPECT_NEAR(q["altitude_drift_m"].get<double>(), 100.0, 20.0);
   EXPECT_LT(q["seam_misalignment_px"]["rms"].get<double>(), 0.5);
 }
 

@@ -25,7 +25,7 @@ TEST(ReadPhoto, AGoodPhotoGivesItsGeotagAndFocalLength) {
   const fs::path dir = testing_util::FreshDir("good");
   std::string why;
   Geotag tag;
-  const auto p = ReadPhoto(TaggedPhoto(dir, "a.jpg"), std::nullopt, std::nullopt, &tag, &why);
+  const auto p = ReadPhoto(TaggedPhoto(dir, "a.jpg"), std::nullopt, std::nullopt, 0.0, &tag, &why);
   ASSERT_TRUE(p) << why;
   EXPECT_NEAR(tag.lat_deg, 40.19, 1e-7);
   EXPECT_NEAR(tag.lon_deg, -3.48, 1e-7);
@@ -37,7 +37,7 @@ TEST(ReadPhoto, AGoodPhotoGivesItsGeotagAndFocalLength) {
 TEST(ReadPhoto, AnExifTagWithoutAValueIsAReasonNotACrash) {
   std::string why;
   const auto p = ReadPhoto(testing_util::SourcePath("tests/imaging/data/fuzz_photo_empty_exif_tag.jpg"),
-                           std::nullopt, std::nullopt, nullptr, &why);
+                           std::nullopt, std::nullopt, 0.0, nullptr, &why);
   EXPECT_FALSE(p);
   EXPECT_FALSE(why.empty());
 }
@@ -47,7 +47,7 @@ TEST(ReadPhoto, AnExifTagWithoutAValueIsAReasonNotACrash) {
 TEST(ReadPhoto, AFileThatIsNotAJpegPngOrTiffNeverReachesTheDecoders) {
   std::string why;
   const auto p = ReadPhoto(testing_util::SourcePath("tests/imaging/data/fuzz_photo_dicom_in_jpeg.jpg"),
-                           std::nullopt, std::nullopt, nullptr, &why);
+                           std::nullopt, std::nullopt, 0.0, nullptr, &why);
   EXPECT_FALSE(p);
   EXPECT_EQ(why, "not a JPEG, PNG or TIFF file (by its first bytes)");
 }
@@ -59,7 +59,7 @@ TEST(ReadPhoto, AnImageSmallerThanTheReducedDecodeIsAReasonNotACrash) {
   const fs::path path = dir / "tiny.png";
   ASSERT_TRUE(cv::imwrite(path.string(), cv::Mat(4, 4, CV_8UC3, cv::Scalar(90, 120, 60))));
   std::string why;
-  const auto p = ReadPhoto(path, std::nullopt, std::nullopt, nullptr, &why);
+  const auto p = ReadPhoto(path, std::nullopt, std::nullopt, 0.0, nullptr, &why);
   EXPECT_FALSE(p);
   EXPECT_EQ(why, "the image data cannot be decoded");
 }
@@ -78,7 +78,7 @@ TEST(ReadPhoto, APngNamedJpgIsReadAsThePngItIs) {
   camera.height_px = testing_util::SmallImage().rows;
   std::string why;
   Geotag tag;
-  const auto p = ReadPhoto(dir / "a.jpg", Geotag{40.19, -3.48, 700.0, false, 0.0}, camera, &tag,
+  const auto p = ReadPhoto(dir / "a.jpg", Geotag{40.19, -3.48, 700.0, false, 0.0}, camera, 0.0, &tag,
                            &why);
   ASSERT_TRUE(p) << why;
   EXPECT_EQ(p->width_px, camera.width_px);
@@ -90,12 +90,12 @@ TEST(LoadPhotoSet, AGcpLineWithAbsurdValuesIsIgnoredWithAWarning) {
   const fs::path dir = testing_util::FreshDir("gcp");
   TaggedPhoto(dir, "a.jpg");
   TaggedPhoto(dir, "b.jpg", [](PhotoTags* t) { t->lat_deg += 0.0001; });
-  const PhotoSet first = LoadPhotoSet(dir, std::nullopt, "");
+  const PhotoSet first = LoadPhotoSet(dir, std::nullopt, 0.0, "");
   const std::string crs = "EPSG:" + std::to_string(first.frame.epsg());
   testing_util::WriteFile(dir / "gcp_list.txt", crs + "\n"
                           "440000 4449000 1e300 10 10 a.jpg gcp1\n"
                           "440000 4449000 700 10 10 a.jpg gcp2\n");
-  const PhotoSet set = LoadPhotoSet(dir, std::nullopt, dir / "gcp_list.txt");
+  const PhotoSet set = LoadPhotoSet(dir, std::nullopt, 0.0, dir / "gcp_list.txt");
   ASSERT_EQ(set.gcps.size(), 1u);
   EXPECT_EQ(set.gcps[0].name, "gcp2");
   bool warned = false;
@@ -115,7 +115,7 @@ TEST(ReadPhoto, APngWithASidecarGeotagAndTheConfiguredCameraIsAPhoto) {
   const Geotag sidecar{40.19, -3.48, 700.0, false, 0.0};
   std::string why;
   Geotag tag;
-  const auto p = ReadPhoto(path, sidecar, camera, &tag, &why);
+  const auto p = ReadPhoto(path, sidecar, camera, 0.0, &tag, &why);
   ASSERT_TRUE(p) << why;
   EXPECT_EQ(p->width_px, camera.width_px);
   EXPECT_NEAR(p->focal_px, camera.FocalPx(), 1e-9);
@@ -126,7 +126,7 @@ TEST(ReadPhoto, AGeotagOutsideUtmIsRefusedWithTheValues) {
   const fs::path dir = testing_util::FreshDir("polar");
   std::string why;
   const auto p = ReadPhoto(TaggedPhoto(dir, "polar.jpg", [](PhotoTags* t) { t->lat_deg = 88.5; }),
-                           std::nullopt, std::nullopt, nullptr, &why);
+                           std::nullopt, std::nullopt, 0.0, nullptr, &why);
   EXPECT_FALSE(p);
   EXPECT_NE(why.find("geotag is out of range (lat 88.5"), std::string::npos) << why;
 }
@@ -136,9 +136,120 @@ TEST(ReadPhoto, AnImplausibleFocalLengthIsRefused) {
   std::string why;
   const auto p = ReadPhoto(
       TaggedPhoto(dir, "tele.jpg", [](PhotoTags* t) { t->focal_length_mm = 4000; }),
-      std::nullopt, std::nullopt, nullptr, &why);
+      std::nullopt, std::nullopt, 0.0, nullptr, &why);
   EXPECT_FALSE(p);
   EXPECT_NE(why.find("focal length"), std::string::npos) << why;
+}
+
+
+// A photo resized after capture keeps the camera's EXIF pixel dimensions
+// (Seneca: 4000 x 3000 in EXIF, 3600 x 2700 in the file). It is used at
+// its real size, its focal length scaled with it.
+TEST(ReadPhoto, APhotoResizedAfterCaptureIsUsedAtItsRealSize) {
+  const fs::path dir = testing_util::FreshDir("resized");
+  std::string why;
+  const auto p = ReadPhoto(TaggedPhoto(dir, "resized.jpg",
+                                       [](PhotoTags* t) {
+                                         t->width_px = 640;  // the camera's 10x larger frame
+                                         t->height_px = 480;
+                                       }),
+                           std::nullopt, std::nullopt, 0.0, nullptr, &why);
+  ASSERT_TRUE(p) << why;
+  EXPECT_EQ(p->width_px, 64);
+  EXPECT_EQ(p->height_px, 48);
+  // The sensor is 6.17 mm wide whatever the file's size: f = 4.5 / 6.17 x 64.
+  EXPECT_NEAR(p->focal_px, 4.5 / 6.17 * 64, 0.05);
+  EXPECT_EQ(p->focal_source, "focal-plane resolution");
+}
+
+// EXIF Orientation 6: the data is stored turned; every decode turns it back.
+TEST(ReadPhoto, TheOrientationTagTurnsTheSizeAndTheFocalLength) {
+  const fs::path dir = testing_util::FreshDir("orientation");
+  PhotoTags t = testing_util::SmallPhotoTags();
+  t.orientation = 6;
+  t.sensor_height_mm = 6.17 * 48 / 64 * 1.1;  // pixels 10 % taller than wide
+  const std::vector<unsigned char> bytes = WithExif(testing_util::SmallJpeg(), t);
+  const fs::path path =
+      testing_util::WriteFile(dir / "turned.jpg", std::string(bytes.begin(), bytes.end()));
+  ASSERT_EQ(DecodeImage(path, cv::IMREAD_COLOR).cols, 48);  // OpenCV turns it
+  std::string why;
+  const auto p = ReadPhoto(path, std::nullopt, std::nullopt, 0.0, nullptr, &why);
+  ASSERT_TRUE(p) << why;
+  EXPECT_EQ(p->width_px, 48);
+  EXPECT_EQ(p->height_px, 64);
+  const double fx_stored = 4.5 / 6.17 * 64, fy_stored = 4.5 / t.sensor_height_mm * 48;
+  EXPECT_NEAR(p->focal_px, fy_stored, 0.05);
+  EXPECT_NEAR(p->aspect, fx_stored / fy_stored, 1e-3);
+}
+
+TEST(ReadPhoto, ACameraInTheTableNeedsOnlyItsFocalLength) {
+  const fs::path dir = testing_util::FreshDir("table");
+  std::string why;
+  const auto p = ReadPhoto(TaggedPhoto(dir, "p4p.jpg",
+                                       [](PhotoTags* t) {
+                                         t->make = "DJI";
+                                         t->model = "FC6310";
+                                         t->focal_length_mm = 8.8;
+                                         t->sensor_width_mm = t->sensor_height_mm = 0;
+                                       }),
+                           std::nullopt, std::nullopt, 0.0, nullptr, &why);
+  ASSERT_TRUE(p) << why;
+  EXPECT_NEAR(p->focal_px, 8.8 / 13.2 * 64, 0.01);
+  EXPECT_EQ(p->focal_source, "camera table");
+}
+
+TEST(ReadPhoto, AnUnknownCameraTakesTheSensorWidthTheUserGives) {
+  const fs::path dir = testing_util::FreshDir("unknown_camera");
+  const fs::path path = TaggedPhoto(dir, "x.jpg", [](PhotoTags* t) {
+    t->make = "Acme";
+    t->model = "SkyCam 1";
+    t->sensor_width_mm = t->sensor_height_mm = 0;
+  });
+  std::string why;
+  EXPECT_FALSE(ReadPhoto(path, std::nullopt, std::nullopt, 0.0, nullptr, &why));
+  EXPECT_NE(why.find("'Acme SkyCam 1' is not in fleetmap's table: give --sensor-width-mm"),
+            std::string::npos)
+      << why;
+  const auto p = ReadPhoto(path, std::nullopt, std::nullopt, 6.17, nullptr, &why);
+  ASSERT_TRUE(p) << why;
+  EXPECT_NEAR(p->focal_px, 4.5 / 6.17 * 64, 0.01);
+}
+
+// DJI writes the gimbal's angles and the height above take-off in XMP.
+TEST(ReadPhoto, DjiXmpGivesTheHeadingTiltAndRelativeAltitude) {
+  const fs::path dir = testing_util::FreshDir("dji_xmp");
+  const fs::path path = TaggedPhoto(dir, "DJI_0001.jpg", [](PhotoTags* t) {
+    t->has_heading = false;
+    t->has_gimbal = true;
+    t->gimbal_yaw_deg = -120.5;
+    t->gimbal_pitch_deg = -85.0;
+    t->has_relative_altitude = true;
+    t->relative_altitude_m = 60.2;
+    t->has_flight_yaw = true;
+    t->flight_yaw_deg = 10.0;
+  });
+  std::string why;
+  const auto tags = ReadPhotoTags(path, &why);
+  ASSERT_TRUE(tags) << why;
+  EXPECT_TRUE(tags->has_gimbal);
+  EXPECT_NEAR(tags->flight_yaw_deg, 10.0, 1e-9);
+  const auto p = ReadPhoto(path, std::nullopt, std::nullopt, 0.0, nullptr, &why);
+  ASSERT_TRUE(p) << why;
+  EXPECT_TRUE(p->has_heading);
+  EXPECT_NEAR(p->heading_deg, -120.5, 1e-9);  // the gimbal's, not the aircraft's
+  EXPECT_TRUE(p->has_attitude);
+  EXPECT_NEAR(p->pitch_deg, -85.0, 1e-9);
+  EXPECT_TRUE(p->has_relative_altitude);
+  EXPECT_NEAR(p->relative_altitude_m, 60.2, 1e-9);
+}
+
+TEST(ReadPhoto, APhotoWithoutAltitudeIsUsedWithoutOne) {
+  const fs::path dir = testing_util::FreshDir("no_altitude");
+  std::string why;
+  const auto p = ReadPhoto(TaggedPhoto(dir, "a.jpg", [](PhotoTags* t) { t->has_altitude = false; }),
+                           std::nullopt, std::nullopt, 0.0, nullptr, &why);
+  ASSERT_TRUE(p) << why;
+  EXPECT_FALSE(p->has_altitude);
 }
 
 }  // namespace

@@ -36,6 +36,7 @@ inline imaging::PhotoTags SmallPhotoTags() {
   t.width_px = 64;
   t.height_px = 48;
   t.has_gps = true;
+  t.has_altitude = true;
   t.lat_deg = 40.19;
   t.lon_deg = -3.48;
   t.alt_m = 720;

@@ -1,0 +1,83 @@
+#include "imaging/flight_heights.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numeric>
+#include <random>
+
+namespace fleetmap::imaging {
+namespace {
+
+// A consumer flight: 4 photos of the climb (10, 20, 30 and 45 m above the
+// ground), then 80 survey photos at 60 m, while the GPS altitude drifts up
+// by 100 m from the first photo to the last; the image scale of each
+// survey photo's pairs is known to 10 %.
+struct Flight {
+  std::vector<HeightClues> clues;
+  std::vector<int> order;
+};
+
+Flight ConsumerFlight(double drift_m) {
+  Flight f;
+  std::mt19937 rng(2011);
+  std::normal_distribution<double> gps(0.0, 2.0), scale(1.0, 0.1);
+  const double climb[] = {10, 20, 30, 45};
+  const int n = 84;
+  for (int i = 0; i < n; ++i) {
+    HeightClues c;
+    const double h = i < 4 ? climb[i] : 60.0;
+    c.has_altitude = true;
+    c.altitude_m = 300.0 + h + drift_m * i / (n - 1) + gps(rng);
+    if (i >= 4) c.scale_heights_m = {h * scale(rng), h * scale(rng)};
+    f.clues.push_back(c);
+  }
+  f.order.resize(n);
+  std::iota(f.order.begin(), f.order.end(), 0);
+  return f;
+}
+
+TEST(EstimateHeights, ClimbPhotosAreLeftOutAndTheDriftIsMeasured) {
+  const Flight f = ConsumerFlight(100.0);
+  const FlightHeights h = EstimateHeights(f.clues, f.order);
+  ASSERT_TRUE(h.known);
+  EXPECT_NEAR(h.survey_height_m, 60.0, 3.0);
+  for (int i = 0; i < 3; ++i) EXPECT_FALSE(h.left_out[i].empty()) << "climb photo " << i;
+  EXPECT_NE(h.left_out[0].find("climb"), std::string::npos) << h.left_out[0];
+  // 45 m is within the factor of 60 m: a photo still close enough to map.
+  EXPECT_TRUE(h.left_out[3].empty()) << h.left_out[3];
+  for (size_t i = 4; i < f.clues.size(); ++i) {
+    EXPECT_TRUE(h.left_out[i].empty()) << i << ": " << h.left_out[i];
+    EXPECT_NEAR(h.height_m[i], 60.0, 10.0) << i;
+  }
+  EXPECT_NEAR(h.altitude_drift_m, 100.0, 15.0);
+  EXPECT_NEAR(h.ground_z_m, 300.0 + 50.0, 10.0);  // at the flight's median level
+}
+
+TEST(EstimateHeights, SteadyAltitudesShowNoDriftAndLoseNoPhoto) {
+  Flight f = ConsumerFlight(0.0);
+  f.clues.erase(f.clues.begin(), f.clues.begin() + 4);
+  f.order.resize(f.clues.size());
+  const FlightHeights h = EstimateHeights(f.clues, f.order);
+  EXPECT_LT(h.altitude_drift_m, 6.0);
+  for (const std::string& why : h.left_out) EXPECT_TRUE(why.empty()) << why;
+}
+
+TEST(EstimateHeights, TheRelativeAltitudeTellsTheDescentApart) {
+  Flight f = ConsumerFlight(0.0);
+  for (size_t i = 0; i < f.clues.size(); ++i) {
+    f.clues[i].has_relative_altitude = true;
+    f.clues[i].relative_altitude_m = i + 2 == f.clues.size() ? 12.0 : 60.0;
+  }
+  const FlightHeights h = EstimateHeights(f.clues, f.order);
+  EXPECT_NE(h.left_out[f.clues.size() - 2].find("relative altitude"), std::string::npos);
+}
+
+TEST(EstimateHeights, NoImageScaleIsNoEstimate) {
+  Flight f = ConsumerFlight(0.0);
+  for (HeightClues& c : f.clues) c.scale_heights_m.clear();
+  EXPECT_FALSE(EstimateHeights(f.clues, f.order).known);
+}
+
+}  // namespace
+}  // namespace fleetmap::imaging

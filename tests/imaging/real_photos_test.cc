@@ -1,0 +1,45 @@
+// Real photos: nine of OpenDroneMap's Seneca set (tests/data/seneca), bytes
+// and EXIF as shipped.
+#include <gdal_priv.h>
+#include <gtest/gtest.h>
+#include <ogr_spatialref.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "tests/test_util.h"
+
+namespace fleetmap::imaging {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Every photo says 4000 x 3000 px in EXIF and holds 3600 x 2700: before
+// fleetmap used the decoded size, all nine were skipped and the run ended
+// with "0 usable photo(s)".
+TEST(RealPhotos, SenecaMapsFromAFreshCloneInItsUtmZoneAtItsOwnResolution) {
+  const fs::path out = testing_util::FreshDir("seneca_out");
+  const auto r = testing_util::RunFleetmap(
+      {"mosaic", "--images", testing_util::SourcePath("tests/data/seneca/images"), "-o",
+       out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream in(out / "map" / "quality.json");
+  const nlohmann::json q = nlohmann::json::parse(in);
+  EXPECT_GE(q["photos_registered"].get<int>(), 7) << q.dump(1);
+  EXPECT_GE(q["largest_component"].get<int>(), 7);
+  EXPECT_LT(q["reprojection_rms_px"].get<double>(), 1.5);
+  GDALAllRegister();
+  GDALDataset* map =
+      static_cast<GDALDataset*>(GDALOpen((out / "map" / "mosaic.tif").c_str(), GA_ReadOnly));
+  ASSERT_NE(map, nullptr);
+  const OGRSpatialReference* srs = map->GetSpatialRef();
+  ASSERT_NE(srs, nullptr);
+  EXPECT_STREQ(srs->GetAuthorityCode(nullptr), "32617");  // UTM 17N, Ohio
+  double gt[6];
+  ASSERT_EQ(map->GetGeoTransform(gt), CE_None);
+  EXPECT_NEAR(gt[1], 0.025, 0.004);  // ~2.5 cm, the photos' own GSD
+  GDALClose(map);
+}
+
+}  // namespace
+}  // namespace fleetmap::imaging
