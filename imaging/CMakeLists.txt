@@ -22,6 +22,7 @@ add_library(fleetmap_imaging
   photo_set.cc
   seam_shift.cc
   truth_raster.cc
+  vignetting.cc
 )
 target_link_libraries(fleetmap_imaging
   PUBLIC fleetmap_mission ${OpenCV_LIBS} Ceres::ceres

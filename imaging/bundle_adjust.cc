@@ -484,6 +484,21 @@ void Solve(const PhotoSet& set, const std::vector<PhotoFeatures>& features,
 
 }  // namespace
 
+bool ProjectGround(const BundleResult& b, int c, double x, double y, double* u, double* v) {
+  const CameraEstimate& cam = b.cameras[c];
+  const Intrinsics& in = b.intrinsics[cam.intrinsics];
+  const double intr[3] = {in.f, in.k1, in.k2};
+  const double world[3] = {x, y, b.ground_z_m};
+  double px[2];
+  if (!ProjectToPixel(cam.angle_axis.data(), cam.center.data(), intr, in.aspect, in.cx, in.cy,
+                      world, px)) {
+    return false;
+  }
+  *u = px[0];
+  *v = px[1];
+  return true;
+}
+
 Eigen::Vector2d BackProject(const BundleResult& b, int c, double u, double v) {
   const CameraEstimate& cam = b.cameras[c];
   const Intrinsics& in = b.intrinsics[cam.intrinsics];

@@ -73,6 +73,10 @@ BundleResult AdjustBundle(const PhotoSet& set, const std::vector<PhotoFeatures>&
                           std::vector<PhotoPair> pairs, const MosaicOptions& options,
                           bool survey_photos_only = false);
 
+/// Pixel (u, v) of camera `c` that sees ground point (x, y, ground_z);
+/// false behind the camera.
+bool ProjectGround(const BundleResult& b, int c, double x, double y, double* u, double* v);
+
 /// Ground point (on z = ground_z) that pixel (u, v) of camera `c` sees.
 Eigen::Vector2d BackProject(const BundleResult& b, int camera, double u, double v);
 

@@ -60,6 +60,7 @@ struct MosaicOptions {
   bool use_gcps = true;        ///< use gcp_list.txt when there is one
   double feather_m = 1.0;      ///< width of the blend across a seam, m
   bool exposure_compensation = true;
+  bool vignetting_correction = true;  ///< fit each camera's vignetting over the overlaps, remove it
   int block_px = 512;          ///< output block (and COG tile) size
   double cache_mb = 1024;      ///< decoded photos kept in memory
   std::string compress = "DEFLATE";  ///< COG compression: DEFLATE, ZSTD, LZW or NONE

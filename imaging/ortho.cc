@@ -47,21 +47,6 @@ Footprint FootprintOf(const BundleResult& b, int c) {
   return f;
 }
 
-bool ProjectGround(const BundleResult& b, int c, double x, double y, double* u, double* v) {
-  const CameraEstimate& cam = b.cameras[c];
-  const Intrinsics& in = b.intrinsics[cam.intrinsics];
-  const double intr[3] = {in.f, in.k1, in.k2};
-  const double world[3] = {x, y, b.ground_z_m};
-  double px[2];
-  if (!ProjectToPixel(cam.angle_axis.data(), cam.center.data(), intr, in.aspect, in.cx, in.cy,
-                      world, px)) {
-    return false;
-  }
-  *u = px[0];
-  *v = px[1];
-  return true;
-}
-
 // Node (i, j) of a map is pixel (i kGridStep, j kGridStep) of the block;
 // the pixels between are bilinear in the four nodes around them.
 struct CellWeights {
@@ -100,6 +85,7 @@ inline bool Bilinear(const cv::Mat& img, double u, double v, cv::Vec3f* out) {
 struct BlockContext {
   const BundleResult& b;
   const OrthoResult& ortho;
+  const std::vector<std::vector<float>>& devignette;  // InverseTable per camera
   const std::vector<int>& used;
   const std::vector<Footprint>& foot;
   const std::vector<mission::Polygon>& area;
@@ -112,7 +98,19 @@ struct Candidate {
   int c;
   cv::Mat u, v, score;
   std::shared_ptr<const cv::Mat> image;
+  const std::vector<float>* devignette = nullptr;  // 1 / V over p
+  float cx = 0, cy = 0, inv_half_diagonal2 = 0;
 };
+
+constexpr int kVignettingBins = 1024;
+constexpr float kVignettingMaxP = 1.25f;  // InverseTable's range
+
+// 1 / V at pixel (u, v) of a candidate: what removes its vignetting.
+inline float Devignette(const Candidate& cd, float u, float v) {
+  const float p = ((u - cd.cx) * (u - cd.cx) + (v - cd.cy) * (v - cd.cy)) * cd.inv_half_diagonal2;
+  const int k = std::min(kVignettingBins, static_cast<int>(p * (kVignettingBins / kVignettingMaxP)));
+  return (*cd.devignette)[k];
+}
 
 // For each grid cell of a block, the candidates that can be the nearest
 // photo or blend with it there. Differences of bilinear maps are bilinear,
@@ -194,7 +192,7 @@ double SeamShiftAt(const std::vector<Candidate>& cands, int ka, int kb, int x, i
 // across seams, exposure-compensated; coverage counts and seam samples.
 void ComposeBlock(const BlockContext& ctx, PhotoCache& cache, int bx, int by, int bw, int bh,
                   cv::Mat* pixels, long long* inside, long long* covered,
-                  std::vector<SeamSample>* seams) {
+                  std::vector<SeamSample>* seams, double* step_sum, long long* step_count) {
   const BundleResult& b = ctx.b;
   const double gsd = ctx.ortho.gsd_m;
   const double feather = std::max(ctx.feather_m, 1e-6);
@@ -222,6 +220,11 @@ void ComposeBlock(const BlockContext& ctx, PhotoCache& cache, int bx, int by, in
       }
     }
     cd.image = cache.Get(c);
+    const Intrinsics& in = b.intrinsics[b.cameras[c].intrinsics];
+    cd.devignette = &ctx.devignette[b.cameras[c].intrinsics];
+    cd.cx = static_cast<float>(in.cx);
+    cd.cy = static_cast<float>(in.cy);
+    cd.inv_half_diagonal2 = static_cast<float>(1.0 / (in.cx * in.cx + in.cy * in.cy));
     cands.push_back(std::move(cd));
   }
   cv::Mat& block = *pixels;
@@ -283,6 +286,7 @@ void ComposeBlock(const BlockContext& ctx, PhotoCache& cache, int bx, int by, in
       if (best < 0) continue;
       cv::Vec3f c1;
       Bilinear(*cands[best].image, us[best], vs[best], &c1);
+      c1 *= Devignette(cands[best], us[best], vs[best]);
       const cv::Vec3d& g1 = ctx.ortho.gains[cands[best].c];
       cv::Vec3f col(static_cast<float>(c1[0] * g1[0]), static_cast<float>(c1[1] * g1[1]),
                     static_cast<float>(c1[2] * g1[2]));
@@ -290,9 +294,19 @@ void ComposeBlock(const BlockContext& ctx, PhotoCache& cache, int bx, int by, in
         const float w1 = static_cast<float>(0.5 + 0.5 * (s2 - s1) / feather);
         cv::Vec3f c2;
         Bilinear(*cands[second].image, us[second], vs[second], &c2);
+        c2 *= Devignette(cands[second], us[second], vs[second]);
         const cv::Vec3d& g2 = ctx.ortho.gains[cands[second].c];
+        float step = 0;
         for (int ch = 0; ch < 3; ++ch) {
-          col[ch] = w1 * col[ch] + (1 - w1) * static_cast<float>(c2[ch] * g2[ch]);
+          const float other = static_cast<float>(c2[ch] * g2[ch]);
+          step += col[ch] - other;
+          col[ch] = w1 * col[ch] + (1 - w1) * other;
+        }
+        // The brightness step between the two photos on the seam line:
+        // what would show as a photo's outline.
+        if (s2 - s1 < 2 * gsd) {
+          *step_sum += std::fabs(step) / 3.0;
+          ++*step_count;
         }
         // Seam samples whose patch lies inside the block.
         if (s2 - s1 < 2 * gsd && x >= kHalf && y >= kHalf && x + kHalf <= bw &&
@@ -415,7 +429,8 @@ void PhotoCache::ClearSchedule() {
 }
 
 std::vector<cv::Vec3d> ExposureGains(const PhotoSet& set, const BundleResult& b,
-                                     const std::vector<PhotoPair>& pairs) {
+                                     const std::vector<PhotoPair>& pairs,
+                                     const std::vector<Vignetting>& vignetting) {
   const int n = static_cast<int>(set.photos.size());
   // The previews are enough for mean colours.
   auto sample = [&](int c, const Eigen::Vector2d& g, cv::Vec3f* out) {
@@ -424,7 +439,10 @@ std::vector<cv::Vec3d> ExposureGains(const PhotoSet& set, const BundleResult& b,
     if (small.empty() || !ProjectGround(b, c, g.x(), g.y(), &u, &v)) return false;
     const double sx = static_cast<double>(small.cols) / set.photos[c].width_px;
     const double sy = static_cast<double>(small.rows) / set.photos[c].height_px;
-    return Bilinear(small, u * sx, v * sy, out);
+    if (!Bilinear(small, u * sx, v * sy, out)) return false;
+    const int k = b.cameras[c].intrinsics;
+    *out *= static_cast<float>(1.0 / vignetting[k].Factor(RadiusSquaredAt(b.intrinsics[k], u, v)));
+    return true;
   };
   // Normal equations of sum N_ij (g_i m_ij - g_j m_ji)^2 / sn^2 + sum (1 - g_i)^2 / sg^2
   // per channel (OpenCV's GainCompensator model).
@@ -513,7 +531,11 @@ OrthoResult WriteOrthomosaic(const PhotoSet& set, const BundleResult& b,
   r.origin_y = std::ceil(all.maxy / gsd) * gsd;
   r.width_px = static_cast<int>(std::ceil((all.maxx - r.origin_x) / gsd));
   r.height_px = static_cast<int>(std::ceil((r.origin_y - all.miny) / gsd));
-  r.gains = o.exposure_compensation ? ExposureGains(set, b, pairs)
+  r.vignetting = o.vignetting_correction ? EstimateVignetting(set, b, pairs)
+                                         : std::vector<Vignetting>(b.intrinsics.size());
+  std::vector<std::vector<float>> devignette;
+  for (const Vignetting& v : r.vignetting) devignette.push_back(InverseTable(v, kVignettingBins));
+  r.gains = o.exposure_compensation ? ExposureGains(set, b, pairs, r.vignetting)
                                     : std::vector<cv::Vec3d>(n, cv::Vec3d(1, 1, 1));
 
   GDALAllRegister();
@@ -553,8 +575,10 @@ OrthoResult WriteOrthomosaic(const PhotoSet& set, const BundleResult& b,
     std::vector<cv::Mat> pyramid;
     long long inside = 0, covered = 0;
     std::vector<SeamSample> seams;
+    double step_sum = 0;
+    long long step_count = 0;
   };
-  const BlockContext ctx{b, r, used, foot, area, o.feather_m};
+  const BlockContext ctx{b, r, devignette, used, foot, area, o.feather_m};
   // Blocks in an order that keeps a photo's blocks together: tiles of a
   // third of a photo's footprint (so that the photos of a tile fit the
   // cache), batches of at least 8 blocks for the threads.
@@ -583,25 +607,28 @@ OrthoResult WriteOrthomosaic(const PhotoSet& set, const BundleResult& b,
     }
   }
   cache.Schedule(std::move(steps));
-  long long inside = 0, covered = 0, blocks_done = 0, blocks_total = 0;
+  long long inside = 0, covered = 0, blocks_done = 0, blocks_total = 0, step_count = 0;
+  double step_sum = 0;
   for (const auto& batch : batches) blocks_total += static_cast<long long>(batch.size());
   for (size_t k = 0; k < batches.size(); ++k) {
     cache.Advance(static_cast<int>(k));
     // A batch of blocks in parallel, written in order: deterministic.
     std::vector<Block> row;
-    for (const BlockRect& q : batches[k]) row.push_back({q.x, q.y, {}, {}, 0, 0, {}});
+    for (const BlockRect& q : batches[k]) row.push_back({q.x, q.y, {}, {}, 0, 0, {}, 0, 0});
     cv::parallel_for_(cv::Range(0, static_cast<int>(row.size())), [&](const cv::Range& range) {
       for (int m = range.start; m < range.end; ++m) {
         Block& blk = row[m];
         const BlockRect& q = batches[k][m];
         ComposeBlock(ctx, cache, q.x, q.y, q.width, q.height, &blk.pixels, &blk.inside,
-                     &blk.covered, &blk.seams);
+                     &blk.covered, &blk.seams, &blk.step_sum, &blk.step_count);
         blk.pyramid = BlockPyramid(blk.pixels, factors.size());
       }
     });
     for (Block& blk : row) {
       inside += blk.inside;
       covered += blk.covered;
+      step_sum += blk.step_sum;
+      step_count += blk.step_count;
       r.seams.insert(r.seams.end(), blk.seams.begin(), blk.seams.end());
       int bands[4] = {3, 2, 1, 4};  // BGRA -> RGBA
       if (ds->RasterIO(GF_Write, blk.x, blk.y, blk.pixels.cols, blk.pixels.rows, blk.pixels.data,
@@ -618,6 +645,7 @@ OrthoResult WriteOrthomosaic(const PhotoSet& set, const BundleResult& b,
   }
   cache.ClearSchedule();
   r.coverage_pct = inside > 0 ? 100.0 * covered / inside : 0.0;
+  r.seam_step_dn = step_count > 0 ? step_sum / step_count : 0.0;
   ds->FlushCache();
   r.compose_time_s = SecondsSince(t0);
 

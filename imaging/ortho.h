@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "imaging/bundle_adjust.h"
+#include "imaging/vignetting.h"
 #include "imaging/imaging_options.h"
 #include "imaging/photo_set.h"
 #include "mission/polygon.h"
@@ -32,6 +33,10 @@ struct OrthoResult {
   double coverage_pct = 0.0;       ///< of `area` (or of the canvas) that has data
   std::vector<SeamSample> seams;
   std::vector<cv::Vec3d> gains;    ///< exposure compensation per photo (B, G, R)
+  std::vector<Vignetting> vignetting;  ///< removed, per camera (BundleResult::intrinsics)
+  /// Mean brightness step (of 255) between the two photos on the seam
+  /// lines, after the corrections: what shows as a photo's outline.
+  double seam_step_dn = 0.0;
   double compose_time_s = 0.0;
   double cog_time_s = 0.0;
 };
@@ -77,7 +82,8 @@ class PhotoCache {
 /// Per-photo gains that make overlapping photos agree in brightness and
 /// colour (least squares over the pairs' overlaps, pulled towards 1).
 std::vector<cv::Vec3d> ExposureGains(const PhotoSet& set, const BundleResult& b,
-                                     const std::vector<PhotoPair>& pairs);
+                                     const std::vector<PhotoPair>& pairs,
+                                     const std::vector<Vignetting>& vignetting);
 
 /// Projects every registered photo onto the ground plane at the output GSD
 /// (`options.gsd_m`, or the photos' median GSD), choosing for each ground

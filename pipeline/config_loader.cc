@@ -524,6 +524,7 @@ imaging::MosaicOptions ReadMosaic(YamlMap m, YamlContext* ctx) {
   o.use_gcps = m.Bool("use_gcps", o.use_gcps);
   o.feather_m = m.Number("feather_m", o.feather_m, {0, 100});
   o.exposure_compensation = m.Bool("exposure_compensation", o.exposure_compensation);
+  o.vignetting_correction = m.Bool("vignetting_correction", o.vignetting_correction);
   o.block_px = m.Integer("block_px", o.block_px, {64, 8192});
   o.cache_mb = m.Number("cache_mb", o.cache_mb, {16, 1e6});
   o.compress = m.Choice("compress", o.compress, {"DEFLATE", "ZSTD", "LZW", "NONE"});

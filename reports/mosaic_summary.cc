@@ -7,6 +7,14 @@ namespace {
 
 using nlohmann::json;
 
+// The brightness each camera's fitted vignetting leaves in the image
+// corners (1 = none found or removed).
+json VignettingCorners(const imaging::OrthoResult& o) {
+  json out = json::array();
+  for (const imaging::Vignetting& v : o.vignetting) out.push_back(Round(v.Corner(), 3));
+  return out;
+}
+
 json StatsJson(const imaging::ErrorStats& s, int decimals) {
   return {{"count", s.count},
           {"mean", Round(s.mean, decimals)},
@@ -41,6 +49,8 @@ json MosaicSummary(const imaging::MosaicReport& r) {
       {"photos_registered", b.registered},
       {"photos_left_out", b.left_out},
       {"altitude_drift_m", Round(b.altitude_drift_m, 2)},
+      {"vignetting_corner", VignettingCorners(o)},
+      {"seam_brightness_step_dn", Round(o.seam_step_dn, 2)},
       {"photos_in_map", o.photos_used},
       {"components", b.components},
       {"largest_component", b.largest_component},

@@ -294,6 +294,18 @@ TEST_F(MosaicRun, AConsumerSetWithDriftingAltitudesAndClimbPhotosMapsWithoutManu
   EXPECT_LT(q["seam_misalignment_px"]["rms"].get<double>(), 0.5);
 }
 
+// The synthetic camera loses 25 % of its brightness at the corners
+// (imaging.vignetting). The fit over the overlaps finds it, and removing it
+// lowers the brightness step across the seams: 4.90 DN on this run without
+// the correction (mosaic.vignetting_correction: false), 3.68 with it.
+TEST_F(MosaicRun, TheVignettingIsFoundFromTheOverlapsAndRemoved) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  const nlohmann::json q = Quality();
+  ASSERT_EQ(q["vignetting_corner"].size(), 1u) << q["vignetting_corner"];
+  EXPECT_NEAR(q["vignetting_corner"][0].get<double>(), 0.75, 0.03);
+  EXPECT_LT(q["seam_brightness_step_dn"].get<double>(), 4.3);
+}
+
 // --images has no mission file for the map's options: --gsd-m and
 // --max-features give them, range-checked.
 TEST_F(MosaicRun, ImagesTakeTheMapResolutionAndFeatureCountFromTheCommandLine) {
@@ -382,8 +394,11 @@ TEST_F(MosaicRun, TheReportOpensInChromiumWithoutConsoleErrors) {
     EXPECT_NE(page.find(table), std::string::npos) << table;
   }
   ASSERT_TRUE(fs::exists("/usr/bin/chromium")) << "Debian's chromium is missing: run scripts/setup";
-  const fs::path shot = *out_ / "report" / "screenshot.png";
-  const fs::path log = *out_ / "report" / "chromium.log";
+  // Beside OUT, never in it: fleetmap refuses to replace a report/ that
+  // holds files it did not write (a later test runs --from mosaic).
+  const fs::path beside = testing_util::FreshDir("chromium");
+  const fs::path shot = beside / "screenshot.png";
+  const fs::path log = beside / "chromium.log";
   const std::string cmd = "timeout 120 /usr/bin/chromium --headless --no-sandbox --disable-gpu "
                           "--enable-logging=stderr --v=0 --window-size=1280,3000 "
                           "--virtual-time-budget=5000 --screenshot=" + shot.string() +
