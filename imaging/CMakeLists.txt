@@ -22,6 +22,7 @@ add_library(fleetmap_imaging
   photo_set.cc
   seam_shift.cc
   truth_raster.cc
+  vegetation_index.cc
   vignetting.cc
 )
 target_link_libraries(fleetmap_imaging

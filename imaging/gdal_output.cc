@@ -16,6 +16,17 @@ void FailRaster(const std::filesystem::path& path, const std::string& what) {
               3);
 }
 
+CPLStringList CogOptions(const std::string& compress, int block_px, bool floating_point) {
+  CPLStringList copt;
+  copt.SetNameValue("COMPRESS", compress.c_str());
+  if (compress != "NONE") copt.SetNameValue("PREDICTOR", floating_point ? "3" : "YES");
+  if (compress == "DEFLATE" || compress == "ZSTD") copt.SetNameValue("LEVEL", "1");
+  copt.SetNameValue("BLOCKSIZE", std::to_string(block_px).c_str());
+  copt.SetNameValue("BIGTIFF", "IF_SAFER");
+  copt.SetNameValue("NUM_THREADS", "ALL_CPUS");
+  return copt;
+}
+
 ScopedGdalCacheLimit::ScopedGdalCacheLimit(long long max_bytes) : old_(GDALGetCacheMax64()) {
   GDALSetCacheMax64(std::min<GIntBig>(old_, max_bytes));
 }

@@ -2,11 +2,19 @@
 #include <filesystem>
 #include <string>
 
+#include <cpl_string.h>
+
 namespace fleetmap::imaging {
 
 /// Throws fleetmap::Error (exit 3) for a raster that cannot be written:
 /// the path, what failed, and GDAL's last message.
 [[noreturn]] void FailRaster(const std::filesystem::path& path, const std::string& what);
+
+/// The creation options of fleetmap's Cloud Optimized GeoTIFFs: `compress`
+/// (DEFLATE at level 1, ZSTD at level 1, LZW or NONE) with the predictor
+/// for integer (2) or floating-point (3) samples, `block_px` tiles, BigTIFF
+/// when needed, all cores.
+CPLStringList CogOptions(const std::string& compress, int block_px, bool floating_point);
 
 /// Caps GDAL's block cache while it lives (restoring it after): rasters
 /// written once, in order, need only a few rows of blocks in memory.

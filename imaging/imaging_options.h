@@ -64,6 +64,8 @@ struct MosaicOptions {
   int block_px = 512;          ///< output block (and COG tile) size
   double cache_mb = 1024;      ///< decoded photos kept in memory
   std::string compress = "DEFLATE";  ///< COG compression: DEFLATE, ZSTD, LZW or NONE
+  /// Which band is which (vegetation_index.h): RGB, NGB, RGN or NRG.
+  std::string band_order = "RGB";
   /// Sensor width for photos whose EXIF has a focal length in mm but no
   /// sensor size, of a camera not in the built-in table; 0 = none.
   double sensor_width_mm = 0.0;

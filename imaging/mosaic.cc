@@ -81,6 +81,12 @@ MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
   r.timing.compose_s = r.ortho.compose_time_s;
   r.timing.cog_s = r.ortho.cog_time_s;
 
+  BandOrder order = BandOrder::kRgb;
+  ParseBandOrder(o.band_order, &order);  // checked where the options are read
+  r.vegetation = WriteVegetationIndex(map_path, order, o.compress, o.block_px,
+                                      map_path.parent_path() / "vegetation.tif");
+  r.timing.vegetation_s = r.vegetation.time_s;
+
   t = std::chrono::steady_clock::now();
   const std::vector<KnownMarker> markers = ReadMarkers(in.markers_file);
   r.has_markers = !markers.empty();

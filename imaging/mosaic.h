@@ -7,6 +7,7 @@
 #include "imaging/bundle_adjust.h"
 #include "imaging/mosaic_quality.h"
 #include "imaging/ortho.h"
+#include "imaging/vegetation_index.h"
 #include "imaging/photo_set.h"
 
 namespace fleetmap::imaging {
@@ -27,7 +28,7 @@ struct MosaicInputs {
 /// Wall time of each step, seconds.
 struct MosaicTiming {
   double load_s = 0, features_s = 0, matching_s = 0, bundle_s = 0, compose_s = 0, cog_s = 0,
-         quality_s = 0, total_s = 0;
+         vegetation_s = 0, quality_s = 0, total_s = 0;
   double feature_decode_s = 0;  ///< decoding the reduced photos, summed over threads
   double photo_decode_s = 0;    ///< decoding the full photos for the map
   int photo_decodes = 0;
@@ -43,6 +44,7 @@ struct MosaicReport {
   PhotoSet photos;
   BundleResult bundle;
   OrthoResult ortho;
+  VegetationIndex vegetation;  ///< map/vegetation.tif beside the map
   MosaicQuality quality;
   bool has_markers = false;
   double expected_gps_only_m = 0.0;  ///< sigma / sqrt(photos): white-noise bound

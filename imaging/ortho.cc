@@ -653,13 +653,7 @@ OrthoResult WriteOrthomosaic(const PhotoSet& set, const BundleResult& b,
   const auto t1 = std::chrono::steady_clock::now();
   GDALDriver* cog = GetGDALDriverManager()->GetDriverByName("COG");
   if (!cog) FailRaster(path, "GDAL has no COG driver");
-  CPLStringList copt;
-  copt.SetNameValue("COMPRESS", o.compress.c_str());
-  if (o.compress != "NONE") copt.SetNameValue("PREDICTOR", "YES");
-  if (o.compress == "DEFLATE") copt.SetNameValue("LEVEL", "1");
-  copt.SetNameValue("BLOCKSIZE", std::to_string(o.block_px).c_str());
-  copt.SetNameValue("BIGTIFF", "IF_SAFER");
-  copt.SetNameValue("NUM_THREADS", "ALL_CPUS");
+  CPLStringList copt = CogOptions(o.compress, o.block_px, false);
   copt.SetNameValue("OVERVIEWS", "FORCE_USE_EXISTING");
   CPLErrorReset();
   std::unique_ptr<GDALDataset> out(

@@ -34,7 +34,7 @@ std::string ImagesDigest(const std::filesystem::path& images, const imaging::Mos
   const std::filesystem::path abs = std::filesystem::weakly_canonical(images, ec);
   return DigestHex("--images\0" + (ec ? images : abs).string() + '\0' + std::to_string(o.gsd_m) +
                    '\0' + std::to_string(o.max_features) + '\0' +
-                   std::to_string(o.sensor_width_mm) + '\0' + kVersion);
+                   std::to_string(o.sensor_width_mm) + '\0' + o.band_order + '\0' + kVersion);
 }
 
 // `mosaic --images` into a folder that holds a mission's stages would leave
@@ -110,6 +110,12 @@ int RunCli(int argc, const char* const* argv, std::ostream& out,
                     "with --images: the sensor's width, mm, for photos whose EXIF gives a focal "
                     "length but no sensor size (a camera not in fleetmap's table)")
           ->check(CLI::Range(0.5, 100.0))
+          ->needs(images);
+      c->add_option("--band-order", images_options.band_order,
+                    "with --images: which band is which, for the vegetation index: RGB (VARI), "
+                    "NGB, RGN or NRG (NDVI)")
+          ->check(CLI::IsMember({"RGB", "NGB", "RGN", "NRG"}))
+          ->capture_default_str()
           ->needs(images);
       c->footer("Either MISSION.yaml (its photos, made by earlier stages as needed) or --images.");
     } else {

@@ -56,7 +56,8 @@ MosaicOutcome RunMosaicStage(const imaging::MosaicInputs& inputs,
   log << "\n  " << Fixed(r.timing.total_s, 2) << " s: features " << Fixed(r.timing.features_s, 2)
       << ", matching " << Fixed(r.timing.matching_s, 2) << ", bundle "
       << Fixed(r.timing.bundle_s, 2) << ", map " << Fixed(r.timing.compose_s, 2) << ", COG "
-      << Fixed(r.timing.cog_s, 2) << ", quality " << Fixed(r.timing.quality_s, 2) << "\n";
+      << Fixed(r.timing.cog_s, 2) << ", vegetation index " << Fixed(r.timing.vegetation_s, 2)
+      << ", quality " << Fixed(r.timing.quality_s, 2) << "\n";
   return {summary, reports::MosaicTimingJson(r.timing)};
 }
 

@@ -27,6 +27,7 @@ add_executable(fleetmap_tests
   imaging/photo_set_test.cc
   imaging/flight_heights_test.cc
   imaging/real_photos_test.cc
+  imaging/vegetation_index_test.cc
 )
 target_link_libraries(fleetmap_tests PRIVATE fleetmap_pipeline fleetmap_testsupport nlohmann_json::nlohmann_json
   GTest::gtest_main GTest::gmock)

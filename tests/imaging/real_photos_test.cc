@@ -21,7 +21,7 @@ TEST(RealPhotos, SenecaMapsFromAFreshCloneInItsUtmZoneAtItsOwnResolution) {
   const fs::path out = testing_util::FreshDir("seneca_out");
   const auto r = testing_util::RunFleetmap(
       {"mosaic", "--images", testing_util::SourcePath("tests/data/seneca/images"), "-o",
-       out.string()});
+       out.string(), "--band-order", "NGB"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::ifstream in(out / "map" / "quality.json");
   const nlohmann::json q = nlohmann::json::parse(in);
@@ -38,7 +38,20 @@ TEST(RealPhotos, SenecaMapsFromAFreshCloneInItsUtmZoneAtItsOwnResolution) {
   double gt[6];
   ASSERT_EQ(map->GetGeoTransform(gt), CE_None);
   EXPECT_NEAR(gt[1], 0.025, 0.004);  // ~2.5 cm, the photos' own GSD
+  const int map_width = map->GetRasterXSize();
   GDALClose(map);
+  // The camera records near-infrared in its red channel: the NDVI spans
+  // bare soil and road (below 0) to the lawns and the ditch (above 0.2).
+  const nlohmann::json& v = q["vegetation_index"];
+  EXPECT_EQ(v["index"], "NDVI");
+  EXPECT_LT(v["p2"].get<double>(), -0.1);
+  EXPECT_GT(v["p98"].get<double>(), 0.2);
+  GDALDataset* ndvi =
+      static_cast<GDALDataset*>(GDALOpen((out / "map" / "vegetation.tif").c_str(), GA_ReadOnly));
+  ASSERT_NE(ndvi, nullptr);
+  EXPECT_EQ(ndvi->GetRasterXSize(), map_width);
+  EXPECT_STREQ(ndvi->GetSpatialRef()->GetAuthorityCode(nullptr), "32617");
+  GDALClose(ndvi);
 }
 
 }  // namespace
