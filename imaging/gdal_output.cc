@@ -27,6 +27,24 @@ CPLStringList CogOptions(const std::string& compress, int block_px, bool floatin
   return copt;
 }
 
+void CopyToCog(std::unique_ptr<GDALDataset> staged, const std::filesystem::path& staged_path,
+               const std::filesystem::path& path, const CPLStringList& options,
+               const std::string& what) {
+  GDALDriver* cog = GetGDALDriverManager()->GetDriverByName("COG");
+  if (!cog) FailRaster(path, "GDAL has no COG driver");
+  CPLErrorReset();
+  std::unique_ptr<GDALDataset> out(
+      cog->CreateCopy(path.c_str(), staged.get(), FALSE, options.List(), nullptr, nullptr));
+  if (!out || CPLGetLastErrorType() >= CE_Failure) {
+    out.reset();
+    staged.reset();
+    FailRaster(path, what);
+  }
+  out.reset();
+  staged.reset();
+  std::filesystem::remove(staged_path);
+}
+
 ScopedGdalCacheLimit::ScopedGdalCacheLimit(long long max_bytes) : old_(GDALGetCacheMax64()) {
   GDALSetCacheMax64(std::min<GIntBig>(old_, max_bytes));
 }

@@ -1,8 +1,10 @@
 #pragma once
 #include <filesystem>
+#include <memory>
 #include <string>
 
 #include <cpl_string.h>
+#include <gdal_priv.h>
 
 namespace fleetmap::imaging {
 
@@ -15,6 +17,15 @@ namespace fleetmap::imaging {
 /// for integer (2) or floating-point (3) samples, `block_px` tiles, BigTIFF
 /// when needed, all cores.
 CPLStringList CogOptions(const std::string& compress, int block_px, bool floating_point);
+
+/// Copies `staged` (a temporary GeoTIFF at `staged_path`) into the Cloud
+/// Optimized GeoTIFF `path` with `options`, then closes and removes the
+/// staged file. On failure throws as FailRaster with `what`, the staged
+/// file left for the staged folder it is in to go with the error (a full
+/// disk is worded before anything is removed).
+void CopyToCog(std::unique_ptr<GDALDataset> staged, const std::filesystem::path& staged_path,
+               const std::filesystem::path& path, const CPLStringList& options,
+               const std::string& what);
 
 /// Caps GDAL's block cache while it lives (restoring it after): rasters
 /// written once, in order, need only a few rows of blocks in memory.

@@ -651,23 +651,9 @@ OrthoResult WriteOrthomosaic(const PhotoSet& set, const BundleResult& b,
 
   // The Cloud Optimized GeoTIFF, with overviews.
   const auto t1 = std::chrono::steady_clock::now();
-  GDALDriver* cog = GetGDALDriverManager()->GetDriverByName("COG");
-  if (!cog) FailRaster(path, "GDAL has no COG driver");
   CPLStringList copt = CogOptions(o.compress, o.block_px, false);
   copt.SetNameValue("OVERVIEWS", "FORCE_USE_EXISTING");
-  CPLErrorReset();
-  std::unique_ptr<GDALDataset> out(
-      cog->CreateCopy(path.c_str(), ds.get(), FALSE, copt.List(), nullptr, nullptr));
-  if (!out || CPLGetLastErrorType() >= CE_Failure) {
-    // The block file stays until the error is worded (a full disk is seen
-    // as one); the staged map folder, and it with it, goes with the error.
-    out.reset();
-    ds.reset();
-    FailRaster(path, "cannot write the Cloud Optimized GeoTIFF");
-  }
-  out.reset();
-  ds.reset();
-  std::filesystem::remove(tmp);
+  CopyToCog(std::move(ds), tmp, path, copt, "cannot write the Cloud Optimized GeoTIFF");
   r.cog_time_s = SecondsSince(t1);
   return r;
 }

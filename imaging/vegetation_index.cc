@@ -124,21 +124,9 @@ VegetationIndex WriteVegetationIndex(const std::filesystem::path& mosaic, BandOr
   v.p2 = percentile(0.02);
   v.p50 = percentile(0.5);
   v.p98 = percentile(0.98);
-  GDALDriver* cog = GetGDALDriverManager()->GetDriverByName("COG");
-  if (!cog) FailRaster(path, "GDAL has no COG driver");
   CPLStringList copt = CogOptions(compress, block_px, true);
   copt.SetNameValue("RESAMPLING", "AVERAGE");
-  CPLErrorReset();
-  std::unique_ptr<GDALDataset> written(
-      cog->CreateCopy(path.c_str(), ds.get(), FALSE, copt.List(), nullptr, nullptr));
-  if (!written || CPLGetLastErrorType() >= CE_Failure) {
-    written.reset();
-    ds.reset();
-    FailRaster(path, "cannot write the vegetation index");
-  }
-  written.reset();
-  ds.reset();
-  std::filesystem::remove(tmp);
+  CopyToCog(std::move(ds), tmp, path, copt, "cannot write the vegetation index");
   v.time_s = SecondsSince(start);
   return v;
 }
