@@ -66,6 +66,9 @@ struct MosaicOptions {
   std::string compress = "DEFLATE";  ///< COG compression: DEFLATE, ZSTD, LZW or NONE
   /// Which band is which (vegetation_index.h): RGB, NGB, RGN or NRG.
   std::string band_order = "RGB";
+  /// The vegetation index's resolution, m (0 = the map's): an index of
+  /// every 2.5 cm pixel is 1.7 times the map's bytes and as slow to write.
+  double vegetation_gsd_m = 0.1;
   /// Sensor width for photos whose EXIF has a focal length in mm but no
   /// sensor size, of a camera not in the built-in table; 0 = none.
   double sensor_width_mm = 0.0;

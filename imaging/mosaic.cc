@@ -83,7 +83,7 @@ MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
 
   BandOrder order = BandOrder::kRgb;
   ParseBandOrder(o.band_order, &order);  // checked where the options are read
-  r.vegetation = WriteVegetationIndex(map_path, order, o.compress, o.block_px,
+  r.vegetation = WriteVegetationIndex(map_path, order, o.vegetation_gsd_m, o.compress, o.block_px,
                                       map_path.parent_path() / "vegetation.tif");
   r.timing.vegetation_s = r.vegetation.time_s;
 

@@ -56,7 +56,7 @@ bool ParseBandOrder(const std::string& text, BandOrder* order) {
 }
 
 VegetationIndex WriteVegetationIndex(const std::filesystem::path& mosaic, BandOrder order,
-                                     const std::string& compress, int block_px,
+                                     double gsd_m, const std::string& compress, int block_px,
                                      const std::filesystem::path& path) {
   const auto start = std::chrono::steady_clock::now();
   VegetationIndex v;
@@ -69,7 +69,14 @@ VegetationIndex WriteVegetationIndex(const std::filesystem::path& mosaic, BandOr
   std::unique_ptr<GDALDataset> in(
       static_cast<GDALDataset*>(GDALOpen(mosaic.c_str(), GA_ReadOnly)));
   if (!in || in->GetRasterCount() < 4) FailRaster(mosaic, "cannot read the map back");
-  const int w = in->GetRasterXSize(), h = in->GetRasterYSize();
+  const int map_w = in->GetRasterXSize(), map_h = in->GetRasterYSize();
+  double gt[6];
+  in->GetGeoTransform(gt);
+  // At `gsd_m` (never finer than the map): the bands averaged over each
+  // coarser pixel, as a coarser sensor would see them, then the index.
+  const int factor = std::max(1, static_cast<int>(std::floor(gsd_m / gt[1] + 1e-9)));
+  const int w = (map_w + factor - 1) / factor, h = (map_h + factor - 1) / factor;
+  v.gsd_m = gt[1] * factor;
   const std::filesystem::path tmp =
       path.parent_path() / ("." + path.filename().string() + ".rows.tif");
   GDALDriver* gtiff = GetGDALDriverManager()->GetDriverByName("GTiff");
@@ -80,8 +87,8 @@ VegetationIndex WriteVegetationIndex(const std::filesystem::path& mosaic, BandOr
   topt.SetNameValue("BIGTIFF", "IF_SAFER");
   std::unique_ptr<GDALDataset> ds(gtiff->Create(tmp.c_str(), w, h, 1, GDT_Float32, topt.List()));
   if (!ds) FailRaster(tmp, "cannot create the vegetation index");
-  double gt[6];
-  in->GetGeoTransform(gt);
+  gt[1] *= factor;
+  gt[5] *= factor;
   ds->SetGeoTransform(gt);
   ds->SetSpatialRef(in->GetSpatialRef());
   GDALRasterBand* band = ds->GetRasterBand(1);
@@ -93,16 +100,23 @@ VegetationIndex WriteVegetationIndex(const std::filesystem::path& mosaic, BandOr
   std::vector<float> out;
   for (int y0 = 0; y0 < h; y0 += block_px) {
     const int rows = std::min(block_px, h - y0);
+    const int src_y = y0 * factor, src_rows = std::min(map_h - src_y, rows * factor);
     rgba.resize(static_cast<size_t>(w) * rows * 4);
     out.resize(static_cast<size_t>(w) * rows);
     int bands[4] = {1, 2, 3, 4};
-    if (in->RasterIO(GF_Read, 0, y0, w, rows, rgba.data(), w, rows, GDT_Byte, 4, bands, 4,
-                     static_cast<GSpacing>(w) * 4, 1, nullptr) != CE_None) {
+    GDALRasterIOExtraArg extra;
+    INIT_RASTERIO_EXTRA_ARG(extra);
+    extra.eResampleAlg = GRIORA_Average;
+    if (in->RasterIO(GF_Read, 0, src_y, map_w, src_rows, rgba.data(), w, rows, GDT_Byte, 4,
+                     bands, 4, static_cast<GSpacing>(w) * 4, 1, &extra) != CE_None) {
       FailRaster(mosaic, "cannot read the map back");
     }
     for (size_t k = 0; k < out.size(); ++k) {
       const unsigned char* p = &rgba[k * 4];
-      out[k] = p[3] == 0 ? NAN : IndexOf(order, p[0], p[1], p[2]);
+      // Averaged with the pixels without data (zeros) at the map's edge:
+      // divided by the alpha, half covered or more has data.
+      const float a = p[3] / 255.0f;
+      out[k] = p[3] < 128 ? NAN : IndexOf(order, p[0] / a, p[1] / a, p[2] / a);
       if (std::isfinite(out[k])) {
         ++histogram[static_cast<size_t>(std::lround((out[k] + 1.0f) * 100.0f))];
         ++v.pixels;

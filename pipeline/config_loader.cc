@@ -531,6 +531,7 @@ imaging::MosaicOptions ReadMosaic(YamlMap m, YamlContext* ctx) {
   o.max_iterations = m.Integer("max_iterations", o.max_iterations, {1, 1000});
   o.sensor_width_mm = m.Number("sensor_width_mm", o.sensor_width_mm, {0, 100});
   o.band_order = m.Choice("band_order", o.band_order, {"RGB", "NGB", "RGN", "NRG"});
+  o.vegetation_gsd_m = m.Number("vegetation_gsd_m", o.vegetation_gsd_m, {0, 100});
   m.Finish();
   std::string why;
   if (!o.IsValid(&why)) ctx->Add(m.node(), "mosaic", why);

@@ -53,6 +53,7 @@ json MosaicSummary(const imaging::MosaicReport& r) {
       {"seam_brightness_step_dn", Round(o.seam_step_dn, 2)},
       {"vegetation_index",
        {{"file", "vegetation.tif"}, {"index", r.vegetation.index}, {"formula", r.vegetation.formula},
+        {"gsd_m", Round(r.vegetation.gsd_m, 4)},
         {"p2", Round(r.vegetation.p2, 2)}, {"p50", Round(r.vegetation.p50, 2)},
         {"p98", Round(r.vegetation.p98, 2)}}},
       {"photos_in_map", o.photos_used},

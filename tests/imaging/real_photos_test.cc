@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <ogr_spatialref.h>
 
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -39,6 +40,7 @@ TEST(RealPhotos, SenecaMapsFromAFreshCloneInItsUtmZoneAtItsOwnResolution) {
   ASSERT_EQ(map->GetGeoTransform(gt), CE_None);
   EXPECT_NEAR(gt[1], 0.025, 0.004);  // ~2.5 cm, the photos' own GSD
   const int map_width = map->GetRasterXSize();
+  const double map_gsd = gt[1];
   GDALClose(map);
   // The camera records near-infrared in its red channel: the NDVI spans
   // bare soil and road (below 0) to the lawns and the ditch (above 0.2).
@@ -49,7 +51,10 @@ TEST(RealPhotos, SenecaMapsFromAFreshCloneInItsUtmZoneAtItsOwnResolution) {
   GDALDataset* ndvi =
       static_cast<GDALDataset*>(GDALOpen((out / "map" / "vegetation.tif").c_str(), GA_ReadOnly));
   ASSERT_NE(ndvi, nullptr);
-  EXPECT_EQ(ndvi->GetRasterXSize(), map_width);
+  // At mosaic.vegetation_gsd_m (0.1 m): the map's grid, 4 times coarser.
+  EXPECT_NEAR(v["gsd_m"].get<double>(), 0.1, 0.01);
+  const int factor = static_cast<int>(std::lround(v["gsd_m"].get<double>() / map_gsd));
+  EXPECT_EQ(ndvi->GetRasterXSize(), (map_width + factor - 1) / factor);
   EXPECT_STREQ(ndvi->GetSpatialRef()->GetAuthorityCode(nullptr), "32617");
   GDALClose(ndvi);
 }

@@ -52,7 +52,7 @@ std::vector<float> Read(const fs::path& path) {
 
 TEST(VegetationIndex, NdviFromTheNearInfraredInTheFirstBandAndBlueInTheThird) {
   const fs::path dir = testing_util::FreshDir("ndvi");
-  const VegetationIndex v = WriteVegetationIndex(TinyMap(dir), BandOrder::kNgb, "DEFLATE", 64,
+  const VegetationIndex v = WriteVegetationIndex(TinyMap(dir), BandOrder::kNgb, 0.0, "DEFLATE", 128,
                                                  dir / "vegetation.tif");
   EXPECT_EQ(v.index, "NDVI");
   const std::vector<float> got = Read(dir / "vegetation.tif");
@@ -68,7 +68,7 @@ TEST(VegetationIndex, NdviFromTheNearInfraredInTheFirstBandAndBlueInTheThird) {
 
 TEST(VegetationIndex, VariFromTheVisibleBandsOfAnRgbCamera) {
   const fs::path dir = testing_util::FreshDir("vari");
-  const VegetationIndex v = WriteVegetationIndex(TinyMap(dir), BandOrder::kRgb, "ZSTD", 64,
+  const VegetationIndex v = WriteVegetationIndex(TinyMap(dir), BandOrder::kRgb, 0.0, "ZSTD", 128,
                                                  dir / "vegetation.tif");
   EXPECT_EQ(v.index, "VARI");
   const std::vector<float> got = Read(dir / "vegetation.tif");
@@ -86,12 +86,36 @@ TEST(VegetationIndex, AMapThatCannotBeReadIsAClearError) {
   const fs::path dir = testing_util::FreshDir("vegetation_bad");
   testing_util::WriteFile(dir / "mosaic.tif", "not a tiff");
   try {
-    WriteVegetationIndex(dir / "mosaic.tif", BandOrder::kRgb, "DEFLATE", 64, dir / "v.tif");
+    WriteVegetationIndex(dir / "mosaic.tif", BandOrder::kRgb, 0.0, "DEFLATE", 64, dir / "v.tif");
     FAIL() << "no error";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("mosaic.tif: cannot read the map back"), std::string::npos)
         << e.what();
   }
+}
+
+// At twice the map's GSD: the bands of each 2 x 2 averaged, then the
+// index; a pixel half without data is still one, divided by its alpha.
+TEST(VegetationIndex, ACoarserIndexAveragesTheBandsFirst) {
+  const fs::path dir = testing_util::FreshDir("ndvi_coarse");
+  const VegetationIndex v = WriteVegetationIndex(TinyMap(dir), BandOrder::kNgb, 0.2, "DEFLATE", 128,
+                                                 dir / "vegetation.tif");
+  EXPECT_NEAR(v.gsd_m, 0.2, 1e-12);
+  std::unique_ptr<GDALDataset> ds(
+      static_cast<GDALDataset*>(GDALOpen((dir / "vegetation.tif").c_str(), GA_ReadOnly)));
+  ASSERT_NE(ds, nullptr);
+  ASSERT_EQ(ds->GetRasterXSize(), 2);
+  ASSERT_EQ(ds->GetRasterYSize(), 1);
+  float got[2];
+  ASSERT_EQ(ds->GetRasterBand(1)->RasterIO(GF_Read, 0, 0, 2, 1, got, 2, 1, GDT_Float32, 0, 0,
+                                           nullptr),
+            CE_None);
+  // Left 2 x 2: band 1 (200 + 50 + 180 + 30) / 4 = 115, band 3 (50 + 200 +
+  // 20 + 40) / 4 = 77.5, each rounded to a byte by the averaging read.
+  EXPECT_NEAR(got[0], (115.0 - 78) / (115 + 78), 0.01);
+  double g2[6];
+  ds->GetGeoTransform(g2);
+  EXPECT_NEAR(g2[1], 0.2, 1e-12);
 }
 
 TEST(VegetationIndex, TheBandOrdersAreTheFourNamed) {
