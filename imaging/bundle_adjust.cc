@@ -701,10 +701,27 @@ std::vector<PhotoPair> CheckAgainstGeotags(const PhotoSet& set,
     const cv::Point2d measured = Apply(pr.a_to_b, ca);
     return ok ? std::hypot(predicted.x - measured.x, predicted.y - measured.y) * gsd_b : 1e9;
   };
+  // The geotags' and attitudes' own spread, where it is wider than the
+  // stated accuracies (a fixed wing banks in its turns; old GPS): the
+  // disagreements' median plus three robust sigmas. Pairs that repeated
+  // rows fooled stand out from it; the loops and the bundle check the rest.
+  std::vector<double> spread;
+  for (const PhotoPair& pr : pairs) {
+    double unused = 0;
+    spread.push_back(disagreement_m(pr, &unused));
+  }
+  const double median = Median(spread);
+  for (double& d : spread) d = std::fabs(d - median);
+  const double observed = median + 3.0 * 1.4826 * Median(spread);
+  auto within = [&](const PhotoPair& pr, double* allowed) {
+    const double d = disagreement_m(pr, allowed);
+    if (std::isfinite(observed)) *allowed = std::max(*allowed, observed);
+    return d <= *allowed;
+  };
   std::vector<PhotoPair> kept;
   for (PhotoPair& pr : pairs) {
     double allowed = 0;
-    if (disagreement_m(pr, &allowed) <= allowed) {
+    if (within(pr, &allowed)) {
       kept.push_back(std::move(pr));
       continue;
     }
@@ -715,7 +732,7 @@ std::vector<PhotoPair> CheckAgainstGeotags(const PhotoSet& set,
       const cv::Point2d e = predict(pr, cv::Point2d(p.x, p.y), &ok);
       return ok && std::hypot(e.x - q.x, e.y - q.y) <= tol_px;
     }, &pr);
-    if (refit && disagreement_m(pr, &allowed) <= allowed) {
+    if (refit && within(pr, &allowed)) {
       kept.push_back(std::move(pr));
     } else {
       ++result->pairs_rejected_geotag;

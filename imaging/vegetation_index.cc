@@ -72,9 +72,9 @@ VegetationIndex WriteVegetationIndex(const std::filesystem::path& mosaic, BandOr
   const int map_w = in->GetRasterXSize(), map_h = in->GetRasterYSize();
   double gt[6];
   in->GetGeoTransform(gt);
-  // At `gsd_m` (never finer than the map): the bands averaged over each
+  // At `gsd_m`, the nearest whole multiple of the map's: the bands averaged over each
   // coarser pixel, as a coarser sensor would see them, then the index.
-  const int factor = std::max(1, static_cast<int>(std::floor(gsd_m / gt[1] + 1e-9)));
+  const int factor = std::max(1, static_cast<int>(std::lround(gsd_m / gt[1])));
   const int w = (map_w + factor - 1) / factor, h = (map_h + factor - 1) / factor;
   v.gsd_m = gt[1] * factor;
   const std::filesystem::path tmp =

@@ -26,9 +26,9 @@ struct VegetationIndex {
 
 /// The vegetation index of `mosaic` (fleetmap's RGBA COG) into `path`: a
 /// single-band float32 Cloud Optimized GeoTIFF on the map's grid coarsened
-/// by the whole factor that comes nearest `gsd_m` without passing it (1 for
-/// a `gsd_m` at or below the map's; the bands averaged over each pixel
-/// first, as a coarser sensor sees them), in the map's CRS, NaN (the nodata value) where the map has no data or the
+/// by the whole factor that brings it nearest `gsd_m` (at least 1; the
+/// bands averaged over each pixel first, as a coarser sensor sees them),
+/// in the map's CRS, NaN (the nodata value) where the map has no data or the
 /// index is undefined. NDVI = (NIR - VIS) / (NIR + VIS) where a band is
 /// near-infrared (the red band for NRG and RGN, blue for NGB); otherwise
 /// VARI = (G - R) / (G + R - B), clamped to [-1, 1]. Throws fleetmap::Error

@@ -29,6 +29,11 @@ TEST(RealPhotos, SenecaMapsFromAFreshCloneInItsUtmZoneAtItsOwnResolution) {
   EXPECT_GE(q["photos_registered"].get<int>(), 7) << q.dump(1);
   EXPECT_GE(q["largest_component"].get<int>(), 7);
   EXPECT_LT(q["reprojection_rms_px"].get<double>(), 1.5);
+  // The fixed wing banks: its pairs disagree with the geotags by more than
+  // 2 m GPS and 10 % of the height allow. The allowance now widens to the
+  // disagreements' own spread; with the fixed one, 2 of these 8 pairs
+  // (and 115 of 430 on all 167 photos) were dropped.
+  EXPECT_EQ(q["pairs_rejected_geotag"].get<int>(), 0);
   GDALAllRegister();
   GDALDataset* map =
       static_cast<GDALDataset*>(GDALOpen((out / "map" / "mosaic.tif").c_str(), GA_ReadOnly));
