@@ -626,7 +626,14 @@ std::vector<std::string> PlaceCameras(const PhotoSet& set, const std::vector<Pho
                 votes.heights[i]};
   }
   FlightHeights h = EstimateHeights(clues, CaptureOrder(set));
-  if (survey_photos_only) h.left_out.assign(n, "");
+  if (survey_photos_only) {
+    // fleetmap's own photos: every one on a survey leg, the altitudes as
+    // measured, whatever the layers of a fleet make of a running median
+    // (belmonte_small's 40 and 50 m layers, interleaved in time, "drift"
+    // by 10.5 m).
+    h.left_out.assign(n, "");
+    h.altitude_drift_m = 0.0;
+  }
   std::vector<std::string> left_out = h.left_out;
   bool all_altitudes = true;
   for (const Photo& p : set.photos) all_altitudes = all_altitudes && p.has_altitude;

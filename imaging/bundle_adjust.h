@@ -67,8 +67,9 @@ struct BundleResult {
 /// by their accuracy, GCP residuals, a Huber loss, sparse Schur solver,
 /// and a second pass without the outliers of the first.
 /// Photos taken far from the survey's height (the climb after take-off,
-/// the descent) or obliquely are left out, with a warning naming each,
-/// unless `survey_photos_only` (fleetmap's own capture).
+/// the descent) or obliquely are left out, with a warning naming each, and
+/// altitudes that drift are corrected, unless `survey_photos_only`
+/// (fleetmap's own capture, whose altitudes are as measured).
 BundleResult AdjustBundle(const PhotoSet& set, const std::vector<PhotoFeatures>& features,
                           std::vector<PhotoPair> pairs, const MosaicOptions& options,
                           bool survey_photos_only = false);

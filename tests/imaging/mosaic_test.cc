@@ -296,11 +296,15 @@ TEST_F(MosaicRun, AConsumerSetWithDriftingAltitudesAndClimbPhotosMapsWithoutManu
 
 // The synthetic camera loses 25 % of its brightness at the corners
 // (imaging.vignetting). The fit over the overlaps finds it, and removing it
-// lowers the brightness step across the seams: 4.90 DN on this run without
-// the correction (mosaic.vignetting_correction: false), 3.68 with it.
+// lowers the brightness step across the seams: 4.93 DN on this run without
+// the correction (mosaic.vignetting_correction: false), 3.70 with it.
 TEST_F(MosaicRun, TheVignettingIsFoundFromTheOverlapsAndRemoved) {
   ASSERT_EQ(result_->exit_code, 0) << result_->err;
   const nlohmann::json q = Quality();
+  // And the fleet's altitude layers, interleaved in time, are no drift:
+  // the mission's own altitudes are as measured.
+  EXPECT_EQ(q["altitude_drift_m"].get<double>(), 0.0);
+  EXPECT_EQ((result_->out + result_->err).find("drift"), std::string::npos) << result_->out;
   ASSERT_EQ(q["vignetting_corner"].size(), 1u) << q["vignetting_corner"];
   EXPECT_NEAR(q["vignetting_corner"][0].get<double>(), 0.75, 0.03);
   EXPECT_LT(q["seam_brightness_step_dn"].get<double>(), 4.3);
