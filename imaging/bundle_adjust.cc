@@ -14,6 +14,7 @@
 #include "imaging/camera_model.h"
 #include "imaging/flight_heights.h"
 #include "imaging/grid_cell.h"
+#include "imaging/median.h"
 #include "imaging/projection.h"
 #include "mission/union_find.h"
 #include "mission/error.h"
@@ -34,12 +35,6 @@ constexpr double kPairErrorPx = 3.0;
 // vine row is several times farther.
 constexpr double kLoopErrorPx = 12.0;
 constexpr double kLoopReferenceDiagonalPx = 1600.0;
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
 
 cv::Point2d Apply(const cv::Matx33d& h, cv::Point2d p) {
   const cv::Vec3d q = h * cv::Vec3d(p.x, p.y, 1.0);
@@ -712,23 +707,24 @@ std::vector<PhotoPair> CheckAgainstGeotags(const PhotoSet& set,
   // stated accuracies (a fixed wing banks in its turns; old GPS): the
   // disagreements' median plus three robust sigmas. Pairs that repeated
   // rows fooled stand out from it; the loops and the bundle check the rest.
-  std::vector<double> spread;
-  for (const PhotoPair& pr : pairs) {
-    double unused = 0;
-    spread.push_back(disagreement_m(pr, &unused));
-  }
-  const double median = Median(spread);
-  for (double& d : spread) d = std::fabs(d - median);
+  std::vector<double> first(pairs.size()), fixed(pairs.size()), spread;
+  for (size_t k = 0; k < pairs.size(); ++k) first[k] = disagreement_m(pairs[k], &fixed[k]);
+  const double median = Median(first);
+  for (double d : first) spread.push_back(std::fabs(d - median));
   const double observed = median + 3.0 * 1.4826 * Median(spread);
+  auto widened = [&](double allowed) {
+    return std::isfinite(observed) ? std::max(allowed, observed) : allowed;
+  };
   auto within = [&](const PhotoPair& pr, double* allowed) {
     const double d = disagreement_m(pr, allowed);
-    if (std::isfinite(observed)) *allowed = std::max(*allowed, observed);
+    *allowed = widened(*allowed);
     return d <= *allowed;
   };
   std::vector<PhotoPair> kept;
-  for (PhotoPair& pr : pairs) {
-    double allowed = 0;
-    if (within(pr, &allowed)) {
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    PhotoPair& pr = pairs[k];
+    double allowed = widened(fixed[k]);
+    if (first[k] <= allowed) {
       kept.push_back(std::move(pr));
       continue;
     }

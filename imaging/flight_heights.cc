@@ -3,18 +3,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "imaging/median.h"
 #include "mission/text_format.h"
 
 namespace fleetmap::imaging {
 namespace {
 
 constexpr int kHalfWindow = 7;  // running median over 15 photos
-
-double MedianOf(std::vector<double> v) {
-  if (v.empty()) return NAN;
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
-}
 
 bool FarFromSurvey(double h, double survey) {
   return !(h > survey / kSurveyHeightFactor && h < survey * kSurveyHeightFactor);
@@ -41,7 +36,7 @@ std::vector<double> RunningMedian(const std::vector<int>& seq, const std::vector
     const size_t c = std::min(centre[s], kept.size() - 1);
     const size_t lo = c >= kHalfWindow ? c - kHalfWindow : 0;
     const size_t hi = std::min(kept.size(), c + kHalfWindow + 1);
-    out[s] = MedianOf(std::vector<double>(kept.begin() + static_cast<long>(lo),
+    out[s] = Median(std::vector<double>(kept.begin() + static_cast<long>(lo),
                                           kept.begin() + static_cast<long>(hi)));
   }
   return out;
@@ -61,7 +56,7 @@ FlightHeights EstimateHeights(const std::vector<HeightClues>& photos, const std:
   for (size_t i = 0; i < n; ++i) {
     if (photos[i].has_relative_altitude) relative.push_back(photos[i].relative_altitude_m);
   }
-  const double survey_relative = MedianOf(relative);
+  const double survey_relative = Median(relative);
   for (size_t i = 0; i < n; ++i) {
     if (photos[i].has_relative_altitude && relative.size() >= 3 &&
         FarFromSurvey(photos[i].relative_altitude_m, survey_relative)) {
@@ -74,7 +69,7 @@ FlightHeights EstimateHeights(const std::vector<HeightClues>& photos, const std:
   }
   if (votes.empty()) return f;
   f.known = true;
-  f.survey_height_m = MedianOf(votes);
+  f.survey_height_m = Median(votes);
   // The altitudes in capture order: a photo far below or above the running
   // median of its neighbours' is not a survey photo. Again without those
   // found, since the climb's own photos pull the median at the start.
@@ -102,7 +97,7 @@ FlightHeights EstimateHeights(const std::vector<HeightClues>& photos, const std:
   for (size_t s = 0; s < seq.size(); ++s) {
     if (f.left_out[seq[s]].empty()) kept_level.push_back(level[s]);
   }
-  const double median_level = MedianOf(kept_level);
+  const double median_level = Median(kept_level);
   for (size_t s = 0; s < seq.size(); ++s) f.drift_m[seq[s]] = level[s] - median_level;
   if (!kept_level.empty()) {
     const auto [lo, hi] = std::minmax_element(kept_level.begin(), kept_level.end());
@@ -114,7 +109,7 @@ FlightHeights EstimateHeights(const std::vector<HeightClues>& photos, const std:
       if (h > 0 && std::isfinite(h)) grounds.push_back(photos[i].altitude_m - f.drift_m[i] - h);
     }
   }
-  f.ground_z_m = grounds.empty() ? 0.0 : MedianOf(grounds);
+  f.ground_z_m = grounds.empty() ? 0.0 : Median(grounds);
   for (size_t i = 0; i < n; ++i) {
     if (!f.left_out[i].empty()) continue;
     f.height_m[i] = photos[i].has_altitude && !grounds.empty()
