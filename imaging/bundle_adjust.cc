@@ -770,6 +770,8 @@ void CountComponents(const PhotoSet& set, const std::vector<PhotoPair>& pairs,
     }
   }
   for (const auto& [root, names] : others) {
+    // A photo alone ties to nothing: it is left out, and Summarize says so.
+    if (names.size() < 2) continue;
     std::string list;
     for (size_t k = 0; k < names.size() && k < 6; ++k) list += (k ? ", " : "") + names[k];
     if (names.size() > 6) list += ", ...";
@@ -843,14 +845,16 @@ void Summarize(const PhotoSet& set, const MosaicOptions& o, const std::vector<st
     b.gcp_rms_px = std::sqrt(sq / set.gcps.size());
   }
   for (int i = 0; i < n; ++i) {
-    if (!left_out[i].empty()) {
+    std::string why = left_out[i];
+    if (!why.empty()) {
       ++b.left_out;
-      b.warnings.push_back(set.photos[i].name + ": " + left_out[i] + "; left out of the map");
     } else if (!b.cameras[i].registered) {
-      b.warnings.push_back(set.photos[i].name + ": matches too few others (" +
-                           std::to_string(b.cameras[i].observations) +
-                           " tie points); left out of the map");
+      why = "matches too few others (" + std::to_string(b.cameras[i].observations) +
+            " tie points)";
     }
+    if (why.empty()) continue;
+    b.not_mapped.push_back({set.photos[i].name, why});
+    b.warnings.push_back(set.photos[i].name + ": " + why + "; left out of the map");
   }
 }
 

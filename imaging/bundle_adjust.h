@@ -52,6 +52,9 @@ struct BundleResult {
   /// flight, m (a consumer GPS: tens of metres).
   double altitude_drift_m = 0.0;
   int left_out = 0;                   ///< photos left out: climb, descent, oblique
+  /// Every usable photo the block does not hold: left out, or tied to too
+  /// few others.
+  std::vector<PhotoLeftOut> not_mapped;
   int gcp_observations = 0;
   double gcp_rms_px = 0.0;
   int iterations = 0;

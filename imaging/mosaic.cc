@@ -22,7 +22,7 @@ MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
   auto t = start;
   r.photos = LoadPhotoSet(in.images, in.camera, o.sensor_width_mm, in.gcp_file);
   r.warnings = r.photos.warnings;
-  r.photos_input = static_cast<int>(r.photos.photos.size() + r.photos.warnings.size());
+  r.photos_input = static_cast<int>(r.photos.photos.size() + r.photos.skipped.size());
   r.timing.load_s = SecondsSince(t);
 
   const auto candidates = CandidatePairs(r.photos, o);
@@ -74,9 +74,12 @@ MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
   PhotoCache cache(r.photos, o.cache_mb);
   r.ortho = WriteOrthomosaic(r.photos, r.bundle, pairs, o, cache, in.clip, in.area,
                              r.photos.frame.epsg(), map_path, composing);
+  r.not_in_map = r.photos.skipped;
+  r.not_in_map.insert(r.not_in_map.end(), r.bundle.not_mapped.begin(), r.bundle.not_mapped.end());
   for (int i : cache.undecodable()) {
-    r.warnings.push_back(r.photos.photos[i].name +
-                         ": cannot be decoded at full size; the map has none of its pixels");
+    const std::string why = "cannot be decoded at full size";
+    r.not_in_map.push_back({r.photos.photos[i].name, why});
+    r.warnings.push_back(r.photos.photos[i].name + ": " + why + "; the map has none of its pixels");
   }
   r.timing.compose_s = r.ortho.compose_time_s;
   r.timing.cog_s = r.ortho.cog_time_s;

@@ -49,6 +49,9 @@ struct MosaicReport {
   bool has_markers = false;
   double expected_gps_only_m = 0.0;  ///< sigma / sqrt(photos): white-noise bound
   MosaicTiming timing;
+  /// Every photo of the folder that is not in the map, and why: skipped
+  /// when read, left out of the block, or undecodable at full size.
+  std::vector<PhotoLeftOut> not_in_map;
   std::vector<std::string> warnings;
 };
 

@@ -104,6 +104,14 @@ PhotoFormat FormatOf(const std::filesystem::path& path) {
                                                                 : PhotoFormat::kNone;
 }
 
+// A file of the photo folder that is not used: a warning naming it, and
+// its name and reason for the report.
+void Skip(const std::filesystem::path& file, const std::string& why, PhotoSet* set) {
+  const std::string name = Printable(file.filename().string());
+  set->skipped.push_back({name, why});
+  set->warnings.push_back(name + ": skipped, " + why);
+}
+
 }  // namespace
 
 cv::Mat DecodeImage(const std::filesystem::path& path, int flags) {
@@ -255,15 +263,13 @@ PhotoSet LoadPhotoSet(const std::filesystem::path& dir,
     std::error_code entry_ec;
     const bool regular = e.is_regular_file(entry_ec);
     if (entry_ec) {
-      set.warnings.push_back(Printable(e.path().filename().string()) + ": skipped, " +
-                             entry_ec.message());
+      Skip(e.path(), entry_ec.message(), &set);
       continue;
     }
     if (regular) {
       files.push_back(e.path());
     } else {
-      set.warnings.push_back(Printable(e.path().filename().string()) +
-                             ": skipped, not a file (a folder, or a link that leads nowhere)");
+      Skip(e.path(), "not a file (a folder, or a link that leads nowhere)", &set);
     }
   }
   if (ec) {
@@ -294,8 +300,7 @@ PhotoSet LoadPhotoSet(const std::filesystem::path& dir,
   std::vector<Geo> found;
   for (size_t k = 0; k < files.size(); ++k) {
     if (!read[k].photo) {
-      set.warnings.push_back(Printable(files[k].filename().string()) + ": skipped, " +
-                             read[k].why);
+      Skip(files[k], read[k].why, &set);
       continue;
     }
     found.push_back({std::move(*read[k].photo), read[k].tag});

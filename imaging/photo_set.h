@@ -78,12 +78,19 @@ std::optional<Photo> ReadPhoto(const std::filesystem::path& path,
 /// Every decode of an input photo goes through here.
 cv::Mat DecodeImage(const std::filesystem::path& path, int flags);
 
+/// A photo that is not in the map, and why.
+struct PhotoLeftOut {
+  std::string photo;   ///< its file name
+  std::string reason;  ///< "no GPS position in its EXIF", ...
+};
+
 /// The photos a mosaic is made from.
 struct PhotoSet {
   mission::GeoFrame frame = mission::GeoFrame::ForZone(30, true);
   std::vector<Photo> photos;
   std::vector<GcpObservation> gcps;
-  std::vector<std::string> warnings;  ///< skipped files, with the reason
+  std::vector<PhotoLeftOut> skipped;  ///< files that are not photos fleetmap can use
+  std::vector<std::string> warnings;  ///< the skipped files, and bad GCP lines
 };
 
 /// Reads every JPEG/TIFF/PNG in `dir`: the geotag from EXIF GPS, or from

@@ -37,6 +37,17 @@ std::string ImagesDigest(const std::filesystem::path& images, const imaging::Mos
                    std::to_string(o.sensor_width_mm) + '\0' + o.band_order + '\0' + kVersion);
 }
 
+// The photo folder's own name ("images" for ODM's layout gives its
+// parent's: the project).
+std::string FolderName(const std::filesystem::path& images) {
+  std::error_code ec;
+  std::filesystem::path abs = std::filesystem::weakly_canonical(images, ec);
+  if (ec) abs = images;
+  if (abs.filename().empty()) abs = abs.parent_path();
+  if (abs.filename() == "images" && abs.has_parent_path()) abs = abs.parent_path();
+  return Printable(abs.filename().string(), 80);
+}
+
 // `mosaic --images` into a folder that holds a mission's stages would leave
 // a map beside another mission's plan and photos.
 void RefuseMissionOutputs(const std::filesystem::path& out, const std::string& digest) {
@@ -163,16 +174,22 @@ int RunCli(int argc, const char* const* argv, std::ostream& out,
       ClaimOutputFolder(out_dir, {inputs.images, inputs.gcp_file, inputs.markers_file});
       const std::string digest = ImagesDigest(inputs.images, images_options);
       RefuseMissionOutputs(out_dir, digest);
-      MarkReplaced(out_dir, StageIndex("mosaic"), StageIndex("mosaic"), digest);
+      MarkReplaced(out_dir, StageIndex("mosaic"), StageIndex("report"), digest);
       nlohmann::json summary;
-      const nlohmann::json timing = {{"mosaic", TimeStage([&] {
-                                        MosaicOutcome m = RunMosaicStage(
-                                            inputs, images_options, out_dir, digest, out);
-                                        summary["mosaic"] = m.summary;
-                                        return m.timing;
-                                      })}};
+      nlohmann::json timing = {{"mosaic", TimeStage([&] {
+                                  MosaicOutcome m =
+                                      RunMosaicStage(inputs, images_options, out_dir, digest, out);
+                                  summary["mosaic"] = m.summary;
+                                  return m.timing;
+                                })}};
       WriteSummaryAndTiming(out_dir, summary, timing, digest);
-      out << "mosaic: map in " << out_dir << "/map/mosaic.tif\n";
+      timing["report"] = TimeStage([&] {
+        RunMapReport(out_dir, digest, FolderName(inputs.images), out);
+        return nlohmann::json();
+      });
+      WriteSummaryAndTiming(out_dir, summary, timing, digest);
+      out << "mosaic: map in " << out_dir << "/map/mosaic.tif, report in " << out_dir
+          << "/report/index.html\n";
       return 0;
     }
     if (mosaic->parsed() && mission_path.empty()) {

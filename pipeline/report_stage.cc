@@ -1,6 +1,7 @@
 #include "pipeline/report_stage.h"
 
 #include <gdal_priv.h>
+#include <ogr_spatialref.h>
 
 #include <cmath>
 #include <fstream>
@@ -14,6 +15,7 @@
 #include "mission/output_files.h"
 #include "mission/output_root.h"
 #include "pipeline/run_stages.h"
+#include "reports/colour_ramp.h"
 #include "reports/html_report.h"
 #include "reports/report_tables.h"
 
@@ -146,39 +148,70 @@ json Footprints(const Config& config, const fs::path& csv) {
   return fc;
 }
 
-// The mosaic at most kOverviewWidth wide (GDAL reads its overviews), as a
-// PNG with transparency, and its bounds in degrees.
-void Overview(const Config& config, const fs::path& tif, reports::ReportInputs* in) {
+// The raster's corners in degrees: south, west, north, east.
+bool LatLonBounds(GDALDataset& ds, double bounds[4]) {
+  const OGRSpatialReference* srs = ds.GetSpatialRef();
+  double gt[6];
+  if (!srs || ds.GetGeoTransform(gt) != CE_None) return false;
+  OGRSpatialReference wgs84;
+  wgs84.importFromEPSG(4326);
+  wgs84.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);  // lon, lat
+  std::unique_ptr<OGRCoordinateTransformation> to(OGRCreateCoordinateTransformation(srs, &wgs84));
+  if (!to) return false;
+  double s = 90, w = 180, n = -90, e = -180;
+  const int cols = ds.GetRasterXSize(), rows = ds.GetRasterYSize();
+  for (auto [px, py] : {std::pair{0, 0}, {cols, 0}, {0, rows}, {cols, rows}}) {
+    double x = gt[0] + px * gt[1] + py * gt[2], y = gt[3] + px * gt[4] + py * gt[5];
+    if (!to->Transform(1, &x, &y)) return false;
+    s = std::min(s, y);
+    n = std::max(n, y);
+    w = std::min(w, x);
+    e = std::max(e, x);
+  }
+  bounds[0] = s;
+  bounds[1] = w;
+  bounds[2] = n;
+  bounds[3] = e;
+  return true;
+}
+
+// A raster at most kOverviewWidth wide (GDAL reads its overviews), turned
+// into BGRA by `colour`, as a PNG overlay. Nothing when there is no such
+// file or it has no georeference.
+template <typename Colour>
+reports::Overlay ReadOverlay(const fs::path& tif, int bands, GDALDataType type, Colour colour) {
+  reports::Overlay overlay;
   GDALAllRegister();
   std::unique_ptr<GDALDataset> ds(GDALDataset::Open(tif.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY));
-  if (!ds || ds->GetRasterCount() < 4) return;
+  if (!ds || ds->GetRasterCount() < bands || !LatLonBounds(*ds, overlay.bounds)) return overlay;
   const int w = ds->GetRasterXSize(), h = ds->GetRasterYSize();
   const int ow = std::min(w, kOverviewWidth);
   const int oh = std::max(1, static_cast<int>(std::lround(static_cast<double>(h) * ow / w)));
-  cv::Mat bgra(oh, ow, CV_8UC4);
-  int bands[4] = {3, 2, 1, 4};
-  if (ds->RasterIO(GF_Read, 0, 0, w, h, bgra.data, ow, oh, GDT_Byte, 4, bands, 4,
-                   static_cast<GSpacing>(bgra.step[0]), 1, nullptr) != CE_None) {
-    return;
+  const int depth = type == GDT_Float32 ? CV_32F : CV_8U;
+  cv::Mat pixels(oh, ow, CV_MAKETYPE(depth, bands));
+  int order[4] = {3, 2, 1, 4};  // BGRA from RGBA; band 1 alone otherwise
+  if (bands == 1) order[0] = 1;
+  if (ds->RasterIO(GF_Read, 0, 0, w, h, pixels.data, ow, oh, type, bands, order,
+                   static_cast<GSpacing>(pixels.elemSize()),
+                   static_cast<GSpacing>(pixels.step[0]), static_cast<GSpacing>(pixels.elemSize1()),
+                   nullptr) != CE_None) {
+    return overlay;
   }
   std::vector<unsigned char> png;
-  cv::imencode(".png", bgra, png);
-  in->overview_png_base64 = Base64(png);
-  double gt[6];
-  ds->GetGeoTransform(gt);
-  double s = 90, wst = 180, n = -90, e = -180;
-  for (auto [px, py] : {std::pair{0, 0}, {w, 0}, {0, h}, {w, h}}) {
-    const mission::LatLon ll =
-        config.mission.frame.ToLatLon(mission::Utm(gt[0] + px * gt[1], gt[3] + py * gt[5]));
-    s = std::min(s, ll.lat_deg);
-    n = std::max(n, ll.lat_deg);
-    wst = std::min(wst, ll.lon_deg);
-    e = std::max(e, ll.lon_deg);
-  }
-  in->overview_bounds[0] = s;
-  in->overview_bounds[1] = wst;
-  in->overview_bounds[2] = n;
-  in->overview_bounds[3] = e;
+  cv::imencode(".png", colour(pixels), png);
+  overlay.png_base64 = Base64(png);
+  return overlay;
+}
+
+// The map and its vegetation index, coloured from its 2nd to 98th
+// percentile, as overlays.
+void Overlays(const fs::path& map_dir, const json& summary, reports::ReportInputs* in) {
+  in->mosaic = ReadOverlay(map_dir / "mosaic.tif", 4, GDT_Byte, [](const cv::Mat& m) { return m; });
+  const json v = summary.value("/mosaic/vegetation_index"_json_pointer, json::object());
+  const double low = v.value("p2", 0.0), high = v.value("p98", 1.0);
+  in->vegetation = ReadOverlay(map_dir / "vegetation.tif", 1, GDT_Float32, [&](const cv::Mat& m) {
+    return reports::ColourIndex(m, low, high);
+  });
 }
 
 // Table A.1 for this build: both controllers on the paper's circle.
@@ -230,6 +263,46 @@ json Geofences(const fs::path& plan_dir, const json& paths) {
   return {{"type", "FeatureCollection"}, {"features", features}};
 }
 
+// Leaflet (its icons too, as data: URIs) and Chart.js from Debian's
+// packages, inlined so that the page works offline.
+void Libraries(reports::ReportInputs* in) {
+  const fs::path js = "/usr/share/javascript";
+  in->leaflet_js = ReadText(js / "leaflet" / "leaflet.js", true);
+  in->leaflet_css = ReadText(js / "leaflet" / "leaflet.css", true);
+  for (const char* icon : {"layers-2x.png", "layers.png", "marker-icon.png"}) {
+    const std::string bytes = ReadText(js / "leaflet" / "images" / icon, false);
+    if (bytes.empty()) continue;
+    const std::string uri =
+        "data:image/png;base64," + Base64(std::vector<unsigned char>(bytes.begin(), bytes.end()));
+    const std::string ref = std::string("images/") + icon;
+    for (size_t at = in->leaflet_css.find(ref); at != std::string::npos;
+         at = in->leaflet_css.find(ref, at + uri.size())) {
+      in->leaflet_css.replace(at, ref.size(), uri);
+    }
+  }
+  in->chart_js = ReadText(js / "chart.js" / "chart.min.js", true);
+}
+
+// OUT/summary.json and OUT/timing.json, the first required.
+void ReadSummary(const fs::path& out, reports::ReportInputs* in) {
+  in->summary = ReadJson(out / "summary.json");
+  if (in->summary.empty()) {
+    throw Error("report", (out / "summary.json").string() +
+                              ": missing; run fleetmap run (or plan, simulate, capture, mosaic) "
+                              "into this folder first");
+  }
+  in->timing = ReadJson(out / "timing.json");
+}
+
+// index.html and the tables as CSV; `report` is committed by the caller.
+void WritePage(const reports::ReportInputs& in, const fs::path& dir) {
+  WriteFileAtomic(dir / "index.html", reports::HtmlReport(in));
+  WriteFileAtomic(dir / "timing.csv", reports::TimingCsv(in.timing));
+  if (in.summary.contains("mosaic")) {
+    WriteFileAtomic(dir / "mosaic_quality.csv", reports::MosaicQualityCsv(in.summary));
+  }
+}
+
 }  // namespace
 
 void RunReportStage(const Config& config, const fs::path& out, std::ostream& log) {
@@ -242,46 +315,35 @@ void RunReportStage(const Config& config, const fs::path& out, std::ostream& log
     if (folder != "report") RequireCurrentOrAbsent(out, folder, config.digest, rerun);
   }
   reports::ReportInputs in;
-  in.summary = ReadJson(out / "summary.json");
-  if (in.summary.empty()) {
-    throw Error("report", (out / "summary.json").string() +
-                              ": missing; run fleetmap run (or plan, simulate, capture, mosaic) "
-                              "into this folder first");
-  }
-  in.timing = ReadJson(out / "timing.json");
+  in.title = "fleetmap report: " + config.mission.name;
+  ReadSummary(out, &in);
   in.partition = ReadJson(out / "plan" / "partition.geojson");
   in.paths = ReadJson(out / "plan" / "paths.geojson");
   in.footprints = Footprints(config, out / "images" / "cameras.csv");
   in.fences = Geofences(out / "plan", in.paths);
   in.series = ReadSeries(config, out / "flight");
-  Overview(config, out / "map" / "mosaic.tif", &in);
+  Overlays(out / "map", in.summary, &in);
   in.table_a1 = TableA1();
-  const fs::path js = "/usr/share/javascript";
-  in.leaflet_js = ReadText(js / "leaflet" / "leaflet.js", true);
-  in.leaflet_css = ReadText(js / "leaflet" / "leaflet.css", true);
-  // Its icons too, as data: URIs.
-  for (const char* icon : {"layers-2x.png", "layers.png", "marker-icon.png"}) {
-    const std::string bytes = ReadText(js / "leaflet" / "images" / icon, false);
-    if (bytes.empty()) continue;
-    const std::string uri =
-        "data:image/png;base64," + Base64(std::vector<unsigned char>(bytes.begin(), bytes.end()));
-    const std::string ref = std::string("images/") + icon;
-    for (size_t at = in.leaflet_css.find(ref); at != std::string::npos;
-         at = in.leaflet_css.find(ref, at + uri.size())) {
-      in.leaflet_css.replace(at, ref.size(), uri);
-    }
-  }
-  in.chart_js = ReadText(js / "chart.js" / "chart.min.js", true);
+  Libraries(&in);
   StagedDir report(out, "report", config.digest);
-  WriteFileAtomic(report.path() / "index.html", reports::HtmlReport(in));
+  WritePage(in, report.path());
   WriteFileAtomic(report.path() / "partition.csv", reports::PartitionCsv(in.summary));
   WriteFileAtomic(report.path() / "paths.csv", reports::PathsCsv(in.summary));
-  WriteFileAtomic(report.path() / "timing.csv", reports::TimingCsv(in.timing));
-  if (in.summary.contains("mosaic")) {
-    WriteFileAtomic(report.path() / "mosaic_quality.csv", reports::MosaicQualityCsv(in.summary));
-  }
   const std::string metrics = ReadText(out / "flight" / "metrics.csv", false);
   if (!metrics.empty()) WriteFileAtomic(report.path() / "flight_metrics.csv", metrics);
+  report.Commit();
+  log << "report: " << (out / "report" / "index.html").string() << "\n";
+}
+
+void RunMapReport(const fs::path& out, const std::string& digest, const std::string& name,
+                  std::ostream& log) {
+  reports::ReportInputs in;
+  in.title = "fleetmap map: " + name;
+  ReadSummary(out, &in);
+  Overlays(out / "map", in.summary, &in);
+  Libraries(&in);
+  StagedDir report(out, "report", digest);
+  WritePage(in, report.path());
   report.Commit();
   log << "report: " << (out / "report" / "index.html").string() << "\n";
 }

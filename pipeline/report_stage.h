@@ -13,4 +13,11 @@ namespace fleetmap::pipeline {
 /// naming what is missing.
 void RunReportStage(const Config& config, const std::filesystem::path& out, std::ostream& log);
 
+/// `mosaic --images`'s OUT/report/index.html: the map and its vegetation
+/// index on a Leaflet map, the map's quality, every photo not in it and
+/// why, and timing; titled after `name` (the photo folder's). Needs
+/// OUT/summary.json; `digest` is the map's.
+void RunMapReport(const std::filesystem::path& out, const std::string& digest,
+                  const std::string& name, std::ostream& log);
+
 }  // namespace fleetmap::pipeline

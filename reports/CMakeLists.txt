@@ -1,4 +1,5 @@
 add_library(fleetmap_reports
+  colour_ramp.cc
   flight_tables.cc
   html_report.cc
   mosaic_summary.cc

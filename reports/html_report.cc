@@ -4,6 +4,7 @@
 
 #include "mission/json_text.h"
 #include "mission/text_format.h"
+#include "reports/colour_ramp.h"
 
 namespace fleetmap::reports {
 namespace {
@@ -41,169 +42,34 @@ constexpr double kPaperTableVIII[3][7] = {  // TE, T̄E, TC, TL, TM, P, battery 
     {151, 45, 196.43, 81.85, 278.28, 339.75, 8.399},
     {213, 75, 288.02, 313.25, 601.27, 650.52, 12.39}};
 
-}  // namespace
 
-std::string HtmlReport(const ReportInputs& in) {
-  const json& s = in.summary;
-  const json& m = s.value("mission", json::object());
-  const json& plan = s.value("planning", json::object());
-  const json& flight = s.value("flight", json::object());
-  const json& mosaic = s.value("mosaic", json::object());
-  std::ostringstream h;
-  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
-    << "<title>fleetmap report: " << Escape(m.value("name", "mission")) << "</title>\n"
-    << "<style>" << in.leaflet_css << "</style>\n"
-    << "<style>body{font-family:sans-serif;margin:1.5em;max-width:1200px}"
-       "table{border-collapse:collapse;margin:0.5em 0 1.5em}"
-       "td,th{border:1px solid #bbb;padding:3px 8px;text-align:right}"
-       "th{background:#eee}td:first-child,th:first-child{text-align:left}"
-       "#map{height:520px;margin-bottom:1em}.charts{display:grid;"
-       "grid-template-columns:1fr 1fr;gap:1em}.paper{color:#777}</style>\n"
-    << "</head><body>\n";
-  h << "<h1>fleetmap report: " << Escape(m.value("name", "mission")) << "</h1>\n<p>"
-    << Num(m.value("field_area_m2", json()), 0) << " m² flyable, UTM zone "
-    << Escape(m.value("utm_zone", "")) << " (EPSG:" << m.value("epsg", 0) << "), "
-    << m.value("vehicles", 0) << " vehicles, fleetmap "
-    << Escape(m.value("fleetmap_version", "")) << ".</p>\n";
-  h << "<div id=\"map\"></div>\n";
+constexpr const char* kStyle =
+    "<style>body{font-family:sans-serif;margin:1.5em;max-width:1200px}"
+    "table{border-collapse:collapse;margin:0.5em 0 1.5em}"
+    "td,th{border:1px solid #bbb;padding:3px 8px;text-align:right}"
+    "th{background:#eee}td:first-child,th:first-child{text-align:left}"
+    "#map{height:520px;margin-bottom:1em}.charts{display:grid;"
+    "grid-template-columns:1fr 1fr;gap:1em}.paper{color:#777}"
+    ".legend{display:flex;align-items:center;gap:0.6em;margin:0.5em 0 1.5em}"
+    ".ramp{width:320px;height:16px;border:1px solid #888}</style>\n";
 
-  // Table II / VI: partition and planning.
-  const json& neg = plan.value("negotiation", json::object());
-  h << "<h2>Partition and coverage (seed Tables II and VI)</h2>\n<table><tr><th></th>"
-       "<th>negotiation rounds</th><th>messages</th><th>bytes</th><th>planning time (s)</th>"
-       "<th>turns</th><th>QoS (%)</th></tr>\n"
-    << "<tr><td>fleetmap</td><td>" << neg.value("rounds", 0) << "</td><td>"
-    << neg.value("messages", 0) << "</td><td>" << neg.value("bytes", 0) << "</td><td>"
-    << Num(in.timing.value("/plan/coverage_s"_json_pointer, json()), 4) << "</td><td>"
-    << plan.value("total_turns", 0) << "</td><td>"
-    << Num(plan.value("qos", json(0.0)).get<double>() * 100, 1) << "</td></tr>\n"
-    << "<tr class=\"paper\"><td>paper, field 1</td><td>36</td><td>-</td><td>-</td><td>0.19</td>"
-       "<td>37 (9 / 8 / 20)</td><td>72</td></tr></table>\n";
-  h << "<table><tr><th>vehicle</th><th>area (m²)</th><th>share (%)</th><th>cells</th>"
-       "<th>turns</th><th>path (m)</th><th>planner</th></tr>\n";
-  for (const json& v : plan.value("vehicles", json::array())) {
-    h << "<tr><td>" << Escape(v.value("id", "")) << "</td><td>" << Num(v.value("area_m2", json()), 0)
-      << "</td><td>" << Num(v.value("share", json(0.0)).get<double>() * 100, 1) << "</td><td>"
-      << v.value("cells", 0) << "</td><td>" << v.value("turns", 0) << "</td><td>"
-      << Num(v.value("path_length_m", json()), 0) << "</td><td>" << Escape(v.value("planner", ""))
-      << "</td></tr>\n";
-  }
-  h << "</table>\n";
-
-  // Tables VII and VIII: flight metrics.
-  h << "<h2>Flights (seed Tables VII and VIII)</h2>\n<table><tr><th>vehicle</th>"
-       "<th>h (m)</th><th>HE (%)</th><th>V (m/s)</th><th>VW (m/s)</th><th>PE (%)</th>"
-       "<th>TE (s)</th><th>T̄E (s)</th><th>TC (s)</th><th>TL (s)</th><th>TM (s)</th>"
-       "<th>P (m)</th><th>battery (%)</th></tr>\n";
-  int k = 0;
-  for (const json& v : flight.value("vehicles", json::array())) {
-    h << "<tr><td>" << Escape(v.value("id", "")) << "</td><td>"
-      << Num(v.value("mean_altitude_m", json()), 2) << "</td><td>"
-      << Num(v.value("altitude_error_pct", json()), 2) << "</td><td>"
-      << Num(v.value("mean_speed_mps", json()), 2) << "</td><td>"
-      << Num(v.value("wind_mean_mps", json()), 1) << "</td><td>"
-      << Num(v.value("position_error_pct", json()), 2) << "</td><td>"
-      << Num(v.value("effective_time_s", json()), 0) << "</td><td>"
-      << Num(v.value("hover_time_s", json()), 0) << "</td><td>"
-      << Num(v.value("coverage_time_s", json()), 0) << "</td><td>"
-      << Num(v.value("setup_time_s", json()), 0) << "</td><td>"
-      << Num(v.value("mission_time_s", json()), 0) << "</td><td>"
-      << Num(v.value("path_length_m", json()), 0) << "</td><td>"
-      << Num(v.value("battery_used_pct", json()), 1) << "</td></tr>\n";
-    if (k < 3) {
-      const double* a = kPaperTableVII[k];
-      const double* b = kPaperTableVIII[k];
-      h << "<tr class=\"paper\"><td>paper UAV " << k + 1 << "</td><td>" << Fixed(a[1], 2)
-        << "</td><td>" << Fixed(a[2], 2) << "</td><td>-</td><td>13 (base)</td><td>"
-        << Fixed(a[3], 1) << "</td>";
-      for (int c = 0; c < 7; ++c) h << "<td>" << Fixed(b[c], c == 6 ? 2 : 0) << "</td>";
-      h << "</tr>\n";
-    }
-    ++k;
-  }
-  h << "</table>\n<p>Closest approach of two vehicles: "
-    << Num(flight.value("min_separation_m", json()), 1) << " m.";
-  if (flight.contains("no_fly_clearance_m") && !flight["no_fly_clearance_m"].is_null()) {
-    h << " Closest approach to a no-fly zone: " << Num(flight["no_fly_clearance_m"], 1) << " m.";
-  }
-  h << "</p>\n";
-
-  // Table A.1: controllers.
-  h << "<h2>Controllers (seed Table A.1): position error on a 25 m circle at 20 m in 10 m/s "
-       "wind</h2>\n<table><tr><th>controller</th><th>2 m/s</th><th>5 m/s</th><th>10 m/s</th>"
-       "</tr>\n";
-  for (const char* c : {"pid", "backstepping_fst"}) {
-    h << "<tr><td>fleetmap " << c << "</td>";
-    for (const json& row : in.table_a1) {
-      if (row.value("controller", "") == c) h << "<td>" << Num(row["pe_pct"], 2) << " %</td>";
-    }
-    h << "</tr>\n";
-  }
-  h << "<tr class=\"paper\"><td>paper PID</td><td>2.5 %</td><td>8 %</td><td>23 %</td></tr>\n"
-    << "<tr class=\"paper\"><td>paper backstepping+FST</td><td>1.2 %</td><td>3.8 %</td>"
-       "<td>6.7 %</td></tr></table>\n";
-
-  // The map's quality.
-  if (!mosaic.is_null()) {
-    h << "<h2>Map</h2>\n<table><tr><th></th><th>value</th></tr>\n"
-      << "<tr><td>photos in the map</td><td>" << mosaic.value("photos_in_map", 0) << " of "
-      << mosaic.value("photos_usable", 0) << "</td></tr>\n"
-      << "<tr><td>connected components</td><td>" << mosaic.value("components", 0) << "</td></tr>\n"
-      << "<tr><td>GSD (cm)</td><td>" << Num(mosaic.value("gsd_m", json(0.0)).get<double>() * 100, 2)
-      << "</td></tr>\n<tr><td>coverage of the field (%)</td><td>"
-      << Num(mosaic.value("coverage_pct", json()), 1) << "</td></tr>\n"
-      << "<tr><td>reprojection RMS (px)</td><td>" << Num(mosaic.value("reprojection_rms_px", json()), 2)
-      << "</td></tr>\n<tr><td>seam misalignment RMS (px)</td><td>"
-      << Num(mosaic.value("/seam_misalignment_px/rms"_json_pointer, json()), 2) << "</td></tr>\n";
-    if (mosaic.contains("checkpoints")) {
-      h << "<tr><td>checkpoints RMS (m / GSD)</td><td>"
-        << Num(mosaic["checkpoints"]["rms"], 3) << " / " << Num(mosaic["checkpoints"]["rms_gsd"], 1)
-        << "</td></tr>\n";
-    }
-    h << "</table>\n";
-  }
-  if (!in.timing.empty()) {
-    const json& t = in.timing;
-    h << "<h2>Timing</h2>\n<table><tr><th>stage</th><th>time (s)</th><th>peak memory (MB)</th></tr>\n";
-    for (const char* st : {"plan", "simulate", "capture", "mosaic", "report"}) {
-      if (!t.contains(st)) continue;
-      h << "<tr><td>" << st << "</td><td>" << Num(t[st].value("time_s", json()), 2) << "</td><td>"
-        << Num(t[st].value("peak_memory_mb", json()), 0) << "</td></tr>\n";
-    }
-    h << "</table>\n";
-  }
-
-  h << "<h2>Flight logs</h2>\n<div class=\"charts\">";
-  for (const char* id : {"altitude", "speed", "battery", "error", "wind"}) {
-    h << "<div><canvas id=\"chart_" << id << "\"></canvas></div>";
-  }
-  h << "</div>\n";
-
-  // Data and scripts.
-  json series = json::array();
-  for (const VehicleSeries& v : in.series) {
-    series.push_back({{"vehicle", v.vehicle}, {"t", v.time_s}, {"altitude", v.altitude_m},
-                      {"speed", v.speed_mps}, {"battery", v.battery_pct}, {"error", v.error_m},
-                      {"wind", v.wind_mps}});
-  }
-  const json data = {{"partition", in.partition}, {"paths", in.paths},
-                     {"footprints", in.footprints}, {"series", series},
-                     {"fences", in.fences.is_null() ? json::object() : in.fences},
-                     {"overview", in.overview_png_base64.empty() ? json() : json("data:image/png;base64," + in.overview_png_base64)},
-                     {"bounds", {{in.overview_bounds[0], in.overview_bounds[1]},
-                                 {in.overview_bounds[2], in.overview_bounds[3]}}}};
-  h << "<script>" << in.leaflet_js << "</script>\n<script>" << in.chart_js << "</script>\n"
-    << "<script>const FLEETMAP = " << ScriptJson(data) << ";</script>\n"
-    << R"JS(<script>
+// The page's map, charts and data: Leaflet layers, one Chart.js chart per
+// canvas present.
+constexpr const char* kScript = R"JS(<script>
 (function () {
   const colours = ['#d62728', '#1f77b4', '#2ca02c', '#9467bd', '#ff7f0e', '#8c564b', '#e377c2'];
   const map = L.map('map');
   const layers = {};
   let bounds = null;
-  if (FLEETMAP.overview) {
-    const b = L.latLngBounds(FLEETMAP.bounds);
-    layers['mosaic'] = L.imageOverlay(FLEETMAP.overview, b).addTo(map);
+  if (FLEETMAP.mosaic) {
+    const b = L.latLngBounds(FLEETMAP.mosaic.bounds);
+    layers['mosaic'] = L.imageOverlay(FLEETMAP.mosaic.png, b).addTo(map);
     bounds = b;
+  }
+  if (FLEETMAP.vegetation) {
+    const b = L.latLngBounds(FLEETMAP.vegetation.bounds);
+    layers['vegetation index'] = L.imageOverlay(FLEETMAP.vegetation.png, b);
+    bounds = bounds || b;
   }
   const byVehicle = {};
   let n = 0;
@@ -227,8 +93,10 @@ std::string HtmlReport(const ReportInputs& in) {
   });
   layers['waypoints'] = waypoints;
   L.control.layers(null, layers).addTo(map);
-  map.fitBounds(bounds || partition.getBounds());
+  const extent = bounds || partition.getBounds();
+  if (extent.isValid()) map.fitBounds(extent); else map.setView([0, 0], 2);
   const chart = (id, key, label) => {
+    if (!document.getElementById('chart_' + id)) return;
     new Chart(document.getElementById('chart_' + id), {
       type: 'line',
       data: {datasets: FLEETMAP.series.map((s) => ({
@@ -246,8 +114,225 @@ std::string HtmlReport(const ReportInputs& in) {
   console.log('fleetmap report ready');
 })();
 </script>
-)JS"
-    << "</body></html>\n";
+)JS";
+
+void Head(const ReportInputs& in, std::ostringstream& h) {
+  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
+    << "<title>" << Escape(in.title) << "</title>\n"
+    << "<style>" << in.leaflet_css << "</style>\n"
+    << kStyle << "</head><body>\n<h1>" << Escape(in.title) << "</h1>\n";
+}
+
+// One sentence on what the page is about: the mission, or the photos.
+void Intro(const json& s, std::ostringstream& h) {
+  if (s.contains("mission")) {
+    const json& m = s["mission"];
+    h << "<p>" << Num(m.value("field_area_m2", json()), 0) << " m² flyable, UTM zone "
+      << Escape(m.value("utm_zone", "")) << " (EPSG:" << m.value("epsg", 0) << "), "
+      << m.value("vehicles", 0) << " vehicles, fleetmap "
+      << Escape(m.value("fleetmap_version", "")) << ".</p>\n";
+  } else {
+    const json& mo = s.value("mosaic", json::object());
+    h << "<p>" << mo.value("photos_in_map", 0) << " of " << mo.value("photos_input", 0)
+      << " photos in the map, EPSG:" << mo.value("epsg", 0) << ".</p>\n";
+  }
+  h << "<div id=\"map\"></div>\n";
+}
+
+// Table II / VI: partition and planning.
+void PartitionSection(const json& plan, const json& timing, std::ostringstream& h) {
+  const json& neg = plan.value("negotiation", json::object());
+  h << "<h2>Partition and coverage (seed Tables II and VI)</h2>\n<table><tr><th></th>"
+       "<th>negotiation rounds</th><th>messages</th><th>bytes</th><th>planning time (s)</th>"
+       "<th>turns</th><th>QoS (%)</th></tr>\n"
+    << "<tr><td>fleetmap</td><td>" << neg.value("rounds", 0) << "</td><td>"
+    << neg.value("messages", 0) << "</td><td>" << neg.value("bytes", 0) << "</td><td>"
+    << Num(timing.value("/plan/coverage_s"_json_pointer, json()), 4) << "</td><td>"
+    << plan.value("total_turns", 0) << "</td><td>"
+    << Num(plan.value("qos", json(0.0)).get<double>() * 100, 1) << "</td></tr>\n"
+    << "<tr class=\"paper\"><td>paper, field 1</td><td>36</td><td>-</td><td>-</td><td>0.19</td>"
+       "<td>37 (9 / 8 / 20)</td><td>72</td></tr></table>\n";
+  h << "<table><tr><th>vehicle</th><th>area (m²)</th><th>share (%)</th><th>cells</th>"
+       "<th>turns</th><th>path (m)</th><th>planner</th></tr>\n";
+  for (const json& v : plan.value("vehicles", json::array())) {
+    h << "<tr><td>" << Escape(v.value("id", "")) << "</td><td>" << Num(v.value("area_m2", json()), 0)
+      << "</td><td>" << Num(v.value("share", json(0.0)).get<double>() * 100, 1) << "</td><td>"
+      << v.value("cells", 0) << "</td><td>" << v.value("turns", 0) << "</td><td>"
+      << Num(v.value("path_length_m", json()), 0) << "</td><td>" << Escape(v.value("planner", ""))
+      << "</td></tr>\n";
+  }
+  h << "</table>\n";
+}
+
+// The paper's row for its UAV k (0-2) under fleetmap's vehicle k.
+void PaperFlightRow(int k, std::ostringstream& h) {
+  const double* a = kPaperTableVII[k];
+  const double* b = kPaperTableVIII[k];
+  h << "<tr class=\"paper\"><td>paper UAV " << k + 1 << "</td><td>" << Fixed(a[1], 2)
+    << "</td><td>" << Fixed(a[2], 2) << "</td><td>-</td><td>13 (base)</td><td>"
+    << Fixed(a[3], 1) << "</td>";
+  for (int c = 0; c < 7; ++c) h << "<td>" << Fixed(b[c], c == 6 ? 2 : 0) << "</td>";
+  h << "</tr>\n";
+}
+
+// Tables VII and VIII: flight metrics.
+void FlightSection(const json& flight, std::ostringstream& h) {
+  h << "<h2>Flights (seed Tables VII and VIII)</h2>\n<table><tr><th>vehicle</th>"
+       "<th>h (m)</th><th>HE (%)</th><th>V (m/s)</th><th>VW (m/s)</th><th>PE (%)</th>"
+       "<th>TE (s)</th><th>T̄E (s)</th><th>TC (s)</th><th>TL (s)</th><th>TM (s)</th>"
+       "<th>P (m)</th><th>battery (%)</th></tr>\n";
+  int k = 0;
+  for (const json& v : flight.value("vehicles", json::array())) {
+    h << "<tr><td>" << Escape(v.value("id", "")) << "</td>";
+    for (const char* key : {"mean_altitude_m", "altitude_error_pct", "mean_speed_mps"}) {
+      h << "<td>" << Num(v.value(key, json()), 2) << "</td>";
+    }
+    h << "<td>" << Num(v.value("wind_mean_mps", json()), 1) << "</td><td>"
+      << Num(v.value("position_error_pct", json()), 2) << "</td>";
+    for (const char* key : {"effective_time_s", "hover_time_s", "coverage_time_s", "setup_time_s",
+                            "mission_time_s", "path_length_m"}) {
+      h << "<td>" << Num(v.value(key, json()), 0) << "</td>";
+    }
+    h << "<td>" << Num(v.value("battery_used_pct", json()), 1) << "</td></tr>\n";
+    if (k < 3) PaperFlightRow(k, h);
+    ++k;
+  }
+  h << "</table>\n<p>Closest approach of two vehicles: "
+    << Num(flight.value("min_separation_m", json()), 1) << " m.";
+  if (flight.contains("no_fly_clearance_m") && !flight["no_fly_clearance_m"].is_null()) {
+    h << " Closest approach to a no-fly zone: " << Num(flight["no_fly_clearance_m"], 1) << " m.";
+  }
+  h << "</p>\n";
+}
+
+// Table A.1: controllers.
+void ControllerSection(const json& table_a1, std::ostringstream& h) {
+  h << "<h2>Controllers (seed Table A.1): position error on a 25 m circle at 20 m in 10 m/s "
+       "wind</h2>\n<table><tr><th>controller</th><th>2 m/s</th><th>5 m/s</th><th>10 m/s</th>"
+       "</tr>\n";
+  for (const char* c : {"pid", "backstepping_fst"}) {
+    h << "<tr><td>fleetmap " << c << "</td>";
+    for (const json& row : table_a1) {
+      if (row.value("controller", "") == c) h << "<td>" << Num(row["pe_pct"], 2) << " %</td>";
+    }
+    h << "</tr>\n";
+  }
+  h << "<tr class=\"paper\"><td>paper PID</td><td>2.5 %</td><td>8 %</td><td>23 %</td></tr>\n"
+    << "<tr class=\"paper\"><td>paper backstepping+FST</td><td>1.2 %</td><td>3.8 %</td>"
+       "<td>6.7 %</td></tr></table>\n";
+}
+
+// The map's quality.
+// Of a mission's field; of the map's rectangle for `mosaic --images`.
+void MapSection(const json& mosaic, bool mission, std::ostringstream& h) {
+  auto row = [&](const char* label, const std::string& value) {
+    h << "<tr><td>" << label << "</td><td>" << value << "</td></tr>\n";
+  };
+  h << "<h2>Map</h2>\n<table><tr><th></th><th>value</th></tr>\n";
+  row("photos in the map", std::to_string(mosaic.value("photos_in_map", 0)) + " of " +
+                               std::to_string(mosaic.value("photos_input", 0)) + " (" +
+                               std::to_string(mosaic.value("photos_usable", 0)) + " readable)");
+  row("connected components", std::to_string(mosaic.value("components", 0)));
+  row("GSD (cm)", Num(mosaic.value("gsd_m", json(0.0)).get<double>() * 100, 2));
+  row(mission ? "coverage of the field (%)" : "coverage of the map's rectangle (%)",
+      Num(mosaic.value("coverage_pct", json()), 1));
+  row("reprojection RMS (px)", Num(mosaic.value("reprojection_rms_px", json()), 2));
+  row("seam misalignment RMS (px)",
+      Num(mosaic.value("/seam_misalignment_px/rms"_json_pointer, json()), 2));
+  if (mosaic.contains("checkpoints")) {
+    row("checkpoints RMS (m / GSD)", Num(mosaic["checkpoints"]["rms"], 3) + " / " +
+                                         Num(mosaic["checkpoints"]["rms_gsd"], 1));
+  }
+  h << "</table>\n";
+}
+
+// The vegetation index's legend: what its colours mean.
+void VegetationSection(const json& v, std::ostringstream& h) {
+  h << "<h2>Vegetation index: " << Escape(v.value("index", "")) << "</h2>\n<p>"
+    << Escape(v.value("formula", "")) << ", at " << Num(v.value("gsd_m", json(0.0)), 2)
+    << " m, in map/" << Escape(v.value("file", "")) << " (float, no data as NaN). "
+    << "Switch it on in the map's layers.</p>\n<div class=\"legend\"><span>"
+    << Num(v.value("p2", json()), 2) << "</span><span class=\"ramp\" style=\"background:"
+    << RampCss() << "\"></span><span>" << Num(v.value("p98", json()), 2)
+    << "</span><span>(2nd to 98th percentile; median " << Num(v.value("p50", json()), 2)
+    << ")</span></div>\n";
+}
+
+// Every photo of the folder that is not in the map, and why.
+void NotInMapSection(const json& photos, std::ostringstream& h) {
+  h << "<h2>Photos not in the map (" << photos.size() << ")</h2>\n"
+    << "<table><tr><th>photo</th><th style=\"text-align:left\">why</th></tr>\n";
+  for (const json& p : photos) {
+    h << "<tr><td>" << Escape(p.value("photo", "")) << "</td><td style=\"text-align:left\">"
+      << Escape(p.value("reason", "")) << "</td></tr>\n";
+  }
+  h << "</table>\n";
+}
+
+void TimingSection(const json& t, std::ostringstream& h) {
+  h << "<h2>Timing</h2>\n<table><tr><th>stage</th><th>time (s)</th><th>peak memory (MB)</th></tr>\n";
+  for (const char* st : {"plan", "simulate", "capture", "mosaic", "report"}) {
+    if (!t.contains(st)) continue;
+    h << "<tr><td>" << st << "</td><td>" << Num(t[st].value("time_s", json()), 2) << "</td><td>"
+      << Num(t[st].value("peak_memory_mb", json()), 0) << "</td></tr>\n";
+  }
+  h << "</table>\n";
+}
+
+void ChartsSection(std::ostringstream& h) {
+  h << "<h2>Flight logs</h2>\n<div class=\"charts\">";
+  for (const char* id : {"altitude", "speed", "battery", "error", "wind"}) {
+    h << "<div><canvas id=\"chart_" << id << "\"></canvas></div>";
+  }
+  h << "</div>\n";
+}
+
+json OverlayJson(const Overlay& o) {
+  if (o.png_base64.empty()) return json();
+  return {{"png", "data:image/png;base64," + o.png_base64},
+          {"bounds", {{o.bounds[0], o.bounds[1]}, {o.bounds[2], o.bounds[3]}}}};
+}
+
+// The libraries, the data as one object and the script that draws it.
+void Scripts(const ReportInputs& in, std::ostringstream& h) {
+  json series = json::array();
+  for (const VehicleSeries& v : in.series) {
+    series.push_back({{"vehicle", v.vehicle}, {"t", v.time_s}, {"altitude", v.altitude_m},
+                      {"speed", v.speed_mps}, {"battery", v.battery_pct}, {"error", v.error_m},
+                      {"wind", v.wind_mps}});
+  }
+  const json none = {{"type", "FeatureCollection"}, {"features", json::array()}};
+  auto or_empty = [&](const json& j) { return j.is_object() && !j.empty() ? j : none; };
+  const json data = {{"partition", or_empty(in.partition)}, {"paths", or_empty(in.paths)},
+                     {"footprints", or_empty(in.footprints)}, {"series", series},
+                     {"fences", or_empty(in.fences)}, {"mosaic", OverlayJson(in.mosaic)},
+                     {"vegetation", OverlayJson(in.vegetation)}};
+  h << "<script>" << in.leaflet_js << "</script>\n<script>" << in.chart_js << "</script>\n"
+    << "<script>const FLEETMAP = " << ScriptJson(data) << ";</script>\n"
+    << kScript << "</body></html>\n";
+}
+
+}  // namespace
+
+std::string HtmlReport(const ReportInputs& in) {
+  const json& s = in.summary;
+  const json& mosaic = s.value("mosaic", json::object());
+  std::ostringstream h;
+  Head(in, h);
+  Intro(s, h);
+  if (s.contains("planning")) PartitionSection(s["planning"], in.timing, h);
+  if (s.contains("flight")) FlightSection(s["flight"], h);
+  if (!in.table_a1.empty()) ControllerSection(in.table_a1, h);
+  if (!mosaic.empty()) MapSection(mosaic, s.contains("mission"), h);
+  if (mosaic.contains("vegetation_index") && !in.vegetation.png_base64.empty()) {
+    VegetationSection(mosaic["vegetation_index"], h);
+  }
+  if (!mosaic.value("photos_not_in_map", json::array()).empty()) {
+    NotInMapSection(mosaic["photos_not_in_map"], h);
+  }
+  if (!in.timing.empty()) TimingSection(in.timing, h);
+  if (!in.series.empty()) ChartsSection(h);
+  Scripts(in, h);
   return h.str();
 }
 

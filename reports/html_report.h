@@ -11,8 +11,17 @@ struct VehicleSeries {
   std::vector<double> time_s, altitude_m, speed_mps, battery_pct, error_m, wind_mps;
 };
 
+/// A raster laid over the Leaflet map.
+struct Overlay {
+  std::string png_base64;            ///< empty when there is none
+  double bounds[4] = {0, 0, 0, 0};   ///< south, west, north, east (degrees)
+};
+
 /// Everything the report shows; the pipeline gathers it from OUT/.
+/// Sections without data (no planning for `mosaic --images`, no map before
+/// the mosaic stage) are left out of the page.
 struct ReportInputs {
+  std::string title;          ///< "fleetmap report: belmonte", "fleetmap map: seneca"
   nlohmann::json summary;     ///< OUT/summary.json
   nlohmann::json timing;      ///< OUT/timing.json (an empty object when there is none)
   nlohmann::json partition;   ///< OUT/plan/partition.geojson
@@ -22,18 +31,19 @@ struct ReportInputs {
   /// (the no-fly zones, once, with inclusion false).
   nlohmann::json fences;
   std::vector<VehicleSeries> series;
-  std::string overview_png_base64;  ///< the mosaic, reduced; empty when there is none
-  double overview_bounds[4] = {0, 0, 0, 0};  ///< south, west, north, east (degrees)
-  nlohmann::json table_a1;    ///< [{controller, speed_mps, pe_pct}]
+  Overlay mosaic;             ///< the map, reduced
+  Overlay vegetation;         ///< the vegetation index in colour (ColourIndex)
+  nlohmann::json table_a1;    ///< [{controller, speed_mps, pe_pct}]; empty: no Table A.1
   std::string leaflet_js, leaflet_css, chart_js;  ///< inlined: the file works offline
 };
 
 /// OUT/report/index.html: one self-contained page with a Leaflet map (the
 /// mosaic under the partition, paths, no-fly zones, and, to switch on, the
-/// geofences, waypoints and photo footprints),
+/// vegetation index, geofences, waypoints and photo footprints),
 /// Chart.js charts per vehicle (altitude, speed, battery, tracking error,
 /// wind), the seed's Tables II, VI, VII, VIII and A.1 beside fleetmap's
-/// figures, QoS and timing.
+/// figures, QoS, the map's quality, the vegetation index's legend, every
+/// photo not in the map and why, and timing.
 std::string HtmlReport(const ReportInputs& in);
 
 }  // namespace fleetmap::reports

@@ -15,6 +15,14 @@ json VignettingCorners(const imaging::OrthoResult& o) {
   return out;
 }
 
+json NotInMap(const std::vector<imaging::PhotoLeftOut>& photos) {
+  json out = json::array();
+  for (const imaging::PhotoLeftOut& p : photos) {
+    out.push_back({{"photo", p.photo}, {"reason", p.reason}});
+  }
+  return out;
+}
+
 json StatsJson(const imaging::ErrorStats& s, int decimals) {
   return {{"count", s.count},
           {"mean", Round(s.mean, decimals)},
@@ -48,6 +56,7 @@ json MosaicSummary(const imaging::MosaicReport& r) {
       {"photos_usable", static_cast<int>(r.photos.photos.size())},
       {"photos_registered", b.registered},
       {"photos_left_out", b.left_out},
+      {"photos_not_in_map", NotInMap(r.not_in_map)},
       {"altitude_drift_m", Round(b.altitude_drift_m, 2)},
       {"vignetting_corner", VignettingCorners(o)},
       {"seam_brightness_step_dn", Round(o.seam_step_dn, 2)},

@@ -19,6 +19,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "imaging/exif_tags.h"
+#include "tests/support/chromium.h"
 #include "tests/test_util.h"
 
 namespace fleetmap::imaging {
@@ -183,6 +184,8 @@ TEST_F(MosaicRun, BadPhotosAreSkippedByNameAndTheRestMapped) {
   testing_util::WriteFile(dir / "caf\xe9.jpg", "not a photo");
   fs::create_symlink("loop.jpg", dir / "loop.jpg");
   fs::create_symlink("nowhere.jpg", dir / "gone.jpg");
+  // A warning that is not about a photo, which photos_input once counted.
+  testing_util::WriteFile(dir / "gcp_list.txt", "EPSG:4326\n");
   const fs::path out = testing_util::FreshDir("bad_photos_out");
   auto r = RunFleetmap({"mosaic", "--images", dir.string(), "-o", out.string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -196,7 +199,15 @@ TEST_F(MosaicRun, BadPhotosAreSkippedByNameAndTheRestMapped) {
   const nlohmann::json q = nlohmann::json::parse(in);
   EXPECT_EQ(q["photos_usable"].get<int>(), copied);
   EXPECT_EQ(q["photos_input"].get<int>(), copied + 6);  // the links count as skipped
+  EXPECT_NE(r.out.find("gcp_list.txt: CRS 'EPSG:4326'"), std::string::npos) << r.out;
   EXPECT_EQ(q["components"], 1);
+  // Each skipped file is listed once, with its reason, for the report.
+  std::vector<std::string> listed;
+  for (const nlohmann::json& p : q["photos_not_in_map"]) listed.push_back(p["photo"]);
+  std::sort(listed.begin(), listed.end());
+  EXPECT_EQ(listed, (std::vector<std::string>{"caf\\xe9.jpg", "corrupt.jpg", "gone.jpg", "loop.jpg",
+                                               "truncated.jpg", "untagged.jpg"}))
+      << q["photos_not_in_map"].dump(1);
 }
 
 TEST_F(MosaicRun, PhotosWithOnlyPositionAndFocalLengthInExif) {
@@ -397,29 +408,8 @@ TEST_F(MosaicRun, TheReportOpensInChromiumWithoutConsoleErrors) {
   for (const char* table : {"Tables II and VI", "Tables VII and VIII", "Table A.1"}) {
     EXPECT_NE(page.find(table), std::string::npos) << table;
   }
-  ASSERT_TRUE(fs::exists("/usr/bin/chromium")) << "Debian's chromium is missing: run scripts/setup";
-  // Beside OUT, never in it: fleetmap refuses to replace a report/ that
-  // holds files it did not write (a later test runs --from mosaic).
-  const fs::path beside = testing_util::FreshDir("chromium");
-  const fs::path shot = beside / "screenshot.png";
-  const fs::path log = beside / "chromium.log";
-  const std::string cmd = "timeout 120 /usr/bin/chromium --headless --no-sandbox --disable-gpu "
-                          "--enable-logging=stderr --v=0 --window-size=1280,3000 "
-                          "--virtual-time-budget=5000 --screenshot=" + shot.string() +
-                          " file://" + html.string() + " > /dev/null 2> " + log.string();
-  ASSERT_EQ(std::system(cmd.c_str()), 0) << testing_util::ReadFile(log);
-  // Every console message is the page's own "ready": no error, no warning.
-  std::istringstream lines(testing_util::ReadFile(log));
-  int ready = 0;
-  for (std::string line; std::getline(lines, line);) {
-    if (line.find(":CONSOLE") == std::string::npos) continue;
-    if (line.find("\"fleetmap report ready\"") != std::string::npos) {
-      ++ready;
-    } else {
-      ADD_FAILURE() << "console: " << line;
-    }
-  }
-  EXPECT_EQ(ready, 1) << testing_util::ReadFile(log);
+  const fs::path shot =
+      testing_util::ExpectOpensInChromium(html, testing_util::FreshDir("chromium"));
   EXPECT_GT(fs::file_size(shot), 50000u);
   // And the tables, as CSV.
   for (const char* csv : {"partition.csv", "paths.csv", "flight_metrics.csv", "mosaic_quality.csv",

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "tests/support/chromium.h"
 #include "tests/test_util.h"
 
 namespace fleetmap::imaging {
@@ -62,6 +63,41 @@ TEST(RealPhotos, SenecaMapsFromAFreshCloneInItsUtmZoneAtItsOwnResolution) {
   EXPECT_EQ(ndvi->GetRasterXSize(), (map_width + factor - 1) / factor);
   EXPECT_STREQ(ndvi->GetSpatialRef()->GetAuthorityCode(nullptr), "32617");
   GDALClose(ndvi);
+
+  // Every photo is in the map or listed with its reason, once, and no
+  // warning gives a listed photo another fate.
+  const nlohmann::json& gone = q["photos_not_in_map"];
+  EXPECT_EQ(static_cast<int>(gone.size()),
+            q["photos_input"].get<int>() - q["photos_in_map"].get<int>()) << q.dump(1);
+  for (const nlohmann::json& p : gone) {
+    const std::string name = p["photo"];
+    EXPECT_FALSE(p["reason"].get<std::string>().empty()) << name;
+    for (const nlohmann::json& w : q["warnings"]) {
+      const std::string text = w;
+      EXPECT_TRUE(text.find(name) == std::string::npos ||
+                  text.find("placed by its geotags") == std::string::npos)
+          << name << " is left out, but: " << text;
+    }
+  }
+
+  // The report, as run's: the map, the index's legend, the photos not in
+  // the map; no mission tables.
+  const fs::path html = out / "report" / "index.html";
+  const std::string page = testing_util::ReadFile(html);
+  EXPECT_NE(page.find("<title>fleetmap map: seneca</title>"), std::string::npos);
+  for (const char* part : {"Vegetation index: NDVI", "class=\"ramp\"", "seam misalignment",
+                           "Photos not in the map", "\"vegetation\":{\"bounds\""}) {
+    EXPECT_NE(page.find(part), std::string::npos) << part;
+  }
+  for (const nlohmann::json& p : gone) {
+    EXPECT_NE(page.find(p["photo"].get<std::string>()), std::string::npos) << p;
+  }
+  for (const char* absent : {"Tables VII and VIII", "Table A.1", "chart_altitude"}) {
+    EXPECT_EQ(page.find(absent), std::string::npos) << absent;
+  }
+  const fs::path shot =
+      testing_util::ExpectOpensInChromium(html, testing_util::FreshDir("seneca_chromium"));
+  EXPECT_GT(fs::file_size(shot), 50000u);
 }
 
 }  // namespace
