@@ -49,7 +49,7 @@ std::string Read(const fs::path& p) {
 // A user's relative path below OUT from the input: any bytes, but kept
 // inside the sandbox (the user is careless, not the attacker here), and not
 // in OUT's hidden entries (.fleetmap.json, .<stage>.partial), which are
-// fleetmap's own, as README says.
+// fleetmap's own, as docs/outputs.md says.
 fs::path UserPath(const std::string& text) {
   fs::path p;
   std::string part;

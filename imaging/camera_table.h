@@ -14,7 +14,7 @@ struct KnownCamera {
   double sensor_width_mm; ///< the sensor's long side
 };
 
-/// The built-in table (listed in README's "Cameras" section).
+/// The built-in table (listed in docs/imaging.md, "Cameras fleetmap knows").
 const std::vector<KnownCamera>& KnownCameras();
 
 /// The sensor width of the camera with this EXIF Make and Model, 0 when

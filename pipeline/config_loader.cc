@@ -755,7 +755,7 @@ Config LoadConfigFromString(const std::string& yaml, const std::string& file_nam
     ctx.ThrowIfAny();
   }
   if (!root.IsDefined() || root.IsNull()) {
-    ctx.diagnostics.push_back({file_name, 0, "", "the file is empty; expected a mission mapping (see README.md)"});
+    ctx.diagnostics.push_back({file_name, 0, "", "the file is empty; expected a mission mapping (see docs/mission_yaml.md)"});
     ctx.ThrowIfAny();
   }
   YamlMap top(root, "", &ctx);
