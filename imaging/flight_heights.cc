@@ -20,15 +20,15 @@ std::string Reason(double h, double survey, const char* from) {
          Fixed(survey, 1) + " m: a photo of the climb, the descent or another flight";
 }
 
-// The running median of the altitudes of the photos in `seq` (capture
-// order) that are not left out, centred on each photo of `seq`.
-std::vector<double> RunningMedian(const std::vector<int>& seq, const std::vector<HeightClues>& photos,
+// The running median of `value` (NaN: none) over the photos of `seq`
+// (capture order) that are not left out, centred on each photo of `seq`.
+std::vector<double> RunningMedian(const std::vector<int>& seq, const std::vector<double>& value,
                                   const std::vector<std::string>& left_out) {
-  std::vector<double> kept;    // altitudes of the kept photos, in order
+  std::vector<double> kept;    // values of the kept photos, in order
   std::vector<size_t> centre;  // each photo's place among them
   for (int i : seq) {
     centre.push_back(kept.size());
-    if (left_out[i].empty()) kept.push_back(photos[i].altitude_m);
+    if (left_out[i].empty() && std::isfinite(value[i])) kept.push_back(value[i]);
   }
   std::vector<double> out(seq.size(), NAN);
   if (kept.empty()) return out;
@@ -40,6 +40,15 @@ std::vector<double> RunningMedian(const std::vector<int>& seq, const std::vector
                                           kept.begin() + static_cast<long>(hi)));
   }
   return out;
+}
+
+// The median of a photo's image-scale heights; NaN without one.
+double ScaleHeight(const HeightClues& c) {
+  std::vector<double> h;
+  for (double v : c.scale_heights_m) {
+    if (v > 0 && std::isfinite(v)) h.push_back(v);
+  }
+  return h.empty() ? NAN : Median(h);
 }
 
 }  // namespace
@@ -77,9 +86,14 @@ FlightHeights EstimateHeights(const std::vector<HeightClues>& photos, const std:
   for (int i : order) {
     if (photos[i].has_altitude && f.left_out[i].empty()) seq.push_back(i);
   }
-  std::vector<double> level;
+  std::vector<double> altitude(n, NAN), ground(n, NAN);
+  for (size_t i = 0; i < n; ++i) {
+    if (!photos[i].has_altitude) continue;
+    altitude[i] = photos[i].altitude_m;
+    ground[i] = photos[i].altitude_m - ScaleHeight(photos[i]);
+  }
   for (int round = 0; round < 3 && !seq.empty(); ++round) {
-    level = RunningMedian(seq, photos, f.left_out);
+    const std::vector<double> level = RunningMedian(seq, altitude, f.left_out);
     bool changed = false;
     for (size_t s = 0; s < seq.size(); ++s) {
       const int i = seq[s];
@@ -91,15 +105,18 @@ FlightHeights EstimateHeights(const std::vector<HeightClues>& photos, const std:
     }
     if (!changed) break;
   }
-  // The ground, in the altitudes' datum at the flight's median level, and
-  // each photo's drift from that level.
+  // The drift: the ground that each photo's altitude less its image-scale
+  // height puts beneath it, as a running median in capture order. It stays
+  // level over a fleet's altitude layers, interleaved in time, where the
+  // altitudes themselves jump, and follows a consumer GPS's drift.
+  const std::vector<double> level = RunningMedian(seq, ground, f.left_out);
   std::vector<double> kept_level, grounds;
   for (size_t s = 0; s < seq.size(); ++s) {
-    if (f.left_out[seq[s]].empty()) kept_level.push_back(level[s]);
+    if (f.left_out[seq[s]].empty() && std::isfinite(level[s])) kept_level.push_back(level[s]);
   }
-  const double median_level = Median(kept_level);
-  for (size_t s = 0; s < seq.size(); ++s) f.drift_m[seq[s]] = level[s] - median_level;
-  if (!kept_level.empty()) {
+  if (!kept_level.empty()) {  // else no kept photo with an altitude has a scale: no drift known
+    const double median_level = Median(kept_level);
+    for (size_t s = 0; s < seq.size(); ++s) f.drift_m[seq[s]] = level[s] - median_level;
     const auto [lo, hi] = std::minmax_element(kept_level.begin(), kept_level.end());
     f.altitude_drift_m = *hi - *lo;
   }

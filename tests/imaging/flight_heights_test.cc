@@ -63,6 +63,33 @@ TEST(EstimateHeights, SteadyAltitudesShowNoDriftAndLoseNoPhoto) {
   for (const std::string& why : h.left_out) EXPECT_TRUE(why.empty()) << why;
 }
 
+// A fleet of three at 40, 50 and 60 m, flying at once: in capture order the
+// altitudes jump between the layers photo by photo. Their running median
+// once read as 19 m of drift on Belmonte's photos (mosaic --images).
+TEST(EstimateHeights, AFleetsAltitudeLayersInterleavedInTimeAreNoDrift) {
+  Flight f;
+  std::mt19937 rng(2011);
+  std::normal_distribution<double> gps(0.0, 2.0), scale(1.0, 0.1);
+  std::uniform_int_distribution<int> layer(0, 2);
+  for (int i = 0; i < 120; ++i) {
+    // Runs of photos from one vehicle, as their clocks interleave them.
+    const double h = 40.0 + 10.0 * ((i / 3 + layer(rng)) % 3);
+    HeightClues c;
+    c.has_altitude = true;
+    c.altitude_m = 600.0 + h + gps(rng);
+    c.scale_heights_m = {h * scale(rng), h * scale(rng), h * scale(rng)};
+    f.clues.push_back(c);
+    f.order.push_back(i);
+  }
+  const FlightHeights h = EstimateHeights(f.clues, f.order);
+  EXPECT_LT(h.altitude_drift_m, 6.0);
+  EXPECT_NEAR(h.ground_z_m, 600.0, 3.0);
+  for (size_t i = 0; i < f.clues.size(); ++i) {
+    EXPECT_TRUE(h.left_out[i].empty()) << i << ": " << h.left_out[i];
+    EXPECT_NEAR(h.height_m[i], f.clues[i].altitude_m - 600.0, 4.0) << i;
+  }
+}
+
 TEST(EstimateHeights, TheRelativeAltitudeTellsTheDescentApart) {
   Flight f = ConsumerFlight(0.0);
   for (size_t i = 0; i < f.clues.size(); ++i) {
