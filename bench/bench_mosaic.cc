@@ -3,16 +3,21 @@
 // child process so that its peak memory is its own; and fleetmap against
 // the floor of decoding every photo once at the resolution it uses.
 //
-//   bench_mosaic SOURCE_DIR [SUBSET]
+//   bench_mosaic SOURCE_DIR [SUBSET [REAL_DIR]]
 //
 // Makes the Belmonte photos (plan, simulate, capture without truth.tif),
 // then mosaics a subset of SUBSET photos (default 60, the first by name)
 // and the whole set with both. The stitcher matches all pairs, so on the
-// whole set it takes minutes and over 5 GB.
+// whole set it takes minutes and over 5 GB. Then real photos, as
+// `mosaic --images --band-order NGB`: the nine Seneca photos shipped in
+// tests/data/seneca, and every photo of REAL_DIR when given (all of
+// OpenDroneMap's Seneca set, for one).
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -86,7 +91,9 @@ Run InChild(const std::string& self, const std::vector<std::string>& args) {
 std::vector<fs::path> Jpegs(const fs::path& dir) {
   std::vector<fs::path> out;
   for (const auto& e : fs::directory_iterator(dir)) {
-    if (e.path().extension() == ".jpg") out.push_back(e.path());
+    std::string ext = e.path().extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (ext == ".jpg" || ext == ".jpeg") out.push_back(e.path());
   }
   std::sort(out.begin(), out.end());
   return out;
@@ -132,6 +139,23 @@ int ChildFleetmap(const std::string& source, const fs::path& images, const fs::p
   return 0;
 }
 
+// A folder of real photos, as `fleetmap mosaic --images DIR --band-order NGB`.
+int ChildImages(const fs::path& images, const fs::path& out) {
+  imaging::MosaicInputs in;
+  in.images = images;
+  in.gcp_file = images / "gcp_list.txt";
+  in.markers_file = images / "markers.csv";
+  imaging::MosaicOptions o;
+  o.band_order = "NGB";
+  std::ostringstream log;
+  const nlohmann::json q = pipeline::RunMosaicStage(in, o, out, "bench", log).summary;
+  std::printf("%d/%d placed, largest block %d of %d, seams %s px, EPSG %d\n",
+              q["photos_registered"].get<int>(), q["photos_input"].get<int>(),
+              q["largest_component"].get<int>(), q["components"].get<int>(),
+              q["seam_misalignment_px"]["rms"].dump().c_str(), q["epsg"].get<int>());
+  return 0;
+}
+
 int ChildStitcher(const fs::path& images, const fs::path& out) {
   std::vector<cv::Mat> photos;
   for (const fs::path& f : Jpegs(images)) photos.push_back(cv::imread(f.string(), cv::IMREAD_COLOR));
@@ -148,6 +172,32 @@ int ChildStitcher(const fs::path& images, const fs::path& out) {
   return 0;
 }
 
+void Row(const std::string& name, const Run& r) {
+  std::printf("%-32s %8.2f %10.0f  %s%s\n", name.c_str(), r.seconds, r.peak_mb,
+              r.ok ? "" : "FAILED: ", r.note.c_str());
+}
+
+// fleetmap (`child` ARGS, in a child) against cv::Stitcher on the photos of
+// `images`, printed and as a row of the summary table.
+Run Compare(const std::string& self, const std::string& label, const std::vector<std::string>& child,
+            const fs::path& images, const fs::path& work) {
+  const Run f = InChild(self, child);
+  Row("fleetmap, " + label, f);
+  const Run st = InChild(self, {"child-stitcher", images.string(), work.string()});
+  Row("cv::Stitcher SCANS, " + label, st);
+  if (f.ok && st.ok) {
+    std::printf("fleetmap is %.1f x faster with %.0f %% of the stitcher's peak memory\n",
+                st.seconds / f.seconds, 100.0 * f.peak_mb / st.peak_mb);
+  }
+  bench::TableRow("mosaic", label + ", vs cv::Stitcher",
+                  bench::Format("%.2f s, %.0f MB; %s", f.seconds, f.peak_mb, f.note.c_str()),
+                  bench::Format("cv::Stitcher SCANS: %.2f s, %.0f MB; %s", st.seconds, st.peak_mb,
+                                st.ok ? st.note.c_str() : "failed"),
+                  bench::Format("%.2f x faster, %.2f x the memory", st.seconds / f.seconds,
+                                f.peak_mb / st.peak_mb));
+  return f;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -155,6 +205,7 @@ int main(int argc, char** argv) {
     return ChildFleetmap(argv[2], argv[3], argv[4]);
   }
   if (argc == 4 && std::string(argv[1]) == "child-stitcher") return ChildStitcher(argv[2], argv[3]);
+  if (argc == 4 && std::string(argv[1]) == "child-images") return ChildImages(argv[2], argv[3]);
   const std::string self = fs::canonical("/proc/self/exe").string();
   const std::string source = fs::absolute(argc > 1 ? argv[1] : ".").string();
   const int subset = argc > 2 ? std::atoi(argv[2]) : 60;
@@ -181,43 +232,23 @@ int main(int argc, char** argv) {
   }
 
   std::printf("\n%-32s %8s %10s  %s\n", "run", "time_s", "peak_MB", "result");
-  auto row = [](const char* name, const Run& r) {
-    std::printf("%-32s %8.2f %10.0f  %s%s\n", name, r.seconds, r.peak_mb, r.ok ? "" : "FAILED: ",
-                r.note.c_str());
-  };
-  const Run f_sub = InChild(self, {"child-fleetmap", source, sub.string(),
-                                   (work / "fleetmap_subset").string()});
-  row(("fleetmap, " + std::to_string(some.size()) + " photos").c_str(), f_sub);
-  const Run s_sub = InChild(self, {"child-stitcher", sub.string(), work.string()});
-  row(("cv::Stitcher SCANS, " + std::to_string(some.size()) + " photos").c_str(), s_sub);
-  if (f_sub.ok && s_sub.ok) {
-    std::printf("fleetmap is %.1f x faster with %.0f %% of the stitcher's peak memory\n",
-                s_sub.seconds / f_sub.seconds, 100.0 * f_sub.peak_mb / s_sub.peak_mb);
-  }
-  bench::TableRow("mosaic", bench::Format("%zu Belmonte photos, vs cv::Stitcher", some.size()),
-                  bench::Format("%.2f s, %.0f MB, %.1f photos/s; %s", f_sub.seconds, f_sub.peak_mb,
-                                some.size() / f_sub.seconds, f_sub.note.c_str()),
-                  bench::Format("cv::Stitcher SCANS: %.2f s, %.0f MB; %s", s_sub.seconds,
-                                s_sub.peak_mb, s_sub.ok ? s_sub.note.c_str() : "failed"),
-                  bench::Format("%.2f x faster, %.2f x the memory", s_sub.seconds / f_sub.seconds,
-                                f_sub.peak_mb / s_sub.peak_mb));
-  const Run f_all = InChild(self, {"child-fleetmap", source, (work / "images").string(),
-                                   (work / "fleetmap_all").string()});
-  row(("fleetmap, all " + std::to_string(all.size()) + " photos").c_str(), f_all);
+  Compare(self, std::to_string(some.size()) + " Belmonte photos",
+          {"child-fleetmap", source, sub.string(), (work / "fleetmap_subset").string()}, sub, work);
   // The whole set, as the issue asks: the stitcher matches every pair, so
   // this is minutes and gigabytes.
-  const Run s_all = InChild(self, {"child-stitcher", (work / "images").string(), work.string()});
-  row(("cv::Stitcher SCANS, all " + std::to_string(all.size()) + " photos").c_str(), s_all);
-  if (f_all.ok && s_all.ok) {
-    std::printf("fleetmap is %.1f x faster with %.0f %% of the stitcher's peak memory\n",
-                s_all.seconds / f_all.seconds, 100.0 * f_all.peak_mb / s_all.peak_mb);
+  const Run f_all = Compare(self, "all " + std::to_string(all.size()) + " Belmonte photos",
+                            {"child-fleetmap", source, (work / "images").string(),
+                             (work / "fleetmap_all").string()},
+                            work / "images", work);
+  // Real photos: the Seneca photos shipped for the tests, then REAL_DIR.
+  std::vector<fs::path> real = {fs::path(source) / "tests/data/seneca/images"};
+  if (argc > 3) real.push_back(fs::absolute(argv[3]));
+  for (size_t k = 0; k < real.size(); ++k) {
+    const std::string label = std::to_string(Jpegs(real[k]).size()) + " real photos (" +
+                              real[k].parent_path().filename().string() + ")";
+    const fs::path out = work / ("real_" + std::to_string(k));
+    Compare(self, label, {"child-images", real[k].string(), out.string()}, real[k], work);
   }
-  bench::TableRow("mosaic", bench::Format("all %zu Belmonte photos, vs cv::Stitcher", all.size()),
-                  bench::Format("%.2f s, %.0f MB", f_all.seconds, f_all.peak_mb),
-                  bench::Format("cv::Stitcher SCANS: %.2f s, %.0f MB; %s", s_all.seconds,
-                                s_all.peak_mb, s_all.ok ? s_all.note.c_str() : "failed"),
-                  bench::Format("%.2f x faster, %.2f x the memory", s_all.seconds / f_all.seconds,
-                                f_all.peak_mb / s_all.peak_mb));
 
   const double floor1 = DecodeAll(all, 1);
   const double floor_n = DecodeAll(all, -1);

@@ -756,6 +756,8 @@ void CountComponents(const PhotoSet& set, const std::vector<PhotoPair>& pairs,
     if (left_out[i].empty()) ++size[uf.Find(i)];
   }
   b->components = static_cast<int>(size.size());
+  b->component.resize(n);
+  for (int i = 0; i < n; ++i) b->component[i] = uf.Find(i);
   int largest_root = -1;
   for (auto [root, s] : size) {
     if (s > b->largest_component) {
@@ -848,6 +850,7 @@ void Summarize(const PhotoSet& set, const MosaicOptions& o, const std::vector<st
     std::string why = left_out[i];
     if (!why.empty()) {
       ++b.left_out;
+      b.cameras[i].left_out = true;
     } else if (!b.cameras[i].registered) {
       why = "matches too few others (" + std::to_string(b.cameras[i].observations) +
             " tie points)";

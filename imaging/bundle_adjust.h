@@ -15,6 +15,7 @@ struct CameraEstimate {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();      ///< UTM easting, northing, altitude
   int intrinsics = 0;       ///< index into BundleResult::intrinsics
   bool registered = false;  ///< tied to the others by enough observations
+  bool left_out = false;    ///< of the climb, the descent, or oblique: never in the block
   int observations = 0;
   /// The altitude the adjustment's prior pulls towards: the geotag's, less
   /// its drift when the altitudes drift.
@@ -44,6 +45,7 @@ struct BundleResult {
   int observations = 0;
   int registered = 0;
   int components = 0;                 ///< connected groups of matched photos
+  std::vector<int> component;         ///< each photo's group (one photo's index in it)
   int largest_component = 0;
   double reprojection_rms_px = 0.0;
   double gps_residual_rms_m = 0.0;    ///< horizontal, adjusted centre - geotag

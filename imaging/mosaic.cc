@@ -5,6 +5,7 @@
 
 #include "imaging/matching.h"
 #include "mission/stopwatch.h"
+#include "mission/text_format.h"
 
 namespace fleetmap::imaging {
 namespace {
@@ -12,6 +13,25 @@ namespace {
 constexpr int kFullPyramidLevels = 8;  // ORB's default: 1 to 3.6
 
 }  // namespace
+
+// The largest ratio of heights above the ground between the two photos of
+// a candidate pair that the block left in different groups: how far apart
+// in scale are the groups that more pyramid levels might tie together.
+// Only registered photos have a height the images measured; a lone photo's
+// is its geotag's guess (Seneca's IMG_0579 started at 51 m among
+// neighbours at 64 to 70 m).
+double WidestScaleRatio(const BundleResult& b, const std::vector<std::pair<int, int>>& candidates) {
+  double widest = 1.0;
+  for (const auto& [i, j] : candidates) {
+    const CameraEstimate& a = b.cameras[i];
+    const CameraEstimate& c = b.cameras[j];
+    if (!a.registered || !c.registered || b.component[i] == b.component[j]) continue;
+    const double ha = a.center.z() - b.ground_z_m, hc = c.center.z() - b.ground_z_m;
+    if (!(ha > 0 && hc > 0)) continue;
+    widest = std::max(widest, std::max(ha, hc) / std::min(ha, hc));
+  }
+  return widest;
+}
 
 MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
                          const std::filesystem::path& map_path, const ProgressFn& matching,
@@ -52,17 +72,32 @@ MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
   // Photos from different heights (a fleet in altitude layers) can differ
   // in scale by more than the short pyramid spans: when the block comes out
   // in pieces (more than one photo outside the largest: a lone photo over
-  // water is no reason), again on the full pyramid, kept if that ties more
+  // water is no reason) and its pairs' photos differ in scale by more than
+  // those levels span, again on the full pyramid, kept if that ties more
   // together.
   const int outside =
       static_cast<int>(r.photos.photos.size()) - block.bundle.largest_component;
-  if (o.features == "orb" && o.pyramid_levels < kFullPyramidLevels && outside > 1) {
+  const double widest = WidestScaleRatio(block.bundle, candidates);
+  const std::string levels = std::to_string(o.pyramid_levels) + " levels";
+  if (o.features != "orb" || o.pyramid_levels >= kFullPyramidLevels) {
+    r.pyramid_reason = "as set";
+  } else if (outside <= 1) {
+    r.pyramid_reason = "the block held together on " + levels;
+  } else if (widest <= kShortPyramidSpan) {
+    r.pyramid_reason = "the photos of the groups' unmatched pairs differ in scale by at most " +
+                       Fixed(widest, 2) + " x, which " + levels + " span: more would tie no more";
+  } else {
     MosaicOptions full = o;
     full.pyramid_levels = kFullPyramidLevels;
     Block wide = adjust(full);
-    if (wide.bundle.components < block.bundle.components ||
-        (wide.bundle.components == block.bundle.components &&
-         wide.bundle.largest_component > block.bundle.largest_component)) {
+    const bool better = wide.bundle.components < block.bundle.components ||
+                        (wide.bundle.components == block.bundle.components &&
+                         wide.bundle.largest_component > block.bundle.largest_component);
+    r.pyramid_reason = "the block came apart on " + levels + ", the photos of the groups' " +
+                       "unmatched pairs up to " + Fixed(widest, 2) + " x apart in scale; " +
+                       std::to_string(kFullPyramidLevels) + " levels " +
+                       (better ? "tied more together" : "tied no more, so not kept");
+    if (better) {
       block = std::move(wide);
       r.pyramid_levels = kFullPyramidLevels;
     }

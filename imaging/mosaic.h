@@ -41,6 +41,7 @@ struct MosaicReport {
   int pairs_candidate = 0;
   std::string features;
   int pyramid_levels = 0;  ///< ORB's, as used
+  std::string pyramid_reason;  ///< why those: "the block held together on 3 levels", ...
   PhotoSet photos;
   BundleResult bundle;
   OrthoResult ortho;
@@ -54,6 +55,17 @@ struct MosaicReport {
   std::vector<PhotoLeftOut> not_in_map;
   std::vector<std::string> warnings;
 };
+
+/// The scale ratio between two photos that ORB's default 3 pyramid levels
+/// (1 to 1.44) still match across, with a margin. A block that comes apart
+/// is detected again on 8 levels only when its groups are further apart.
+constexpr double kShortPyramidSpan = 1.3;
+
+/// The largest ratio of heights above the ground between the two photos of
+/// a candidate pair that the block left in different groups, both
+/// registered (a lone photo's height is its geotag's guess); 1 when there
+/// is none.
+double WidestScaleRatio(const BundleResult& b, const std::vector<std::pair<int, int>>& candidates);
 
 /// Stitches the photos into `map_path` (a Cloud Optimized GeoTIFF) and
 /// measures its quality.

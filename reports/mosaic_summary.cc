@@ -70,6 +70,7 @@ json MosaicSummary(const imaging::MosaicReport& r) {
       {"largest_component", b.largest_component},
       {"features", r.features},
       {"pyramid_levels", r.pyramid_levels},
+      {"pyramid_reason", r.pyramid_reason},
       {"pairs_candidate", r.pairs_candidate},
       {"pairs_matched", b.pairs_matched},
       {"pairs_refitted_geotag", b.pairs_refitted},

@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "imaging/matching.h"
+#include "imaging/mosaic.h"
 #include "imaging/ortho.h"
 
 namespace fleetmap::imaging {
@@ -115,6 +116,32 @@ TEST_F(TwoStageMatching, PhotosFromHeightsFarApartNeedTheFullPyramid) {
   const int short_pyramid = matches(3), full_pyramid = matches(8);
   EXPECT_LT(short_pyramid, 25);
   EXPECT_GT(full_pyramid, 100);
+}
+
+// Whether a block that came apart is worth detecting again on 8 levels:
+// only when its groups' photos differ in scale by more than 3 span. Seneca's
+// fixed wing (one height, 12 groups over bare soil) once paid for the second
+// pass on every run, 26 s of its 104, because one lone photo's guessed
+// height was 1.37 x its neighbours'.
+TEST(PyramidRetry, OnlyGroupsFarApartInScaleAskForMoreLevels) {
+  BundleResult b;
+  b.ground_z_m = 100.0;
+  b.cameras.resize(5);
+  b.component = {0, 0, 2, 2, 4};
+  const double heights[] = {50, 52, 60, 62, 30};  // photo 4: alone, its geotag's guess
+  for (int i = 0; i < 5; ++i) {
+    b.cameras[i].center.z() = 100.0 + heights[i];
+    b.cameras[i].registered = i < 4;
+  }
+  // One height: the groups differ by 1.2 x, within 3 levels' span.
+  EXPECT_NEAR(WidestScaleRatio(b, {{0, 1}, {0, 2}, {3, 4}, {0, 4}}), 1.2, 1e-9);
+  EXPECT_LE(WidestScaleRatio(b, {{0, 1}, {0, 2}, {3, 4}, {0, 4}}), kShortPyramidSpan);
+  // A fleet at 50 and 100 m: the second group twice as high.
+  b.cameras[2].center.z() = b.cameras[3].center.z() = 200.0;
+  EXPECT_NEAR(WidestScaleRatio(b, {{0, 2}}), 2.0, 1e-9);
+  EXPECT_GT(WidestScaleRatio(b, {{0, 2}}), kShortPyramidSpan);
+  // Pairs inside a group say nothing.
+  EXPECT_EQ(WidestScaleRatio(b, {{0, 1}, {2, 3}}), 1.0);
 }
 
 TEST_F(TwoStageMatching, TheCacheDecodesEachPhotoOnceWhenItKnowsTheSchedule) {
