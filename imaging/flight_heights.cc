@@ -42,12 +42,18 @@ std::vector<double> RunningMedian(const std::vector<int>& seq, const std::vector
   return out;
 }
 
-// The median of a photo's image-scale heights; NaN without one.
-double ScaleHeight(const HeightClues& c) {
+// A photo's usable image-scale heights (positive, finite).
+std::vector<double> ScaleHeights(const HeightClues& c) {
   std::vector<double> h;
   for (double v : c.scale_heights_m) {
     if (v > 0 && std::isfinite(v)) h.push_back(v);
   }
+  return h;
+}
+
+// Their median; NaN without one.
+double ScaleHeight(const HeightClues& c) {
+  const std::vector<double> h = ScaleHeights(c);
   return h.empty() ? NAN : Median(h);
 }
 
@@ -72,9 +78,7 @@ FlightHeights EstimateHeights(const std::vector<HeightClues>& photos, const std:
       f.left_out[i] = Reason(photos[i].relative_altitude_m, survey_relative, "its relative altitude");
     }
     if (!f.left_out[i].empty()) continue;
-    for (double h : photos[i].scale_heights_m) {
-      if (h > 0 && std::isfinite(h)) votes.push_back(h);
-    }
+    for (double h : ScaleHeights(photos[i])) votes.push_back(h);
   }
   if (votes.empty()) return f;
   f.known = true;
@@ -122,8 +126,8 @@ FlightHeights EstimateHeights(const std::vector<HeightClues>& photos, const std:
   }
   for (size_t i = 0; i < n; ++i) {
     if (!f.left_out[i].empty() || !photos[i].has_altitude) continue;
-    for (double h : photos[i].scale_heights_m) {
-      if (h > 0 && std::isfinite(h)) grounds.push_back(photos[i].altitude_m - f.drift_m[i] - h);
+    for (double h : ScaleHeights(photos[i])) {
+      grounds.push_back(photos[i].altitude_m - f.drift_m[i] - h);
     }
   }
   f.ground_z_m = grounds.empty() ? 0.0 : Median(grounds);

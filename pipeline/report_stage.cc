@@ -12,6 +12,7 @@
 #include "control_sim/flight.h"
 #include "control_sim/trajectories.h"
 #include "mission/error.h"
+#include "mission/geo_frame.h"
 #include "mission/output_files.h"
 #include "mission/output_root.h"
 #include "pipeline/run_stages.h"
@@ -148,25 +149,26 @@ json Footprints(const Config& config, const fs::path& csv) {
   return fc;
 }
 
-// The raster's corners in degrees: south, west, north, east.
+// The raster's corners in degrees (south, west, north, east), through the
+// GeoFrame of its UTM zone: fleetmap writes every map in one.
 bool LatLonBounds(GDALDataset& ds, double bounds[4]) {
   const OGRSpatialReference* srs = ds.GetSpatialRef();
   double gt[6];
   if (!srs || ds.GetGeoTransform(gt) != CE_None) return false;
-  OGRSpatialReference wgs84;
-  wgs84.importFromEPSG(4326);
-  wgs84.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);  // lon, lat
-  std::unique_ptr<OGRCoordinateTransformation> to(OGRCreateCoordinateTransformation(srs, &wgs84));
-  if (!to) return false;
+  const char* code = srs->GetAuthorityCode(nullptr);
+  const int epsg = code ? std::atoi(code) : 0;
+  const bool north = epsg > 32600 && epsg <= 32660;
+  if (!north && !(epsg > 32700 && epsg <= 32760)) return false;
+  const mission::GeoFrame frame = mission::GeoFrame::ForZone(epsg % 100, north);
   double s = 90, w = 180, n = -90, e = -180;
   const int cols = ds.GetRasterXSize(), rows = ds.GetRasterYSize();
   for (auto [px, py] : {std::pair{0, 0}, {cols, 0}, {0, rows}, {cols, rows}}) {
-    double x = gt[0] + px * gt[1] + py * gt[2], y = gt[3] + px * gt[4] + py * gt[5];
-    if (!to->Transform(1, &x, &y)) return false;
-    s = std::min(s, y);
-    n = std::max(n, y);
-    w = std::min(w, x);
-    e = std::max(e, x);
+    const mission::LatLon ll = frame.ToLatLon(
+        mission::Utm(gt[0] + px * gt[1] + py * gt[2], gt[3] + px * gt[4] + py * gt[5]));
+    s = std::min(s, ll.lat_deg);
+    n = std::max(n, ll.lat_deg);
+    w = std::min(w, ll.lon_deg);
+    e = std::max(e, ll.lon_deg);
   }
   bounds[0] = s;
   bounds[1] = w;
