@@ -785,21 +785,22 @@ void CountComponents(const PhotoSet& set, const std::vector<PhotoPair>& pairs,
 
 // Step 6: adjust, then drop the pairs the adjusted block disagrees with
 // (their median transfer error is large: a wrong homography that fooled
-// the checks above) and adjust again from the starting poses.
+// the checks above) and adjust again, from the poses just adjusted (the
+// Huber loss kept the wrong pairs from pulling them far; on Seneca, which
+// drops 50 pairs, starting again from the geotags took 129 iterations).
 std::vector<Track> AdjustRounds(const PhotoSet& set, const std::vector<PhotoFeatures>& features,
                                 const MosaicOptions& o, std::vector<PhotoPair>* pairs,
                                 BundleResult* result) {
   BundleResult& b = *result;
   const int n = static_cast<int>(set.photos.size());
-  const std::vector<CameraEstimate> initial = b.cameras;
   std::vector<std::array<double, 3>> intr(b.intrinsics.size());
+  for (size_t k = 0; k < b.intrinsics.size(); ++k) intr[k] = {b.intrinsics[k].f, 0.0, 0.0};
   std::vector<Track> tracks;
+  BundleResult view;  // the block as adjusted, with its adjusted intrinsics
   for (int round = 0; round < 3; ++round) {
-    b.cameras = initial;
-    for (size_t k = 0; k < b.intrinsics.size(); ++k) intr[k] = {b.intrinsics[k].f, 0.0, 0.0};
-    tracks = BuildTracks(*pairs, features, b, n);
+    tracks = BuildTracks(*pairs, features, round == 0 ? b : view, n);
     Solve(set, features, o, &tracks, &intr, &b);
-    BundleResult view = b;
+    view = b;
     for (size_t k = 0; k < intr.size(); ++k) {
       view.intrinsics[k].f = intr[k][0];
       view.intrinsics[k].k1 = intr[k][1];

@@ -13,7 +13,7 @@ namespace fleetmap::imaging {
 [[noreturn]] void FailRaster(const std::filesystem::path& path, const std::string& what);
 
 /// The creation options of fleetmap's Cloud Optimized GeoTIFFs: `compress`
-/// (DEFLATE at level 1, ZSTD at level 1, LZW or NONE) with the predictor
+/// (ZSTD at level 1, DEFLATE at level 1, LZW or NONE) with the predictor
 /// for integer (2) or floating-point (3) samples, `block_px` tiles, BigTIFF
 /// when needed, all cores.
 CPLStringList CogOptions(const std::string& compress, int block_px, bool floating_point);

@@ -63,7 +63,10 @@ struct MosaicOptions {
   bool vignetting_correction = true;  ///< fit each camera's vignetting over the overlaps, remove it
   int block_px = 512;          ///< output block (and COG tile) size
   double cache_mb = 1024;      ///< decoded photos kept in memory
-  std::string compress = "DEFLATE";  ///< COG compression: DEFLATE, ZSTD, LZW or NONE
+  /// COG compression: ZSTD, DEFLATE, LZW or NONE. ZSTD by measurement: on
+  /// Seneca's 20 736 x 21 648 px map the COG took 8.4 s against DEFLATE's
+  /// 11.1 s, for 2 % more bytes (both at level 1 with the predictor).
+  std::string compress = "ZSTD";
   /// Which band is which (vegetation_index.h): RGB, NGB, RGN or NRG.
   std::string band_order = "RGB";
   /// The vegetation index's resolution, m (0 = the map's): an index of

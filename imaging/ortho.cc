@@ -97,6 +97,7 @@ struct BlockContext {
 struct Candidate {
   int c;
   cv::Mat u, v, score;
+  float cols = 0, rows = 0;  // the photo's size: the decoded image's, or its header's
   std::shared_ptr<const cv::Mat> image;
   const std::vector<float>* devignette = nullptr;  // 1 / V over p
   float cx = 0, cy = 0, inv_half_diagonal2 = 0;
@@ -134,7 +135,7 @@ std::vector<std::vector<int>> ActiveCandidates(const std::vector<Candidate>& can
                              cd.v.at<float>(j + 1, i), cd.v.at<float>(j + 1, i + 1)};
         const auto [umin, umax] = std::minmax({us[0], us[1], us[2], us[3]});
         const auto [vmin, vmax] = std::minmax({vs[0], vs[1], vs[2], vs[3]});
-        const float cols = static_cast<float>(cd.image->cols), rows = static_cast<float>(cd.image->rows);
+        const float cols = cd.cols, rows = cd.rows;
         if (umax < 1.0f - kMargin || vmax < 1.0f - kMargin || umin > cols - 1.0f + kMargin ||
             vmin > rows - 1.0f + kMargin) {
           continue;  // sees none of the cell
@@ -188,44 +189,95 @@ double SeamShiftAt(const std::vector<Candidate>& cands, int ka, int kb, int x, i
   return SeamShiftPx(pa, pb, hann);
 }
 
-// One output block: the photos that see it, nearest nadir wins, feathered
-// across seams, exposure-compensated; coverage counts and seam samples.
-void ComposeBlock(const BlockContext& ctx, PhotoCache& cache, int bx, int by, int bw, int bh,
-                  cv::Mat* pixels, long long* inside, long long* covered,
-                  std::vector<SeamSample>* seams, double* step_sum, long long* step_count) {
+// Where photo c's pixels fall over a block whose top-left corner is
+// (x0, y0) in UTM, on a gw x gh lattice of kGridStep pixels; the size is
+// the photo header's until the image is decoded.
+Candidate LatticeOf(const BlockContext& ctx, const PhotoSet& set, int c, double x0, double y0,
+                    int gw, int gh) {
   const BundleResult& b = ctx.b;
   const double gsd = ctx.ortho.gsd_m;
-  const double feather = std::max(ctx.feather_m, 1e-6);
-  const double x0 = ctx.ortho.origin_x + bx * gsd, y0 = ctx.ortho.origin_y - by * gsd;
-  const double x1 = x0 + bw * gsd, y1 = y0 - bh * gsd;
+  Candidate cd;
+  cd.c = c;
+  cd.cols = static_cast<float>(set.photos[c].width_px);
+  cd.rows = static_cast<float>(set.photos[c].height_px);
+  cd.u.create(gh, gw, CV_32F);
+  cd.v.create(gh, gw, CV_32F);
+  cd.score.create(gh, gw, CV_32F);
+  for (int j = 0; j < gh; ++j) {
+    for (int i = 0; i < gw; ++i) {
+      const double x = x0 + (i * kGridStep + 0.5) * gsd, y = y0 - (j * kGridStep + 0.5) * gsd;
+      double u = -1e6, v = -1e6;
+      ProjectGround(b, c, x, y, &u, &v);
+      cd.u.at<float>(j, i) = static_cast<float>(u);
+      cd.v.at<float>(j, i) = static_cast<float>(v);
+      cd.score.at<float>(j, i) = static_cast<float>(
+          std::hypot(x - b.cameras[c].center.x(), y - b.cameras[c].center.y()));
+    }
+  }
+  return cd;
+}
+
+// The lattices of the given photos over block q, in their order.
+std::vector<Candidate> Lattices(const BlockContext& ctx, const PhotoSet& set, const BlockRect& q,
+                                const std::vector<int>& photos) {
+  const double gsd = ctx.ortho.gsd_m;
+  const double x0 = ctx.ortho.origin_x + q.x * gsd, y0 = ctx.ortho.origin_y - q.y * gsd;
+  const int gw = q.width / kGridStep + 2, gh = q.height / kGridStep + 2;
   std::vector<Candidate> cands;
-  const int gw = bw / kGridStep + 2, gh = bh / kGridStep + 2;
+  for (int c : photos) cands.push_back(LatticeOf(ctx, set, c, x0, y0, gw, gh));
+  return cands;
+}
+
+int CellsAcross(int px) { return (px + kGridStep - 1) / kGridStep; }
+
+// The photos that compose block q: those whose footprint's box meets it
+// and that are the nearest photo, or blend with it, in one of its cells.
+std::vector<int> PhotosComposing(const BlockContext& ctx, const PhotoSet& set, const BlockRect& q) {
+  const double gsd = ctx.ortho.gsd_m;
+  const double x0 = ctx.ortho.origin_x + q.x * gsd, y0 = ctx.ortho.origin_y - q.y * gsd;
+  const double x1 = x0 + q.width * gsd, y1 = y0 - q.height * gsd;
+  std::vector<int> near;
   for (int c : ctx.used) {
     const Footprint& f = ctx.foot[c];
     if (f.maxx < x0 || f.minx > x1 || f.maxy < y1 || f.miny > y0) continue;
-    Candidate cd;
-    cd.c = c;
-    cd.u.create(gh, gw, CV_32F);
-    cd.v.create(gh, gw, CV_32F);
-    cd.score.create(gh, gw, CV_32F);
-    for (int j = 0; j < gh; ++j) {
-      for (int i = 0; i < gw; ++i) {
-        const double x = x0 + (i * kGridStep + 0.5) * gsd, y = y0 - (j * kGridStep + 0.5) * gsd;
-        double u = -1e6, v = -1e6;
-        ProjectGround(b, c, x, y, &u, &v);
-        cd.u.at<float>(j, i) = static_cast<float>(u);
-        cd.v.at<float>(j, i) = static_cast<float>(v);
-        cd.score.at<float>(j, i) = static_cast<float>(
-            std::hypot(x - b.cameras[c].center.x(), y - b.cameras[c].center.y()));
-      }
-    }
-    cd.image = cache.Get(c);
-    const Intrinsics& in = b.intrinsics[b.cameras[c].intrinsics];
-    cd.devignette = &ctx.devignette[b.cameras[c].intrinsics];
+    near.push_back(c);
+  }
+  const std::vector<Candidate> cands = Lattices(ctx, set, q, near);
+  std::vector<bool> seen(cands.size(), false);
+  for (const std::vector<int>& list : ActiveCandidates(cands, CellsAcross(q.width),
+                                                       CellsAcross(q.height),
+                                                       std::max(ctx.feather_m, 1e-6))) {
+    for (int k : list) seen[k] = true;
+  }
+  std::vector<int> out;
+  for (size_t k = 0; k < cands.size(); ++k) {
+    if (seen[k]) out.push_back(cands[k].c);
+  }
+  return out;
+}
+
+// One output block: the photos that compose it (PhotosComposing), nearest
+// nadir wins, feathered across seams, exposure-compensated; coverage counts
+// and seam samples.
+void ComposeBlock(const BlockContext& ctx, const PhotoSet& set, PhotoCache& cache,
+                  const BlockRect& q, const std::vector<int>& photos, cv::Mat* pixels,
+                  long long* inside, long long* covered, std::vector<SeamSample>* seams,
+                  double* step_sum, long long* step_count) {
+  const BundleResult& b = ctx.b;
+  const double gsd = ctx.ortho.gsd_m;
+  const double feather = std::max(ctx.feather_m, 1e-6);
+  const int bw = q.width, bh = q.height;
+  const double x0 = ctx.ortho.origin_x + q.x * gsd, y0 = ctx.ortho.origin_y - q.y * gsd;
+  std::vector<Candidate> cands = Lattices(ctx, set, q, photos);
+  for (Candidate& cd : cands) {
+    cd.image = cache.Get(cd.c);
+    cd.cols = static_cast<float>(cd.image->cols);
+    cd.rows = static_cast<float>(cd.image->rows);
+    const Intrinsics& in = b.intrinsics[b.cameras[cd.c].intrinsics];
+    cd.devignette = &ctx.devignette[b.cameras[cd.c].intrinsics];
     cd.cx = static_cast<float>(in.cx);
     cd.cy = static_cast<float>(in.cy);
     cd.inv_half_diagonal2 = static_cast<float>(1.0 / (in.cx * in.cx + in.cy * in.cy));
-    cands.push_back(std::move(cd));
   }
   cv::Mat& block = *pixels;
   block.create(bh, bw, CV_8UC4);
@@ -237,9 +289,9 @@ void ComposeBlock(const BlockContext& ctx, PhotoCache& cache, int bx, int by, in
       std::vector<std::vector<cv::Point>> rings;
       auto add = [&](const mission::Ring& ring) {
         std::vector<cv::Point> pts;
-        for (const mission::Utm& q : ring) {
-          pts.emplace_back(static_cast<int>(std::lround((q.x() - x0) / gsd * 16)),
-                           static_cast<int>(std::lround((y0 - q.y()) / gsd * 16)));
+        for (const mission::Utm& pt : ring) {
+          pts.emplace_back(static_cast<int>(std::lround((pt.x() - x0) / gsd * 16)),
+                           static_cast<int>(std::lround((y0 - pt.y()) / gsd * 16)));
         }
         rings.push_back(pts);
       };
@@ -248,7 +300,7 @@ void ComposeBlock(const BlockContext& ctx, PhotoCache& cache, int bx, int by, in
       cv::fillPoly(mask, rings, cv::Scalar(255), cv::LINE_8, 4);
     }
   }
-  const int cells_x = (bw + kGridStep - 1) / kGridStep, cells_y = (bh + kGridStep - 1) / kGridStep;
+  const int cells_x = CellsAcross(bw), cells_y = CellsAcross(bh);
   const std::vector<std::vector<int>> active = ActiveCandidates(cands, cells_x, cells_y, feather);
   struct SeamAt {
     int x, y, ka, kb;
@@ -267,7 +319,7 @@ void ComposeBlock(const BlockContext& ctx, PhotoCache& cache, int bx, int by, in
       for (int k : list) {
         const Candidate& cd = cands[k];
         const float u = Interpolate(cd.u, w), v = Interpolate(cd.v, w);
-        if (u < 1.0f || v < 1.0f || u > cd.image->cols - 1.0f || v > cd.image->rows - 1.0f) {
+        if (u < 1.0f || v < 1.0f || u > cd.cols - 1.0f || v > cd.rows - 1.0f) {
           continue;
         }
         us[k] = u;
@@ -590,16 +642,25 @@ OrthoResult WriteOrthomosaic(const PhotoSet& set, const BundleResult& b,
   const int tile = std::max(1, static_cast<int>(sides[sides.size() / 2] / bs / 3));
   const std::vector<std::vector<BlockRect>> batches =
       ComposeOrder(r.width_px, r.height_px, bs, tile, std::max(8, tile * tile));
-  // The batches each photo is needed in, so that the cache decodes a photo
-  // again only when it cannot hold it until then.
+  // The photos each block is composed from, and the batches each photo is
+  // needed in, so that the cache decodes a photo again only when it cannot
+  // hold it until then.
+  std::vector<std::vector<std::vector<int>>> photos_of(batches.size());
+  for (size_t k = 0; k < batches.size(); ++k) photos_of[k].resize(batches[k].size());
+  std::vector<std::pair<size_t, size_t>> all_blocks;
+  for (size_t k = 0; k < batches.size(); ++k) {
+    for (size_t m = 0; m < batches[k].size(); ++m) all_blocks.emplace_back(k, m);
+  }
+  cv::parallel_for_(cv::Range(0, static_cast<int>(all_blocks.size())), [&](const cv::Range& range) {
+    for (int i = range.start; i < range.end; ++i) {
+      const auto [k, m] = all_blocks[i];
+      photos_of[k][m] = PhotosComposing(ctx, set, batches[k][m]);
+    }
+  });
   std::vector<std::vector<int>> steps(n);
   for (size_t k = 0; k < batches.size(); ++k) {
-    for (const BlockRect& q : batches[k]) {
-      const double x0 = r.origin_x + q.x * gsd, y0 = r.origin_y - q.y * gsd;
-      const double x1 = x0 + q.width * gsd, y1 = y0 - q.height * gsd;
-      for (int c : used) {
-        const Footprint& f = foot[c];
-        if (f.maxx < x0 || f.minx > x1 || f.maxy < y1 || f.miny > y0) continue;
+    for (const std::vector<int>& photos : photos_of[k]) {
+      for (int c : photos) {
         if (steps[c].empty() || steps[c].back() != static_cast<int>(k)) {
           steps[c].push_back(static_cast<int>(k));
         }
@@ -619,8 +680,8 @@ OrthoResult WriteOrthomosaic(const PhotoSet& set, const BundleResult& b,
       for (int m = range.start; m < range.end; ++m) {
         Block& blk = row[m];
         const BlockRect& q = batches[k][m];
-        ComposeBlock(ctx, cache, q.x, q.y, q.width, q.height, &blk.pixels, &blk.inside,
-                     &blk.covered, &blk.seams, &blk.step_sum, &blk.step_count);
+        ComposeBlock(ctx, set, cache, q, photos_of[k][m], &blk.pixels, &blk.inside, &blk.covered,
+                     &blk.seams, &blk.step_sum, &blk.step_count);
         blk.pyramid = BlockPyramid(blk.pixels, factors.size());
       }
     });

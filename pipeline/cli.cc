@@ -128,6 +128,11 @@ int RunCli(int argc, const char* const* argv, std::ostream& out,
           ->check(CLI::IsMember({"RGB", "NGB", "RGN", "NRG"}))
           ->capture_default_str()
           ->needs(images);
+      c->add_option("--compress", images_options.compress,
+                    "with --images: the maps' compression: ZSTD, DEFLATE, LZW or NONE")
+          ->check(CLI::IsMember({"ZSTD", "DEFLATE", "LZW", "NONE"}))
+          ->capture_default_str()
+          ->needs(images);
       c->footer("Either MISSION.yaml (its photos, made by earlier stages as needed) or --images.");
     } else {
       m->required();
