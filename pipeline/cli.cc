@@ -128,6 +128,12 @@ int RunCli(int argc, const char* const* argv, std::ostream& out,
           ->check(CLI::IsMember({"RGB", "NGB", "RGN", "NRG"}))
           ->capture_default_str()
           ->needs(images);
+      c->add_option("--cache-mb", images_options.cache_mb,
+                    "with --images: the decoded photos kept in memory while the map is "
+                    "composed, MB")
+          ->check(CLI::Range(16.0, 1e6))
+          ->capture_default_str()
+          ->needs(images);
       c->add_option("--compress", images_options.compress,
                     "with --images: the maps' compression: ZSTD, DEFLATE, LZW or NONE")
           ->check(CLI::IsMember({"ZSTD", "DEFLATE", "LZW", "NONE"}))

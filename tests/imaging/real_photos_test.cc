@@ -100,5 +100,22 @@ TEST(RealPhotos, SenecaMapsFromAFreshCloneInItsUtmZoneAtItsOwnResolution) {
   EXPECT_GT(fs::file_size(shot), 50000u);
 }
 
+// A photo is decoded for a block only where it composes part of it. The
+// fixed wing's footprints are tilted, so their boxes meet many blocks that
+// a nearer photo covers. Decoding the photos for those too overflowed a
+// cache of six of these photos (180 MB; each is 27.8 MB decoded) and made
+// 10 decodes for the 7 photos in the map.
+TEST(RealPhotos, EachSenecaPhotoIsDecodedOnceForTheMapInACacheOfSixPhotos) {
+  const fs::path out = testing_util::FreshDir("seneca_cache_out");
+  const auto r = testing_util::RunFleetmap({"mosaic", "--images",
+                                            testing_util::SourcePath("tests/data/seneca/images"),
+                                            "-o", out.string(), "--cache-mb", "180"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream qin(out / "map" / "quality.json"), tin(out / "timing.json");
+  const nlohmann::json q = nlohmann::json::parse(qin), t = nlohmann::json::parse(tin);
+  EXPECT_EQ(t["mosaic"]["photo_decodes"].get<int>(), q["photos_in_map"].get<int>()) << t.dump(1);
+  EXPECT_LE(t["mosaic"]["peak_cache_mb"].get<double>(), 180.0);
+}
+
 }  // namespace
 }  // namespace fleetmap::imaging
