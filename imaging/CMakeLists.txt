@@ -10,6 +10,7 @@ add_library(fleetmap_imaging
   exif_tags.cc
   flight_heights.cc
   gdal_output.cc
+  ground_surface.cc
   ground_truth.cc
   matching.cc
   mosaic.cc

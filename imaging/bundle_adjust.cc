@@ -480,13 +480,17 @@ void Solve(const PhotoSet& set, const std::vector<PhotoFeatures>& features,
 }  // namespace
 
 bool ProjectGround(const BundleResult& b, int c, double x, double y, double* u, double* v) {
+  return ProjectPoint(b, c, Eigen::Vector3d(x, y, b.ground_z_m), u, v);
+}
+
+bool ProjectPoint(const BundleResult& b, int c, const Eigen::Vector3d& world, double* u,
+                  double* v) {
   const CameraEstimate& cam = b.cameras[c];
   const Intrinsics& in = b.intrinsics[cam.intrinsics];
   const double intr[3] = {in.f, in.k1, in.k2};
-  const double world[3] = {x, y, b.ground_z_m};
   double px[2];
   if (!ProjectToPixel(cam.angle_axis.data(), cam.center.data(), intr, in.aspect, in.cx, in.cy,
-                      world, px)) {
+                      world.data(), px)) {
     return false;
   }
   *u = px[0];
@@ -862,6 +866,22 @@ void Summarize(const PhotoSet& set, const MosaicOptions& o, const std::vector<st
   }
 }
 
+// Step 8: the tracks as tie points, for the ground surface: their
+// observations by registered photos, two or more.
+void KeepTiePoints(const std::vector<PhotoFeatures>& features, const std::vector<Track>& tracks,
+                   BundleResult* b) {
+  for (const Track& t : tracks) {
+    TiePoint tp;
+    tp.xy = Eigen::Vector2d(t.xy[0], t.xy[1]);
+    for (auto [p, i] : t.obs) {
+      if (!b->cameras[p].registered) continue;
+      const cv::Point2f pt = features[p].points[i];
+      tp.seen.emplace_back(p, Eigen::Vector2d(pt.x, pt.y));
+    }
+    if (tp.seen.size() >= 2) b->tie_points.push_back(std::move(tp));
+  }
+}
+
 }  // namespace
 
 BundleResult AdjustBundle(const PhotoSet& set, const std::vector<PhotoFeatures>& features,
@@ -883,6 +903,7 @@ BundleResult AdjustBundle(const PhotoSet& set, const std::vector<PhotoFeatures>&
   b.pairs_used = static_cast<int>(pairs.size());
   b.tracks = static_cast<int>(tracks.size());
   Summarize(set, o, left_out, &b);
+  KeepTiePoints(features, tracks, &b);
   return b;
 }
 

@@ -30,6 +30,13 @@ struct Intrinsics {
   int width = 0, height = 0;
 };
 
+/// A tie point of the adjusted block: its ground point on the plane and
+/// where each registered photo that saw it sees it (full-size pixels).
+struct TiePoint {
+  Eigen::Vector2d xy;
+  std::vector<std::pair<int, Eigen::Vector2d>> seen;  ///< (photo, pixel)
+};
+
 /// The adjusted block and how well it holds together.
 struct BundleResult {
   std::vector<CameraEstimate> cameras;
@@ -60,6 +67,7 @@ struct BundleResult {
   int gcp_observations = 0;
   double gcp_rms_px = 0.0;
   int iterations = 0;
+  std::vector<TiePoint> tie_points;   ///< seen by two or more registered photos
   std::vector<std::string> warnings;
 };
 
@@ -82,6 +90,11 @@ BundleResult AdjustBundle(const PhotoSet& set, const std::vector<PhotoFeatures>&
 /// Pixel (u, v) of camera `c` that sees ground point (x, y, ground_z);
 /// false behind the camera.
 bool ProjectGround(const BundleResult& b, int c, double x, double y, double* u, double* v);
+
+/// Pixel (u, v) of camera `c` that sees `world` (UTM x, y and altitude);
+/// false behind the camera.
+bool ProjectPoint(const BundleResult& b, int c, const Eigen::Vector3d& world, double* u,
+                  double* v);
 
 /// Ground point (on z = ground_z) that pixel (u, v) of camera `c` sees.
 Eigen::Vector2d BackProject(const BundleResult& b, int camera, double u, double v);

@@ -76,6 +76,10 @@ struct MosaicOptions {
   /// sensor size, of a camera not in the built-in table; 0 = none.
   double sensor_width_mm = 0.0;
   int max_iterations = 50;     ///< bundle adjustment
+  /// What the map is orthorectified onto: "auto" (the surface fitted to the
+  /// tie points when it reprojects them better than the plane), "plane"
+  /// (the bundle's) or "surface".
+  std::string ground = "auto";
 
   bool IsValid(std::string* why) const {
     auto fail = [&](const char* m) {

@@ -106,9 +106,19 @@ MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
   for (const std::string& w : r.bundle.warnings) r.warnings.push_back(w);
   const std::vector<PhotoPair>& pairs = block.pairs;
 
+  // The ground's shape from the tie points, written as map/dsm.tif.
+  t = std::chrono::steady_clock::now();
+  r.ground = FitGroundSurface(r.bundle, o.ground);
+  if (!r.ground.surface.empty()) {
+    WriteGroundSurface(r.ground.surface, r.photos.frame.epsg(), o.compress,
+                       map_path.parent_path() / "dsm.tif");
+  }
+  r.timing.ground_s = SecondsSince(t);
+
   PhotoCache cache(r.photos, o.cache_mb);
-  r.ortho = WriteOrthomosaic(r.photos, r.bundle, pairs, o, cache, in.clip, in.area,
-                             r.photos.frame.epsg(), map_path, composing);
+  r.ortho = WriteOrthomosaic(r.photos, r.bundle, r.ground.used ? &r.ground.surface : nullptr,
+                             pairs, o, cache, in.clip, in.area, r.photos.frame.epsg(), map_path,
+                             composing);
   r.not_in_map = r.photos.skipped;
   r.not_in_map.insert(r.not_in_map.end(), r.bundle.not_mapped.begin(), r.bundle.not_mapped.end());
   for (int i : cache.undecodable()) {
@@ -129,7 +139,7 @@ MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
   const std::vector<KnownMarker> markers = ReadMarkers(in.markers_file);
   r.has_markers = !markers.empty();
   const double search = 3.0 * o.gps_sigma_m + 2.0;
-  r.quality = MeasureQuality(map_path, r.ortho, markers, search);
+  r.quality = MeasureQuality(map_path, r.ortho, r.bundle.component, markers, search);
   r.expected_gps_only_m = o.gps_sigma_m / std::sqrt(std::max<size_t>(1, r.photos.photos.size()));
   r.timing.quality_s = SecondsSince(t);
   r.timing.photo_decode_s = cache.decode_time_s();

@@ -27,8 +27,8 @@ struct MosaicInputs {
 
 /// Wall time of each step, seconds.
 struct MosaicTiming {
-  double load_s = 0, features_s = 0, matching_s = 0, bundle_s = 0, compose_s = 0, cog_s = 0,
-         vegetation_s = 0, quality_s = 0, total_s = 0;
+  double load_s = 0, features_s = 0, matching_s = 0, bundle_s = 0, ground_s = 0, compose_s = 0,
+         cog_s = 0, vegetation_s = 0, quality_s = 0, total_s = 0;
   double feature_decode_s = 0;  ///< decoding the reduced photos, summed over threads
   double photo_decode_s = 0;    ///< decoding the full photos for the map
   int photo_decodes = 0;
@@ -44,6 +44,7 @@ struct MosaicReport {
   std::string pyramid_reason;  ///< why those: "the block held together on 3 levels", ...
   PhotoSet photos;
   BundleResult bundle;
+  SurfaceFit ground;       ///< map/dsm.tif beside the map, when fitted
   OrthoResult ortho;
   VegetationIndex vegetation;  ///< map/vegetation.tif beside the map
   MosaicQuality quality;

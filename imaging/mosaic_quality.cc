@@ -53,6 +53,7 @@ std::vector<KnownMarker> ReadMarkers(const std::filesystem::path& path) {
 }
 
 MosaicQuality MeasureQuality(const std::filesystem::path& mosaic, const OrthoResult& ortho,
+                             const std::vector<int>& component,
                              const std::vector<KnownMarker>& markers, double search_m) {
   MosaicQuality q;
   const double gsd = ortho.gsd_m;
@@ -117,11 +118,16 @@ MosaicQuality MeasureQuality(const std::filesystem::path& mosaic, const OrthoRes
   q.control_m = Stats(ctl);
 
   // Seams: measured while composing.
-  std::vector<double> shifts;
+  std::vector<double> shifts, within;
   for (const SeamSample& s : ortho.seams) {
-    if (s.shift_px >= 0) shifts.push_back(s.shift_px);
+    if (s.shift_px < 0) continue;
+    shifts.push_back(s.shift_px);
+    const bool grouped = s.a < static_cast<int>(component.size()) &&
+                         s.b < static_cast<int>(component.size());
+    if (grouped && component[s.a] == component[s.b]) within.push_back(s.shift_px);
   }
   q.seams_px = Stats(shifts);
+  q.seams_within_groups_px = Stats(within);
   return q;
 }
 

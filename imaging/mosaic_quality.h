@@ -37,14 +37,18 @@ struct MosaicQuality {
   ErrorStats checkpoints_m;   ///< absolute: checkpoint markers, metres
   ErrorStats control_m;       ///< the control markers, metres
   ErrorStats seams_px;        ///< relative: misalignment across seams, output pixels
+  /// ... across the seams between two photos of one group: what the bundle
+  /// adjustment achieved, without the groups placed by their geotags alone.
+  ErrorStats seams_within_groups_px;
 };
 
 /// Finds each marker in the mosaic (template matching within `search_m`
 /// of its surveyed position, then a sub-pixel saddle point) and measures
 /// gathers the misalignment across the seams that composing measured
 /// (phase correlation of the two photos' orthorectified patches at each
-/// seam sample).
+/// seam sample); `component` is each photo's group.
 MosaicQuality MeasureQuality(const std::filesystem::path& mosaic, const OrthoResult& ortho,
+                             const std::vector<int>& component,
                              const std::vector<KnownMarker>& markers, double search_m);
 
 ErrorStats Stats(std::vector<double> values);

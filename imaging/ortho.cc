@@ -47,6 +47,22 @@ Footprint FootprintOf(const BundleResult& b, int c) {
   return f;
 }
 
+// A footprint found on the plane, widened for a ground up to `deviation_m`
+// above or below it: an edge ray moves by the deviation times its
+// distance from the nadir over the height.
+void WidenForRelief(const BundleResult& b, int c, double deviation_m, Footprint* f) {
+  const Eigen::Vector3d& o = b.cameras[c].center;
+  const double height = std::max(1.0, o.z() - b.ground_z_m);
+  const double reach = std::max(std::hypot(std::max(f->maxx - o.x(), o.x() - f->minx),
+                                           std::max(f->maxy - o.y(), o.y() - f->miny)),
+                                0.0);
+  const double margin = deviation_m * reach / height + 1.0;
+  f->minx -= margin;
+  f->miny -= margin;
+  f->maxx += margin;
+  f->maxy += margin;
+}
+
 // Node (i, j) of a map is pixel (i kGridStep, j kGridStep) of the block;
 // the pixels between are bilinear in the four nodes around them.
 struct CellWeights {
@@ -90,6 +106,7 @@ struct BlockContext {
   const std::vector<Footprint>& foot;
   const std::vector<mission::Polygon>& area;
   double feather_m;
+  const GroundSurface* ground;  // nullptr: the bundle's plane
 };
 
 // A photo that may see a block: where each ground pixel falls in it (u, v)
@@ -207,7 +224,8 @@ Candidate LatticeOf(const BlockContext& ctx, const PhotoSet& set, int c, double 
     for (int i = 0; i < gw; ++i) {
       const double x = x0 + (i * kGridStep + 0.5) * gsd, y = y0 - (j * kGridStep + 0.5) * gsd;
       double u = -1e6, v = -1e6;
-      ProjectGround(b, c, x, y, &u, &v);
+      ProjectPoint(b, c, Eigen::Vector3d(x, y, ctx.ground ? ctx.ground->HeightAt(x, y) : b.ground_z_m),
+                   &u, &v);
       cd.u.at<float>(j, i) = static_cast<float>(u);
       cd.v.at<float>(j, i) = static_cast<float>(v);
       cd.score.at<float>(j, i) = static_cast<float>(
@@ -544,7 +562,7 @@ std::vector<cv::Vec3d> ExposureGains(const PhotoSet& set, const BundleResult& b,
 }
 
 OrthoResult WriteOrthomosaic(const PhotoSet& set, const BundleResult& b,
-                             const std::vector<PhotoPair>& pairs, const MosaicOptions& o,
+                             const GroundSurface* ground, const std::vector<PhotoPair>& pairs, const MosaicOptions& o,
                              PhotoCache& cache, const std::optional<mission::Box>& clip,
                              const std::vector<mission::Polygon>& area, int epsg,
                              const std::filesystem::path& path, const ProgressFn& progress) {
@@ -554,10 +572,15 @@ OrthoResult WriteOrthomosaic(const PhotoSet& set, const BundleResult& b,
   std::vector<double> gsds;
   std::vector<Footprint> foot(n);
   Footprint all;
+  double deviation_m = 0;  // the ground's farthest from the plane
+  if (ground) {
+    for (double z : ground->z) deviation_m = std::max(deviation_m, std::fabs(z - b.ground_z_m));
+  }
   for (int c = 0; c < n; ++c) {
     if (!b.cameras[c].registered) continue;
     foot[c] = FootprintOf(b, c);
     if (foot[c].minx > foot[c].maxx) continue;
+    if (ground) WidenForRelief(b, c, deviation_m, &foot[c]);
     used.push_back(c);
     const Intrinsics& in = b.intrinsics[b.cameras[c].intrinsics];
     gsds.push_back((b.cameras[c].center.z() - b.ground_z_m) / in.f);
@@ -630,7 +653,7 @@ OrthoResult WriteOrthomosaic(const PhotoSet& set, const BundleResult& b,
     double step_sum = 0;
     long long step_count = 0;
   };
-  const BlockContext ctx{b, r, devignette, used, foot, area, o.feather_m};
+  const BlockContext ctx{b, r, devignette, used, foot, area, o.feather_m, ground};
   // Blocks in an order that keeps a photo's blocks together: tiles of a
   // third of a photo's footprint (so that the photos of a tile fit the
   // cache), batches of at least 8 blocks for the threads.

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "imaging/bundle_adjust.h"
+#include "imaging/ground_surface.h"
 #include "imaging/vignetting.h"
 #include "imaging/imaging_options.h"
 #include "imaging/photo_set.h"
@@ -85,7 +86,8 @@ std::vector<cv::Vec3d> ExposureGains(const PhotoSet& set, const BundleResult& b,
                                      const std::vector<PhotoPair>& pairs,
                                      const std::vector<Vignetting>& vignetting);
 
-/// Projects every registered photo onto the ground plane at the output GSD
+/// Projects every registered photo onto the ground (the plane of `b`, or
+/// `ground` when given) at the output GSD
 /// (`options.gsd_m`, or the photos' median GSD), choosing for each ground
 /// pixel the photo whose nadir is nearest (a Voronoi seam) and feathering
 /// across seams over `options.feather_m`, with exposure compensation;
@@ -95,7 +97,7 @@ std::vector<cv::Vec3d> ExposureGains(const PhotoSet& set, const BundleResult& b,
 /// measured over `area` when given. Throws fleetmap::Error (exit 3) naming
 /// the file when GDAL cannot write it.
 OrthoResult WriteOrthomosaic(const PhotoSet& set, const BundleResult& b,
-                             const std::vector<PhotoPair>& pairs, const MosaicOptions& options,
+                             const GroundSurface* ground, const std::vector<PhotoPair>& pairs, const MosaicOptions& options,
                              PhotoCache& cache,
                              const std::optional<mission::Box>& clip,
                              const std::vector<mission::Polygon>& area, int epsg,

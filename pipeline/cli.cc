@@ -128,6 +128,13 @@ int RunCli(int argc, const char* const* argv, std::ostream& out,
           ->check(CLI::IsMember({"RGB", "NGB", "RGN", "NRG"}))
           ->capture_default_str()
           ->needs(images);
+      c->add_option("--ground", images_options.ground,
+                    "with --images: what the map is orthorectified onto: auto (the surface "
+                    "fitted to the tie points when it fits them better than a plane), plane or "
+                    "surface")
+          ->check(CLI::IsMember({"auto", "plane", "surface"}))
+          ->capture_default_str()
+          ->needs(images);
       c->add_option("--cache-mb", images_options.cache_mb,
                     "with --images: the decoded photos kept in memory while the map is "
                     "composed, MB")

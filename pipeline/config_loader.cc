@@ -527,6 +527,7 @@ imaging::MosaicOptions ReadMosaic(YamlMap m, YamlContext* ctx) {
   o.vignetting_correction = m.Bool("vignetting_correction", o.vignetting_correction);
   o.block_px = m.Integer("block_px", o.block_px, {64, 8192});
   o.cache_mb = m.Number("cache_mb", o.cache_mb, {16, 1e6});
+  o.ground = m.Choice("ground", o.ground, {"auto", "plane", "surface"});
   o.compress = m.Choice("compress", o.compress, {"ZSTD", "DEFLATE", "LZW", "NONE"});
   o.max_iterations = m.Integer("max_iterations", o.max_iterations, {1, 1000});
   o.sensor_width_mm = m.Number("sensor_width_mm", o.sensor_width_mm, {0, 100});

@@ -44,6 +44,9 @@ MosaicOutcome RunMosaicStage(const imaging::MosaicInputs& inputs,
       << b.pairs_rejected_geotag << " rejected by the geotags), " << b.observations
       << " observations; reprojection " << Fixed(b.reprojection_rms_px, 2) << " px RMS, GPS residual "
       << Fixed(b.gps_residual_rms_m, 2) << " m\n";
+  log << "  ground: the " << (r.ground.used ? "surface" : "plane") << ", " << r.ground.reason;
+  if (!r.ground.surface.empty()) log << "; relief " << Fixed(r.ground.relief_m, 2) << " m";
+  log << "\n";
   log << "  map " << r.ortho.width_px << " x " << r.ortho.height_px << " px at "
       << Fixed(r.ortho.gsd_m * 100, 2) << " cm, coverage " << Fixed(r.ortho.coverage_pct, 1)
       << " %, seams " << Fixed(r.quality.seams_px.rms, 2) << " px RMS ("
@@ -55,7 +58,7 @@ MosaicOutcome RunMosaicStage(const imaging::MosaicInputs& inputs,
   }
   log << "\n  " << Fixed(r.timing.total_s, 2) << " s: features " << Fixed(r.timing.features_s, 2)
       << ", matching " << Fixed(r.timing.matching_s, 2) << ", bundle "
-      << Fixed(r.timing.bundle_s, 2) << ", map " << Fixed(r.timing.compose_s, 2) << ", COG "
+      << Fixed(r.timing.bundle_s, 2) << ", ground " << Fixed(r.timing.ground_s, 2) << ", map " << Fixed(r.timing.compose_s, 2) << ", COG "
       << Fixed(r.timing.cog_s, 2) << ", vegetation index " << Fixed(r.timing.vegetation_s, 2)
       << ", quality " << Fixed(r.timing.quality_s, 2) << "\n";
   return {summary, reports::MosaicTimingJson(r.timing)};

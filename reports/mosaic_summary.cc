@@ -86,6 +86,15 @@ json MosaicSummary(const imaging::MosaicReport& r) {
       {"gcp_observations", b.gcp_observations},
       {"gcp_rms_px", Round(b.gcp_rms_px, 3)},
       {"ground_altitude_m", Round(b.ground_z_m, 3)},
+      {"ground",
+       {{"model", r.ground.used ? "surface" : "plane"},
+        {"reason", r.ground.reason},
+        {"file", r.ground.surface.empty() ? json(nullptr) : json("dsm.tif")},
+        {"tie_points", r.ground.points},
+        {"spacing_m", Round(r.ground.surface.spacing_m, 2)},
+        {"relief_m", Round(r.ground.relief_m, 3)},
+        {"plane_rms_px", Round(r.ground.plane_rms_px, 3)},
+        {"surface_rms_px", Round(r.ground.surface_rms_px, 3)}}},
       {"bundle_iterations", b.iterations},
       {"gsd_m", Round(o.gsd_m, 5)},
       {"width_px", o.width_px},
@@ -93,6 +102,7 @@ json MosaicSummary(const imaging::MosaicReport& r) {
       {"epsg", r.photos.frame.epsg()},
       {"coverage_pct", Round(o.coverage_pct, 2)},
       {"seam_misalignment_px", StatsJson(q.seams_px, 3)},
+      {"seam_misalignment_within_groups_px", StatsJson(q.seams_within_groups_px, 3)},
       {"warnings", r.warnings}};
   if (r.has_markers) {
     j["checkpoints"] = StatsJson(q.checkpoints_m, 4);
@@ -110,6 +120,7 @@ nlohmann::json MosaicTimingJson(const imaging::MosaicTiming& t) {
           {"features_s", Round(t.features_s, 3)},
           {"matching_s", Round(t.matching_s, 3)},
           {"bundle_s", Round(t.bundle_s, 3)},
+          {"ground_s", Round(t.ground_s, 3)},
           {"compose_s", Round(t.compose_s, 3)},
           {"cog_s", Round(t.cog_s, 3)},
           {"vegetation_s", Round(t.vegetation_s, 3)},

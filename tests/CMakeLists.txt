@@ -26,6 +26,7 @@ add_executable(fleetmap_tests
   imaging/mosaic_test.cc
   imaging/photo_set_test.cc
   imaging/flight_heights_test.cc
+  imaging/ground_surface_test.cc
   imaging/real_photos_test.cc
   imaging/vegetation_index_test.cc
 )
