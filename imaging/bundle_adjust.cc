@@ -783,7 +783,7 @@ void CountComponents(const PhotoSet& set, const std::vector<PhotoPair>& pairs,
     if (names.size() > 6) list += ", ...";
     b->warnings.push_back("a group of " + std::to_string(names.size()) +
                           " photo(s) matches none of the main block (" + list +
-                          "); it is placed by its geotags alone");
+                          "); it is placed by its geotags alone, and only where the block's photos do not see");
   }
 }
 

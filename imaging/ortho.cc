@@ -5,6 +5,7 @@
 #include <cmath>
 #include <gdal_priv.h>
 #include <limits>
+#include <map>
 #include <memory>
 #include <ogr_spatialref.h>
 #include <opencv2/imgcodecs.hpp>
@@ -107,7 +108,32 @@ struct BlockContext {
   const std::vector<mission::Polygon>& area;
   double feather_m;
   const GroundSurface* ground;  // nullptr: the bundle's plane
+  const std::vector<float>& score_offset;  // per photo, added to its distance from the nadir
 };
+
+// Photos outside the largest block are placed by their geotags alone and
+// can be metres off (a fixed wing's photo taken in a bank sees ground far
+// to the side of its geotag): they compose only the ground that no photo
+// of the block sees.
+constexpr float kOutsideBlockOffsetM = 1e4f;
+
+std::vector<float> ScoreOffsets(const BundleResult& b, const std::vector<int>& used) {
+  std::map<int, int> size;
+  for (int c : used) {
+    if (c < static_cast<int>(b.component.size())) ++size[b.component[c]];
+  }
+  int main = -1, most = 0;
+  for (const auto& [root, count] : size) {
+    if (count > most) main = root, most = count;
+  }
+  std::vector<float> offset(b.cameras.size(), 0.0f);
+  for (int c : used) {
+    if (c < static_cast<int>(b.component.size()) && b.component[c] != main) {
+      offset[c] = kOutsideBlockOffsetM;
+    }
+  }
+  return offset;
+}
 
 // A photo that may see a block: where each ground pixel falls in it (u, v)
 // and its distance from the nadir (score), at the grid nodes.
@@ -228,8 +254,9 @@ Candidate LatticeOf(const BlockContext& ctx, const PhotoSet& set, int c, double 
                    &u, &v);
       cd.u.at<float>(j, i) = static_cast<float>(u);
       cd.v.at<float>(j, i) = static_cast<float>(v);
-      cd.score.at<float>(j, i) = static_cast<float>(
-          std::hypot(x - b.cameras[c].center.x(), y - b.cameras[c].center.y()));
+      cd.score.at<float>(j, i) =
+          static_cast<float>(std::hypot(x - b.cameras[c].center.x(), y - b.cameras[c].center.y())) +
+          ctx.score_offset[c];
     }
   }
   return cd;
@@ -653,7 +680,8 @@ OrthoResult WriteOrthomosaic(const PhotoSet& set, const BundleResult& b,
     double step_sum = 0;
     long long step_count = 0;
   };
-  const BlockContext ctx{b, r, devignette, used, foot, area, o.feather_m, ground};
+  const std::vector<float> score_offset = ScoreOffsets(b, used);
+  const BlockContext ctx{b, r, devignette, used, foot, area, o.feather_m, ground, score_offset};
   // Blocks in an order that keeps a photo's blocks together: tiles of a
   // third of a photo's footprint (so that the photos of a tile fit the
   // cache), batches of at least 8 blocks for the threads.
