@@ -1,6 +1,8 @@
 #include "imaging/ortho.h"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <gdal_priv.h>
@@ -144,7 +146,14 @@ struct Candidate {
   std::shared_ptr<const cv::Mat> image;
   const std::vector<float>* devignette = nullptr;  // 1 / V over p
   float cx = 0, cy = 0, inv_half_diagonal2 = 0;
+  // Its PhotoGain, per pixel: gain = level + across (u - cx) + down (v - cy).
+  cv::Vec3f level = cv::Vec3f(1, 1, 1), across = cv::Vec3f(0, 0, 0), down = cv::Vec3f(0, 0, 0);
 };
+
+// The gain of a candidate at its pixel (u, v), per channel.
+inline cv::Vec3f GainAt(const Candidate& cd, float u, float v) {
+  return cd.level + cd.across * (u - cd.cx) + cd.down * (v - cd.cy);
+}
 
 constexpr int kVignettingBins = 1024;
 constexpr float kVignettingMaxP = 1.25f;  // InverseTable's range
@@ -323,6 +332,10 @@ void ComposeBlock(const BlockContext& ctx, const PhotoSet& set, PhotoCache& cach
     cd.cx = static_cast<float>(in.cx);
     cd.cy = static_cast<float>(in.cy);
     cd.inv_half_diagonal2 = static_cast<float>(1.0 / (in.cx * in.cx + in.cy * in.cy));
+    const PhotoGain& g = ctx.ortho.gains[cd.c];
+    cd.level = cv::Vec3f(g.level);
+    cd.across = cv::Vec3f(g.across) * (1.0f / std::max(1, in.width));
+    cd.down = cv::Vec3f(g.down) * (1.0f / std::max(1, in.height));
   }
   cv::Mat& block = *pixels;
   block.create(bh, bw, CV_8UC4);
@@ -384,18 +397,17 @@ void ComposeBlock(const BlockContext& ctx, const PhotoSet& set, PhotoCache& cach
       cv::Vec3f c1;
       Bilinear(*cands[best].image, us[best], vs[best], &c1);
       c1 *= Devignette(cands[best], us[best], vs[best]);
-      const cv::Vec3d& g1 = ctx.ortho.gains[cands[best].c];
-      cv::Vec3f col(static_cast<float>(c1[0] * g1[0]), static_cast<float>(c1[1] * g1[1]),
-                    static_cast<float>(c1[2] * g1[2]));
+      const cv::Vec3f g1 = GainAt(cands[best], us[best], vs[best]);
+      cv::Vec3f col(c1[0] * g1[0], c1[1] * g1[1], c1[2] * g1[2]);
       if (second >= 0 && s2 - s1 < feather) {
         const float w1 = static_cast<float>(0.5 + 0.5 * (s2 - s1) / feather);
         cv::Vec3f c2;
         Bilinear(*cands[second].image, us[second], vs[second], &c2);
         c2 *= Devignette(cands[second], us[second], vs[second]);
-        const cv::Vec3d& g2 = ctx.ortho.gains[cands[second].c];
+        const cv::Vec3f g2 = GainAt(cands[second], us[second], vs[second]);
         float step = 0;
         for (int ch = 0; ch < 3; ++ch) {
-          const float other = static_cast<float>(c2[ch] * g2[ch]);
+          const float other = c2[ch] * g2[ch];
           step += col[ch] - other;
           col[ch] = w1 * col[ch] + (1 - w1) * other;
         }
@@ -525,65 +537,160 @@ void PhotoCache::ClearSchedule() {
   steps_.clear();
 }
 
-std::vector<cv::Vec3d> ExposureGains(const PhotoSet& set, const BundleResult& b,
-                                     const std::vector<PhotoPair>& pairs,
-                                     const std::vector<Vignetting>& vignetting) {
-  const int n = static_cast<int>(set.photos.size());
-  // The previews are enough for mean colours.
-  auto sample = [&](int c, const Eigen::Vector2d& g, cv::Vec3f* out) {
+namespace {
+
+// Where two photos see the same ground: their colours (after the
+// vignetting) averaged over each of 3 x 3 parts of the first photo, with
+// where in each photo that part lies, as (u - cx) / width, (v - cy) / height.
+constexpr int kOverlapParts = 3;
+struct OverlapPart {
+  cv::Vec3d a, b;  // mean colours
+  double ax = 0, ay = 0, bx = 0, by = 0;
+  int count = 0;
+};
+struct Overlap {
+  int a = 0, b = 0;
+  std::array<OverlapPart, kOverlapParts * kOverlapParts> parts;
+};
+
+std::vector<Overlap> Overlaps(const PhotoSet& set, const BundleResult& b,
+                              const std::vector<PhotoPair>& pairs,
+                              const std::vector<Vignetting>& vignetting) {
+  // The previews are enough for brightness over a photo.
+  auto sample = [&](int c, const Eigen::Vector2d& g, cv::Vec3f* colour, double* x, double* y) {
     double u, v;
     const cv::Mat& small = set.photos[c].preview;
     if (small.empty() || !ProjectGround(b, c, g.x(), g.y(), &u, &v)) return false;
     const double sx = static_cast<double>(small.cols) / set.photos[c].width_px;
     const double sy = static_cast<double>(small.rows) / set.photos[c].height_px;
-    if (!Bilinear(small, u * sx, v * sy, out)) return false;
+    if (!Bilinear(small, u * sx, v * sy, colour)) return false;
     const int k = b.cameras[c].intrinsics;
-    *out *= static_cast<float>(1.0 / vignetting[k].Factor(RadiusSquaredAt(b.intrinsics[k], u, v)));
+    const Intrinsics& in = b.intrinsics[k];
+    *colour *= static_cast<float>(1.0 / vignetting[k].Factor(RadiusSquaredAt(in, u, v)));
+    *x = (u - in.cx) / std::max(1, in.width);
+    *y = (v - in.cy) / std::max(1, in.height);
     return true;
   };
-  // Normal equations of sum N_ij (g_i m_ij - g_j m_ji)^2 / sn^2 + sum (1 - g_i)^2 / sg^2
-  // per channel (OpenCV's GainCompensator model).
-  constexpr double kSigmaN = 10.0, kSigmaG = 0.1;
-  std::vector<cv::Vec3d> gains(n, cv::Vec3d(1, 1, 1));
-  cv::Mat a[3], rhs[3];
-  for (int ch = 0; ch < 3; ++ch) {
-    a[ch] = cv::Mat::zeros(n, n, CV_64F);
-    rhs[ch] = cv::Mat::zeros(n, 1, CV_64F);
-  }
+  std::vector<Overlap> out;
   for (const PhotoPair& pr : pairs) {
     if (!b.cameras[pr.a].registered || !b.cameras[pr.b].registered) continue;
     const Intrinsics& in = b.intrinsics[b.cameras[pr.a].intrinsics];
-    cv::Vec3d ma(0, 0, 0), mb(0, 0, 0);
-    int count = 0;
+    Overlap o;
+    o.a = pr.a;
+    o.b = pr.b;
+    int total = 0;
     for (int i = 1; i < 16; ++i) {
       for (int j = 1; j < 16; ++j) {
         const Eigen::Vector2d g = BackProject(b, pr.a, in.width * i / 16.0, in.height * j / 16.0);
         cv::Vec3f ca, cb;
-        if (!std::isfinite(g.x()) || !sample(pr.a, g, &ca) || !sample(pr.b, g, &cb)) continue;
-        ma += cv::Vec3d(ca);
-        mb += cv::Vec3d(cb);
-        ++count;
+        double ax, ay, bx, by;
+        if (!std::isfinite(g.x()) || !sample(pr.a, g, &ca, &ax, &ay) ||
+            !sample(pr.b, g, &cb, &bx, &by)) {
+          continue;
+        }
+        OverlapPart& p = o.parts[((j - 1) * kOverlapParts / 15) * kOverlapParts +
+                                 (i - 1) * kOverlapParts / 15];
+        p.a += cv::Vec3d(ca), p.b += cv::Vec3d(cb);
+        p.ax += ax, p.ay += ay, p.bx += bx, p.by += by;
+        ++p.count;
+        ++total;
       }
     }
-    if (count < 10) continue;
-    ma /= count;
-    mb /= count;
-    for (int ch = 0; ch < 3; ++ch) {
-      const double w = count / (kSigmaN * kSigmaN);
-      a[ch].at<double>(pr.a, pr.a) += w * ma[ch] * ma[ch];
-      a[ch].at<double>(pr.b, pr.b) += w * mb[ch] * mb[ch];
-      a[ch].at<double>(pr.a, pr.b) -= w * ma[ch] * mb[ch];
-      a[ch].at<double>(pr.b, pr.a) -= w * ma[ch] * mb[ch];
+    if (total < 10) continue;
+    for (OverlapPart& p : o.parts) {
+      if (p.count == 0) continue;
+      const double k = 1.0 / p.count;
+      p.a *= k, p.b *= k;
+      p.ax *= k, p.ay *= k, p.bx *= k, p.by *= k;
     }
+    out.push_back(o);
   }
+  return out;
+}
+
+constexpr double kSigmaN = 10.0;  // DN, of a mean over an overlap
+
+// Per photo and channel, the level: least squares of sum N (g_a m_a -
+// g_b m_b)^2 / sn^2 over the overlaps' means + sum (1 - g)^2 / sg^2
+// (OpenCV's GainCompensator model).
+std::vector<cv::Vec3d> Levels(const std::vector<Overlap>& overlaps, int n) {
+  constexpr double kSigmaG = 0.1;
+  std::vector<cv::Vec3d> levels(n, cv::Vec3d(1, 1, 1));
   for (int ch = 0; ch < 3; ++ch) {
+    cv::Mat a = cv::Mat::zeros(n, n, CV_64F), rhs = cv::Mat::zeros(n, 1, CV_64F);
+    for (const Overlap& o : overlaps) {
+      double ma = 0, mb = 0;
+      int count = 0;
+      for (const OverlapPart& p : o.parts) {
+        ma += p.a[ch] * p.count, mb += p.b[ch] * p.count, count += p.count;
+      }
+      ma /= count, mb /= count;
+      const double w = count / (kSigmaN * kSigmaN);
+      a.at<double>(o.a, o.a) += w * ma * ma;
+      a.at<double>(o.b, o.b) += w * mb * mb;
+      a.at<double>(o.a, o.b) -= w * ma * mb;
+      a.at<double>(o.b, o.a) -= w * ma * mb;
+    }
     for (int i = 0; i < n; ++i) {
-      a[ch].at<double>(i, i) += 1.0 / (kSigmaG * kSigmaG);
-      rhs[ch].at<double>(i) = 1.0 / (kSigmaG * kSigmaG);
+      a.at<double>(i, i) += 1.0 / (kSigmaG * kSigmaG);
+      rhs.at<double>(i) = 1.0 / (kSigmaG * kSigmaG);
     }
     cv::Mat x;
-    cv::solve(a[ch], rhs[ch], x, cv::DECOMP_CHOLESKY);
-    for (int i = 0; i < n; ++i) gains[i][ch] = std::clamp(x.at<double>(i), 0.5, 2.0);
+    cv::solve(a, rhs, x, cv::DECOMP_CHOLESKY);
+    for (int i = 0; i < n; ++i) levels[i][ch] = std::clamp(x.at<double>(i), 0.5, 2.0);
+  }
+  return levels;
+}
+
+// Per photo, the brightness's tilt across it, the same in every channel so
+// that no colour drifts (and no band ratio, so the vegetation index keeps
+// its values): least squares of Y_a (1 + t_a . p_a) - Y_b (1 + t_b . p_b)
+// over the overlaps' parts, Y the mean luminance at the photos' levels,
+// pulled towards 0.
+std::vector<Eigen::Vector2d> Tilts(const std::vector<Overlap>& overlaps,
+                                   const std::vector<cv::Vec3d>& levels, int n) {
+  constexpr double kSigmaTilt = 0.1;
+  auto luminance = [](const cv::Vec3d& bgr, const cv::Vec3d& level) {
+    return 0.114 * bgr[0] * level[0] + 0.587 * bgr[1] * level[1] + 0.299 * bgr[2] * level[2];
+  };
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(2 * n);
+  for (const Overlap& o : overlaps) {
+    for (const OverlapPart& p : o.parts) {
+      if (p.count < 5) continue;
+      const double ya = luminance(p.a, levels[o.a]), yb = luminance(p.b, levels[o.b]);
+      const double row[4] = {ya * p.ax, ya * p.ay, -yb * p.bx, -yb * p.by};
+      const int at[4] = {2 * o.a, 2 * o.a + 1, 2 * o.b, 2 * o.b + 1};
+      const double w = p.count / (kSigmaN * kSigmaN);
+      for (int r = 0; r < 4; ++r) {
+        rhs(at[r]) -= w * row[r] * (ya - yb);
+        for (int c = 0; c < 4; ++c) a(at[r], at[c]) += w * row[r] * row[c];
+      }
+    }
+  }
+  a.diagonal().array() += 1.0 / (kSigmaTilt * kSigmaTilt);
+  const Eigen::VectorXd t = a.ldlt().solve(rhs);
+  std::vector<Eigen::Vector2d> tilts(n);
+  for (int i = 0; i < n; ++i) {
+    tilts[i] = Eigen::Vector2d(std::clamp(t(2 * i), -0.5, 0.5), std::clamp(t(2 * i + 1), -0.5, 0.5));
+  }
+  return tilts;
+}
+
+}  // namespace
+
+std::vector<PhotoGain> ExposureGains(const PhotoSet& set, const BundleResult& b,
+                                     const std::vector<PhotoPair>& pairs,
+                                     const std::vector<Vignetting>& vignetting) {
+  const int n = static_cast<int>(set.photos.size());
+  const std::vector<Overlap> overlaps = Overlaps(set, b, pairs, vignetting);
+  const std::vector<cv::Vec3d> levels = Levels(overlaps, n);
+  const std::vector<Eigen::Vector2d> tilts = Tilts(overlaps, levels, n);
+  std::vector<PhotoGain> gains(n);
+  for (int i = 0; i < n; ++i) {
+    gains[i].level = levels[i];
+    gains[i].across = levels[i] * tilts[i].x();
+    gains[i].down = levels[i] * tilts[i].y();
   }
   return gains;
 }
@@ -638,7 +745,7 @@ OrthoResult WriteOrthomosaic(const PhotoSet& set, const BundleResult& b,
   std::vector<std::vector<float>> devignette;
   for (const Vignetting& v : r.vignetting) devignette.push_back(InverseTable(v, kVignettingBins));
   r.gains = o.exposure_compensation ? ExposureGains(set, b, pairs, r.vignetting)
-                                    : std::vector<cv::Vec3d>(n, cv::Vec3d(1, 1, 1));
+                                    : std::vector<PhotoGain>(n);
 
   GDALAllRegister();
   const ScopedGdalCacheLimit cache_limit(256ll << 20);

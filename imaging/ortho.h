@@ -25,6 +25,14 @@ struct SeamSample {
   double shift_px = -1.0;
 };
 
+/// A photo's brightness correction, per channel (B, G, R): the gain at
+/// pixel (u, v) is `level` + `across` x (u - cx) / width + `down` x
+/// (v - cy) / height, a plane over the photo: the exposure, and the
+/// brightness that the sun's angle and the ground's sheen tilt across it.
+struct PhotoGain {
+  cv::Vec3d level = cv::Vec3d(1, 1, 1), across = cv::Vec3d(0, 0, 0), down = cv::Vec3d(0, 0, 0);
+};
+
 /// What the orthorectification produced.
 struct OrthoResult {
   int width_px = 0, height_px = 0;
@@ -33,7 +41,7 @@ struct OrthoResult {
   int photos_used = 0;
   double coverage_pct = 0.0;       ///< of `area` (or of the canvas) that has data
   std::vector<SeamSample> seams;
-  std::vector<cv::Vec3d> gains;    ///< exposure compensation per photo (B, G, R)
+  std::vector<PhotoGain> gains;    ///< exposure compensation per photo
   std::vector<Vignetting> vignetting;  ///< removed, per camera (BundleResult::intrinsics)
   /// Mean brightness step (of 255) between the two photos on the seam
   /// lines, after the corrections: what shows as a photo's outline.
@@ -81,8 +89,9 @@ class PhotoCache {
 };
 
 /// Per-photo gains that make overlapping photos agree in brightness and
-/// colour (least squares over the pairs' overlaps, pulled towards 1).
-std::vector<cv::Vec3d> ExposureGains(const PhotoSet& set, const BundleResult& b,
+/// colour: least squares over samples of the pairs' overlaps (after the
+/// vignetting), the level pulled towards 1 and the tilts towards 0.
+std::vector<PhotoGain> ExposureGains(const PhotoSet& set, const BundleResult& b,
                                      const std::vector<PhotoPair>& pairs,
                                      const std::vector<Vignetting>& vignetting);
 

@@ -92,5 +92,43 @@ TEST(Ortho, APhotoOutsideTheBlockOnlyFillsWhatTheBlockDoesNotSee) {
   EXPECT_EQ(ColourAt(dir / "map.tif", -10, 0), cv::Vec3b(255, 0, 0));
 }
 
+// Two photos 50 m apart over flat ground: the first uniform (100 DN), the
+// second brighter to its right by 20 % of its mean across its width (the
+// sun's angle). A level per photo cannot make them agree at both ends of
+// the overlap (5 DN off at each end); the tilt does.
+TEST(Ortho, ExposureGainsTakeOutABrightnessTiltAcrossAPhoto) {
+  const fs::path dir = testing_util::FreshDir("ortho_tilt");
+  HandBlock h = RedBlockAndABlueStray(dir);
+  h.set.photos.resize(2);
+  h.b.cameras.resize(2);
+  h.b.cameras[0].center = Eigen::Vector3d(0, 0, 100);
+  h.b.cameras[1].center = Eigen::Vector3d(50, 0, 100);
+  const int w = 160, ht = 120;  // previews of the 400 x 300 photos
+  h.set.photos[0].preview = cv::Mat(ht, w, CV_8UC3, cv::Scalar(100, 100, 100));
+  h.set.photos[1].preview = cv::Mat(ht, w, CV_8UC3);
+  for (int x = 0; x < w; ++x) {
+    const double u = (x + 0.5) * 400.0 / w;
+    const uchar v = cv::saturate_cast<uchar>(100.0 * (1 + 0.2 * (u - 200) / 400));
+    h.set.photos[1].preview.col(x).setTo(cv::Scalar(v, v, v));
+  }
+  PhotoPair pr;
+  pr.a = 0;
+  pr.b = 1;
+  const std::vector<PhotoGain> g =
+      ExposureGains(h.set, h.b, {pr}, std::vector<Vignetting>(1));
+  // The corrected brightness of each photo where both see ground x.
+  auto corrected = [&](int c, double x) {
+    double u, v;
+    EXPECT_TRUE(ProjectGround(h.b, c, x, 0, &u, &v));
+    const double raw = c == 0 ? 100.0 : 100.0 * (1 + 0.2 * (u - 200) / 400);
+    return raw * (g[c].level[1] + g[c].across[1] * (u - 200) / 400 + g[c].down[1] * (v - 150) / 300);
+  };
+  for (double x : {5.0, 25.0, 45.0}) {
+    EXPECT_NEAR(corrected(0, x), corrected(1, x), 1.5) << "at x = " << x << " m";
+  }
+  // The same in every channel: no colour drifts.
+  EXPECT_DOUBLE_EQ(g[1].across[0] / g[1].level[0], g[1].across[2] / g[1].level[2]);
+}
+
 }  // namespace
 }  // namespace fleetmap::imaging
