@@ -767,6 +767,7 @@ void CountComponents(const PhotoSet& set, const std::vector<PhotoPair>& pairs,
     if (s > b->largest_component) {
       b->largest_component = s;
       largest_root = root;
+      b->largest_group = root;
     }
   }
   std::map<int, std::vector<std::string>> others;

@@ -53,6 +53,7 @@ struct BundleResult {
   int registered = 0;
   int components = 0;                 ///< connected groups of matched photos
   std::vector<int> component;         ///< each photo's group (one photo's index in it)
+  int largest_group = -1;             ///< the largest group's entry in `component`
   int largest_component = 0;
   double reprojection_rms_px = 0.0;
   double gps_residual_rms_m = 0.0;    ///< horizontal, adjusted centre - geotag

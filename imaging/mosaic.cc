@@ -121,6 +121,13 @@ MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
                              composing);
   r.not_in_map = r.photos.skipped;
   r.not_in_map.insert(r.not_in_map.end(), r.bundle.not_mapped.begin(), r.bundle.not_mapped.end());
+  for (int i : r.ortho.photos_hidden) {
+    const bool apart = r.bundle.component[i] != r.bundle.largest_group;
+    r.not_in_map.push_back({r.photos.photos[i].name,
+                            apart ? "matches none of the main block, whose photos see all of its "
+                                    "ground"
+                                  : "nearer photos see all of its ground"});
+  }
   for (int i : cache.undecodable()) {
     const std::string why = "cannot be decoded at full size";
     r.not_in_map.push_back({r.photos.photos[i].name, why});

@@ -7,7 +7,6 @@
 #include <cmath>
 #include <gdal_priv.h>
 #include <limits>
-#include <map>
 #include <memory>
 #include <ogr_spatialref.h>
 #include <opencv2/imgcodecs.hpp>
@@ -120,17 +119,9 @@ struct BlockContext {
 constexpr float kOutsideBlockOffsetM = 1e4f;
 
 std::vector<float> ScoreOffsets(const BundleResult& b, const std::vector<int>& used) {
-  std::map<int, int> size;
-  for (int c : used) {
-    if (c < static_cast<int>(b.component.size())) ++size[b.component[c]];
-  }
-  int main = -1, most = 0;
-  for (const auto& [root, count] : size) {
-    if (count > most) main = root, most = count;
-  }
   std::vector<float> offset(b.cameras.size(), 0.0f);
   for (int c : used) {
-    if (c < static_cast<int>(b.component.size()) && b.component[c] != main) {
+    if (c < static_cast<int>(b.component.size()) && b.component[c] != b.largest_group) {
       offset[c] = kOutsideBlockOffsetM;
     }
   }
@@ -825,6 +816,10 @@ OrthoResult WriteOrthomosaic(const PhotoSet& set, const BundleResult& b,
       }
     }
   }
+  for (int c : used) {
+    if (steps[c].empty()) r.photos_hidden.push_back(c);
+  }
+  r.photos_used = static_cast<int>(used.size() - r.photos_hidden.size());
   cache.Schedule(std::move(steps));
   long long inside = 0, covered = 0, blocks_done = 0, blocks_total = 0, step_count = 0;
   double step_sum = 0;

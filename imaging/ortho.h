@@ -38,7 +38,11 @@ struct OrthoResult {
   int width_px = 0, height_px = 0;
   double gsd_m = 0.0;
   double origin_x = 0.0, origin_y = 0.0;  ///< top-left corner, UTM
-  int photos_used = 0;
+  int photos_used = 0;             ///< registered photos that compose part of the map
+  /// Registered photos that compose none of it: every part of their ground
+  /// is composed from nearer photos, or from the block's when they are not
+  /// in it.
+  std::vector<int> photos_hidden;
   double coverage_pct = 0.0;       ///< of `area` (or of the canvas) that has data
   std::vector<SeamSample> seams;
   std::vector<PhotoGain> gains;    ///< exposure compensation per photo

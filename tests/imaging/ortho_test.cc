@@ -49,6 +49,7 @@ HandBlock RedBlockAndABlueStray(const fs::path& dir) {
     h.b.cameras.push_back(c);
   }
   h.b.component = {0, 0, 2};
+  h.b.largest_group = 0;
   return h;
 }
 
@@ -90,6 +91,25 @@ TEST(Ortho, APhotoOutsideTheBlockOnlyFillsWhatTheBlockDoesNotSee) {
   EXPECT_EQ(ColourAt(dir / "map.tif", 70, 0), cv::Vec3b(0, 0, 255));
   // Between the block's photos, the nearer as ever.
   EXPECT_EQ(ColourAt(dir / "map.tif", -10, 0), cv::Vec3b(255, 0, 0));
+}
+
+// A stray whose ground a photo of the block sees all of composes none of the
+// map, and says so: it is not counted among the photos in the map.
+TEST(Ortho, AStrayThatTheBlockCoversIsNotCountedInTheMap) {
+  const fs::path dir = testing_util::FreshDir("ortho_hidden");
+  HandBlock h = RedBlockAndABlueStray(dir);
+  h.b.cameras[2].center = Eigen::Vector3d(-15, 0, 60);  // well inside the first photo's footprint
+  MosaicOptions o;
+  o.gsd_m = 0.5;
+  o.exposure_compensation = false;
+  o.vignetting_correction = false;
+  PhotoCache cache(h.set, 64);
+  GDALAllRegister();
+  const OrthoResult r = WriteOrthomosaic(h.set, h.b, nullptr, {}, o, cache, std::nullopt, {},
+                                         32630, dir / "map.tif");
+  EXPECT_EQ(r.photos_used, 2);
+  EXPECT_EQ(r.photos_hidden, std::vector<int>{2});
+  EXPECT_EQ(cache.decodes(), 2);
 }
 
 // Two photos 50 m apart over flat ground: the first uniform (100 DN), the
