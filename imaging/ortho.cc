@@ -301,6 +301,39 @@ std::vector<int> PhotosComposing(const BlockContext& ctx, const PhotoSet& set, c
   return out;
 }
 
+// The photos each block of `batches` is composed from (`photos_of`, by
+// batch and block), and the batches each photo is needed in (returned, by
+// photo), so that the cache decodes a photo again only when it cannot hold
+// it until then.
+std::vector<std::vector<int>> ComposeSchedule(
+    const BlockContext& ctx, const PhotoSet& set,
+    const std::vector<std::vector<BlockRect>>& batches,
+    std::vector<std::vector<std::vector<int>>>* photos_of) {
+  photos_of->assign(batches.size(), {});
+  std::vector<std::pair<size_t, size_t>> all_blocks;
+  for (size_t k = 0; k < batches.size(); ++k) {
+    (*photos_of)[k].resize(batches[k].size());
+    for (size_t m = 0; m < batches[k].size(); ++m) all_blocks.emplace_back(k, m);
+  }
+  cv::parallel_for_(cv::Range(0, static_cast<int>(all_blocks.size())), [&](const cv::Range& range) {
+    for (int i = range.start; i < range.end; ++i) {
+      const auto [k, m] = all_blocks[i];
+      (*photos_of)[k][m] = PhotosComposing(ctx, set, batches[k][m]);
+    }
+  });
+  std::vector<std::vector<int>> steps(set.photos.size());
+  for (size_t k = 0; k < batches.size(); ++k) {
+    for (const std::vector<int>& photos : (*photos_of)[k]) {
+      for (int c : photos) {
+        if (steps[c].empty() || steps[c].back() != static_cast<int>(k)) {
+          steps[c].push_back(static_cast<int>(k));
+        }
+      }
+    }
+  }
+  return steps;
+}
+
 // One output block: the photos that compose it (PhotosComposing), nearest
 // nadir wins, feathered across seams, exposure-compensated; coverage counts
 // and seam samples.
@@ -791,31 +824,8 @@ OrthoResult WriteOrthomosaic(const PhotoSet& set, const BundleResult& b,
   const int tile = std::max(1, static_cast<int>(sides[sides.size() / 2] / bs / 3));
   const std::vector<std::vector<BlockRect>> batches =
       ComposeOrder(r.width_px, r.height_px, bs, tile, std::max(8, tile * tile));
-  // The photos each block is composed from, and the batches each photo is
-  // needed in, so that the cache decodes a photo again only when it cannot
-  // hold it until then.
-  std::vector<std::vector<std::vector<int>>> photos_of(batches.size());
-  for (size_t k = 0; k < batches.size(); ++k) photos_of[k].resize(batches[k].size());
-  std::vector<std::pair<size_t, size_t>> all_blocks;
-  for (size_t k = 0; k < batches.size(); ++k) {
-    for (size_t m = 0; m < batches[k].size(); ++m) all_blocks.emplace_back(k, m);
-  }
-  cv::parallel_for_(cv::Range(0, static_cast<int>(all_blocks.size())), [&](const cv::Range& range) {
-    for (int i = range.start; i < range.end; ++i) {
-      const auto [k, m] = all_blocks[i];
-      photos_of[k][m] = PhotosComposing(ctx, set, batches[k][m]);
-    }
-  });
-  std::vector<std::vector<int>> steps(n);
-  for (size_t k = 0; k < batches.size(); ++k) {
-    for (const std::vector<int>& photos : photos_of[k]) {
-      for (int c : photos) {
-        if (steps[c].empty() || steps[c].back() != static_cast<int>(k)) {
-          steps[c].push_back(static_cast<int>(k));
-        }
-      }
-    }
-  }
+  std::vector<std::vector<std::vector<int>>> photos_of;
+  std::vector<std::vector<int>> steps = ComposeSchedule(ctx, set, batches, &photos_of);
   for (int c : used) {
     if (steps[c].empty()) r.photos_hidden.push_back(c);
   }
