@@ -239,6 +239,15 @@ void MapSection(const json& mosaic, bool mission, std::ostringstream& h) {
   row("reprojection RMS (px)", Num(mosaic.value("reprojection_rms_px", json()), 2));
   row("seam misalignment RMS (px)",
       Num(mosaic.value("/seam_misalignment_px/rms"_json_pointer, json()), 2));
+  if (mosaic.contains("ground")) {
+    const json& g = mosaic["ground"];
+    const bool dsm = g.contains("file") && g["file"].is_string();
+    row("orthorectified onto",
+        "the " + Escape(g.value("model", "plane")) +
+            (dsm ? " (surface in map/dsm.tif, relief " + Num(g.value("relief_m", json()), 2) +
+                       " m)"
+                 : ""));
+  }
   if (mosaic.contains("checkpoints")) {
     row("checkpoints RMS (m / GSD)", Num(mosaic["checkpoints"]["rms"], 3) + " / " +
                                          Num(mosaic["checkpoints"]["rms_gsd"], 1));

@@ -86,6 +86,7 @@ TEST(RealPhotos, SenecaMapsFromAFreshCloneInItsUtmZoneAtItsOwnResolution) {
   const std::string page = testing_util::ReadFile(html);
   EXPECT_NE(page.find("<title>fleetmap map: seneca</title>"), std::string::npos);
   for (const char* part : {"Vegetation index: NDVI", "class=\"ramp\"", "seam misalignment",
+                           "orthorectified onto</td><td>the plane (surface in map/dsm.tif",
                            "Photos not in the map", "\"vegetation\":{\"bounds\""}) {
     EXPECT_NE(page.find(part), std::string::npos) << part;
   }
