@@ -53,6 +53,17 @@ HandBlock RedBlockAndABlueStray(const fs::path& dir) {
   return h;
 }
 
+// The hand block's map at 0.5 m, without exposure or vignetting corrections,
+// so that each ground pixel keeps the colour of the photo that composed it.
+OrthoResult MapAtHalfAMetre(const HandBlock& h, PhotoCache& cache, const fs::path& map) {
+  MosaicOptions o;
+  o.gsd_m = 0.5;
+  o.exposure_compensation = false;
+  o.vignetting_correction = false;
+  GDALAllRegister();
+  return WriteOrthomosaic(h.set, h.b, nullptr, {}, o, cache, std::nullopt, {}, 32630, map);
+}
+
 // The map's colour (R, G, B) at ground point (x, y).
 cv::Vec3b ColourAt(const fs::path& map, double x, double y) {
   GDALDataset* ds = static_cast<GDALDataset*>(GDALOpen(map.c_str(), GA_ReadOnly));
@@ -76,14 +87,8 @@ cv::Vec3b ColourAt(const fs::path& map, double x, double y) {
 TEST(Ortho, APhotoOutsideTheBlockOnlyFillsWhatTheBlockDoesNotSee) {
   const fs::path dir = testing_util::FreshDir("ortho_stray");
   HandBlock h = RedBlockAndABlueStray(dir);
-  MosaicOptions o;
-  o.gsd_m = 0.5;
-  o.exposure_compensation = false;
-  o.vignetting_correction = false;
   PhotoCache cache(h.set, 64);
-  GDALAllRegister();
-  const OrthoResult r = WriteOrthomosaic(h.set, h.b, nullptr, {}, o, cache, std::nullopt, {},
-                                         32630, dir / "map.tif");
+  const OrthoResult r = MapAtHalfAMetre(h, cache, dir / "map.tif");
   EXPECT_EQ(r.photos_used, 3);
   // At the stray's nadir the block's second photo sees the ground: red.
   EXPECT_EQ(ColourAt(dir / "map.tif", 30, 0), cv::Vec3b(255, 0, 0));
@@ -99,14 +104,8 @@ TEST(Ortho, AStrayThatTheBlockCoversIsNotCountedInTheMap) {
   const fs::path dir = testing_util::FreshDir("ortho_hidden");
   HandBlock h = RedBlockAndABlueStray(dir);
   h.b.cameras[2].center = Eigen::Vector3d(-15, 0, 60);  // well inside the first photo's footprint
-  MosaicOptions o;
-  o.gsd_m = 0.5;
-  o.exposure_compensation = false;
-  o.vignetting_correction = false;
   PhotoCache cache(h.set, 64);
-  GDALAllRegister();
-  const OrthoResult r = WriteOrthomosaic(h.set, h.b, nullptr, {}, o, cache, std::nullopt, {},
-                                         32630, dir / "map.tif");
+  const OrthoResult r = MapAtHalfAMetre(h, cache, dir / "map.tif");
   EXPECT_EQ(r.photos_used, 2);
   EXPECT_EQ(r.photos_hidden, std::vector<int>{2});
   EXPECT_EQ(cache.decodes(), 2);
