@@ -1,10 +1,12 @@
 add_library(fleetmap_control_sim
   battery.cc
   controller.cc
+  fleet_flight.cc
   flight.cc
   quadrotor.cc
   sensors.cc
   trajectories.cc
+  vehicle_loop.cc
   wind.cc
 )
 target_link_libraries(fleetmap_control_sim PUBLIC fleetmap_mission)

@@ -13,6 +13,15 @@ namespace fleetmap::control_sim {
 double PowerW(const mission::PlatformPhysics& p, double thrust_n, double airspeed_mps,
               double climb_mps);
 
+/// Minutes the platform hovers on a full battery, at its weight.
+double HoverEnduranceMin(const mission::PlatformPhysics& p);
+
+/// The power_efficiency (motor x ESC x figure of merit) with which hovering
+/// on a full battery lasts `minutes`: how a platform's published endurance
+/// (Table V's autonomy) calibrates the energy model. 0 when no efficiency
+/// up to 1 reaches it.
+double EfficiencyForHoverMin(const mission::PlatformPhysics& p, double minutes);
+
 /// Energy bookkeeping of one battery.
 class Battery {
  public:

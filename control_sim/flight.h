@@ -1,6 +1,7 @@
 #pragma once
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,7 @@ struct LogRow {
   Eigen::Vector3d wind;       ///< m/s
   double battery_pct;
   double power_w;
+  int sortie = 1;             ///< which battery, from 1
 };
 
 /// What the seed measured (Tables III, IV, VII, VIII), per vehicle.
@@ -66,6 +68,9 @@ struct VehicleMetrics {
   int photos = 0;
   int photos_planned = 0;
   bool returned_home = false;        ///< the reserve was reached first
+  bool aborted = false;              ///< simulation.abort_at_s sent it home
+  bool forced_landing = false;       ///< the battery ran empty in the air
+  int sorties = 0;                   ///< take-offs (batteries used)
 };
 
 /// One vehicle's simulated flight.
@@ -77,6 +82,8 @@ struct FlightLog {
   std::vector<CaptureEvent> captures;
   VehicleMetrics metrics;
   std::vector<std::string> warnings;
+  /// What no operator may let happen (the battery ran empty in the air).
+  std::vector<std::string> errors;
 };
 
 /// The fleet's flights.
@@ -88,24 +95,40 @@ struct FleetFlight {
   /// (0: one flew into it; infinity when the field has none).
   double no_fly_clearance_m = 0.0;
   std::string no_fly_clearance_where;
+  /// Every time two airborne vehicles came closer than min_separation_m.
+  std::vector<std::string> separation_breaches;
   std::vector<std::string> warnings;
+  std::vector<std::string> errors;
 };
 
+/// The corners of a way from `from` to `to` that keeps clear of the no-fly
+/// zones (empty: the straight line is clear); the planner's detour, so that
+/// returns and resumptions fly as the planned legs do.
+using RouteFn =
+    std::function<std::vector<mission::Utm>(const mission::Utm& from, const mission::Utm& to)>;
+
 /// Flies one plan: take-off, legs on a trapezoidal-speed reference, hover
-/// and capture at each photo waypoint, landing; returns home when the
-/// battery reaches the reserve. Throws fleetmap::Error (exit 4) when the
+/// and capture at each photo waypoint, landing. A landing followed by a
+/// take-off in the plan ends a sortie: the battery is swapped on the
+/// ground (battery_swap_s) while the vehicle has packs left. At the
+/// reserve, or at its abort time, the vehicle flies home along `route`;
+/// after a reserve return it resumes where it stopped on a fresh pack, if
+/// it has one. An empty battery in the air is a forced landing where the
+/// vehicle is (an error). Throws fleetmap::Error (exit 4) when the
 /// controller diverges.
 FlightLog FlyPlan(const mission::FlightPlan& plan, const mission::Vehicle& vehicle,
                   const SimulationOptions& options, double reserve_fraction,
-                  unsigned seed);
+                  unsigned seed, const RouteFn& route = {});
 
 /// Flies every plan on a common clock (each with its own wind and sensor
-/// noise streams, from the seed) and measures the fleet's separation and
-/// how close the flights came to the field's no-fly zones (a warning for
-/// each vehicle that flew into one).
+/// noise streams, from the seed) and measures the fleet's separation (a
+/// warning for each pair that came closer than `min_separation_m`) and how
+/// close the flights came to the field's no-fly zones (a warning for each
+/// vehicle that flew into one).
 FleetFlight FlyFleet(const mission::Mission& mission,
                      const std::vector<mission::FlightPlan>& plans,
-                     const SimulationOptions& options, double reserve_fraction);
+                     const SimulationOptions& options, double reserve_fraction,
+                     const RouteFn& route = {}, double min_separation_m = 0.0);
 
 /// Tracking of an arbitrary reference (for the seed's Table A.1): starts at
 /// rest at ref(0), flies for `duration_s`, measures from `settle_s` on.

@@ -1,4 +1,5 @@
 #pragma once
+#include <map>
 #include <string>
 
 namespace fleetmap::control_sim {
@@ -53,6 +54,10 @@ struct SimulationOptions {
   double waypoint_radius_m = 1.0;  ///< how close before a photo is taken
   double settle_speed_mps = 0.5;   ///< and how slow
   double max_time_s = 7200.0;      ///< safety stop of the simulation
+  double battery_swap_s = 120.0;   ///< on the ground between two sorties
+  /// Vehicle id -> time after the fleet's start at which the operator
+  /// aborts its flight and it returns home.
+  std::map<std::string, double> abort_at_s;
   WindOptions wind;
   SensorOptions sensors;
   GainOptions gains;
@@ -76,6 +81,7 @@ struct SimulationOptions {
       return fail("gps_rate_hz must be in (0, imu_rate_hz]");
     }
     if (!(wind.speed_mps >= 0)) return fail("wind speed_mps must be >= 0");
+    if (!(battery_swap_s >= 0)) return fail("battery_swap_s must be >= 0");
     if (!(gains.position_hz > 0 && gains.attitude_hz > 0 && gains.integral >= 0)) {
       return fail("gains must be positive");
     }

@@ -19,6 +19,9 @@ std::map<std::string, Platform> BuiltinPlatforms() {
   hb.wind_load_mps = 8.0;
   hb.max_speed_mps = 50.0 / 3.6;
   hb.physics = PlatformPhysics{};
+  // Calibrated so that hover on the full battery lasts Table V's 25 min
+  // (control_sim::EfficiencyForHoverMin; 0.70 gave 28.3 min).
+  hb.physics.power_efficiency = 0.6098;
   p[hb.name] = hb;
 
   // Seed Table V; physics scaled from the Hummingbird: arm by diameter,
@@ -45,6 +48,7 @@ std::map<std::string, Platform> BuiltinPlatforms() {
   ar.physics.rotor_radius_m = 0.15;
   // Sized so that hover power (momentum theory) lasts the 20 min of Table V.
   ar.physics.battery_wh = 30.0;
+  ar.physics.power_efficiency = 0.6587;  // hover lasts Table V's 20 min
   p[ar.name] = ar;
   return p;
 }

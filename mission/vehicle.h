@@ -20,6 +20,7 @@ struct Vehicle {
   double speed_mps = 5.0;    ///< reference speed between waypoints
   Site takeoff;              ///< where it starts (its position, seed §2)
   Site landing;              ///< where it must end
+  int batteries = 1;         ///< packs it may fly its share on (sorties)
 
   /// Flight time available for the survey after the reserve, s.
   double EnduranceS(double reserve_fraction) const {

@@ -1,5 +1,6 @@
 #pragma once
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -30,6 +31,11 @@ struct Config {
   /// What the file asks that fleetmap does differently (overlapping no-fly
   /// zones flown round as one), for `warning:` lines.
   std::vector<std::string> warnings;
+  /// `allow_partial: true`: a fleet that cannot cover the whole field flies
+  /// what it can (QoS then reported as flown); otherwise planning fails.
+  bool allow_partial = false;
+  /// Line of each simulation.abort_at_s key, for messages after planning.
+  std::map<std::string, int> abort_at_lines;
 };
 
 /// Reads and validates a mission file. Throws ConfigError listing every

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -11,6 +12,7 @@
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/parser.h>
 
+#include "control_sim/battery.h"
 #include "mission/digest.h"
 #include "mission/error.h"
 #include "mission/safe_name.h"
@@ -223,9 +225,21 @@ std::map<std::string, mission::Platform> ReadPlatforms(YamlMap m, YamlContext* c
     plat.autonomy_min = p.Number("autonomy_min", plat.autonomy_min, {0, 600, true});
     plat.wind_load_mps = p.Number("wind_load_mps", plat.wind_load_mps, Range::NonNegative());
     plat.max_speed_mps = p.Number("max_speed_mps", plat.max_speed_mps, {0, 100, true});
-    ReadPhysics(p.Map("physics"), &plat.physics, ctx);
+    YamlMap physics = p.Map("physics");
+    const bool efficiency_given = physics.valid() && physics.Has("power_efficiency");
+    ReadPhysics(physics, &plat.physics, ctx);
     p.Finish();
-    const std::string why = plat.Problem();
+    std::string why = plat.Problem();
+    if (why.empty() && !efficiency_given) {
+      // The energy model is calibrated by the published endurance.
+      plat.physics.power_efficiency =
+          control_sim::EfficiencyForHoverMin(plat.physics, plat.autonomy_min);
+      if (plat.physics.power_efficiency <= 0.0) {
+        why = "its battery (physics.battery_wh " + Fixed(plat.physics.battery_wh, 1) +
+              " Wh) cannot keep it hovering for autonomy_min = " + Fixed(plat.autonomy_min, 1) +
+              " min even with no losses; give a larger battery_wh or a shorter autonomy_min";
+      }
+    }
     if (!why.empty()) ctx->Add(p.node(), m.PathOf(name), why);
     platforms[name] = plat;
   }
@@ -358,6 +372,7 @@ std::vector<VehicleInput> ReadFleet(const YAML::Node& fleet,
     veh.camera = cameras.at(v.Choice("camera", "default", camera_names));
     veh.altitude_m = v.Number("altitude_m", veh.altitude_m, {0, mission::kMaxAltitudeM, true, false});
     veh.speed_mps = v.Number("speed_mps", veh.speed_mps, {0, 100, true, false});
+    veh.batteries = static_cast<int>(v.Integer("batteries", veh.batteries, {1, 100}));
     if (veh.speed_mps > veh.platform.max_speed_mps + 1e-9) {
       ctx->Add(v.Raw("speed_mps"), v.PathOf("speed_mps"),
                "speed " + std::to_string(veh.speed_mps) +
@@ -375,6 +390,27 @@ std::vector<VehicleInput> ReadFleet(const YAML::Node& fleet,
     out.push_back(std::move(in));
   }
   return out;
+}
+
+/// Each simulation.abort_at_s key names a vehicle of the fleet; the lines
+/// are kept for the check against the planned landing times.
+void CheckAbortTimes(const YAML::Node simulation, const std::vector<VehicleInput>& fleet,
+                     Config* cfg, YamlContext* ctx) {
+  if (!simulation.IsDefined() || !simulation.IsMap()) return;
+  const YAML::Node aborts = simulation["abort_at_s"];
+  if (!aborts.IsDefined() || !aborts.IsMap()) return;
+  std::vector<std::string> ids;
+  for (const VehicleInput& v : fleet) ids.push_back(v.vehicle.id);
+  for (auto it = aborts.begin(); it != aborts.end(); ++it) {
+    const std::string id = it->first.Scalar();
+    const std::string key = "simulation.abort_at_s." + id;
+    cfg->abort_at_lines[id] = it->first.Mark().line + 1;
+    if (std::find(ids.begin(), ids.end(), id) == ids.end()) {
+      const std::string near = DidYouMean(id, ids);
+      ctx->Add(it->first, key, "no vehicle '" + Printable(id) + "' in the fleet" +
+                                   (near.empty() ? "" : " (did you mean '" + near + "'?)"));
+    }
+  }
 }
 
 planning::GridOptions ReadGrid(YamlMap g, YamlContext* ctx) {
@@ -447,6 +483,16 @@ control_sim::SimulationOptions ReadSimulation(YamlMap s, YamlContext* ctx) {
   o.waypoint_radius_m = s.Number("waypoint_radius_m", o.waypoint_radius_m, {0, 100, true});
   o.settle_speed_mps = s.Number("settle_speed_mps", o.settle_speed_mps, {0, 10, true});
   o.max_time_s = s.Number("max_time_s", o.max_time_s, {1, 1e6});
+  o.battery_swap_s = s.Number("battery_swap_s", o.battery_swap_s, {0, 86400});
+  YamlMap aborts = s.Map("abort_at_s");
+  if (aborts.valid() && aborts.node().IsMap()) {
+    std::vector<std::string> ids;
+    for (auto it = aborts.node().begin(); it != aborts.node().end(); ++it) {
+      ids.push_back(it->first.Scalar());
+    }
+    for (const std::string& id : ids) o.abort_at_s[id] = aborts.Number(id, 0.0, {0, 1e6});
+  }
+  aborts.Finish();
   YamlMap w = s.Map("wind");
   o.wind.speed_mps = w.Number("speed_mps", o.wind.speed_mps, {0, 60});
   o.wind.direction_deg = w.Number("direction_deg", o.wind.direction_deg, {-360, 360});
@@ -774,6 +820,8 @@ Config LoadConfigFromString(const std::string& yaml, const std::string& file_nam
   cfg.coverage = ReadCoverage(top.Map("coverage"), &ctx);
   cfg.negotiation = ReadNegotiation(top.Map("negotiation"), &ctx);
   cfg.simulation = ReadSimulation(top.Map("simulation"), &ctx);
+  CheckAbortTimes(top.Raw("simulation"), vehicles, &cfg, &ctx);
+  cfg.allow_partial = top.Bool("allow_partial", false);
   cfg.imaging = ReadImaging(top.Map("imaging"), &ctx);
   cfg.mosaic = ReadMosaic(top.Map("mosaic"), &ctx);
   top.Finish();

@@ -323,6 +323,7 @@ void RunReportStage(const Config& config, const fs::path& out, std::ostream& log
   in.paths = ReadJson(out / "plan" / "paths.geojson");
   in.footprints = Footprints(config, out / "images" / "cameras.csv");
   in.fences = Geofences(out / "plan", in.paths);
+  in.missed_cells = ReadJson(out / "flight" / "missed_cells.geojson");
   in.series = ReadSeries(config, out / "flight");
   Overlays(out / "map", in.summary, &in);
   in.table_a1 = TableA1();

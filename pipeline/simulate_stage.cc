@@ -6,6 +6,9 @@
 
 #include "mission/output_files.h"
 #include "mission/safe_name.h"
+#include "planning/detour.h"
+#include "planning/flown_coverage.h"
+#include "reports/rounding.h"
 #include "reports/flight_tables.h"
 
 namespace fleetmap::pipeline {
@@ -16,10 +19,23 @@ FlightOutcome RunSimulateStage(const Config& config, const PlanOutcome& plan,
   std::vector<mission::FlightPlan> plans;
   for (const planning::VehiclePlan& v : plan.survey.vehicles) plans.push_back(v.flight);
   FlightOutcome result;
-  result.fleet = control_sim::FlyFleet(config.mission, plans, config.simulation,
-                                       config.negotiation.reserve_fraction);
+  // Returns and resumptions keep the planned legs' clearance of the zones.
+  result.fleet = control_sim::FlyFleet(
+      config.mission, plans, config.simulation, config.negotiation.reserve_fraction,
+      planning::DetourRoute(planning::ObstaclesOf(config.mission.field), config.grid.no_fly_margin_m),
+      config.grid.min_separation_m);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   for (const std::string& w : result.fleet.warnings) log << "warning: " << w << "\n";
+  for (const std::string& e : result.fleet.errors) log << "error: " << e << "\n";
+  std::vector<planning::TakenPhoto> photos;
+  for (const control_sim::FlightLog& v : result.fleet.vehicles) {
+    const mission::Camera& camera = config.mission.FindVehicle(v.vehicle)->camera;
+    for (const control_sim::CaptureEvent& c : v.captures) {
+      const mission::Footprint f = camera.FootprintAt(c.true_altitude_m);
+      photos.push_back({c.true_utm, f.width_m, f.height_m});
+    }
+  }
+  const planning::FlownCoverage flown = planning::MeasureFlownCoverage(plan.survey, photos);
   log << "simulation: " << config.simulation.controller << ", wind "
       << config.simulation.wind.speed_mps << " m/s, " << std::fixed << std::setprecision(2)
       << wall << " s\n";
@@ -38,8 +54,14 @@ FlightOutcome RunSimulateStage(const Config& config, const PlanOutcome& plan,
     log << "  closest to a no-fly zone " << result.fleet.no_fly_clearance_m << " m ("
         << result.fleet.no_fly_clearance_where << ")\n";
   }
+  log << "  QoS " << plan.survey.qos * 100 << " % planned, " << flown.qos * 100 << " % flown ("
+      << flown.missed.size() << " target cells never photographed)\n";
   log.unsetf(std::ios::fixed);
   result.summary = reports::FlightSummary(result.fleet);
+  result.summary["qos_planned"] = reports::Round(plan.survey.qos, 4);
+  result.summary["qos_flown"] = reports::Round(flown.qos, 4);
+  result.summary["target_cells"] = flown.target_cells;
+  result.summary["photographed_cells"] = flown.photographed_cells;
   if (!write) return result;
   StagedDir flight(out, "flight", config.digest);
   for (const control_sim::FlightLog& v : result.fleet.vehicles) {
@@ -47,6 +69,8 @@ FlightOutcome RunSimulateStage(const Config& config, const PlanOutcome& plan,
                     reports::FlightCsv(v, config.mission.frame));
   }
   WriteFileAtomic(flight.path() / "metrics.csv", reports::MetricsCsv(result.fleet));
+  WriteFileAtomic(flight.path() / "missed_cells.geojson",
+                  planning::MissedCellsGeoJson(plan.survey.grid, flown.missed, config.mission.frame));
   flight.Commit();
   return result;
 }

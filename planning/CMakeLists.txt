@@ -1,6 +1,7 @@
 add_library(fleetmap_planning
   coverage.cc
   detour.cc
+  flown_coverage.cc
   geofence.cc
   grid.cc
   message_bus.cc

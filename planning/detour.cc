@@ -112,4 +112,18 @@ std::optional<std::vector<Utm>> Detour(const Utm& a, const Utm& b,
   return via;
 }
 
+std::vector<Obstacle> ObstaclesOf(const mission::Field& field) {
+  std::vector<Obstacle> out;
+  for (const mission::NoFlyZone& z : field.no_fly) out.push_back({z.name, z.ring});
+  return out;
+}
+
+std::function<std::vector<mission::Utm>(const mission::Utm&, const mission::Utm&)> DetourRoute(
+    std::vector<Obstacle> obstacles, double margin_m) {
+  return [obstacles = std::move(obstacles), margin_m](const mission::Utm& a, const mission::Utm& b) {
+    std::string blocking;
+    return Detour(a, b, obstacles, margin_m, &blocking).value_or(std::vector<mission::Utm>{});
+  };
+}
+
 }  // namespace fleetmap::planning

@@ -1,8 +1,10 @@
 #pragma once
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "mission/field.h"
 #include "mission/polygon.h"
 
 namespace fleetmap::planning {
@@ -29,5 +31,14 @@ constexpr double kEndClearanceShare = 0.999;
 std::optional<std::vector<mission::Utm>> Detour(const mission::Utm& a, const mission::Utm& b,
                                                 const std::vector<Obstacle>& obstacles,
                                                 double margin_m, std::string* blocking);
+
+/// The field's no-fly zones as obstacles.
+std::vector<Obstacle> ObstaclesOf(const mission::Field& field);
+
+/// Detour() as a function of the two ends, for the flights the plan does not
+/// hold (returns on low battery, aborts, resumptions): the corners of the
+/// way, none when the straight leg is clear or no clear way exists.
+std::function<std::vector<mission::Utm>(const mission::Utm&, const mission::Utm&)> DetourRoute(
+    std::vector<Obstacle> obstacles, double margin_m);
 
 }  // namespace fleetmap::planning

@@ -209,11 +209,8 @@ SurveyPlan PlanSurvey(const mission::Mission& mission,
   std::vector<int> members;
   GridInputs in;
   in.flyable = flyable;
-  std::vector<Obstacle> obstacles;
-  for (const auto& z : mission.field.no_fly) {
-    in.no_fly.push_back(z.ring);
-    obstacles.push_back({z.name, z.ring});
-  }
+  const std::vector<Obstacle> obstacles = ObstaclesOf(mission.field);
+  for (const auto& z : mission.field.no_fly) in.no_fly.push_back(z.ring);
   in.strips = options.separation == Separation::kStrips;
   in.max_cells = options.max_cells;
   in.cell_w_m = in.cell_h_m = std::numeric_limits<double>::infinity();

@@ -43,7 +43,7 @@ std::string FlightCsv(const control_sim::FlightLog& log, const mission::GeoFrame
   std::ostringstream s;
   s << "time_s,phase,lat_deg,lon_deg,x_m,y_m,alt_m,ref_x_m,ref_y_m,ref_alt_m,error_m,speed_mps,"
        "roll_deg,pitch_deg,yaw_deg,wind_east_mps,wind_north_mps,wind_up_mps,battery_pct,"
-       "power_w\n";
+       "power_w,sortie\n";
   s << std::fixed;
   for (const control_sim::LogRow& r : log.rows) {
     const mission::LatLon ll = frame.ToLatLon(log.origin + r.position.head<2>());
@@ -54,7 +54,7 @@ std::string FlightCsv(const control_sim::FlightLog& log, const mission::GeoFrame
       << "," << std::setprecision(2) << r.rpy.x() * kDeg << "," << r.rpy.y() * kDeg << ","
       << r.rpy.z() * kDeg << "," << std::setprecision(3) << r.wind.x() << "," << r.wind.y()
       << "," << r.wind.z() << "," << std::setprecision(2) << r.battery_pct << ","
-      << std::setprecision(1) << r.power_w << "\n";
+      << std::setprecision(1) << r.power_w << "," << r.sortie << "\n";
   }
   return s.str();
 }
@@ -65,14 +65,16 @@ std::string MetricsCsv(const control_sim::FleetFlight& fleet) {
   if (!fleet.vehicles.empty()) {
     for (const auto& [name, value] : MetricColumns(fleet.vehicles[0].metrics)) s << "," << name;
   }
-  s << ",photos,photos_planned,returned_home\n";
+  s << ",photos,photos_planned,returned_home,sorties,aborted,forced_landing\n";
   for (const control_sim::FlightLog& v : fleet.vehicles) {
     s << v.vehicle << "," << v.controller;
     for (const auto& [name, value] : MetricColumns(v.metrics)) {
       s << "," << std::fixed << std::setprecision(3) << value;
     }
+    auto flag = [](bool b) { return b ? "true" : "false"; };
     s << "," << v.metrics.photos << "," << v.metrics.photos_planned << ","
-      << (v.metrics.returned_home ? "true" : "false") << "\n";
+      << flag(v.metrics.returned_home) << "," << v.metrics.sorties << ","
+      << flag(v.metrics.aborted) << "," << flag(v.metrics.forced_landing) << "\n";
   }
   return s.str();
 }
@@ -85,6 +87,9 @@ json FlightSummary(const control_sim::FleetFlight& fleet) {
     j["photos"] = v.metrics.photos;
     j["photos_planned"] = v.metrics.photos_planned;
     j["returned_home"] = v.metrics.returned_home;
+    j["sorties"] = v.metrics.sorties;
+    j["aborted"] = v.metrics.aborted;
+    j["forced_landing"] = v.metrics.forced_landing;
     vehicles.push_back(j);
   }
   return {{"vehicles", vehicles},
@@ -92,6 +97,8 @@ json FlightSummary(const control_sim::FleetFlight& fleet) {
           {"no_fly_clearance_m", std::isfinite(fleet.no_fly_clearance_m)
                                      ? json(Round(fleet.no_fly_clearance_m, 2))
                                      : json()},
+          {"separation_breaches", fleet.separation_breaches},
+          {"errors", fleet.errors},
           {"warnings", fleet.warnings}};
 }
 

@@ -51,7 +51,7 @@ constexpr const char* kStyle =
     "#map{height:520px;margin-bottom:1em}.charts{display:grid;"
     "grid-template-columns:1fr 1fr;gap:1em}.paper{color:#777}"
     ".legend{display:flex;align-items:center;gap:0.6em;margin:0.5em 0 1.5em}"
-    ".ramp{width:320px;height:16px;border:1px solid #888}</style>\n";
+    ".ramp{width:320px;height:16px;border:1px solid #888}.bad{color:#b00000;font-weight:bold}</style>\n";
 
 // The page's map, charts and data: Leaflet layers, one Chart.js chart per
 // canvas present.
@@ -92,6 +92,10 @@ constexpr const char* kScript = R"JS(<script>
     });
   });
   layers['waypoints'] = waypoints;
+  if ((FLEETMAP.missed.features || []).length) {
+    layers['cells never photographed'] = L.geoJSON(FLEETMAP.missed,
+      {style: () => ({color: '#ff00ff', weight: 1, fillColor: '#ff00ff', fillOpacity: 0.5})}).addTo(map);
+  }
   L.control.layers(null, layers).addTo(map);
   const extent = bounds || partition.getBounds();
   if (extent.isValid()) map.fitBounds(extent); else map.setView([0, 0], 2);
@@ -175,12 +179,32 @@ void PaperFlightRow(int k, std::ostringstream& h) {
   h << "</tr>\n";
 }
 
+// What happened beyond the plan: " (returned at the reserve)".
+std::string FlightOutcomeNote(const json& v) {
+  if (v.value("forced_landing", false)) return " <span class=\"bad\">(forced landing)</span>";
+  if (v.value("aborted", false)) return " (aborted)";
+  if (v.value("returned_home", false)) return " (returned at the reserve)";
+  return "";
+}
+
+// The flights' errors (an empty battery in the air) and the approaches
+// closer than the separation asked.
+void SafetyList(const json& flight, std::ostringstream& h) {
+  const json errors = flight.value("errors", json::array());
+  const json breaches = flight.value("separation_breaches", json::array());
+  if (errors.empty() && breaches.empty()) return;
+  h << "<ul class=\"safety\">";
+  for (const json& e : errors) h << "<li class=\"bad\">error: " << Escape(e.get<std::string>()) << "</li>";
+  for (const json& b : breaches) h << "<li>" << Escape(b.get<std::string>()) << "</li>";
+  h << "</ul>\n";
+}
+
 // Tables VII and VIII: flight metrics.
 void FlightSection(const json& flight, std::ostringstream& h) {
   h << "<h2>Flights (seed Tables VII and VIII)</h2>\n<table><tr><th>vehicle</th>"
        "<th>h (m)</th><th>HE (%)</th><th>V (m/s)</th><th>VW (m/s)</th><th>PE (%)</th>"
        "<th>TE (s)</th><th>T̄E (s)</th><th>TC (s)</th><th>TL (s)</th><th>TM (s)</th>"
-       "<th>P (m)</th><th>battery (%)</th></tr>\n";
+       "<th>P (m)</th><th>battery (%)</th><th>sorties</th><th>photos</th></tr>\n";
   int k = 0;
   for (const json& v : flight.value("vehicles", json::array())) {
     h << "<tr><td>" << Escape(v.value("id", "")) << "</td>";
@@ -193,7 +217,9 @@ void FlightSection(const json& flight, std::ostringstream& h) {
                             "mission_time_s", "path_length_m"}) {
       h << "<td>" << Num(v.value(key, json()), 0) << "</td>";
     }
-    h << "<td>" << Num(v.value("battery_used_pct", json()), 1) << "</td></tr>\n";
+    h << "<td>" << Num(v.value("battery_used_pct", json()), 1) << "</td><td>"
+      << v.value("sorties", 1) << "</td><td>" << v.value("photos", 0) << " / "
+      << v.value("photos_planned", 0) << FlightOutcomeNote(v) << "</td></tr>\n";
     if (k < 3) PaperFlightRow(k, h);
     ++k;
   }
@@ -203,6 +229,14 @@ void FlightSection(const json& flight, std::ostringstream& h) {
     h << " Closest approach to a no-fly zone: " << Num(flight["no_fly_clearance_m"], 1) << " m.";
   }
   h << "</p>\n";
+  if (flight.contains("qos_flown")) {
+    h << "<p>QoS (seed eq. 14): " << Num(flight["qos_planned"].get<double>() * 100, 1)
+      << " % planned, <b>" << Num(flight["qos_flown"].get<double>() * 100, 1)
+      << " % flown</b> (" << flight.value("photographed_cells", 0) << " of "
+      << flight.value("target_cells", 0)
+      << " target cells photographed; the map shows the others in magenta).</p>\n";
+  }
+  SafetyList(flight, h);
 }
 
 // Table A.1: controllers.
@@ -314,7 +348,8 @@ void Scripts(const ReportInputs& in, std::ostringstream& h) {
   auto or_empty = [&](const json& j) { return j.is_object() && !j.empty() ? j : none; };
   const json data = {{"partition", or_empty(in.partition)}, {"paths", or_empty(in.paths)},
                      {"footprints", or_empty(in.footprints)}, {"series", series},
-                     {"fences", or_empty(in.fences)}, {"mosaic", OverlayJson(in.mosaic)},
+                     {"fences", or_empty(in.fences)}, {"missed", or_empty(in.missed_cells)},
+                     {"mosaic", OverlayJson(in.mosaic)},
                      {"vegetation", OverlayJson(in.vegetation)}};
   h << "<script>" << in.leaflet_js << "</script>\n<script>" << in.chart_js << "</script>\n"
     << "<script>const FLEETMAP = " << ScriptJson(data) << ";</script>\n"

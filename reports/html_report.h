@@ -30,6 +30,7 @@ struct ReportInputs {
   /// GeoJSON polygons of the .plan geofences: `vehicle` and `inclusion`
   /// (the no-fly zones, once, with inclusion false).
   nlohmann::json fences;
+  nlohmann::json missed_cells;  ///< OUT/flight/missed_cells.geojson
   std::vector<VehicleSeries> series;
   Overlay mosaic;             ///< the map, reduced
   Overlay vegetation;         ///< the vegetation index in colour (ColourIndex)

@@ -18,6 +18,7 @@ add_executable(fleetmap_tests
   planning/negotiation_test.cc
   planning/coverage_test.cc
   planning/detour_test.cc
+  planning/flown_coverage_test.cc
   planning/survey_plan_test.cc
   control_sim/flight_test.cc
   imaging/capture_test.cc

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "control_sim/battery.h"
@@ -10,6 +11,8 @@
 #include "control_sim/wind.h"
 #include "mission/error.h"
 #include "pipeline/config.h"
+#include "mission/plane_geometry.h"
+#include "planning/detour.h"
 #include "planning/negotiation.h"
 #include "planning/survey_plan.h"
 #include "tests/test_util.h"
@@ -118,7 +121,11 @@ TEST(Flight, BelmonteMissionTakesEveryPhotoAndLands) {
     EXPECT_GT(m.coverage_time_s, m.effective_time_s + m.hover_time_s - 1e-6);
     EXPECT_NEAR(m.mission_time_s, m.coverage_time_s + m.setup_time_s, 1e-6);
     EXPECT_GT(m.battery_used_pct, 1.0);
-    EXPECT_LT(m.battery_used_pct, 50.0);
+    // The plan leaves the reserve in the pack.
+    EXPECT_LT(m.battery_used_pct, 100.0 * (1.0 - f.config.negotiation.reserve_fraction));
+    EXPECT_EQ(m.sorties, 1);
+    EXPECT_FALSE(m.forced_landing);
+    EXPECT_TRUE(log.errors.empty());
     // GPS-limited tracking (1.5 m sigma) and barometric altitude.
     EXPECT_LT(m.position_error_rmse_m, 4.0);
     EXPECT_LT(m.altitude_error_pct, 5.0);
@@ -249,6 +256,166 @@ TEST(Flight, ReturnsHomeAtTheReserve) {
   // Landed where it should.
   const mission::Utm landing = log.origin + log.rows.back().position.head<2>();
   EXPECT_LT((landing - v.landing.utm).norm(), 3.0);
+}
+
+/// av2 of Belmonte on a pack that reaches the 20 % reserve part-way.
+struct ShortPack {
+  pipeline::Config config;
+  planning::SurveyPlan plan;
+  mission::Vehicle vehicle;
+};
+ShortPack ShortPackOnBelmonte(double battery_wh) {
+  ShortPack p{pipeline::LoadConfig(testing_util::SourcePath("datasets/belmonte/mission.yaml")), {}, {}};
+  const auto neg = planning::Negotiate(p.config.mission, p.config.grid, p.config.negotiation);
+  p.plan = planning::PlanSurvey(p.config.mission, neg, p.config.grid, p.config.coverage, 0.2);
+  p.vehicle = p.config.mission.fleet[1];
+  p.vehicle.platform.physics.battery_wh = battery_wh;
+  return p;
+}
+
+/// Time of the first row after `t_s`.
+size_t RowAt(const FlightLog& log, double t_s) {
+  size_t k = 0;
+  while (k + 1 < log.rows.size() && log.rows[k].t_s < t_s) ++k;
+  return k;
+}
+
+/// Closest horizontal approach to `ring` from row `from` on, airborne.
+double ClearanceFrom(const FlightLog& log, size_t from, const mission::Ring& ring) {
+  double best = std::numeric_limits<double>::infinity();
+  for (size_t k = from; k < log.rows.size(); ++k) {
+    if (log.rows[k].position.z() < 0.5) continue;
+    best = std::min(best, mission::PointRingDistanceM(log.origin + log.rows[k].position.head<2>(), ring));
+  }
+  return best;
+}
+
+/// The time the vehicle turned for home (its first "returning" row).
+double ReturnTime(const FlightLog& log, const mission::FlightPlan& plan) {
+  // The reference leaves the plan: the first leg row heading to the landing
+  // site after the warning; the warning names the time.
+  for (const std::string& w : log.warnings) {
+    const size_t at = w.find("at t = ");
+    if (at != std::string::npos && (w.find("returning home") != std::string::npos)) {
+      return std::stod(w.substr(at + 7));
+    }
+  }
+  ADD_FAILURE() << "no return in " << plan.vehicle_id << "'s flight";
+  return 0.0;
+}
+
+// The return at the reserve used to fly straight home, across whatever lay
+// between (issue 16: "flew into the no-fly zone" on the way home).
+TEST(Flight, AReturnAtTheReserveGoesRoundAZoneOnTheWayHome) {
+  ShortPack p = ShortPackOnBelmonte(7.0);  // the plan needs about 11.5 Wh
+  const mission::FlightPlan& plan = p.plan.vehicles[1].flight;
+  const FlightLog straight = FlyPlan(plan, p.vehicle, p.config.simulation, 0.2, 5);
+  const double t_return = ReturnTime(straight, plan);
+  // A 16 m zone half-way along the straight way home.
+  const size_t k = RowAt(straight, t_return);
+  const mission::Utm from = straight.origin + straight.rows[k].position.head<2>();
+  const mission::Utm mid = from + 0.5 * (p.vehicle.landing.utm - from);
+  const mission::Ring zone{mid + mission::Utm(-8, -8), mid + mission::Utm(8, -8),
+                           mid + mission::Utm(8, 8), mid + mission::Utm(-8, 8)};
+  ASSERT_GT((mid - from).norm(), 30.0);
+  EXPECT_EQ(ClearanceFrom(straight, k, zone), 0.0);  // what the old return did
+
+  const double margin_m = 10.0;
+  const RouteFn route = planning::DetourRoute({{"shed", zone}}, margin_m);
+  const FlightLog round = FlyPlan(plan, p.vehicle, p.config.simulation, 0.2, 5, route);
+  EXPECT_TRUE(round.metrics.returned_home);
+  EXPECT_NEAR(ReturnTime(round, plan), t_return, 1e-6);  // the same flight until then
+  EXPECT_GE(ClearanceFrom(round, RowAt(round, t_return), zone), margin_m / 2);
+  EXPECT_LT(round.rows.back().position.z(), 0.1);
+  const mission::Utm landed = round.origin + round.rows.back().position.head<2>();
+  EXPECT_LT((landed - p.vehicle.landing.utm).norm(), 3.0);
+  EXPECT_TRUE(round.errors.empty());
+}
+
+// The charge stopped at 0 % and the vehicle flew on (La Mancha, 13 m/s:
+// 60-86 s airborne at 0 %, 31.8 Wh from a 30 Wh pack).
+TEST(Flight, AnEmptyBatteryIsAForcedLandingWhereTheVehicleIs) {
+  ShortPack p = ShortPackOnBelmonte(1.2);
+  const mission::FlightPlan& plan = p.plan.vehicles[1].flight;
+  // No reserve: nothing sends it home before the pack is empty.
+  const FlightLog log = FlyPlan(plan, p.vehicle, p.config.simulation, 0.0, 5);
+  EXPECT_TRUE(log.metrics.forced_landing);
+  ASSERT_EQ(log.errors.size(), 1u);
+  EXPECT_NE(log.errors[0].find(p.vehicle.id + ": battery empty at t = "), std::string::npos)
+      << log.errors[0];
+  EXPECT_NE(log.errors[0].find("forced landing"), std::string::npos);
+  EXPECT_LT(log.metrics.photos, log.metrics.photos_planned);
+  EXPECT_LT(log.rows.back().position.z(), 0.1);
+  // It came down where it was, not at home; it drew at most a descent's
+  // worth beyond the pack (a 1 m/s descent from 30 m: 30 s at about 55 W).
+  const mission::Utm landed = log.origin + log.rows.back().position.head<2>();
+  EXPECT_GT((landed - p.vehicle.landing.utm).norm(), 20.0);
+  EXPECT_LT(log.metrics.energy_wh, 1.2 + 35.0 * 60.0 / 3600.0);
+  size_t empty = 0;
+  while (empty < log.rows.size() && log.rows[empty].battery_pct > 0.0) ++empty;
+  ASSERT_LT(empty, log.rows.size());
+  EXPECT_LT(log.rows.back().t_s - log.rows[empty].t_s, 40.0);
+  const mission::Utm at_empty = log.origin + log.rows[empty].position.head<2>();
+  EXPECT_LT((landed - at_empty).norm(), 5.0);
+}
+
+TEST(Flight, AnAbortSendsTheVehicleHomeAroundAZone) {
+  ShortPack p = ShortPackOnBelmonte(23.3);
+  const mission::FlightPlan& plan = p.plan.vehicles[1].flight;
+  SimulationOptions o = p.config.simulation;
+  o.abort_at_s[p.vehicle.id] = 150.0;
+  const FlightLog straight = FlyPlan(plan, p.vehicle, o, 0.2, 5);
+  EXPECT_TRUE(straight.metrics.aborted);
+  EXPECT_FALSE(straight.metrics.returned_home);
+  EXPECT_LT(straight.metrics.photos, straight.metrics.photos_planned);
+  const size_t k = RowAt(straight, 150.0);
+  const mission::Utm from = straight.origin + straight.rows[k].position.head<2>();
+  const mission::Utm mid = from + 0.5 * (p.vehicle.landing.utm - from);
+  const mission::Ring zone{mid + mission::Utm(-6, -6), mid + mission::Utm(6, -6),
+                           mid + mission::Utm(6, 6), mid + mission::Utm(-6, 6)};
+  ASSERT_GT((mid - from).norm(), 20.0);
+  EXPECT_EQ(ClearanceFrom(straight, k, zone), 0.0);
+  const FlightLog round =
+      FlyPlan(plan, p.vehicle, o, 0.2, 5, planning::DetourRoute({{"shed", zone}}, 10.0));
+  EXPECT_TRUE(round.metrics.aborted);
+  EXPECT_EQ(round.metrics.photos, straight.metrics.photos);
+  EXPECT_GE(ClearanceFrom(round, k, zone), 5.0);
+  const mission::Utm landed = round.origin + round.rows.back().position.head<2>();
+  EXPECT_LT((landed - p.vehicle.landing.utm).norm(), 3.0);
+  EXPECT_EQ(round.metrics.sorties, 1);  // an abort does not resume
+}
+
+// A reserve return with a spare pack: swap on the ground, then on from
+// where it stopped, until every photo is taken.
+TEST(Flight, AfterAReserveReturnASparePackResumesWhereItStopped) {
+  ShortPack p = ShortPackOnBelmonte(7.0);
+  p.vehicle.batteries = 4;
+  SimulationOptions o = p.config.simulation;
+  o.battery_swap_s = 90.0;
+  const FlightLog log = FlyPlan(p.plan.vehicles[1].flight, p.vehicle, o, 0.2, 5);
+  EXPECT_TRUE(log.metrics.returned_home);
+  EXPECT_EQ(log.metrics.photos, log.metrics.photos_planned);
+  EXPECT_GE(log.metrics.sorties, 2);
+  EXPECT_LE(log.metrics.sorties, 4);
+  EXPECT_TRUE(log.errors.empty());
+  // Each photo once, in the plan's order.
+  for (size_t i = 1; i < log.captures.size(); ++i) {
+    EXPECT_GT(log.captures[i].waypoint, log.captures[i - 1].waypoint);
+  }
+  // Swaps on the ground for battery_swap_s each; no pack below 0.
+  double swap_s = 0.0;
+  int last_sortie = 1;
+  for (size_t k = 1; k < log.rows.size(); ++k) {
+    if (log.rows[k].phase == "swap") {
+      swap_s += log.rows[k].t_s - log.rows[k - 1].t_s;
+      EXPECT_LT(log.rows[k].position.z(), 0.1);
+    }
+    EXPECT_GE(log.rows[k].sortie, last_sortie);
+    last_sortie = log.rows[k].sortie;
+    EXPECT_GT(log.rows[k].battery_pct, 0.0);
+  }
+  EXPECT_NEAR(swap_s, 90.0 * (log.metrics.sorties - 1), 0.5 * log.metrics.sorties);
+  EXPECT_EQ(last_sortie, log.metrics.sorties);
 }
 
 TEST(Flight, UnstableGainsAreReportedNotTurnedIntoNan) {
