@@ -14,8 +14,6 @@ namespace {
 using Eigen::Vector3d;
 using mission::WaypointAction;
 
-constexpr double kVerticalSpeedMps = 2.0;
-constexpr double kLandingSpeedMps = 1.0;
 constexpr double kSettleTimeoutS = 20.0;
 /// A simulated vehicle this far off its planned altitude is warned about.
 constexpr double kAltitudeWarningM = 3.0;
@@ -145,8 +143,8 @@ void PlanFlight::StartClimb(double t, double altitude_m) {
   seg_.a = Vector3d(here.x(), here.y(), 0.0);
   seg_.b = Vector3d(here.x(), here.y(), altitude_m);
   seg_.t0 = t;
-  seg_.vmax = kVerticalSpeedMps;
-  seg_.amax = 1.0;
+  seg_.vmax = mission::kClimbSpeedMps;
+  seg_.amax = mission::kVerticalAccelMps2;
   phase_ = Phase::kTakeoff;
   if (airborne_since_ < 0) airborne_since_ = t;
   ++sortie_;
@@ -158,7 +156,7 @@ void PlanFlight::StartDescent(double t, double speed_mps) {
   seg_.b = Vector3d(seg_.a.x(), seg_.a.y(), 0.0);
   seg_.t0 = t;
   seg_.vmax = speed_mps;
-  seg_.amax = 1.0;
+  seg_.amax = mission::kVerticalAccelMps2;
   phase_ = Phase::kLand;
 }
 
@@ -236,7 +234,7 @@ void PlanFlight::Leg(double t) {
   }
   const mission::Waypoint& w = plan_.waypoints[next_wp_];
   if (w.action == WaypointAction::kLand) {
-    StartDescent(t, kLandingSpeedMps);
+    StartDescent(t, mission::kDescentSpeedMps);
   } else if (w.action == WaypointAction::kPhoto && !returning_) {
     phase_ = Phase::kHover;
     hover_since_ = t;
@@ -352,7 +350,7 @@ void PlanFlight::CheckBattery(double t) {
       transit_.clear();
       in_transit_ = false;
       seg_.b = loop_.state().position;
-      StartDescent(t, kLandingSpeedMps);
+      StartDescent(t, mission::kDescentSpeedMps);
     }
     return;
   }

@@ -4,19 +4,14 @@
 #include <cmath>
 #include <numbers>
 
+#include "mission/flight_plan.h"
 #include "mission/text_format.h"
 
 namespace fleetmap::control_sim {
 
 using Eigen::Vector3d;
 
-double Segment::Duration() const {
-  const double d = (b - a).norm();
-  if (d < 1e-9) return 0.0;
-  const double ta = vmax / amax;
-  if (amax * ta * ta >= d) return 2.0 * std::sqrt(d / amax);
-  return 2 * ta + (d - amax * ta * ta) / vmax;
-}
+double Segment::Duration() const { return mission::TrapezoidTimeS((b - a).norm(), vmax, amax); }
 
 Reference Segment::At(double t) const {
   Reference r;

@@ -1,6 +1,7 @@
 #include "mission/flight_plan.h"
 
 #include <Eigen/Core>
+#include <cmath>
 
 #include "mission/error.h"
 
@@ -23,6 +24,13 @@ WaypointAction WaypointActionFromString(const std::string& text) {
   }
   throw Error("mission", "unknown waypoint action '" + text +
                              "' (expected takeoff, fly, photo or land)");
+}
+
+double TrapezoidTimeS(double d, double vmax, double amax) {
+  if (d < 1e-9) return 0.0;
+  const double ta = vmax / amax;
+  if (amax * ta * ta >= d) return 2.0 * std::sqrt(d / amax);
+  return 2 * ta + (d - amax * ta * ta) / vmax;
 }
 
 double FlightPlan::LengthM() const {

@@ -392,6 +392,15 @@ std::vector<VehicleInput> ReadFleet(const YAML::Node& fleet,
   return out;
 }
 
+/// `auto` navigation margins: twice the 2-sigma sensor error plus the
+/// tracking error (1 m across, 0.5 m up) of each of two vehicles.
+void ResolveMargins(const control_sim::SensorOptions& sensors, planning::GridOptions* grid) {
+  const double gps_m = sensors.ideal ? 0.0 : sensors.gps_sigma_m;
+  const double baro_m = sensors.ideal ? 0.0 : sensors.baro_sigma_m;
+  if (grid->separation_margin_m < 0) grid->separation_margin_m = 2.0 * (2.0 * gps_m + 1.0);
+  if (grid->vertical_margin_m < 0) grid->vertical_margin_m = 2.0 * (2.0 * baro_m + 0.5);
+}
+
 /// Each simulation.abort_at_s key names a vehicle of the fleet; the lines
 /// are kept for the check against the planned landing times.
 void CheckAbortTimes(const YAML::Node simulation, const std::vector<VehicleInput>& fleet,
@@ -431,6 +440,9 @@ planning::GridOptions ReadGrid(YamlMap g, YamlContext* ctx) {
                      : planning::Separation::kStrips;
   o.min_separation_m = g.Number("min_separation_m", o.min_separation_m, Range::NonNegative());
   o.layer_spacing_m = g.Number("layer_spacing_m", o.layer_spacing_m, Range::Positive());
+  // -1: `auto`, from the sensors (ResolveMargins).
+  o.separation_margin_m = g.NumberOrAuto("separation_margin_m", {0, 1000}).value_or(-1.0);
+  o.vertical_margin_m = g.NumberOrAuto("vertical_margin_m", {0, 1000}).value_or(-1.0);
   o.no_fly_margin_m = g.Number("no_fly_margin_m", o.no_fly_margin_m, Range::NonNegative());
   o.fence_margin_m = g.Number("fence_margin_m", o.fence_margin_m, Range::Positive());
   o.max_cells = g.Integer("max_cells", o.max_cells, {1, 5e7});
@@ -604,7 +616,7 @@ void CheckFleetLimits(const YAML::Node& fleet_node, const std::vector<VehicleInp
   std::vector<double> asked;
   for (const VehicleInput& v : fleet) asked.push_back(v.vehicle.altitude_m);
   std::vector<int> order;
-  const double step = std::max(grid.layer_spacing_m, grid.min_separation_m);
+  const double step = planning::LayerStepM(grid);
   const std::vector<double> layer = planning::LayerAltitudesM(asked, step, &order);
   const int top = order.back();
   if (layer[top] > mission::kMaxAltitudeM) {
@@ -816,10 +828,11 @@ Config LoadConfigFromString(const std::string& yaml, const std::string& file_nam
   auto cameras = ReadCameras(top.Map("cameras"), &ctx);
   auto vehicles = ReadFleet(top.Raw("fleet"), platforms, cameras, &ctx);
   cfg.grid = ReadGrid(top.Map("grid"), &ctx);
-  CheckFleetLimits(root["fleet"], vehicles, cfg.grid, root["grid"], &ctx);
   cfg.coverage = ReadCoverage(top.Map("coverage"), &ctx);
   cfg.negotiation = ReadNegotiation(top.Map("negotiation"), &ctx);
   cfg.simulation = ReadSimulation(top.Map("simulation"), &ctx);
+  ResolveMargins(cfg.simulation.sensors, &cfg.grid);
+  CheckFleetLimits(root["fleet"], vehicles, cfg.grid, root["grid"], &ctx);
   CheckAbortTimes(top.Raw("simulation"), vehicles, &cfg, &ctx);
   cfg.allow_partial = top.Bool("allow_partial", false);
   cfg.imaging = ReadImaging(top.Map("imaging"), &ctx);

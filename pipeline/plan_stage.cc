@@ -5,21 +5,91 @@
 #include "mission/error.h"
 #include "mission/output_files.h"
 #include "mission/safe_name.h"
+#include "mission/text_format.h"
+#include "pipeline/diagnostics.h"
+#include "planning/fleet_plan.h"
 #include "planning/plan_export.h"
+#include "planning/sorties.h"
+#include "reports/rounding.h"
 #include "reports/summary_json.h"
 
 namespace fleetmap::pipeline {
+namespace {
+
+/// An abort must come while its vehicle is still flying its plan.
+void CheckAbortTimes(const Config& config, const planning::SurveyPlan& survey) {
+  for (const auto& [id, at_s] : config.simulation.abort_at_s) {
+    for (const planning::VehiclePlan& v : survey.vehicles) {
+      if (v.id != id) continue;
+      const double lands_s = v.flight.start_delay_s + planning::PlannedDurationS(v.flight);
+      if (at_s < lands_s) continue;
+      const auto line = config.abort_at_lines.find(id);
+      throw ConfigError({{config.mission.source.string(),
+                          line == config.abort_at_lines.end() ? 0 : line->second,
+                          "simulation.abort_at_s." + id,
+                          Fixed(at_s, 0) + " s is after " + id + " lands (planned at " +
+                              Fixed(lands_s, 0) + " s after the fleet's start); an abort "
+                              "must come during the flight"}});
+    }
+  }
+}
+
+/// One QGroundControl .plan per sortie: <id>.plan, or <id>_sortie1.plan,
+/// <id>_sortie2.plan, ... when the packs need several.
+void WriteQgcPlans(const Config& config, const planning::VehiclePlan& v,
+                   const std::filesystem::path& dir) {
+  const mission::Mission& m = config.mission;
+  const std::vector<mission::FlightPlan> sorties = planning::SortiesOf(v.flight);
+  for (size_t k = 0; k < sorties.size(); ++k) {
+    planning::VehiclePlan part = v;
+    part.flight = sorties[k];
+    const std::string name =
+        sorties.size() == 1 ? v.id + ".plan" : v.id + "_sortie" + std::to_string(k + 1) + ".plan";
+    WriteFileAtomic(OutputPath(dir, name),
+                    planning::QgcPlan(part, v.flight.speed_mps,
+                                      planning::FenceFor(part, m.field, m.frame,
+                                                         config.grid.fence_margin_m)));
+  }
+}
+
+}  // namespace
 
 PlanOutcome RunPlanStage(const Config& config, const std::filesystem::path& out,
                          std::ostream& log, bool write) {
   const mission::Mission& m = config.mission;
-  planning::NegotiationResult neg =
-      planning::Negotiate(m, config.grid, config.negotiation);
+  planning::SurveyLimits limits;
+  limits.reserve_fraction = config.negotiation.reserve_fraction;
+  limits.battery_swap_s = config.simulation.battery_swap_s;
+  limits.accel_mps2 = config.simulation.max_accel_mps2;
+  limits.allow_partial = config.allow_partial;
+  planning::NegotiationOptions bargaining = config.negotiation;
+  bargaining.survey_accel_mps2 = config.simulation.max_accel_mps2;
+  bargaining.photo_stop_s = config.coverage.photo_hold_s + planning::kPhotoSettleS;
+  planning::FleetPlan fleet;
+  try {
+    fleet = planning::PlanFleet(m, config.grid, config.coverage, bargaining, limits);
+  } catch (const Error& e) {
+    // Name the mission file the user has to change.
+    throw Error(e.module(), m.source.string() + ": " + e.message(), e.exit_code());
+  }
+  planning::NegotiationResult& neg = fleet.negotiation;
   for (const std::string& e : neg.events) log << "negotiation: " << e << "\n";
-  if (neg.status != planning::NegotiationStatus::kAgreement) {
+  for (const std::string& e : fleet.events) log << "negotiation: " << e << "\n";
+  if (fleet.survey.vehicles.empty() && !neg.ok()) {
     throw Error("planning", m.source.string() + ": " + neg.message,
                 neg.status == planning::NegotiationStatus::kFailed ? 4 : 2);
   }
+  if (fleet.short_of_batteries && !config.allow_partial) {
+    throw Error("planning",
+                m.source.string() + ": the fleet cannot cover the field with the batteries it has: " +
+                    Fixed(fleet.area_short_m2 / 1e4, 2) + " ha and " +
+                    Fixed(fleet.time_short_s / 60, 1) + " min of flight short after " +
+                    std::to_string(fleet.bargains) + " bargains (" + fleet.shortfall +
+                    "); give vehicles more batteries (fleet[].batteries), add vehicles, or set "
+                    "allow_partial: true to fly what the packs allow",
+                2);
+  }
+  CheckAbortTimes(config, fleet.survey);
   log << "negotiation: " << neg.message << ", " << neg.messages
       << " messages, " << neg.bytes << " bytes, " << std::fixed
       << std::setprecision(3) << neg.time_s << " s\n";
@@ -31,13 +101,11 @@ PlanOutcome RunPlanStage(const Config& config, const std::filesystem::path& out,
   }
   log.unsetf(std::ios::fixed);
 
-  planning::SurveyPlan survey;
-  try {
-    survey = planning::PlanSurvey(m, neg, config.grid, config.coverage,
-                                  config.negotiation.reserve_fraction);
-  } catch (const Error& e) {
-    // Name the mission file the user has to change.
-    throw Error(e.module(), m.source.string() + ": " + e.message(), e.exit_code());
+  planning::SurveyPlan& survey = fleet.survey;
+  if (fleet.short_of_batteries) {
+    survey.warnings.push_back("allow_partial: the packs leave " +
+                              Fixed(fleet.area_short_m2 / 1e4, 2) + " ha unplanned (" +
+                              fleet.shortfall + ")");
   }
   for (const std::string& w : survey.warnings) log << "warning: " << w << "\n";
   log << "coverage: grid " << survey.grid.rows << " x " << survey.grid.cols << " cells of "
@@ -61,14 +129,15 @@ PlanOutcome RunPlanStage(const Config& config, const std::filesystem::path& out,
   WriteFileAtomic(plan.path() / "paths.geojson", planning::PathsGeoJson(survey));
   WriteFileAtomic(plan.path() / "waypoints.csv", planning::WaypointsCsv(survey));
   WriteFileAtomic(plan.path() / "mission.kml", planning::MissionKml(neg, survey, m.frame));
-  for (const planning::VehiclePlan& v : survey.vehicles) {
-    WriteFileAtomic(OutputPath(plan.path(), v.id + ".plan"),
-                    planning::QgcPlan(v, v.flight.speed_mps,
-                                      planning::FenceFor(v, m.field, m.frame,
-                                                         config.grid.fence_margin_m)));
-  }
+  for (const planning::VehiclePlan& v : survey.vehicles) WriteQgcPlans(config, v, plan.path());
   nlohmann::json planning_json = reports::NegotiationSummary(neg);
   reports::AddSurveySummary(survey, &planning_json);
+  planning_json["bargains"] = fleet.bargains;
+  planning_json["bargain_events"] = fleet.events;
+  if (fleet.short_of_batteries) {
+    planning_json["unplanned_area_m2"] = reports::Round(fleet.area_short_m2, 1);
+    planning_json["unplanned_time_s"] = reports::Round(fleet.time_short_s, 1);
+  }
   plan.Commit();
   nlohmann::json timing = reports::PlanningTiming(neg, survey);
   return {std::move(neg), std::move(survey), std::move(planning_json), std::move(timing)};

@@ -1,6 +1,7 @@
 add_library(fleetmap_planning
   coverage.cc
   detour.cc
+  fleet_plan.cc
   flown_coverage.cc
   geofence.cc
   grid.cc
@@ -10,6 +11,8 @@ add_library(fleetmap_planning
   negotiation_messages.cc
   options.cc
   plan_export.cc
+  plan_timing.cc
+  sorties.cc
   slab_geometry.cc
   survey_plan.cc
 )

@@ -120,9 +120,14 @@ std::vector<std::pair<int, int>> BresenhamCells(const Utm& a, const Utm& b) {
   return cells;
 }
 
-Grid BuildGrid(const GridInputs& in) {
-  Grid g;
-  g.angle_rad = in.angle_rad;
+namespace {
+
+/// The grid's extent along its axes and its cell count; throws for a field
+/// without area or a grid beyond max_cells.
+struct Extent {
+  double umin = 0, vmin = 0, width = 0, height = 0, rows = 0, cols = 0, cell_w = 0, cell_h = 0;
+};
+Extent ExtentOf(const GridInputs& in) {
   const Utm u(std::cos(in.angle_rad), std::sin(in.angle_rad)), v(-u.y(), u.x());
   double umin = 1e300, umax = -1e300, vmin = 1e300, vmax = -1e300;
   for (const Polygon& p : in.flyable) {
@@ -134,27 +139,46 @@ Grid BuildGrid(const GridInputs& in) {
     }
   }
   if (umax <= umin || vmax <= vmin) throw Error("planning", "the field is empty");
-  const double width = umax - umin, height = vmax - vmin;
-  double rows_d, cols_d;
+  Extent e;
+  e.umin = umin;
+  e.vmin = vmin;
+  e.width = umax - umin;
+  e.height = vmax - vmin;
   if (in.fixed_rows > 0) {
-    rows_d = in.fixed_rows;
-    cols_d = in.fixed_cols;
-    g.cell_w_m = width / cols_d;
-    g.cell_h_m = height / rows_d;
+    e.rows = in.fixed_rows;
+    e.cols = in.fixed_cols;
+    e.cell_w = e.width / e.cols;
+    e.cell_h = e.height / e.rows;
   } else {
-    g.cell_w_m = in.cell_w_m;
-    g.cell_h_m = in.cell_h_m;
-    cols_d = std::ceil(width / g.cell_w_m);
-    rows_d = std::ceil(height / g.cell_h_m);
+    e.cell_w = in.cell_w_m;
+    e.cell_h = in.cell_h_m;
+    e.cols = std::ceil(e.width / e.cell_w);
+    e.rows = std::ceil(e.height / e.cell_h);
   }
-  if (rows_d * cols_d > static_cast<double>(in.max_cells)) {
+  if (e.rows * e.cols > static_cast<double>(in.max_cells)) {
     throw Error("planning",
-                "a grid of " + std::to_string(static_cast<long>(rows_d)) + " x " +
-                    std::to_string(static_cast<long>(cols_d)) + " cells (" +
-                    std::to_string(g.cell_w_m) + " x " + std::to_string(g.cell_h_m) +
+                "a grid of " + std::to_string(static_cast<long>(e.rows)) + " x " +
+                    std::to_string(static_cast<long>(e.cols)) + " cells (" +
+                    std::to_string(e.cell_w) + " x " + std::to_string(e.cell_h) +
                     " m) exceeds grid.max_cells = " + std::to_string(in.max_cells) +
                     "; fly higher, lower the overlaps or raise grid.max_cells");
   }
+  return e;
+}
+
+}  // namespace
+
+void CheckGridSize(const GridInputs& in) { ExtentOf(in); }
+
+Grid BuildGrid(const GridInputs& in) {
+  Grid g;
+  g.angle_rad = in.angle_rad;
+  const Utm u(std::cos(in.angle_rad), std::sin(in.angle_rad)), v(-u.y(), u.x());
+  const Extent e = ExtentOf(in);
+  const double umin = e.umin, vmin = e.vmin, width = e.width, height = e.height;
+  const double rows_d = e.rows, cols_d = e.cols;
+  g.cell_w_m = e.cell_w;
+  g.cell_h_m = e.cell_h;
   g.rows = static_cast<int>(rows_d);
   g.cols = static_cast<int>(cols_d);
   // Centre the grid on the field's extent.

@@ -65,6 +65,9 @@ struct GridInputs {
 /// Bresenham's algorithm as security cells. Throws fleetmap::Error when the
 /// grid would exceed max_cells.
 Grid BuildGrid(const GridInputs& in);
+/// BuildGrid's check alone, before any share exists: throws fleetmap::Error
+/// for a field without area or a grid beyond max_cells.
+void CheckGridSize(const GridInputs& in);
 
 /// Cells of a line from a to b in continuous grid coordinates (Bresenham).
 std::vector<std::pair<int, int>> BresenhamCells(const mission::Utm& a,

@@ -29,6 +29,13 @@ struct GridOptions {
   Separation separation = Separation::kStrips;
   double min_separation_m = 10.0;  ///< kAltitude: closest allowed approach
   double layer_spacing_m = 5.0;    ///< kAltitude: altitude step between layers
+  /// Navigation error the planned separation covers, m: planned flights
+  /// keep min_separation_m after each pair's horizontal distance is reduced
+  /// by the horizontal margin and its height difference by the vertical.
+  /// Defaults (`auto`): 2 x (GPS 2 sigma + 1 m of tracking) across, 2 x
+  /// (barometer 2 sigma + 0.5 m) up (the mission loader fills them in).
+  double separation_margin_m = 8.0;
+  double vertical_margin_m = 2.2;
   /// Closest a planned leg comes to a no-fly zone, m (less only where the
   /// leg's own end is closer: then no closer than that end). 10 m: GPS
   /// error (1.5 m, 1 sigma, slowly varying) and tracking took a Mendoza

@@ -4,15 +4,27 @@
 #include <cmath>
 #include <sstream>
 
+#include "mission/flight_plan.h"
+
 namespace fleetmap::planning {
 namespace {
 
-constexpr double kVerticalSpeedMps = 2.0;
 constexpr int kMaxClock = 60000;
 
 float AsFloat(double v) { return static_cast<float>(v); }
 
 }  // namespace
+
+double SurveyRateM2PerS(const mission::Vehicle& vehicle, const GridOptions& grid,
+                        const NegotiationOptions& options) {
+  const mission::Footprint f = vehicle.FootprintM();
+  const double swath_m = f.width_m * (1.0 - grid.side_overlap);
+  const double step_m = f.height_m * (1.0 - grid.front_overlap);
+  const double cell_s =
+      mission::TrapezoidTimeS(step_m, vehicle.speed_mps, options.survey_accel_mps2) +
+      options.photo_stop_s;
+  return swath_m * step_m / cell_s;
+}
 
 AgentSelf DescribeSelf(const mission::Vehicle& vehicle,
                        const SlabGeometry& field, const GridOptions& grid,
@@ -24,13 +36,14 @@ AgentSelf DescribeSelf(const mission::Vehicle& vehicle,
   const double from_field_m =
       DistanceToPolygons(vehicle.landing.utm, field.field());
   const double transit_s = (to_field_m + from_field_m) / vehicle.speed_mps +
-                           2.0 * vehicle.altitude_m / kVerticalSpeedMps;
+                           vehicle.altitude_m / mission::kClimbSpeedMps +
+                           vehicle.altitude_m / mission::kDescentSpeedMps;
   const double endurance_s = vehicle.EnduranceS(options.reserve_fraction);
-  self.usable_time_s = endurance_s - transit_s;
-  const double swath_m =
-      vehicle.FootprintM().width_m * (1.0 - grid.side_overlap);
-  self.capacity_m2 = std::max(0.0, self.usable_time_s) * vehicle.speed_mps *
-                     swath_m * kSurveyEfficiency;
+  // Each pack flies to the field and back.
+  self.usable_time_s = vehicle.batteries * (endurance_s - transit_s);
+  const auto scale = options.capacity_scale.find(vehicle.id);
+  self.capacity_m2 = std::max(0.0, self.usable_time_s) * SurveyRateM2PerS(vehicle, grid, options) *
+                     (scale == options.capacity_scale.end() ? 1.0 : scale->second);
   if (self.usable_time_s <= 0.0) {
     std::ostringstream s;
     s.precision(1);

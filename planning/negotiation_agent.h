@@ -21,16 +21,18 @@ struct AgentSelf {
 };
 
 /// Capacity from the vehicle's own figures: usable endurance (autonomy less
-/// the reserve, the transit to and from the field, climb and descent) times
-/// the survey rate (speed x photo swath x an efficiency for turns and photo
-/// stops).
+/// the reserve, the transit to and from the field, climb and descent, for
+/// each of its packs) times the survey rate, times its own correction
+/// (NegotiationOptions::capacity_scale).
 AgentSelf DescribeSelf(const mission::Vehicle& vehicle,
                        const SlabGeometry& field, const GridOptions& grid,
                        const NegotiationOptions& options);
 
-/// Fraction of the straight-line survey rate left after turns and hovering
-/// for photos.
-inline constexpr double kSurveyEfficiency = 0.8;
+/// The area a vehicle surveys per second: one cell (photo swath x photo
+/// step, from its footprint and the overlaps) per flight from rest to rest
+/// over the step plus the stop for the photo, m^2/s.
+double SurveyRateM2PerS(const mission::Vehicle& vehicle, const GridOptions& grid,
+                        const NegotiationOptions& options);
 
 /// One vehicle's negotiating agent (seed §2, Figure 2). It knows its own
 /// AgentSelf and the task T0 (the field, common to all) and talks only

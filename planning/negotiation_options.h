@@ -1,4 +1,5 @@
 #pragma once
+#include <map>
 #include <string>
 
 namespace fleetmap::planning {
@@ -15,6 +16,15 @@ struct NegotiationOptions {
   int max_rounds = 200;   ///< abort and restart past this many rounds
   int max_restarts = 3;   ///< give up after this many restarts
   double timeout_s = 0.5; ///< simulated time an agent waits for a reply
+  /// Vehicle id -> factor on its capacity estimate: each agent's correction
+  /// of its own figure after its coverage plan disagreed with it (set by
+  /// PlanFleet, not read from YAML).
+  std::map<std::string, double> capacity_scale;
+  /// How the survey is flown, for the capacity estimate (set by the plan
+  /// stage from simulation.max_accel_mps2 and coverage.photo_hold_s, not
+  /// read from YAML): from rest to rest between photos, and the stop at each.
+  double survey_accel_mps2 = 2.0;
+  double photo_stop_s = 1.2;
 
   bool IsValid(std::string* why) const;
 };

@@ -13,6 +13,7 @@
 #include "mission/text_format.h"
 #include "planning/detour.h"
 #include "planning/slab_geometry.h"
+#include "planning/sorties.h"
 
 namespace fleetmap::planning {
 namespace {
@@ -20,8 +21,6 @@ namespace {
 using mission::Utm;
 using mission::Waypoint;
 using mission::WaypointAction;
-
-constexpr double kVerticalSpeedMps = 2.0;
 
 /// Maximal runs of same-owner target cells along rows: a boustrophedon needs
 /// about two turns per run, so fewer runs means fewer turns.
@@ -91,49 +90,107 @@ std::string CellList(const Grid& g, const std::vector<int>& cells) {
   return s;
 }
 
-/// Closest approach of two planned flights; parked vehicles (on the ground)
-/// do not count.
-double PairSeparation(const mission::FlightPlan& a, const mission::FlightPlan& b,
-                      double* at_s) {
-  double best = std::numeric_limits<double>::infinity();
-  const double end = std::min(PlannedDurationS(a) + a.start_delay_s,
-                              PlannedDurationS(b) + b.start_delay_s);
-  for (double t = 0; t <= end; t += 0.5) {
-    const Eigen::Vector3d pa = PlannedPosition(a, t), pb = PlannedPosition(b, t);
-    if (pa.z() < 0.5 || pb.z() < 0.5) continue;
-    const double d = (pa - pb).norm();
-    if (d < best) {
-      best = d;
-      *at_s = t;
+/// How close two planned flights may come: the distance, and the
+/// distance left after the navigation margins.
+struct Approach {
+  double nominal_m = std::numeric_limits<double>::infinity();
+  double with_margin_m = std::numeric_limits<double>::infinity();
+  double at_s = 0.0;  ///< when the one with the margins is least
+};
+
+/// A flight's planned positions every kSampleS from its own start delay of
+/// zero; a delay shifts it by whole samples (delays are multiples of 5 s).
+constexpr double kSampleS = 0.5;
+std::vector<Eigen::Vector3d> Sampled(const mission::FlightPlan& f) {
+  mission::FlightPlan undelayed = f;
+  undelayed.start_delay_s = 0.0;
+  std::vector<Eigen::Vector3d> out;
+  const double end = PlannedDurationS(undelayed);
+  PlannedTrack track(undelayed);
+  for (double t = 0; t <= end; t += kSampleS) out.push_back(track.At(t));
+  return out;
+}
+
+/// Flown timing drifts from the plan's (settling, wind): by up to 2.5 % of
+/// the elapsed time on the shipped fields. Two flights are compared at
+/// every pair of moments this far apart, s.
+double TimingSlackS(double t_s) { return 5.0 + 0.03 * t_s; }
+
+/// Closest approach of two planned flights, within the timing slack;
+/// parked vehicles (on the ground) do not count. Stops at the first
+/// approach with the margins below `enough_m` (0: never).
+Approach PairSeparation(const std::vector<Eigen::Vector3d>& a, double a_delay_s,
+                        const std::vector<Eigen::Vector3d>& b, double b_delay_s, double b_speed_mps,
+                        const GridOptions& o, double enough_m = 0.0) {
+  // b moves at most this far between two samples: where it is farther than
+  // that from a, the samples it cannot close the gap in are skipped.
+  const double b_step_m = std::max(b_speed_mps, mission::kClimbSpeedMps) * kSampleS;
+  Approach best;
+  const long shift_a = std::lround(a_delay_s / kSampleS), shift_b = std::lround(b_delay_s / kSampleS);
+  for (long i = 0; i < static_cast<long>(a.size()); ++i) {
+    const Eigen::Vector3d& pa = a[i];
+    if (pa.z() < 0.5) continue;
+    const long k = i + shift_a;  // fleet clock, in samples
+    const long w = std::lround(TimingSlackS(k * kSampleS) / kSampleS);
+    const long j0 = std::max(0L, k - w - shift_b);
+    const long j1 = std::min(static_cast<long>(b.size()) - 1, k + w - shift_b);
+    const long same = k - shift_b;  // b at the same moment
+    if (same >= 0 && same < static_cast<long>(b.size()) && b[same].z() >= 0.5) {
+      best.nominal_m = std::min(best.nominal_m, (pa - b[same]).norm());
+    }
+    for (long j = j0; j <= j1; ++j) {
+      const Eigen::Vector3d& pb = b[j];
+      if (pb.z() < 0.5) continue;
+      const double apart_m = (pa - pb).head<2>().norm();
+      const double spare_m = apart_m - o.separation_margin_m - o.min_separation_m;
+      if (spare_m > 2.0 * b_step_m) {
+        j += static_cast<long>(spare_m / b_step_m) - 1;
+        continue;
+      }
+      const double across = std::max(0.0, apart_m - o.separation_margin_m);
+      const double up = std::max(0.0, std::abs(pa.z() - pb.z()) - o.vertical_margin_m);
+      const double d = std::hypot(across, up);
+      if (d < best.with_margin_m) {
+        best.with_margin_m = d;
+        best.at_s = k * kSampleS;
+        if (d < enough_m) return best;
+      }
     }
   }
   return best;
 }
 
 /// Delays take-offs, in fleet order and in steps of 5 s, until every pair of
-/// flights keeps `min_m` apart (vehicles sharing a site take off in turn).
+/// flights keeps min_separation_m apart after the navigation margins and
+/// within the timing slack (vehicles sharing a site take off in turn).
 /// Returns the closest approach that remains.
-double Deconflict(std::vector<VehiclePlan>& plans, double min_m, std::string* where) {
+Approach Deconflict(std::vector<VehiclePlan>& plans, const GridOptions& o, std::string* where) {
   constexpr double kStepS = 5.0, kMaxDelayS = 1800.0;
+  std::vector<std::vector<Eigen::Vector3d>> sampled;
+  for (const VehiclePlan& p : plans) sampled.push_back(Sampled(p.flight));
+  auto apart = [&](size_t i, size_t j, double enough_m = 0.0) {
+    return PairSeparation(sampled[i], plans[i].flight.start_delay_s, sampled[j],
+                          plans[j].flight.start_delay_s, plans[j].flight.speed_mps, o, enough_m);
+  };
   for (size_t i = 1; i < plans.size(); ++i) {
     for (double delay = 0.0; delay <= kMaxDelayS; delay += kStepS) {
       plans[i].flight.start_delay_s = delay;
       bool clear = true;
       for (size_t j = 0; j < i && clear; ++j) {
-        double t = 0;
-        clear = PairSeparation(plans[i].flight, plans[j].flight, &t) >= min_m;
+        clear = apart(i, j, o.min_separation_m).with_margin_m >= o.min_separation_m;
       }
       if (clear) break;
     }
   }
-  double best = std::numeric_limits<double>::infinity();
+  Approach best;
   for (size_t i = 0; i < plans.size(); ++i) {
     for (size_t j = i + 1; j < plans.size(); ++j) {
-      double t = 0;
-      const double d = PairSeparation(plans[i].flight, plans[j].flight, &t);
-      if (d < best) {
-        best = d;
-        *where = plans[i].id + " and " + plans[j].id + " at t = " + Fixed(t, 1) + " s";
+      const Approach d = apart(i, j);
+      best.nominal_m = std::min(best.nominal_m, d.nominal_m);
+      if (d.with_margin_m < best.with_margin_m) {
+        best.with_margin_m = d.with_margin_m;
+        best.at_s = d.at_s;
+        *where = plans[i].id + " and " + plans[j].id + " near t = " + Fixed(d.at_s, 1) + " s";
       }
     }
   }
@@ -141,48 +198,6 @@ double Deconflict(std::vector<VehiclePlan>& plans, double min_m, std::string* wh
 }
 
 }  // namespace
-
-std::vector<double> WaypointTimesS(const mission::FlightPlan& plan) {
-  std::vector<double> times;
-  const auto& w = plan.waypoints;
-  if (w.empty()) return times;
-  double t = plan.start_delay_s + w[0].altitude_m / kVerticalSpeedMps;
-  times.push_back(t);
-  for (size_t i = 1; i < w.size(); ++i) {
-    t += w[i - 1].hold_s + (w[i].utm - w[i - 1].utm).norm() / plan.speed_mps +
-         std::abs(w[i].altitude_m - w[i - 1].altitude_m) / kVerticalSpeedMps;
-    times.push_back(t);
-  }
-  return times;
-}
-
-double PlannedDurationS(const mission::FlightPlan& plan) {
-  const std::vector<double> t = WaypointTimesS(plan);
-  return t.empty() ? 0.0 : t.back() + plan.waypoints.back().hold_s - plan.start_delay_s;
-}
-
-Eigen::Vector3d PlannedPosition(const mission::FlightPlan& plan, double t_s) {
-  const auto& w = plan.waypoints;
-  if (w.empty()) return Eigen::Vector3d::Zero();
-  // The vehicle waits on the ground below the first waypoint.
-  Eigen::Vector3d prev(w[0].utm.x(), w[0].utm.y(), 0.0);
-  double t = plan.start_delay_s;
-  if (t_s <= t) return prev;
-  for (size_t i = 0; i < w.size(); ++i) {
-    const Eigen::Vector3d next(w[i].utm.x(), w[i].utm.y(), w[i].altitude_m);
-    const double leg = (next.head<2>() - prev.head<2>()).norm() / plan.speed_mps +
-                       std::abs(next.z() - prev.z()) / kVerticalSpeedMps;
-    if (t_s <= t + leg) {
-      const double f = leg > 0 ? (t_s - t) / leg : 1.0;
-      return prev + f * (next - prev);
-    }
-    t += leg;
-    if (t_s <= t + w[i].hold_s) return next;
-    t += w[i].hold_s;
-    prev = next;
-  }
-  return prev;
-}
 
 std::vector<double> LayerAltitudesM(const std::vector<double>& asked_m, double step_m,
                                     std::vector<int>* order) {
@@ -197,26 +212,21 @@ std::vector<double> LayerAltitudesM(const std::vector<double>& asked_m, double s
   return layer;
 }
 
-SurveyPlan PlanSurvey(const mission::Mission& mission,
-                      const NegotiationResult& negotiation,
-                      const GridOptions& options, const CoverageOptions& coverage,
-                      double reserve_fraction) {
-  const auto t0 = std::chrono::steady_clock::now();
-  SurveyPlan out;
-  const std::vector<mission::Polygon> flyable = mission.field.Flyable();
+namespace {
 
-  // Participants, in fleet order; their footprints set the cell size.
-  std::vector<int> members;
+/// The participants (fleet indices) and the grid's inputs: the flyable
+/// field, the zones, the shares, and the cell size from the footprints.
+GridInputs GridInputsOf(const mission::Mission& mission, const NegotiationResult& negotiation,
+                        const GridOptions& options, std::vector<int>* members) {
   GridInputs in;
-  in.flyable = flyable;
-  const std::vector<Obstacle> obstacles = ObstaclesOf(mission.field);
+  in.flyable = mission.field.Flyable();
   for (const auto& z : mission.field.no_fly) in.no_fly.push_back(z.ring);
   in.strips = options.separation == Separation::kStrips;
   in.max_cells = options.max_cells;
   in.cell_w_m = in.cell_h_m = std::numeric_limits<double>::infinity();
   for (size_t i = 0; i < negotiation.shares.size(); ++i) {
     if (!negotiation.shares[i].participated) continue;
-    members.push_back(static_cast<int>(i));
+    members->push_back(static_cast<int>(i));
     in.shares.push_back(negotiation.shares[i].area);
     const mission::Footprint f = mission.fleet[i].FootprintM();
     in.cell_w_m = std::min(in.cell_w_m, f.width_m * (1.0 - options.side_overlap));
@@ -226,229 +236,352 @@ SurveyPlan PlanSurvey(const mission::Mission& mission,
     in.fixed_rows = options.rows;
     in.fixed_cols = options.cols;
   }
+  return in;
+}
+
+/// The grid at the asked angle, or at the candidate angle with the fewest
+/// row runs (`angle_deg: auto`).
+Grid ChooseGrid(const mission::Mission& mission, const GridOptions& options, GridInputs* in) {
   if (options.optimise_angle && options.mode == GridMode::kFootprint) {
+    Grid best;
     long best_runs = std::numeric_limits<long>::max();
-    for (double a : CandidateAngles(mission.field, flyable)) {
-      in.angle_rad = a;
-      const Grid g = BuildGrid(in);
+    for (double a : CandidateAngles(mission.field, in->flyable)) {
+      in->angle_rad = a;
+      Grid g = BuildGrid(*in);
       const long runs = RowRuns(g);
       if (runs < best_runs) {
         best_runs = runs;
-        out.grid = g;
+        best = std::move(g);
       }
     }
-  } else {
-    in.angle_rad = options.optimise_angle && options.mode == GridMode::kFixed
-                       ? 0.0
-                       : options.angle_deg * std::numbers::pi / 180.0;
-    out.grid = BuildGrid(in);
+    return best;
   }
-  const Grid& g = out.grid;
-  out.security_cells = g.Count(CellState::kSecurity);
+  in->angle_rad = options.optimise_angle && options.mode == GridMode::kFixed
+                      ? 0.0
+                      : options.angle_deg * std::numbers::pi / 180.0;
+  return BuildGrid(*in);
+}
+
+/// The cell counts of eq. 14, and whether photos across a strip overlap.
+void CountCells(const GridOptions& options, SurveyPlan* out) {
+  const Grid& g = out->grid;
+  out->security_cells = g.Count(CellState::kSecurity);
   // Photo centres on the two sides of a one-cell strip are two cells apart:
   // their footprints, a cell / (1 - overlap) long, overlap only when the
   // overlap is above one half.
   const double least_overlap = std::min(options.front_overlap, options.side_overlap);
-  if (out.security_cells > 0 && options.mode == GridMode::kFootprint && least_overlap <= 0.5) {
-    out.warnings.push_back(
+  if (out->security_cells > 0 && options.mode == GridMode::kFootprint && least_overlap <= 0.5) {
+    out->warnings.push_back(
         "photos on the two sides of a security strip may not overlap (front_overlap " +
         Fixed(options.front_overlap, 2) + ", side_overlap " + Fixed(options.side_overlap, 2) +
         "; across a one-cell strip they overlap only above 0.5), so the map may not tie "
         "the vehicles' blocks together and then places them by GPS alone; "
         "grid.separation: altitude flies no strips");
   }
-  out.no_fly_cells = g.Count(CellState::kNoFly);
-  out.target_cells = g.Count(CellState::kTarget) + out.security_cells;
+  out->no_fly_cells = g.Count(CellState::kNoFly);
+  out->target_cells = g.Count(CellState::kTarget) + out->security_cells;
+}
 
-  // Altitude layers.
+/// Each vehicle's flown altitude: its own, or its layer (grid.separation:
+/// altitude), the layers a separation and the vertical margin apart.
+std::vector<double> FlownAltitudes(const mission::Mission& mission, const std::vector<int>& members,
+                                   const GridOptions& options, std::vector<std::string>* warnings) {
   std::vector<double> altitude(mission.fleet.size());
   for (size_t i = 0; i < mission.fleet.size(); ++i) altitude[i] = mission.fleet[i].altitude_m;
-  if (options.separation == Separation::kAltitude) {
-    const double step = std::max(options.layer_spacing_m, options.min_separation_m);
-    std::vector<double> asked;
-    for (int vi : members) asked.push_back(altitude[vi]);
-    std::vector<int> order;
-    const std::vector<double> layer = LayerAltitudesM(asked, step, &order);
-    for (int k : order) {
-      const int vi = members[k];
-      if (layer[k] == asked[k]) continue;
-      out.warnings.push_back(mission.fleet[vi].id + " flies at " + Fixed(layer[k], 1) +
-                             " m instead of " + Fixed(asked[k], 1) +
-                             " m to keep its own altitude layer " + Fixed(step, 1) +
-                             " m from the next");
-      altitude[vi] = layer[k];
-    }
-    const int top = order.empty() ? -1 : members[order.back()];
-    const double top_m = top < 0 ? 0.0 : altitude[top];
-    if (top_m > mission::kMaxAltitudeM) {
-      throw Error("planning", "altitude layers " + Fixed(step, 1) + " m apart put " +
-                                  mission.fleet[top].id + " at " + Fixed(top_m, 1) +
-                                  " m, above the " + Fixed(mission::kMaxAltitudeM, 0) +
-                                  " m that fleetmap plans for; fly fewer vehicles, a smaller "
-                                  "grid.layer_spacing_m, or grid.separation: strips");
-    }
+  if (options.separation != Separation::kAltitude) return altitude;
+  const double step = LayerStepM(options);
+  std::vector<double> asked;
+  for (int vi : members) asked.push_back(altitude[vi]);
+  std::vector<int> order;
+  const std::vector<double> layer = LayerAltitudesM(asked, step, &order);
+  for (int k : order) {
+    const int vi = members[k];
+    if (layer[k] == asked[k]) continue;
+    warnings->push_back(mission.fleet[vi].id + " flies at " + Fixed(layer[k], 1) +
+                        " m instead of " + Fixed(asked[k], 1) + " m to keep its own altitude layer " +
+                        Fixed(step, 1) + " m from the next");
+    altitude[vi] = layer[k];
   }
+  const int top = order.empty() ? -1 : members[order.back()];
+  const double top_m = top < 0 ? 0.0 : altitude[top];
+  if (top_m > mission::kMaxAltitudeM) {
+    throw Error("planning", "altitude layers " + Fixed(step, 1) + " m apart put " +
+                                mission.fleet[top].id + " at " + Fixed(top_m, 1) +
+                                " m, above the " + Fixed(mission::kMaxAltitudeM, 0) +
+                                " m that fleetmap plans for; fly fewer vehicles, a smaller "
+                                "grid.layer_spacing_m, or grid.separation: strips");
+  }
+  return altitude;
+}
 
-  for (size_t m = 0; m < members.size(); ++m) {
-    const auto tv = std::chrono::steady_clock::now();
-    const int vi = members[m];
-    const mission::Vehicle& v = mission.fleet[vi];
-    VehiclePlan plan;
-    plan.id = v.id;
-    plan.altitude_m = altitude[vi];
-    plan.endurance_s = v.EnduranceS(reserve_fraction);
-    std::vector<std::vector<int>> parts = FloodFill(g, [&](int i) {
-      return g.state[i] == CellState::kTarget && g.owner[i] == static_cast<int>(m);
-    });
-    if (parts.empty()) {
-      out.warnings.push_back(v.id + " has no cell to photograph in its share");
-    }
-    if (parts.size() > 1) {
-      std::string list;
-      for (size_t p = 0; p < parts.size(); ++p) {
-        list += (p ? "; " : "") + CellList(g, parts[p]);
-      }
-      out.warnings.push_back(v.id + ": its sub-area is in " + std::to_string(parts.size()) +
-                             " parts that cannot be reached from each other (" + list +
-                             "); they are joined by transit flights");
-    }
-    // Visit the parts nearest first, from the take-off site.
-    Utm pos = v.takeoff.utm;
-    mission::FlightPlan& f = plan.flight;
-    f.vehicle_id = v.id;
-    f.speed_mps = v.speed_mps;
-    // Cells are footprint width along u and height along v: face along v.
-    f.yaw_rad = out.grid.angle_rad + std::numbers::pi / 2;
-    f.waypoints.push_back(MakeWaypoint(mission.frame, v.takeoff.utm, plan.altitude_m,
-                                       WaypointAction::kTakeoff, 0.0));
-    // Every leg keeps clear of the no-fly zones: where the straight line
-    // does not, plain waypoints at the survey altitude lead around them.
-    std::string from = "its take-off site '" + v.takeoff.name + "'";
-    auto fly_to = [&](const Utm& p, double alt, WaypointAction action, double hold,
-                      const std::string& to) {
-      std::string blocking;
-      const auto via = Detour(f.waypoints.back().utm, p, obstacles, options.no_fly_margin_m,
-                              &blocking);
-      if (!via) {
-        for (const Obstacle& o : obstacles) {
-          for (const auto& [end, name] : {std::pair{f.waypoints.back().utm, from}, std::pair{p, to}}) {
-            if (mission::InsideRing(end, o.ring)) {
-              throw Error("planning", v.id + ": " + name + " is inside the no-fly zone '" +
-                                          o.name + "'");
-            }
-          }
-        }
-        throw Error("planning", v.id + ": no way from " + from + " to " + to +
-                                    " keeps clear of the no-fly zone '" + blocking +
-                                    "' (grid.no_fly_margin_m = " +
-                                    Fixed(options.no_fly_margin_m, 1) + " m)");
-      }
-      for (const Utm& c : *via) {
-        f.waypoints.push_back(
-            MakeWaypoint(mission.frame, c, plan.altitude_m, WaypointAction::kFly, 0.0));
-        ++plan.detour_waypoints;
-      }
-      f.waypoints.push_back(MakeWaypoint(mission.frame, p, alt, action, hold));
-      from = to;
-    };
-    std::vector<char> done(parts.size(), 0);
-    for (size_t k = 0; k < parts.size(); ++k) {
-      size_t next = 0;
-      double best = std::numeric_limits<double>::infinity();
-      for (size_t p = 0; p < parts.size(); ++p) {
-        if (done[p]) continue;
-        const double d = (g.Center(NearestCell(g, parts[p], pos)) - pos).norm();
-        if (d < best) {
-          best = d;
-          next = p;
-        }
-      }
-      done[next] = 1;
-      // The goal is where the vehicle goes afterwards.
-      Utm exit = v.landing.utm;
-      double exit_d = std::numeric_limits<double>::infinity();
-      for (size_t p = 0; p < parts.size(); ++p) {
-        if (done[p]) continue;
-        const Utm c = g.Center(NearestCell(g, parts[p], g.Center(parts[next].front())));
-        const double d = (c - g.Center(parts[next].front())).norm();
-        if (d < exit_d) {
-          exit_d = d;
-          exit = c;
-        }
-      }
-      CoverageProblem problem{&g, parts[next], pos, exit, v.speed_mps};
-      std::string why;
-      CellPath path = PlanCoverage(problem, coverage, &why);
-      std::vector<char> shot(g.state.size(), 0);
-      for (int c : path.cells) {
-        const bool first = !shot[c];
-        shot[c] = 1;
-        fly_to(g.Center(c), plan.altitude_m, first ? WaypointAction::kPhoto : WaypointAction::kFly,
-               first ? coverage.photo_hold_s : 0.0, "cell " + g.CellName(c));
-      }
-      pos = g.Center(path.cells.back());
-      plan.cells += static_cast<int>(parts[next].size());
-      plan.turns += path.turns;
-      plan.revisits += path.revisits;
-      plan.reasons.push_back(why);
-      plan.parts.push_back(std::move(path));
-    }
-    fly_to(v.landing.utm, 0.0, WaypointAction::kLand, 0.0,
-           "its landing site '" + v.landing.name + "'");
-    plan.search_complete = !plan.parts.empty();
-    for (const CellPath& p : plan.parts) plan.search_complete = plan.search_complete && p.search_complete;
-    std::string planners;
-    for (const CellPath& p : plan.parts) {
-      if (planners.find(p.planner) == std::string::npos) {
-        planners += (planners.empty() ? "" : "+") + p.planner;
+/// Appends waypoints to one flight so that every leg keeps clear of the
+/// no-fly zones: where the straight line does not, plain waypoints at the
+/// survey altitude lead around them.
+class LegBuilder {
+ public:
+  LegBuilder(const mission::Mission& mission, const mission::Vehicle& v,
+             const std::vector<Obstacle>& obstacles, double margin_m, VehiclePlan* plan)
+      : frame_(mission.frame), v_(v), obstacles_(obstacles), margin_m_(margin_m), plan_(plan),
+        from_("its take-off site '" + v.takeoff.name + "'") {}
+
+  void FlyTo(const Utm& p, double alt, WaypointAction action, double hold, const std::string& to);
+
+ private:
+  [[noreturn]] void NoWay(const Utm& p, const std::string& to, const std::string& blocking) const;
+
+  const mission::GeoFrame& frame_;
+  const mission::Vehicle& v_;
+  const std::vector<Obstacle>& obstacles_;
+  double margin_m_;
+  VehiclePlan* plan_;
+  std::string from_;
+};
+
+void LegBuilder::NoWay(const Utm& p, const std::string& to, const std::string& blocking) const {
+  const Utm here = plan_->flight.waypoints.back().utm;
+  for (const Obstacle& o : obstacles_) {
+    for (const auto& [end, name] : {std::pair{here, from_}, std::pair{p, to}}) {
+      if (mission::InsideRing(end, o.ring)) {
+        throw Error("planning", v_.id + ": " + name + " is inside the no-fly zone '" + o.name + "'");
       }
     }
-    plan.planner = planners.empty() ? "none" : planners;
-    plan.path_length_m = f.LengthM();
-    plan.flight_time_s = PlannedDurationS(f) + plan.turns * coverage.turn_time_s;
-    if (plan.flight_time_s > plan.endurance_s) {
-      out.warnings.push_back(v.id + ": the plan takes " + Fixed(plan.flight_time_s / 60, 1) +
-                             " min, more than the " + Fixed(plan.endurance_s / 60, 1) +
-                             " min it can fly keeping its reserve; it will return home early");
-    }
-    plan.planning_time_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - tv).count();
-    out.sampled_cells += plan.cells;
-    out.total_turns += plan.turns;
-    out.vehicles.push_back(std::move(plan));
   }
-  out.qos = out.target_cells > 0 ? static_cast<double>(out.sampled_cells) / out.target_cells : 0.0;
-  if (out.target_cells > 0 && out.sampled_cells == 0) {
+  throw Error("planning", v_.id + ": no way from " + from_ + " to " + to +
+                              " keeps clear of the no-fly zone '" + blocking +
+                              "' (grid.no_fly_margin_m = " + Fixed(margin_m_, 1) + " m)");
+}
+
+void LegBuilder::FlyTo(const Utm& p, double alt, WaypointAction action, double hold,
+                       const std::string& to) {
+  mission::FlightPlan& f = plan_->flight;
+  std::string blocking;
+  const auto via = Detour(f.waypoints.back().utm, p, obstacles_, margin_m_, &blocking);
+  if (!via) NoWay(p, to, blocking);
+  for (const Utm& c : *via) {
+    f.waypoints.push_back(MakeWaypoint(frame_, c, plan_->altitude_m, WaypointAction::kFly, 0.0));
+    ++plan_->detour_waypoints;
+  }
+  f.waypoints.push_back(MakeWaypoint(frame_, p, alt, action, hold));
+  from_ = to;
+}
+
+/// The parts of a vehicle's sub-area, nearest first from where it is; for
+/// each, the coverage path and its waypoints.
+void CoverParts(const Grid& g, const std::vector<std::vector<int>>& parts,
+                const mission::Vehicle& v, const CoverageOptions& coverage, LegBuilder* legs,
+                VehiclePlan* plan) {
+  Utm pos = v.takeoff.utm;
+  std::vector<char> done(parts.size(), 0);
+  for (size_t k = 0; k < parts.size(); ++k) {
+    size_t next = 0;
+    double best = std::numeric_limits<double>::infinity();
+    for (size_t p = 0; p < parts.size(); ++p) {
+      if (done[p]) continue;
+      const double d = (g.Center(NearestCell(g, parts[p], pos)) - pos).norm();
+      if (d < best) {
+        best = d;
+        next = p;
+      }
+    }
+    done[next] = 1;
+    // The goal is where the vehicle goes afterwards.
+    Utm exit = v.landing.utm;
+    double exit_d = std::numeric_limits<double>::infinity();
+    for (size_t p = 0; p < parts.size(); ++p) {
+      if (done[p]) continue;
+      const Utm c = g.Center(NearestCell(g, parts[p], g.Center(parts[next].front())));
+      const double d = (c - g.Center(parts[next].front())).norm();
+      if (d < exit_d) {
+        exit_d = d;
+        exit = c;
+      }
+    }
+    CoverageProblem problem{&g, parts[next], pos, exit, v.speed_mps};
+    std::string why;
+    CellPath path = PlanCoverage(problem, coverage, &why);
+    std::vector<char> shot(g.state.size(), 0);
+    for (int c : path.cells) {
+      const bool first = !shot[c];
+      shot[c] = 1;
+      legs->FlyTo(g.Center(c), plan->altitude_m, first ? WaypointAction::kPhoto : WaypointAction::kFly,
+                  first ? coverage.photo_hold_s : 0.0, "cell " + g.CellName(c));
+    }
+    pos = g.Center(path.cells.back());
+    plan->cells += static_cast<int>(parts[next].size());
+    plan->turns += path.turns;
+    plan->revisits += path.revisits;
+    plan->reasons.push_back(why);
+    plan->parts.push_back(std::move(path));
+  }
+}
+
+/// The planners that won, the sorties the packs need, and the estimates.
+void Summarise(const mission::Mission& mission, const mission::Vehicle& v,
+               const GridOptions& options, const CoverageOptions& coverage,
+               const SurveyLimits& limits, VehiclePlan* plan, std::vector<std::string>* warnings) {
+  plan->search_complete = !plan->parts.empty();
+  std::string planners;
+  for (const CellPath& p : plan->parts) {
+    plan->search_complete = plan->search_complete && p.search_complete;
+    if (planners.find(p.planner) == std::string::npos) {
+      planners += (planners.empty() ? "" : "+") + p.planner;
+    }
+  }
+  plan->planner = planners.empty() ? "none" : planners;
+  SortieLimits packs;
+  packs.endurance_s = plan->endurance_s;
+  packs.batteries = v.batteries;
+  packs.swap_s = limits.battery_swap_s;
+  packs.turn_time_s = coverage.turn_time_s;
+  const SortieSplit split = SplitIntoSorties(
+      &plan->flight, packs, mission.frame,
+      DetourRoute(ObstaclesOf(mission.field), options.no_fly_margin_m));
+  plan->sorties = split.sorties;
+  plan->sortie_time_s = split.sortie_time_s;
+  plan->flight_time_s = split.survey_time_s;
+  plan->photos_dropped = split.photos_dropped;
+  plan->time_short_s = split.time_short_s;
+  plan->path_length_m = plan->flight.LengthM();
+  if (split.sorties > 1) {
+    warnings->push_back(v.id + " flies its share in " + std::to_string(split.sorties) +
+                        " sorties of its " + std::to_string(v.batteries) + " batteries");
+  }
+}
+
+/// One participant's coverage plan and flight plan.
+VehiclePlan PlanVehicle(const mission::Mission& mission, const Grid& g, int member, int vi,
+                        double altitude_m, const GridOptions& options,
+                        const CoverageOptions& coverage, const SurveyLimits& limits,
+                        std::vector<std::string>* warnings) {
+  const auto tv = std::chrono::steady_clock::now();
+  const mission::Vehicle& v = mission.fleet[vi];
+  VehiclePlan plan;
+  plan.id = v.id;
+  plan.altitude_m = altitude_m;
+  plan.endurance_s = v.EnduranceS(limits.reserve_fraction);
+  plan.batteries = v.batteries;
+  const std::vector<std::vector<int>> parts = FloodFill(g, [&](int i) {
+    return g.state[i] == CellState::kTarget && g.owner[i] == member;
+  });
+  if (parts.empty()) warnings->push_back(v.id + " has no cell to photograph in its share");
+  if (parts.size() > 1) {
+    std::string list;
+    for (size_t p = 0; p < parts.size(); ++p) list += (p ? "; " : "") + CellList(g, parts[p]);
+    warnings->push_back(v.id + ": its sub-area is in " + std::to_string(parts.size()) +
+                        " parts that cannot be reached from each other (" + list +
+                        "); they are joined by transit flights");
+  }
+  mission::FlightPlan& f = plan.flight;
+  f.vehicle_id = v.id;
+  f.speed_mps = v.speed_mps;
+  f.accel_mps2 = limits.accel_mps2;
+  // Cells are footprint width along u and height along v: face along v.
+  f.yaw_rad = g.angle_rad + std::numbers::pi / 2;
+  f.waypoints.push_back(
+      MakeWaypoint(mission.frame, v.takeoff.utm, plan.altitude_m, WaypointAction::kTakeoff, 0.0));
+  const std::vector<Obstacle> obstacles = ObstaclesOf(mission.field);
+  LegBuilder legs(mission, v, obstacles, options.no_fly_margin_m, &plan);
+  CoverParts(g, parts, v, coverage, &legs, &plan);
+  legs.FlyTo(v.landing.utm, 0.0, WaypointAction::kLand, 0.0,
+             "its landing site '" + v.landing.name + "'");
+  Summarise(mission, v, options, coverage, limits, &plan, warnings);
+  plan.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tv).count();
+  return plan;
+}
+
+/// QoS as planned (eq. 14): the cells the plans photograph, less those
+/// beyond the packs. None at all is an error.
+void PlannedQos(const mission::Mission& mission, SurveyPlan* out) {
+  for (const VehiclePlan& v : out->vehicles) {
+    out->sampled_cells += v.cells - v.photos_dropped;
+    out->total_turns += v.turns;
+  }
+  out->qos = out->target_cells > 0
+                 ? static_cast<double>(out->sampled_cells) / out->target_cells
+                 : 0.0;
+  if (out->target_cells > 0 && out->sampled_cells == 0) {
     throw Error("planning",
-                "the plans photograph none of the field's " + std::to_string(out.target_cells) +
-                    " target cells (QoS 0 %): " + std::to_string(out.security_cells) +
+                "the plans photograph none of the field's " + std::to_string(out->target_cells) +
+                    " target cells (QoS 0 %): " + std::to_string(out->security_cells) +
                     " of them are security strips between " +
                     std::to_string(mission.fleet.size()) +
                     " vehicles' shares; fly fewer vehicles, or grid.separation: altitude");
   }
+}
+
+/// Start delays that keep every pair apart; what cannot be flown safely is
+/// an error.
+void Separate(const GridOptions& options, SurveyPlan* out) {
+  if (out->vehicles.size() < 2) return;
   std::string where;
-  out.min_separation_m = out.vehicles.size() > 1
-                             ? Deconflict(out.vehicles, options.min_separation_m, &where)
-                             : 0.0;
-  for (const VehiclePlan& v : out.vehicles) {
+  const Approach closest = Deconflict(out->vehicles, options, &where);
+  out->min_separation_m = closest.nominal_m;
+  out->min_separation_with_margin_m = closest.with_margin_m;
+  for (const VehiclePlan& v : out->vehicles) {
     if (v.flight.start_delay_s > 0) {
-      out.warnings.push_back(v.id + " takes off " + Fixed(v.flight.start_delay_s, 0) +
-                             " s after the fleet's start to keep clear of the others");
+      out->warnings.push_back(v.id + " takes off " + Fixed(v.flight.start_delay_s, 0) +
+                              " s after the fleet's start to keep clear of the others");
     }
   }
-  // Plans that pass with a warning would be flown: what cannot be flown
-  // safely, or photographs nothing, is an error.
-  if (out.vehicles.size() > 1 && out.min_separation_m < options.min_separation_m) {
-    throw Error("planning", "planned flights come within " + Fixed(out.min_separation_m, 1) +
-                                " m of each other (" + where +
-                                "), closer than grid.min_separation_m = " +
-                                Fixed(options.min_separation_m, 1) +
-                                " m; fly fewer vehicles, or separate them (grid.separation: "
-                                "strips or altitude, grid.layer_spacing_m)");
+  if (closest.with_margin_m < options.min_separation_m) {
+    throw Error("planning",
+                "planned flights come within " + Fixed(closest.with_margin_m, 1) +
+                    " m of each other once the navigation margins (grid.separation_margin_m = " +
+                    Fixed(options.separation_margin_m, 1) + " m, grid.vertical_margin_m = " +
+                    Fixed(options.vertical_margin_m, 1) + " m) are taken off (" + where +
+                    "), closer than grid.min_separation_m = " + Fixed(options.min_separation_m, 1) +
+                    " m; fly fewer vehicles, or separate them (grid.separation: strips or "
+                    "altitude, grid.layer_spacing_m)");
   }
-  out.planning_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+void CheckSurveyGrid(const mission::Mission& mission, const GridOptions& options) {
+  NegotiationResult everyone;
+  for (const mission::Vehicle& v : mission.fleet) {
+    VehicleShare s;
+    s.id = v.id;
+    s.participated = true;
+    everyone.shares.push_back(s);
+  }
+  std::vector<int> members;
+  GridInputs in = GridInputsOf(mission, everyone, options, &members);
+  in.angle_rad = options.optimise_angle ? 0.0 : options.angle_deg * std::numbers::pi / 180.0;
+  CheckGridSize(in);
+}
+
+double LayerStepM(const GridOptions& options) {
+  return std::max(options.layer_spacing_m, options.min_separation_m + options.vertical_margin_m);
+}
+
+SurveyPlan PlanSurvey(const mission::Mission& mission, const NegotiationResult& negotiation,
+                      const GridOptions& options, const CoverageOptions& coverage,
+                      const SurveyLimits& limits) {
+  const auto t0 = std::chrono::steady_clock::now();
+  SurveyPlan out;
+  std::vector<int> members;
+  GridInputs in = GridInputsOf(mission, negotiation, options, &members);
+  out.grid = ChooseGrid(mission, options, &in);
+  CountCells(options, &out);
+  const std::vector<double> altitude = FlownAltitudes(mission, members, options, &out.warnings);
+  for (size_t m = 0; m < members.size(); ++m) {
+    out.vehicles.push_back(PlanVehicle(mission, out.grid, static_cast<int>(m), members[m],
+                                       altitude[members[m]], options, coverage, limits,
+                                       &out.warnings));
+  }
+  PlannedQos(mission, &out);
+  Separate(options, &out);
+  out.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
+}
+
+SurveyPlan PlanSurvey(const mission::Mission& mission, const NegotiationResult& negotiation,
+                      const GridOptions& grid, const CoverageOptions& coverage,
+                      double reserve_fraction) {
+  SurveyLimits limits;
+  limits.reserve_fraction = reserve_fraction;
+  return PlanSurvey(mission, negotiation, grid, coverage, limits);
 }
 
 }  // namespace fleetmap::planning

@@ -8,6 +8,7 @@
 #include "planning/grid.h"
 #include "planning/grid_options.h"
 #include "planning/negotiation.h"
+#include "planning/plan_timing.h"
 
 namespace fleetmap::planning {
 
@@ -26,8 +27,15 @@ struct VehiclePlan {
   std::string planner;           ///< wavefront, sweep or mixed
   bool search_complete = false;          ///< every part's min-turn search finished
   double planning_time_s = 0.0;
-  double flight_time_s = 0.0;    ///< estimate
-  double endurance_s = 0.0;      ///< autonomy less the reserve
+  /// Estimated flight time of all sorties (take-off to touchdown, as
+  /// flown from rest to rest at each waypoint), swaps excluded, s.
+  double flight_time_s = 0.0;
+  double endurance_s = 0.0;      ///< one pack's autonomy less the reserve
+  int batteries = 1;             ///< packs it has
+  int sorties = 1;               ///< packs the plan uses
+  std::vector<double> sortie_time_s;  ///< each sortie's estimate
+  int photos_dropped = 0;        ///< cells beyond its packs (allow_partial)
+  double time_short_s = 0.0;     ///< flight time those still needed
 };
 
 /// The whole fleet's coverage (seed §3).
@@ -42,7 +50,20 @@ struct SurveyPlan {
   int total_turns = 0;
   double planning_time_s = 0.0;
   double min_separation_m = 0.0;  ///< closest planned approach of two vehicles
+  /// The same after the navigation margins (GridOptions), the figure that
+  /// must reach grid.min_separation_m.
+  double min_separation_with_margin_m = 0.0;
   std::vector<std::string> warnings;
+};
+
+/// What the packs and the simulated flight allow the plans.
+struct SurveyLimits {
+  double reserve_fraction = 0.2;  ///< of each pack, kept for the return
+  double battery_swap_s = 120.0;  ///< simulation.battery_swap_s
+  double accel_mps2 = 2.0;        ///< simulation.max_accel_mps2
+  /// Cells beyond a vehicle's packs are dropped (QoS falls) instead of
+  /// failing the plan.
+  bool allow_partial = false;
 };
 
 /// Samples the negotiated sub-areas and plans a coverage path and a flight
@@ -54,19 +75,25 @@ struct SurveyPlan {
 /// order). `order` receives the fleet indices from the lowest layer up.
 std::vector<double> LayerAltitudesM(const std::vector<double>& asked_m, double step_m,
                                     std::vector<int>* order);
+/// The height between two altitude layers: grid.layer_spacing_m, or the
+/// separation plus the vertical margin when that is more, m.
+double LayerStepM(const GridOptions& options);
 
+/// Each vehicle's flight is cut into sorties that keep the reserve
+/// (SplitIntoSorties); a plan that needs more packs than a vehicle has
+/// keeps what they allow and records the rest (photos_dropped).
+SurveyPlan PlanSurvey(const mission::Mission& mission,
+                      const NegotiationResult& negotiation,
+                      const GridOptions& grid, const CoverageOptions& coverage,
+                      const SurveyLimits& limits);
+/// The grid PlanSurvey would build for the whole fleet, checked before the
+/// negotiation (a grid beyond grid.max_cells is an error).
+void CheckSurveyGrid(const mission::Mission& mission, const GridOptions& grid);
+
+/// With the default limits and this reserve.
 SurveyPlan PlanSurvey(const mission::Mission& mission,
                       const NegotiationResult& negotiation,
                       const GridOptions& grid, const CoverageOptions& coverage,
                       double reserve_fraction);
-
-/// Position of a flight plan at time t, flown at its speed (vertical legs at
-/// 2 m/s, holds at photo waypoints); UTM x, y and altitude.
-Eigen::Vector3d PlannedPosition(const mission::FlightPlan& plan, double t_s);
-/// Planned arrival time at each waypoint after the fleet's start (start
-/// delay included, holds excluded), s.
-std::vector<double> WaypointTimesS(const mission::FlightPlan& plan);
-/// Planned duration of a flight plan from its own take-off, s.
-double PlannedDurationS(const mission::FlightPlan& plan);
 
 }  // namespace fleetmap::planning

@@ -68,6 +68,7 @@ void AddSurveySummary(const planning::SurveyPlan& plan, json* planning) {
                {"no_fly_cells", plan.no_fly_cells}};
   p["total_turns"] = plan.total_turns;
   p["min_separation_m"] = Round(plan.min_separation_m, 2);
+  p["min_separation_with_margin_m"] = Round(plan.min_separation_with_margin_m, 2);
   p["warnings"] = plan.warnings;
   for (json& v : p["vehicles"]) {
     for (const planning::VehiclePlan& vp : plan.vehicles) {
@@ -85,6 +86,12 @@ void AddSurveySummary(const planning::SurveyPlan& plan, json* planning) {
       v["search_complete"] = vp.search_complete;
       v["flight_time_s"] = Round(vp.flight_time_s, 1);
       v["endurance_s"] = Round(vp.endurance_s, 1);
+      v["batteries"] = vp.batteries;
+      v["sorties"] = vp.sorties;
+      json sortie_times = json::array();
+      for (double t : vp.sortie_time_s) sortie_times.push_back(Round(t, 1));
+      v["sortie_time_s"] = sortie_times;
+      v["cells_beyond_batteries"] = vp.photos_dropped;
       v["waypoints"] = vp.flight.waypoints.size();
       v["start_delay_s"] = Round(vp.flight.start_delay_s, 1);
     }

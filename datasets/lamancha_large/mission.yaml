@@ -13,11 +13,11 @@ platforms:
     physics: {battery_wh: 28}
 
 fleet:
-  - {id: u1, platform: hummingbird_xl, altitude_m: 60, speed_mps: 8, takeoff: farmhouse}
-  - {id: u2, platform: hummingbird_xl, altitude_m: 60, speed_mps: 8, takeoff: farmhouse}
-  - {id: u3, platform: ar100, altitude_m: 60, speed_mps: 8, takeoff: north_track}
-  - {id: u4, platform: ar100, altitude_m: 60, speed_mps: 8, takeoff: north_track}
-  - {id: u5, platform: hummingbird, altitude_m: 60, speed_mps: 8, takeoff: farmhouse}
+  - {id: u1, platform: hummingbird_xl, altitude_m: 60, speed_mps: 8, batteries: 2, takeoff: farmhouse}
+  - {id: u2, platform: hummingbird_xl, altitude_m: 60, speed_mps: 8, batteries: 2, takeoff: farmhouse}
+  - {id: u3, platform: ar100, altitude_m: 60, speed_mps: 8, batteries: 2, takeoff: north_track}
+  - {id: u4, platform: ar100, altitude_m: 60, speed_mps: 8, batteries: 2, takeoff: north_track}
+  - {id: u5, platform: hummingbird, altitude_m: 60, speed_mps: 8, batteries: 2, takeoff: farmhouse}
 
 grid:
   mode: footprint

@@ -8,9 +8,9 @@ field:
   file: field.geojson   # boundary, no-fly zones (role: no_fly) and sites (points)
 
 fleet:
-  - {id: hb1, platform: hummingbird, altitude_m: 40, speed_mps: 6, takeoff: gate_west}
-  - {id: hb2, platform: hummingbird, altitude_m: 40, speed_mps: 6, takeoff: gate_east}
-  - {id: ar1, platform: ar100, altitude_m: 45, speed_mps: 6, takeoff: gate_east, landing: gate_west}
+  - {id: hb1, platform: hummingbird, altitude_m: 40, speed_mps: 6, batteries: 2, takeoff: gate_west}
+  - {id: hb2, platform: hummingbird, altitude_m: 40, speed_mps: 6, batteries: 2, takeoff: gate_east}
+  - {id: ar1, platform: ar100, altitude_m: 45, speed_mps: 6, batteries: 2, takeoff: gate_east, landing: gate_west}
 
 grid:
   mode: footprint

@@ -38,6 +38,9 @@ grid:
   side_overlap: 0.4
   angle_deg: 0
   separation: altitude
+  # Layers 10 m apart, as the mosaic tests were written for (with the
+  # default vertical margin they are 12.2 m apart, and av3 flies at 64 m).
+  vertical_margin_m: 0
 
 simulation:
   controller: backstepping_fst

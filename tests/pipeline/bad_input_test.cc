@@ -46,7 +46,7 @@ struct BadInput {
 
 const char* kVehicle =
     "  - id: a\n    platform: hummingbird\n    altitude_m: 20\n    speed_mps: 5\n"
-    "    takeoff: base\n";
+    "    takeoff: base\n    batteries: 3\n";
 
 // The fixture with `n` vehicles v0, v1, ... instead of its one.
 std::string Fleet(int n, const std::string& grid = "") {
@@ -83,9 +83,9 @@ std::vector<BadInput> Catalogue() {
        {":17: fleet[0].speed_mps: expected a number, got 'fast'"}},
       {"list_for_a_map", edit("grid:\n  front_overlap: 0.6\n  side_overlap: 0.4\n",
                               "grid: [0.6, 0.4]\n"),
-       2, {":19: grid: expected a mapping of keys, got a list"}},
+       2, {":20: grid: expected a mapping of keys, got a list"}},
       {"nan", edit("front_overlap: 0.6", "front_overlap: .nan"), 2,
-       {":20: grid.front_overlap: expected a finite number, got '.nan'"}},
+       {":21: grid.front_overlap: expected a finite number, got '.nan'"}},
       {"infinity", edit("altitude_m: 20", "altitude_m: .inf"), 2,
        {":16: fleet[0].altitude_m: expected a finite number, got '.inf'"}},
       {"minus_infinity", edit("speed_mps: 5", "speed_mps: -.inf"), 2,
@@ -152,7 +152,7 @@ std::vector<BadInput> Catalogue() {
        {":16: fleet[0].altitude_m: the key is given without a value ('~', 'null' or nothing); "
         "give a value, or remove the key for the default"}},
       {"second_yaml_document", [](const fs::path&) { return std::string(kValid) + "---\nname: b\n"; },
-       2, {":22: the file holds more than one YAML document (the second starts here); a mission "
+       2, {":23: the file holds more than one YAML document (the second starts here); a mission "
            "file is one mapping"}},
       {"fractional_pixels",
        [](const fs::path&) {
@@ -197,7 +197,7 @@ std::vector<BadInput> Catalogue() {
                         "  - {id: a, platform: hummingbird, takeoff: base, altitude_m: 100}\n"
                         "  - {id: b, platform: hummingbird, takeoff: base, altitude_m: 100}\n");
        },
-       2, {"no agreement after 3 restarts", "; the fleet can survey about 72.39 ha of the field's "
+       2, {"no agreement after 3 restarts", "; the fleet can survey about 59.27 ha of the field's "
            "1016515.20 ha (add vehicles"}},
       {"field_file_in_metres_without_a_crs",
        [](const fs::path& dir) {
@@ -215,11 +215,11 @@ std::vector<BadInput> Catalogue() {
         "at most 254: split the field into several missions"}},
       {"altitude_layers_above_the_maximum",
        [](const fs::path&) { return Fleet(60, "  separation: altitude\n"); }, 2,
-       {"grid.separation: altitude layers 10.0 m apart for 60 vehicles reach 610.0 m (v59), "
+       {"grid.separation: altitude layers 12.2 m apart for 60 vehicles reach 739.8 m (v59), "
         "above the 500 m that altitude_m allows"}},
       {"search_budget_past_its_maximum",
        edit("grid:\n", "coverage:\n  node_budget: 1000000000000\ngrid:\n"), 2,
-       {":20: coverage.node_budget: expected a number [1, 1e+09], got 1000000000000"}},
+       {":21: coverage.node_budget: expected a number [1, 1e+09], got 1000000000000"}},
       {"strips_that_leave_nothing_to_photograph", [](const fs::path&) { return Fleet(40); }, 2,
        {"the plans photograph none of the field's 587 target cells (QoS 0 %): 587 of them are "
         "security strips between 40 vehicles' shares"}},

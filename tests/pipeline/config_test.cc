@@ -86,13 +86,13 @@ TEST(Config, FieldOfViewOf180DegreesIsReported) {
   const std::string yaml =
       std::string(kValid) +
       "cameras:\n  wide:\n    focal_length_mm: 4\n    hfov_deg: 180\n";
-  EXPECT_TRUE(FailsWith(yaml, "cameras.wide.hfov_deg: expected a number (0, 180), got 180", 25));
+  EXPECT_TRUE(FailsWith(yaml, "cameras.wide.hfov_deg: expected a number (0, 180), got 180", 26));
 }
 
 TEST(Config, OverlapOfOneIsReported) {
   EXPECT_TRUE(FailsWith(Replace(kValid, "side_overlap: 0.4", "side_overlap: 1"),
                         "grid.side_overlap: expected a number [0, 1), got 1",
-                        21));
+                        22));
 }
 
 TEST(Config, TruthGsdIsANumberOrAuto) {
@@ -104,13 +104,13 @@ TEST(Config, TruthGsdIsANumberOrAuto) {
   EXPECT_EQ(load("auto").imaging.truth_gsd_m, 0.0);
   EXPECT_EQ(load("0.02").imaging.truth_gsd_m, 0.02);
   EXPECT_TRUE(FailsWith(std::string(kValid) + "imaging: {truth_gsd_m: fine}\n",
-                        "imaging.truth_gsd_m: expected a number [0.001, 1] or auto, got 'fine'", 22));
+                        "imaging.truth_gsd_m: expected a number [0.001, 1] or auto, got 'fine'", 23));
 }
 
 TEST(Config, NanIsReported) {
   EXPECT_TRUE(FailsWith(Replace(kValid, "front_overlap: 0.6", "front_overlap: .nan"),
                         "grid.front_overlap: expected a finite number, got '.nan'",
-                        20));
+                        21));
 }
 
 TEST(Config, PolygonWithTwoVerticesIsReported) {

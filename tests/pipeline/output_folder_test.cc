@@ -120,7 +120,7 @@ TEST(OutputFolder, AFileTheUserPutInAStageFolderIsKeptAndTheRerunRefused) {
   EXPECT_NE(r.err.find((out / "plan" / "my_notes.txt").string() + ": fleetmap did not write this"),
             std::string::npos) << r.err;
   EXPECT_EQ(ReadFile(out / "plan" / "my_notes.txt"), "mine");
-  EXPECT_TRUE(fs::exists(out / "plan" / "a.plan"));
+  EXPECT_TRUE(fs::exists(out / "plan" / "a_sortie1.plan"));
   // Without it, the same command replaces its own folder.
   fs::remove(out / "plan" / "my_notes.txt");
   EXPECT_EQ(RunFleetmap({"plan", mission.string(), "-o", out.string()}).exit_code, 0);
@@ -154,7 +154,7 @@ TEST(OutputFolder, AFailedRunLeavesNoSummaryAndMarksWhatItWouldHaveReplacedStale
   const auto r = RunFleetmap({"run", c.string(), "-o", out.string()});
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_FALSE(fs::exists(out / "summary.json")) << "a failed run left a summary";
-  EXPECT_TRUE(fs::exists(out / "plan" / "a.plan"));  // A's plan, kept but stale
+  EXPECT_TRUE(fs::exists(out / "plan" / "a_sortie1.plan"));  // A's plan, kept but stale
   const auto report = RunFleetmap({"report", a.string(), "-o", out.string()});
   EXPECT_EQ(report.exit_code, 2) << report.err;
   const auto mosaic_a = RunFleetmap({"run", a.string(), "--from", "simulate", "-o", out.string()});

@@ -21,6 +21,9 @@ mission::Vehicle MakeVehicle(const std::string& id, const std::string& platform,
   v.platform = mission::BuiltinPlatforms().at(platform);
   v.altitude_m = 30.0;
   v.speed_mps = 5.0;
+  // Two packs, as survey crews carry: one covers about 5 ha at 30 m, and
+  // the generated fields reach 10 ha.
+  v.batteries = 2;
   v.takeoff = {id + "_home", frame.ToLatLon(start), start};
   v.landing = v.takeoff;
   return v;

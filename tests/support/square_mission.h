@@ -25,6 +25,7 @@ fleet:
     altitude_m: 20
     speed_mps: 5
     takeoff: base
+    batteries: 3
 grid:
   front_overlap: 0.6
   side_overlap: 0.4
