@@ -84,7 +84,8 @@ PlanOutcome RunPlanStage(const Config& config, const std::filesystem::path& out,
                 m.source.string() + ": the fleet cannot cover the field with the batteries it has: " +
                     Fixed(fleet.area_short_m2 / 1e4, 2) + " ha and " +
                     Fixed(fleet.time_short_s / 60, 1) + " min of flight short after " +
-                    std::to_string(fleet.bargains) + " bargains (" + fleet.shortfall +
+                    std::to_string(fleet.bargains) +
+                    (fleet.bargains == 1 ? " negotiation (" : " negotiations (") + fleet.shortfall +
                     "); give vehicles more batteries (fleet[].batteries), add vehicles, or set "
                     "allow_partial: true to fly what the packs allow",
                 2);

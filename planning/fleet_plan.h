@@ -30,8 +30,10 @@ struct FleetPlan {
 /// flight time than its vehicle's packs hold, every agent corrects its own
 /// capacity estimate by the ratio of the time it estimated for its share to
 /// the time its plan takes, and the fleet bargains again (at most
-/// `max_bargains` times). Returns after a failed negotiation with an empty
-/// survey (the caller reports it).
+/// `max_bargains` times). A field beyond the estimated capacity (up to 4
+/// times it) is shared in proportion to capacity and planned, so that the
+/// plans say what is short. Returns after a failed negotiation with an
+/// empty survey (the caller reports it).
 FleetPlan PlanFleet(const mission::Mission& mission, const GridOptions& grid,
                     const CoverageOptions& coverage, NegotiationOptions negotiation,
                     const SurveyLimits& limits, int max_bargains = 6);

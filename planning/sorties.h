@@ -12,7 +12,6 @@ struct SortieLimits {
   double endurance_s = 0.0;   ///< one pack's flight time, the reserve kept
   int batteries = 1;          ///< packs it may use
   double swap_s = 120.0;      ///< on the ground between two sorties
-  double turn_time_s = 3.0;   ///< a turn's extra time (as the plan counts it)
 };
 
 /// How a flight was cut into sorties.
@@ -34,7 +33,7 @@ struct SortieSplit {
 /// for the swap, takes off again at the landing site and flies back (along
 /// `route`) to that waypoint. When the packs run out, the rest is dropped
 /// (SortieSplit::photos_dropped), so that the plan ends at home. Times
-/// follow PlannedDurationS plus a turn's time where the heading changes.
+/// follow plan_timing (PlannedDurationS).
 SortieSplit SplitIntoSorties(
     mission::FlightPlan* flight, const SortieLimits& limits, const mission::GeoFrame& frame,
     const std::function<std::vector<mission::Utm>(const mission::Utm&, const mission::Utm&)>& route);

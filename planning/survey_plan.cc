@@ -142,11 +142,6 @@ Approach PairSeparation(const std::vector<Eigen::Vector3d>& a, double a_delay_s,
       const Eigen::Vector3d& pb = b[j];
       if (pb.z() < 0.5) continue;
       const double apart_m = (pa - pb).head<2>().norm();
-      const double spare_m = apart_m - o.separation_margin_m - o.min_separation_m;
-      if (spare_m > 2.0 * b_step_m) {
-        j += static_cast<long>(spare_m / b_step_m) - 1;
-        continue;
-      }
       const double across = std::max(0.0, apart_m - o.separation_margin_m);
       const double up = std::max(0.0, std::abs(pa.z() - pb.z()) - o.vertical_margin_m);
       const double d = std::hypot(across, up);
@@ -155,6 +150,8 @@ Approach PairSeparation(const std::vector<Eigen::Vector3d>& a, double a_delay_s,
         best.at_s = k * kSampleS;
         if (d < enough_m) return best;
       }
+      const double spare_m = apart_m - o.separation_margin_m - o.min_separation_m;
+      if (spare_m > 2.0 * b_step_m) j += static_cast<long>(spare_m / b_step_m) - 1;
     }
   }
   return best;
@@ -417,8 +414,8 @@ void CoverParts(const Grid& g, const std::vector<std::vector<int>>& parts,
 
 /// The planners that won, the sorties the packs need, and the estimates.
 void Summarise(const mission::Mission& mission, const mission::Vehicle& v,
-               const GridOptions& options, const CoverageOptions& coverage,
-               const SurveyLimits& limits, VehiclePlan* plan, std::vector<std::string>* warnings) {
+               const GridOptions& options, const SurveyLimits& limits, VehiclePlan* plan,
+               std::vector<std::string>* warnings) {
   plan->search_complete = !plan->parts.empty();
   std::string planners;
   for (const CellPath& p : plan->parts) {
@@ -432,7 +429,6 @@ void Summarise(const mission::Mission& mission, const mission::Vehicle& v,
   packs.endurance_s = plan->endurance_s;
   packs.batteries = v.batteries;
   packs.swap_s = limits.battery_swap_s;
-  packs.turn_time_s = coverage.turn_time_s;
   const SortieSplit split = SplitIntoSorties(
       &plan->flight, packs, mission.frame,
       DetourRoute(ObstaclesOf(mission.field), options.no_fly_margin_m));
@@ -484,7 +480,7 @@ VehiclePlan PlanVehicle(const mission::Mission& mission, const Grid& g, int memb
   CoverParts(g, parts, v, coverage, &legs, &plan);
   legs.FlyTo(v.landing.utm, 0.0, WaypointAction::kLand, 0.0,
              "its landing site '" + v.landing.name + "'");
-  Summarise(mission, v, options, coverage, limits, &plan, warnings);
+  Summarise(mission, v, options, limits, &plan, warnings);
   plan.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tv).count();
   return plan;
 }

@@ -15,10 +15,12 @@ add_executable(fleetmap_tests
   pipeline/bad_input_test.cc
   pipeline/output_folder_test.cc
   pipeline/progress_test.cc
+  pipeline/safe_flights_test.cc
   planning/negotiation_test.cc
   planning/coverage_test.cc
   planning/detour_test.cc
   planning/flown_coverage_test.cc
+  planning/fleet_plan_test.cc
   planning/survey_plan_test.cc
   control_sim/flight_test.cc
   imaging/capture_test.cc

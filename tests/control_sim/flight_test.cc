@@ -418,6 +418,29 @@ TEST(Flight, AfterAReserveReturnASparePackResumesWhereItStopped) {
   EXPECT_EQ(last_sortie, log.metrics.sorties);
 }
 
+// Flights closer than min_separation_m used to pass without a word.
+TEST(Flight, AnApproachCloserThanTheSeparationIsAWarningNamingBothAndWhen) {
+  Flown f = FlyBelmonte();
+  // av2 flies av1's plan, 10 s behind it.
+  std::vector<mission::FlightPlan> plans = {f.plan.vehicles[0].flight, f.plan.vehicles[0].flight};
+  plans[1].vehicle_id = f.plan.vehicles[1].id;
+  plans[1].start_delay_s += 10.0;
+  const FleetFlight fleet = FlyFleet(f.config.mission, plans, f.config.simulation,
+                                     f.config.negotiation.reserve_fraction, {}, 10.0);
+  EXPECT_LT(fleet.min_separation_m, 10.0);
+  ASSERT_FALSE(fleet.separation_breaches.empty());
+  const std::string& b = fleet.separation_breaches.front();
+  EXPECT_EQ(b.find("av1 and av2 came within "), 0u) << b;
+  EXPECT_NE(b.find(" m of each other at t = "), std::string::npos) << b;
+  EXPECT_NE(b.find("closer than grid.min_separation_m = 10.0 m"), std::string::npos) << b;
+  bool warned = false;
+  for (const std::string& w : fleet.warnings) warned = warned || w == b;
+  EXPECT_TRUE(warned);
+  // Without a separation to keep, nothing is said.
+  EXPECT_TRUE(FlyFleet(f.config.mission, plans, f.config.simulation,
+                       f.config.negotiation.reserve_fraction).separation_breaches.empty());
+}
+
 TEST(Flight, UnstableGainsAreReportedNotTurnedIntoNan) {
   SimulationOptions o;
   o.sensors.ideal = true;
@@ -441,14 +464,22 @@ TEST(Flight, WindBeyondTheWindLoadIsAWarning) {
   EXPECT_TRUE(warned);
 }
 
-TEST(Battery, HoverEnduranceIsNearTableV) {
+TEST(Battery, HoverEnduranceIsTableVs) {
+  // 0.7 efficiency on the whole 23.3 Wh gave 28.3 min: calibrated since.
   const double p = PowerW(kHummingbird, kHummingbird.mass_kg * 9.81, 0.0, 0.0);
   const double minutes = kHummingbird.battery_wh / p * 60.0;
-  EXPECT_NEAR(minutes, 25.0, 5.0);  // Table V: 25 min
+  EXPECT_NEAR(minutes, 25.0, 0.05);  // Table V: 25 min
+  EXPECT_NEAR(HoverEnduranceMin(kHummingbird), 25.0, 0.05);
+  mission::PlatformPhysics p70 = kHummingbird;
+  p70.power_efficiency = 0.7;
+  EXPECT_NEAR(HoverEnduranceMin(p70), 28.3, 0.1);
+  EXPECT_NEAR(EfficiencyForHoverMin(kHummingbird, 25.0), kHummingbird.power_efficiency, 1e-3);
+  // A pack that cannot hover that long at any efficiency.
+  EXPECT_EQ(EfficiencyForHoverMin(kHummingbird, 90.0), 0.0);
   // Forward flight at moderate speed needs less induced power.
   EXPECT_LT(PowerW(kHummingbird, kHummingbird.mass_kg * 9.81, 8.0, 0.0), p);
   const auto ar = mission::BuiltinPlatforms().at("ar100").physics;
-  EXPECT_NEAR(ar.battery_wh / PowerW(ar, ar.mass_kg * 9.81, 0, 0) * 60.0, 20.0, 4.0);
+  EXPECT_NEAR(ar.battery_wh / PowerW(ar, ar.mass_kg * 9.81, 0, 0) * 60.0, 20.0, 0.05);
 }
 
 }  // namespace

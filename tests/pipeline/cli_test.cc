@@ -99,8 +99,11 @@ TEST(CliPlan, FleetThatCannotFlyItsShareIsAnErrorAndWritesNothing) {
   const auto out = dir / "out";
   auto r = testing_util::RunFleetmap({"plan", (dir / "mission.yaml").string(), "-o", out.string()});
   EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_NE(r.err.find("u1: its share of"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("the fleet can survey about"), std::string::npos) << r.err;
+  // By how much, from the plans: area and flight minutes, per vehicle.
+  EXPECT_NE(r.err.find("the fleet cannot cover the field with the batteries it has: "),
+            std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(" min of flight short"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("(u1 lacks "), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(out / "plan"));
   EXPECT_FALSE(std::filesystem::exists(out / "summary.json"));
 }

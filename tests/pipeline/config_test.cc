@@ -4,6 +4,7 @@
 
 #include <regex>
 
+#include "control_sim/battery.h"
 #include "pipeline/config.h"
 #include "pipeline/diagnostics.h"
 #include "tests/support/square_mission.h"
@@ -392,6 +393,41 @@ TEST(Config, AFileYamlCppReadsAsTwoDocumentsIsOneClearError) {
   EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("yaml_cpp_loadall_loop.yaml:8: the file holds more than one YAML document"),
             std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace fleetmap::pipeline
+
+namespace fleetmap::pipeline {
+namespace {
+
+// The energy model's efficiency was 0.7 whatever the platform's published
+// endurance: the Hummingbird hovered 28.3 min against Table V's 25.
+TEST(Config, APlatformsEnergyModelIsCalibratedByItsEndurance) {
+  const auto dir = testing_util::FreshDir("calibration");
+  const std::string platforms =
+      "platforms:\n  long:\n    base: hummingbird\n    autonomy_min: 30\n"
+      "  fixed:\n    base: hummingbird\n    physics: {power_efficiency: 0.5}\n";
+  const Config c = LoadConfig(testing_util::WriteFile(
+      dir / "long.yaml",
+      testing_util::Replace(std::string(testing_util::kValid) + platforms,
+                            "platform: hummingbird", "platform: long")));
+  EXPECT_NEAR(control_sim::HoverEnduranceMin(c.mission.fleet[0].platform.physics), 30.0, 0.01);
+  const Config f = LoadConfig(testing_util::WriteFile(
+      dir / "fixed.yaml",
+      testing_util::Replace(std::string(testing_util::kValid) + platforms,
+                            "platform: hummingbird", "platform: fixed")));
+  EXPECT_EQ(f.mission.fleet[0].platform.physics.power_efficiency, 0.5);  // given: kept
+  const std::string never =
+      "platforms:\n  never:\n    base: hummingbird\n    autonomy_min: 200\n";
+  const auto r = testing_util::RunFleetmap(
+      {"validate", testing_util::WriteFile(dir / "never.yaml", std::string(testing_util::kValid) + never)
+                       .string()});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("platforms.never: its battery (physics.battery_wh 23.3 Wh) cannot keep it "
+                       "hovering for autonomy_min = 200.0 min"),
+            std::string::npos)
+      << r.err;
 }
 
 }  // namespace
