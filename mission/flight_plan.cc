@@ -33,6 +33,17 @@ double TrapezoidTimeS(double d, double vmax, double amax) {
   return 2 * ta + (d - amax * ta * ta) / vmax;
 }
 
+Waypoint MakeWaypoint(const GeoFrame& frame, const Utm& p, double altitude_m,
+                      WaypointAction action, double hold_s) {
+  Waypoint w;
+  w.utm = p;
+  w.position = frame.ToLatLon(p);
+  w.altitude_m = altitude_m;
+  w.action = action;
+  w.hold_s = hold_s;
+  return w;
+}
+
 double FlightPlan::LengthM() const {
   double len = 0.0;
   for (size_t i = 1; i < waypoints.size(); ++i) {

@@ -32,6 +32,10 @@ struct Waypoint {
   double hold_s = 0.0;      ///< hover time before moving on
 };
 
+/// A waypoint at UTM `p` (its latitude and longitude from `frame`).
+Waypoint MakeWaypoint(const GeoFrame& frame, const Utm& p, double altitude_m,
+                      WaypointAction action, double hold_s);
+
 /// A vehicle's whole flight: take-off, survey waypoints, landing. A
 /// landing followed by a take-off (at the landing site) ends a sortie: the
 /// landing's hold is the battery swap on the ground.

@@ -27,13 +27,7 @@ class SortieBuilder {
 
  private:
   Waypoint Make(const mission::Utm& p, double altitude_m, WaypointAction action, double hold_s) const {
-    Waypoint w;
-    w.utm = p;
-    w.position = frame_.ToLatLon(p);
-    w.altitude_m = altitude_m;
-    w.action = action;
-    w.hold_s = hold_s;
-    return w;
+    return mission::MakeWaypoint(frame_, p, altitude_m, action, hold_s);
   }
   /// From `from` (after its hold) to the landing site along the route, at
   /// from's altitude, and down, s.

@@ -58,17 +58,6 @@ std::vector<double> CandidateAngles(const mission::Field& field,
   return angles;
 }
 
-Waypoint MakeWaypoint(const mission::GeoFrame& frame, const Utm& p, double alt,
-                      WaypointAction action, double hold) {
-  Waypoint w;
-  w.utm = p;
-  w.position = frame.ToLatLon(p);
-  w.altitude_m = alt;
-  w.action = action;
-  w.hold_s = hold;
-  return w;
-}
-
 /// Nearest cell of `cells` to `p`.
 int NearestCell(const Grid& g, const std::vector<int>& cells, const Utm& p) {
   int best = cells.front();
@@ -355,10 +344,10 @@ void LegBuilder::FlyTo(const Utm& p, double alt, WaypointAction action, double h
   const auto via = Detour(f.waypoints.back().utm, p, obstacles_, margin_m_, &blocking);
   if (!via) NoWay(p, to, blocking);
   for (const Utm& c : *via) {
-    f.waypoints.push_back(MakeWaypoint(frame_, c, plan_->altitude_m, WaypointAction::kFly, 0.0));
+    f.waypoints.push_back(mission::MakeWaypoint(frame_, c, plan_->altitude_m, WaypointAction::kFly, 0.0));
     ++plan_->detour_waypoints;
   }
-  f.waypoints.push_back(MakeWaypoint(frame_, p, alt, action, hold));
+  f.waypoints.push_back(mission::MakeWaypoint(frame_, p, alt, action, hold));
   from_ = to;
 }
 
@@ -474,7 +463,7 @@ VehiclePlan PlanVehicle(const mission::Mission& mission, const Grid& g, int memb
   // Cells are footprint width along u and height along v: face along v.
   f.yaw_rad = g.angle_rad + std::numbers::pi / 2;
   f.waypoints.push_back(
-      MakeWaypoint(mission.frame, v.takeoff.utm, plan.altitude_m, WaypointAction::kTakeoff, 0.0));
+      mission::MakeWaypoint(mission.frame, v.takeoff.utm, plan.altitude_m, WaypointAction::kTakeoff, 0.0));
   const std::vector<Obstacle> obstacles = ObstaclesOf(mission.field);
   LegBuilder legs(mission, v, obstacles, options.no_fly_margin_m, &plan);
   CoverParts(g, parts, v, coverage, &legs, &plan);
