@@ -316,8 +316,14 @@ void PlanFlight::Swap(double t) {
   if (t < swap_until_) return;
   loop_.SwapBattery();
   returning_ = false;
-  if (resume_wp_ < 0) ++next_wp_;  // the plan's take-off of the next sortie
-  StartClimb(t, plan_.waypoints[next_wp_].altitude_m);
+  if (resume_wp_ < 0) {
+    ++next_wp_;  // the plan's take-off of the next sortie
+    StartClimb(t, plan_.waypoints[next_wp_].altitude_m);
+  } else {
+    // Back up to the survey altitude (next_wp_ is the landing it came
+    // down at), then on to where it stopped.
+    StartClimb(t, plan_.waypoints.front().altitude_m);
+  }
 }
 
 /// Home by the route, at the vehicle's own altitude; `resume`: go on from

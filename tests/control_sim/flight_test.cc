@@ -416,6 +416,17 @@ TEST(Flight, AfterAReserveReturnASparePackResumesWhereItStopped) {
   }
   EXPECT_NEAR(swap_s, 90.0 * (log.metrics.sorties - 1), 0.5 * log.metrics.sorties);
   EXPECT_EQ(last_sortie, log.metrics.sorties);
+  // Each later sortie climbs to the survey altitude at the site before it
+  // leaves: its legs are flown at the plan's altitude.
+  const double altitude = p.plan.vehicles[1].altitude_m;
+  int legs_later = 0;
+  for (const LogRow& r : log.rows) {
+    if (r.sortie < 2 || r.phase != "leg") continue;
+    ++legs_later;
+    EXPECT_NEAR(r.position.z(), altitude, 3.0) << "t = " << r.t_s << " s, sortie " << r.sortie;
+    if (std::abs(r.position.z() - altitude) > 3.0) break;
+  }
+  EXPECT_GT(legs_later, 0);
 }
 
 // Flights closer than min_separation_m used to pass without a word.
