@@ -52,10 +52,9 @@ void WriteQgcPlans(const Config& config, const planning::VehiclePlan& v,
   }
 }
 
-}  // namespace
-
-PlanOutcome RunPlanStage(const Config& config, const std::filesystem::path& out,
-                         std::ostream& log, bool write) {
+/// The negotiation and the plans, made to agree with the packs; one clear
+/// error, naming the mission file, when there are none or they fall short.
+planning::FleetPlan PlanOrExplain(const Config& config, std::ostream& log) {
   const mission::Mission& m = config.mission;
   planning::SurveyLimits limits;
   limits.reserve_fraction = config.negotiation.reserve_fraction;
@@ -72,7 +71,7 @@ PlanOutcome RunPlanStage(const Config& config, const std::filesystem::path& out,
     // Name the mission file the user has to change.
     throw Error(e.module(), m.source.string() + ": " + e.message(), e.exit_code());
   }
-  planning::NegotiationResult& neg = fleet.negotiation;
+  const planning::NegotiationResult& neg = fleet.negotiation;
   for (const std::string& e : neg.events) log << "negotiation: " << e << "\n";
   for (const std::string& e : fleet.events) log << "negotiation: " << e << "\n";
   if (fleet.survey.vehicles.empty() && !neg.ok()) {
@@ -90,6 +89,16 @@ PlanOutcome RunPlanStage(const Config& config, const std::filesystem::path& out,
                     "allow_partial: true to fly what the packs allow",
                 2);
   }
+  return fleet;
+}
+
+}  // namespace
+
+PlanOutcome RunPlanStage(const Config& config, const std::filesystem::path& out,
+                         std::ostream& log, bool write) {
+  const mission::Mission& m = config.mission;
+  planning::FleetPlan fleet = PlanOrExplain(config, log);
+  planning::NegotiationResult& neg = fleet.negotiation;
   CheckAbortTimes(config, fleet.survey);
   log << "negotiation: " << neg.message << ", " << neg.messages
       << " messages, " << neg.bytes << " bytes, " << std::fixed

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "mission/json_text.h"
+#include "planning/plan_export.h"
 
 namespace fleetmap::planning {
 
@@ -48,13 +49,7 @@ std::string MissedCellsGeoJson(const Grid& g, const std::vector<int>& missed,
   for (int i : missed) {
     const mission::Utm c = g.Center(i);
     // Counter-clockwise in east-north (RFC 7946 §3.1.6): u then v.
-    json ring = json::array();
-    const std::vector<mission::Utm> corners = {c - du - dv, c + du - dv, c + du + dv, c - du + dv,
-                                               c - du - dv};
-    for (const mission::Utm& p : corners) {
-      const mission::LatLon ll = frame.ToLatLon(p);
-      ring.push_back({std::round(ll.lon_deg * 1e7) / 1e7, std::round(ll.lat_deg * 1e7) / 1e7});
-    }
+    const json ring = GeoJsonRing({c - du - dv, c + du - dv, c + du + dv, c - du + dv}, frame);
     features.push_back({{"type", "Feature"},
                         {"properties", {{"cell", g.CellName(i)}}},
                         {"geometry", {{"type", "Polygon"}, {"coordinates", {ring}}}}});

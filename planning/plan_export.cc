@@ -16,7 +16,9 @@ using nlohmann::json;
 
 double Round(double v, double scale) { return std::round(v * scale) / scale; }
 
-json RingJson(const mission::Ring& ring, const mission::GeoFrame& frame) {
+}  // namespace
+
+json GeoJsonRing(const mission::Ring& ring, const mission::GeoFrame& frame) {
   json coords = json::array();
   auto add = [&](const mission::Utm& p) {
     const mission::LatLon ll = frame.ToLatLon(p);
@@ -26,6 +28,8 @@ json RingJson(const mission::Ring& ring, const mission::GeoFrame& frame) {
   if (!ring.empty()) add(ring.front());
   return coords;
 }
+
+namespace {
 
 json Coordinate(const mission::Waypoint& w) {
   return {Round(w.position.lon_deg, 1e7), Round(w.position.lat_deg, 1e7),
@@ -207,8 +211,8 @@ std::string PartitionGeoJson(const NegotiationResult& result,
   for (const VehicleShare& s : result.shares) {
     json polygons = json::array();
     for (const mission::Polygon& p : s.area) {
-      json rings = json::array({RingJson(p.outer, frame)});
-      for (const mission::Ring& h : p.holes) rings.push_back(RingJson(h, frame));
+      json rings = json::array({GeoJsonRing(p.outer, frame)});
+      for (const mission::Ring& h : p.holes) rings.push_back(GeoJsonRing(h, frame));
       polygons.push_back(rings);
     }
     json props = {{"vehicle", s.id},

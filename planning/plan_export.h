@@ -1,4 +1,5 @@
 #pragma once
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "mission/geo_frame.h"
@@ -7,6 +8,10 @@
 #include "planning/survey_plan.h"
 
 namespace fleetmap::planning {
+
+/// A ring as GeoJSON coordinates: [lon, lat] at 7 decimals (~1 cm), closed
+/// (the first position repeated at the end).
+nlohmann::json GeoJsonRing(const mission::Ring& ring, const mission::GeoFrame& frame);
 
 /// The partition as RFC 7946 GeoJSON (WGS84, 7 decimals ~ 1 cm): one feature
 /// per vehicle with `vehicle`, `area_m2`, `share` and, when it is out,
