@@ -87,15 +87,21 @@ std::vector<reports::VehicleSeries> ReadSeries(const Config& config, const fs::p
       return -1;
     };
     const int ct = col("time_s"), ca = col("alt_m"), cs = col("speed_mps"), cb = col("battery_pct"),
-              ce = col("error_m"), cwe = col("wind_east_mps"), cwn = col("wind_north_mps");
+              ce = col("error_m"), cwe = col("wind_east_mps"), cwn = col("wind_north_mps"),
+              csortie = col("sortie");
     if (std::min({ct, ca, cs, cb, ce, cwe, cwn}) < 0) continue;
     reports::VehicleSeries s;
     s.vehicle = v.id;
     double next = 0.0;
+    int sortie = 1;
     while (std::getline(in, line)) {
       const std::vector<std::string> f = SplitCsv(line);
       if (f.size() != cols.size()) continue;
       const double t = std::atof(f[ct].c_str());
+      if (csortie >= 0 && std::atoi(f[csortie].c_str()) > sortie) {
+        sortie = std::atoi(f[csortie].c_str());
+        s.sortie_starts_s.push_back(std::round(t * 10) / 10);
+      }
       if (t < next) continue;
       next = t + 1.0;
       s.time_s.push_back(std::round(t * 10) / 10);

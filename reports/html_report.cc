@@ -99,6 +99,19 @@ constexpr const char* kScript = R"JS(<script>
   L.control.layers(null, layers).addTo(map);
   const extent = bounds || partition.getBounds();
   if (extent.isValid()) map.fitBounds(extent); else map.setView([0, 0], 2);
+  // A dashed line in the vehicle's colour where its next sortie took off.
+  const sortieMarks = {id: 'sortieMarks', afterDatasetsDraw(c) {
+    const x = c.scales.x, area = c.chartArea, g = c.ctx;
+    g.save();
+    g.setLineDash([4, 3]);
+    g.lineWidth = 1;
+    FLEETMAP.series.forEach((s) => (s.sortie_starts || []).forEach((t) => {
+      const px = x.getPixelForValue(t);
+      g.strokeStyle = colour(s.vehicle);
+      g.beginPath(); g.moveTo(px, area.top); g.lineTo(px, area.bottom); g.stroke();
+    }));
+    g.restore();
+  }};
   const chart = (id, key, label) => {
     if (!document.getElementById('chart_' + id)) return;
     new Chart(document.getElementById('chart_' + id), {
@@ -106,6 +119,7 @@ constexpr const char* kScript = R"JS(<script>
       data: {datasets: FLEETMAP.series.map((s) => ({
         label: s.vehicle, borderColor: colour(s.vehicle), pointRadius: 0, borderWidth: 1,
         data: s.t.map((t, i) => ({x: t, y: s[key][i]}))}))},
+      plugins: [sortieMarks],
       options: {animation: false, parsing: false,
         plugins: {title: {display: true, text: label}},
         scales: {x: {type: 'linear', title: {display: true, text: 'time (s)'}}}}});
@@ -322,8 +336,19 @@ void TimingSection(const json& t, std::ostringstream& h) {
   h << "</table>\n";
 }
 
-void ChartsSection(std::ostringstream& h) {
-  h << "<h2>Flight logs</h2>\n<div class=\"charts\">";
+void ChartsSection(const std::vector<VehicleSeries>& series, std::ostringstream& h) {
+  h << "<h2>Flight logs</h2>\n";
+  std::string swaps;
+  for (const VehicleSeries& v : series) {
+    if (v.sortie_starts_s.empty()) continue;
+    swaps += (swaps.empty() ? "" : "; ") + Escape(v.vehicle) + " at";
+    for (double t : v.sortie_starts_s) swaps += " " + Fixed(t, 0) + " s";
+  }
+  if (!swaps.empty()) {
+    h << "<p>Dashed lines: a vehicle takes off on its next sortie, with a fresh pack (" << swaps
+      << ").</p>\n";
+  }
+  h << "<div class=\"charts\">";
   for (const char* id : {"altitude", "speed", "battery", "error", "wind"}) {
     h << "<div><canvas id=\"chart_" << id << "\"></canvas></div>";
   }
@@ -342,7 +367,7 @@ void Scripts(const ReportInputs& in, std::ostringstream& h) {
   for (const VehicleSeries& v : in.series) {
     series.push_back({{"vehicle", v.vehicle}, {"t", v.time_s}, {"altitude", v.altitude_m},
                       {"speed", v.speed_mps}, {"battery", v.battery_pct}, {"error", v.error_m},
-                      {"wind", v.wind_mps}});
+                      {"wind", v.wind_mps}, {"sortie_starts", v.sortie_starts_s}});
   }
   const json none = {{"type", "FeatureCollection"}, {"features", json::array()}};
   auto or_empty = [&](const json& j) { return j.is_object() && !j.empty() ? j : none; };
@@ -375,7 +400,7 @@ std::string HtmlReport(const ReportInputs& in) {
     NotInMapSection(mosaic["photos_not_in_map"], h);
   }
   if (!in.timing.empty()) TimingSection(in.timing, h);
-  if (!in.series.empty()) ChartsSection(h);
+  if (!in.series.empty()) ChartsSection(in.series, h);
   Scripts(in, h);
   return h.str();
 }

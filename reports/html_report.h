@@ -9,6 +9,8 @@ namespace fleetmap::reports {
 struct VehicleSeries {
   std::string vehicle;
   std::vector<double> time_s, altitude_m, speed_mps, battery_pct, error_m, wind_mps;
+  /// When each sortie after the first took off (s): the charts mark them.
+  std::vector<double> sortie_starts_s;
 };
 
 /// A raster laid over the Leaflet map.

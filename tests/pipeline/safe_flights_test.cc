@@ -55,6 +55,25 @@ TEST(SafeFlights, AZoneBesideHomeAndTwoPacksEachAreFlownCompletelyAndClear) {
     }
     EXPECT_FALSE(fs::exists(out / "plan" / (v["id"].get<std::string>() + ".plan")));
   }
+  // The report's charts mark where each vehicle's second sortie took off.
+  const auto rr = RunFleetmap({"report", SourcePath("tests/data/zone_by_home.yaml"), "-o", out.string()});
+  ASSERT_EQ(rr.exit_code, 0) << rr.err;
+  const std::string page = ReadFile(out / "report" / "index.html");
+  EXPECT_NE(page.find("takes off on its next sortie"), std::string::npos);
+  size_t at = 0;
+  for (const auto& v : flight["vehicles"]) {  // the series are in the fleet's order
+    const std::string csv = ReadFile(out / "flight" / (v["id"].get<std::string>() + ".csv"));
+    const size_t second = csv.find(",2\n");  // the first row of sortie 2 (the last column)
+    ASSERT_NE(second, std::string::npos) << v["id"];
+    const size_t row = csv.rfind('\n', second) + 1;
+    const double took_off_s = std::stod(csv.substr(row, csv.find(',', row) - row));
+    const std::string key = "\"sortie_starts\":[";
+    at = page.find(key, at);
+    ASSERT_NE(at, std::string::npos) << v["id"];
+    at += key.size();
+    EXPECT_NEAR(std::stod(page.substr(at)), took_off_s, 0.05) << v["id"];
+    EXPECT_EQ(page.find_first_of(",]", at), page.find(']', at)) << "one mark for two sorties";
+  }
 }
 
 TEST(SafeFlights, WithAllowPartialOnePackEachFliesWhatItCanAndSaysWhatIsMissed) {
