@@ -12,6 +12,7 @@
 
 #include "imaging/exif_tags.h"
 #include "imaging/photo_effects.h"
+#include "imaging/photo_intrinsics.h"
 #include "mission/output_files.h"
 #include "mission/safe_name.h"
 #include "mission/text_format.h"
@@ -97,16 +98,7 @@ CaptureReport WritePhotos(const GroundTruth& truth, const std::vector<Shot>& sho
             const cv::Mat image = RenderShot(truth, model, s, options, seed);
             std::vector<unsigned char> jpeg;
             cv::imencode(".jpg", image, jpeg, {cv::IMWRITE_JPEG_QUALITY, options.jpeg_quality});
-            PhotoTags tags;
-            tags.make = s.camera.make;
-            tags.model = s.camera.model;
-            tags.focal_length_mm = s.camera.focal_length_mm;
-            const double diag = std::hypot(s.camera.sensor_width_mm, s.camera.sensor_height_mm);
-            tags.focal_length_35mm = s.camera.focal_length_mm * 43.2666 / diag;
-            tags.sensor_width_mm = s.camera.sensor_width_mm;
-            tags.sensor_height_mm = s.camera.sensor_height_mm;
-            tags.width_px = s.camera.width_px;
-            tags.height_px = s.camera.height_px;
+            PhotoTags tags = CameraTags(s.camera);
             tags.date_time = DateTime(s.t_s);
             tags.description = "fleetmap synthetic photo " + s.vehicle + " #" +
                                std::to_string(s.index + 1);

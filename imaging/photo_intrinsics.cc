@@ -9,7 +9,7 @@
 namespace fleetmap::imaging {
 namespace {
 
-constexpr double kFullFrameDiagonalMm = 43.2666;  // 36 x 24 mm
+constexpr double kFullFrameWidthMm = 36.0;  // 36 x 24 mm film, its long side
 
 // f for a sensor `sensor_mm` wide imaged onto the stored image's long side.
 FocalEstimate FromSensorWidth(double focal_mm, double sensor_mm, int width_px, int height_px,
@@ -18,6 +18,19 @@ FocalEstimate FromSensorWidth(double focal_mm, double sensor_mm, int width_px, i
 }
 
 }  // namespace
+
+PhotoTags CameraTags(const mission::Camera& c) {
+  PhotoTags t;
+  t.make = c.make;
+  t.model = c.model;
+  t.focal_length_mm = c.focal_length_mm;
+  t.focal_length_35mm = std::round(c.focal_length_mm * kFullFrameWidthMm / c.sensor_width_mm);
+  t.sensor_width_mm = c.sensor_width_mm;
+  t.sensor_height_mm = c.sensor_height_mm;
+  t.width_px = c.width_px;
+  t.height_px = c.height_px;
+  return t;
+}
 
 std::optional<FocalEstimate> EstimateFocal(const PhotoTags& t, int width_px, int height_px,
                                            double sensor_width_mm,
@@ -35,8 +48,8 @@ std::optional<FocalEstimate> EstimateFocal(const PhotoTags& t, int width_px, int
     return e;
   }
   if (t.focal_length_35mm > 0) {
-    return FocalEstimate{t.focal_length_35mm / kFullFrameDiagonalMm * std::hypot(width_px, height_px),
-                         1.0, "35 mm equivalent"};
+    return FromSensorWidth(t.focal_length_35mm, kFullFrameWidthMm, width_px, height_px,
+                           "35 mm equivalent");
   }
   if (t.focal_length_mm > 0) {
     if (const double table = KnownSensorWidthMm(t.make, t.model); table > 0) {

@@ -39,7 +39,12 @@ target_link_libraries(fleetmap_tests PRIVATE fleetmap_pipeline fleetmap_testsupp
 target_compile_definitions(fleetmap_tests PRIVATE
   FLEETMAP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   FLEETMAP_BINARY="$<TARGET_FILE:fleetmap>")
-gtest_discover_tests(fleetmap_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(fleetmap_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
+# ctest's names are readable and the same from build to build: no case is
+# listed by its bytes.
+add_test(NAME tests.names_are_stable COMMAND ${CMAKE_CTEST_COMMAND} -N
+  WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+set_tests_properties(tests.names_are_stable PROPERTIES FAIL_REGULAR_EXPRESSION "GetParam|byte object")
 
 # The real binary on the shipped datasets, as a user runs it.
 foreach(ds belmonte mendoza_pivots lamancha_large)

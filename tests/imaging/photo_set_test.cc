@@ -3,6 +3,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "imaging/exif_tags.h"
+#include "imaging/photo_intrinsics.h"
 #include "imaging/photo_set.h"
 #include "tests/support/small_photo.h"
 #include "tests/test_util.h"
@@ -30,6 +31,40 @@ TEST(ReadPhoto, AGoodPhotoGivesItsGeotagAndFocalLength) {
   EXPECT_NEAR(tag.lat_deg, 40.19, 1e-7);
   EXPECT_NEAR(tag.lon_deg, -3.48, 1e-7);
   EXPECT_NEAR(p->focal_px, 4.5 / 6.17 * 64, 0.05);
+}
+
+// fleetmap's camera (4.5 mm on a 6.17 mm sensor) is 26.3 mm in 35 mm
+// terms: the tag says 26 (it said 25, which put tools that read it, as
+// OpenDroneMap does, 5 % off). Each EXIF route to the focal length, read
+// back from the file, agrees with the camera within 1 %.
+TEST(ReadPhoto, TheFocalLengthReadByEachOfTheThreeExifRoutesAgreesWithinOnePercent) {
+  mission::Camera camera;
+  camera.focal_length_mm = 4.5;
+  camera.sensor_width_mm = 6.17;
+  camera.sensor_height_mm = 4.55;
+  camera.width_px = 4000;  // the camera's; the file holds 64 x 48 (resized)
+  camera.height_px = 3000;
+  const fs::path dir = testing_util::FreshDir("focal_routes");
+  const std::vector<unsigned char> bytes = WithExif(testing_util::SmallJpeg(), CameraTags(camera));
+  const fs::path path = testing_util::WriteFile(dir / "a.jpg", std::string(bytes.begin(), bytes.end()));
+  std::string why;
+  const std::optional<PhotoTags> read = ReadPhotoTags(path, &why);
+  ASSERT_TRUE(read) << why;
+  EXPECT_EQ(read->focal_length_35mm, 26.0);
+  const double truth_px = 4.5 / 6.17 * 64;
+  PhotoTags focal_plane = *read, only_35mm = *read, table = *read;
+  only_35mm.focal_length_mm = only_35mm.sensor_width_mm = only_35mm.sensor_height_mm = 0;
+  table.sensor_width_mm = table.sensor_height_mm = table.focal_length_35mm = 0;
+  table.make = "DJI";  // a camera of the built-in table with this sensor
+  table.model = "FC220";
+  for (const auto& [route, tags] : {std::pair{"focal-plane resolution", focal_plane},
+                                    std::pair{"35 mm equivalent", only_35mm},
+                                    std::pair{"camera table", table}}) {
+    const auto e = EstimateFocal(tags, 64, 48, 0.0, std::nullopt, &why);
+    ASSERT_TRUE(e) << route << ": " << why;
+    EXPECT_EQ(e->source, route);
+    EXPECT_NEAR(e->focal_px / truth_px, 1.0, 0.01) << route;
+  }
 }
 
 // Found by fuzz/fuzz_photo.cc: a GPS tag with no value made exiv2 throw

@@ -44,6 +44,9 @@ struct BadInput {
   std::vector<std::string> message;  // each must be in stderr
 };
 
+// gtest and ctest name a case by its name, not by its bytes.
+void PrintTo(const BadInput& c, std::ostream* os) { *os << c.name; }
+
 const char* kVehicle =
     "  - id: a\n    platform: hummingbird\n    altitude_m: 20\n    speed_mps: 5\n"
     "    takeoff: base\n    batteries: 3\n";
@@ -326,6 +329,8 @@ struct BadCommand {
   std::function<std::vector<std::string>(const fs::path& dir)> message;  // each in stderr
 };
 
+void PrintTo(const BadCommand& c, std::ostream* os) { *os << c.name; }
+
 // A folder as a user keeps one.
 void PutUserFiles(const fs::path& dir) {
   for (const char* rel : {"images/DJI_0001.JPG", "report/final.docx", "notes.txt"}) {
@@ -558,6 +563,11 @@ TEST_P(BadCommandRun, GivesOneClearErrorAndTouchesNoFile) {
 
 INSTANTIATE_TEST_SUITE_P(Catalogue, BadCommandRun, ::testing::ValuesIn(CommandCatalogue()),
                          [](const ::testing::TestParamInfo<BadCommand>& i) { return i.param.name; });
+
+TEST(BadInput, ACaseIsPrintedByItsName) {
+  EXPECT_EQ(::testing::PrintToString(Catalogue().front()), Catalogue().front().name);
+  EXPECT_EQ(::testing::PrintToString(CommandCatalogue().front()), CommandCatalogue().front().name);
+}
 
 }  // namespace
 }  // namespace fleetmap::pipeline
