@@ -158,6 +158,12 @@ std::optional<std::pair<size_t, size_t>> FirstTouchingEdges(const Ring& ring) {
 
 }  // namespace
 
+Ring Wound(const Ring& ring, Winding winding) {
+  const bool ccw = SignedAreaM2(ring) > 0;
+  if (ccw == (winding == Winding::kCounterClockwise)) return ring;
+  return Ring(ring.rbegin(), ring.rend());
+}
+
 double SignedAreaM2(const Ring& ring) {
   const size_t n = ring.size();
   if (n < 3) return 0.0;

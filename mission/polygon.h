@@ -34,6 +34,15 @@ struct Box {
 
 /// Shoelace area; positive when counter-clockwise, m^2.
 double SignedAreaM2(const Ring& ring);
+
+/// Which way a ring runs, seen from above (east right, north up).
+enum class Winding { kCounterClockwise, kClockwise };
+/// The right-hand rule of RFC 7946 §3.1.6 and KML: outer rings
+/// counter-clockwise, holes clockwise.
+inline constexpr Winding kOuterWinding = Winding::kCounterClockwise;
+inline constexpr Winding kHoleWinding = Winding::kClockwise;
+/// `ring` running the way asked: reversed when it runs the other way.
+Ring Wound(const Ring& ring, Winding winding);
 /// Closed length of the ring, m.
 double RingLengthM(const Ring& ring);
 /// Bounds of a ring (empty ring -> zero box).

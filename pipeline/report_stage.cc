@@ -16,6 +16,7 @@
 #include "mission/output_files.h"
 #include "mission/output_root.h"
 #include "pipeline/run_stages.h"
+#include "planning/plan_export.h"
 #include "reports/colour_ramp.h"
 #include "reports/html_report.h"
 #include "reports/report_tables.h"
@@ -142,12 +143,11 @@ json Footprints(const Config& config, const fs::path& csv) {
     const Eigen::Vector2d fwd(std::sin(heading), std::cos(heading));  // east, north
     const Eigen::Vector2d right(fwd.y(), -fwd.x());
     const Eigen::Vector2d c(std::atof(f[ce].c_str()), std::atof(f[cn].c_str()));
-    json ring = json::array();
-    for (auto [a, b] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}, {-1, -1}}) {
-      const Eigen::Vector2d p = c + right * (a * fp.width_m / 2) + fwd * (b * fp.height_m / 2);
-      const mission::LatLon ll = config.mission.frame.ToLatLon(p);
-      ring.push_back({std::round(ll.lon_deg * 1e7) / 1e7, std::round(ll.lat_deg * 1e7) / 1e7});
+    mission::Ring corners;
+    for (auto [a, b] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}) {
+      corners.push_back(c + right * (a * fp.width_m / 2) + fwd * (b * fp.height_m / 2));
     }
+    const json ring = planning::GeoJsonRing(corners, config.mission.frame);
     fc["features"].push_back({{"type", "Feature"},
                               {"properties", {{"vehicle", f[cv]}, {"image", f[ci]}}},
                               {"geometry", {{"type", "Polygon"}, {"coordinates", {ring}}}}});

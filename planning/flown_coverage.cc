@@ -48,7 +48,6 @@ std::string MissedCellsGeoJson(const Grid& g, const std::vector<int>& missed,
   json features = json::array();
   for (int i : missed) {
     const mission::Utm c = g.Center(i);
-    // Counter-clockwise in east-north (RFC 7946 §3.1.6): u then v.
     const json ring = GeoJsonRing({c - du - dv, c + du - dv, c + du + dv, c - du + dv}, frame);
     features.push_back({{"type", "Feature"},
                         {"properties", {{"cell", g.CellName(i)}}},

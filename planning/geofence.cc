@@ -12,10 +12,13 @@ namespace {
 // least 0.92 x the margin from the hull.
 constexpr int kQuarterSegments = 4;
 
+// Counter-clockwise, as the report's GeoJSON of the fences needs them.
 std::vector<mission::LatLon> ToLatLon(const mission::Ring& ring, const mission::GeoFrame& frame) {
   std::vector<mission::LatLon> out;
   out.reserve(ring.size());
-  for (const mission::Utm& p : ring) out.push_back(frame.ToLatLon(p));
+  for (const mission::Utm& p : mission::Wound(ring, mission::kOuterWinding)) {
+    out.push_back(frame.ToLatLon(p));
+  }
   return out;
 }
 

@@ -18,14 +18,16 @@ double Round(double v, double scale) { return std::round(v * scale) / scale; }
 
 }  // namespace
 
-json GeoJsonRing(const mission::Ring& ring, const mission::GeoFrame& frame) {
+json GeoJsonRing(const mission::Ring& ring, const mission::GeoFrame& frame,
+                 mission::Winding winding) {
   json coords = json::array();
   auto add = [&](const mission::Utm& p) {
     const mission::LatLon ll = frame.ToLatLon(p);
     coords.push_back({Round(ll.lon_deg, 1e7), Round(ll.lat_deg, 1e7)});
   };
-  for (const mission::Utm& p : ring) add(p);
-  if (!ring.empty()) add(ring.front());
+  const mission::Ring wound = mission::Wound(ring, winding);
+  for (const mission::Utm& p : wound) add(p);
+  if (!wound.empty()) add(wound.front());
   return coords;
 }
 
@@ -48,7 +50,10 @@ json QgcItem(int id, int command, int frame, const json& params,
   return item;
 }
 
-std::string KmlCoordinates(const mission::Ring& ring, const mission::GeoFrame& frame) {
+// A KML ring, closed, wound as asked.
+std::string KmlCoordinates(const mission::Ring& unwound, const mission::GeoFrame& frame,
+                           mission::Winding winding) {
+  const mission::Ring ring = mission::Wound(unwound, winding);
   std::ostringstream s;
   s << std::fixed << std::setprecision(7);
   for (size_t i = 0; i <= ring.size(); ++i) {
@@ -180,9 +185,11 @@ std::string MissionKml(const NegotiationResult& negotiation, const SurveyPlan& p
     for (const mission::Polygon& p : sh.area) {
       s << "    <Placemark><name>" << XmlEscape(sh.id) << "</name><styleUrl>#v" << i % 7
         << "</styleUrl><Polygon><outerBoundaryIs><LinearRing><coordinates>"
-        << KmlCoordinates(p.outer, frame) << "</coordinates></LinearRing></outerBoundaryIs>";
+        << KmlCoordinates(p.outer, frame, mission::kOuterWinding)
+        << "</coordinates></LinearRing></outerBoundaryIs>";
       for (const mission::Ring& h : p.holes) {
-        s << "<innerBoundaryIs><LinearRing><coordinates>" << KmlCoordinates(h, frame)
+        s << "<innerBoundaryIs><LinearRing><coordinates>"
+          << KmlCoordinates(h, frame, mission::kHoleWinding)
           << "</coordinates></LinearRing></innerBoundaryIs>";
       }
       s << "</Polygon></Placemark>\n";
@@ -212,7 +219,9 @@ std::string PartitionGeoJson(const NegotiationResult& result,
     json polygons = json::array();
     for (const mission::Polygon& p : s.area) {
       json rings = json::array({GeoJsonRing(p.outer, frame)});
-      for (const mission::Ring& h : p.holes) rings.push_back(GeoJsonRing(h, frame));
+      for (const mission::Ring& h : p.holes) {
+        rings.push_back(GeoJsonRing(h, frame, mission::kHoleWinding));
+      }
       polygons.push_back(rings);
     }
     json props = {{"vehicle", s.id},

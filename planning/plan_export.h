@@ -11,7 +11,8 @@ namespace fleetmap::planning {
 
 /// A ring as GeoJSON coordinates: [lon, lat] at 7 decimals (~1 cm), closed
 /// (the first position repeated at the end).
-nlohmann::json GeoJsonRing(const mission::Ring& ring, const mission::GeoFrame& frame);
+nlohmann::json GeoJsonRing(const mission::Ring& ring, const mission::GeoFrame& frame,
+                           mission::Winding winding = mission::kOuterWinding);
 
 /// The partition as RFC 7946 GeoJSON (WGS84, 7 decimals ~ 1 cm): one feature
 /// per vehicle with `vehicle`, `area_m2`, `share` and, when it is out,

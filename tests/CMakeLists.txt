@@ -16,6 +16,7 @@ add_executable(fleetmap_tests
   pipeline/output_folder_test.cc
   pipeline/progress_test.cc
   pipeline/safe_flights_test.cc
+  pipeline/output_formats_test.cc
   planning/negotiation_test.cc
   planning/coverage_test.cc
   planning/detour_test.cc

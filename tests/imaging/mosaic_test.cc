@@ -20,6 +20,8 @@
 
 #include "imaging/exif_tags.h"
 #include "tests/support/chromium.h"
+#include "tests/support/report_page.h"
+#include "tests/support/rings.h"
 #include "tests/test_util.h"
 
 namespace fleetmap::imaging {
@@ -405,6 +407,11 @@ TEST_F(MosaicRun, TheReportOpensInChromiumWithoutConsoleErrors) {
   EXPECT_NE(page.find("data:image/png;base64,"), std::string::npos);
   // Each vehicle's geofence, from its .plan.
   EXPECT_NE(page.find("\"inclusion\":true"), std::string::npos);
+  // Every polygon the page draws is right-handed (RFC 7946 §3.1.6).
+  const nlohmann::json data = testing_util::ReportPageData(page);
+  EXPECT_GE(testing_util::ExpectRightHanded(data["fences"], "the report's fences"), 3);
+  EXPECT_GE(testing_util::ExpectRightHanded(data["footprints"], "the report's footprints"), 50);
+  EXPECT_GE(testing_util::ExpectRightHanded(data["partition"], "the report's partition"), 3);
   for (const char* table : {"Tables II and VI", "Tables VII and VIII", "Table A.1"}) {
     EXPECT_NE(page.find(table), std::string::npos) << table;
   }

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "tests/support/rings.h"
 #include "tests/support/square_mission.h"
 #include "tests/test_util.h"
 
@@ -97,6 +98,7 @@ TEST(SafeFlights, WithAllowPartialOnePackEachFliesWhatItCanAndSaysWhatIsMissed) 
   EXPECT_LT(planned, 0.95);
   EXPECT_GT(planned, 0.3);
   EXPECT_GT(s["planning"]["unplanned_area_m2"].get<double>(), 1e4);
+
   // What was planned was flown on one pack each, the reserve kept (the
   // footprints also hold some cells beyond the planned ones).
   EXPECT_GE(s["flight"]["qos_flown"].get<double>(), planned - 0.005);
@@ -110,6 +112,7 @@ TEST(SafeFlights, WithAllowPartialOnePackEachFliesWhatItCanAndSaysWhatIsMissed) 
   const auto missed = nlohmann::json::parse(ReadFile(out / "flight" / "missed_cells.geojson"));
   EXPECT_EQ(static_cast<int>(missed["features"].size()),
             s["flight"]["target_cells"].get<int>() - s["flight"]["photographed_cells"].get<int>());
+  EXPECT_GE(testing_util::ExpectRightHanded(missed, "missed_cells.geojson"), 10);
 }
 
 // A 7-vehicle field with strips planned 19 m apart came within 6.4 m in
