@@ -3,6 +3,7 @@ add_library(fleetmap_mission
   field.cc
   flight_plan.cc
   geo_frame.cc
+  geoid.cc
   output_files.cc
   output_root.cc
   safe_name.cc

@@ -136,7 +136,7 @@ PlanOutcome RunPlanStage(const Config& config, const std::filesystem::path& out,
   StagedDir plan(out, "plan", config.digest);
   WriteFileAtomic(plan.path() / "partition.geojson",
                   planning::PartitionGeoJson(neg, m.frame));
-  WriteFileAtomic(plan.path() / "paths.geojson", planning::PathsGeoJson(survey));
+  WriteFileAtomic(plan.path() / "paths.geojson", planning::PathsGeoJson(survey, m.field.elevation_m, mission::Geoid()));
   WriteFileAtomic(plan.path() / "waypoints.csv", planning::WaypointsCsv(survey));
   WriteFileAtomic(plan.path() / "mission.kml", planning::MissionKml(neg, survey, m.frame));
   for (const planning::VehiclePlan& v : survey.vehicles) WriteQgcPlans(config, v, plan.path());

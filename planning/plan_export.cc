@@ -33,11 +33,6 @@ json GeoJsonRing(const mission::Ring& ring, const mission::GeoFrame& frame,
 
 namespace {
 
-json Coordinate(const mission::Waypoint& w) {
-  return {Round(w.position.lon_deg, 1e7), Round(w.position.lat_deg, 1e7),
-          Round(w.altitude_m, 100)};
-}
-
 json QgcItem(int id, int command, int frame, const json& params,
              const mission::Waypoint* w) {
   json item = {{"autoContinue", true}, {"command", command}, {"doJumpId", id},
@@ -71,15 +66,27 @@ json QgcFencePolygon(const std::vector<mission::LatLon>& ring, bool inclusion) {
 
 }  // namespace
 
-std::string PathsGeoJson(const SurveyPlan& plan) {
+std::string PathsGeoJson(const SurveyPlan& plan, double ground_elevation_m,
+                         const mission::Geoid& geoid) {
   json features = json::array();
   for (const VehiclePlan& v : plan.vehicles) {
-    json coords = json::array();
-    for (const mission::Waypoint& w : v.flight.waypoints) coords.push_back(Coordinate(w));
+    std::vector<mission::LatLon> at;
+    for (const mission::Waypoint& w : v.flight.waypoints) at.push_back(w.position);
+    const std::vector<double> undulation_m = geoid.UndulationsM(at);
+    json coords = json::array(), relative = json::array();
+    for (size_t i = 0; i < at.size(); ++i) {
+      const mission::Waypoint& w = v.flight.waypoints[i];
+      coords.push_back({Round(w.position.lon_deg, 1e7), Round(w.position.lat_deg, 1e7),
+                        Round(ground_elevation_m + w.altitude_m + undulation_m[i], 100)});
+      relative.push_back(Round(w.altitude_m, 100));
+    }
     features.push_back(
         {{"type", "Feature"},
          {"properties",
           {{"vehicle", v.id},
+           {"height_reference", kPathsHeightReference},
+           {"ground_elevation_m", Round(ground_elevation_m, 100)},
+           {"altitudes_above_takeoff_m", relative},
            {"planner", v.planner},
            {"altitude_m", Round(v.altitude_m, 100)},
            {"cells", v.cells},

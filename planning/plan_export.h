@@ -3,6 +3,7 @@
 #include <string>
 
 #include "mission/geo_frame.h"
+#include "mission/geoid.h"
 #include "planning/geofence.h"
 #include "planning/negotiation.h"
 #include "planning/survey_plan.h"
@@ -20,9 +21,20 @@ nlohmann::json GeoJsonRing(const mission::Ring& ring, const mission::GeoFrame& f
 std::string PartitionGeoJson(const NegotiationResult& result,
                              const mission::GeoFrame& frame);
 
-/// Each vehicle's flight as a GeoJSON LineString (lon, lat, altitude m) with
-/// `vehicle`, `planner`, `cells`, `turns`, `revisits`, `path_length_m`.
-std::string PathsGeoJson(const SurveyPlan& plan);
+/// What paths.geojson's third coordinate is above.
+inline constexpr const char* kPathsHeightReference =
+    "WGS84 ellipsoid (EPSG:4979): field elevation_m (EGM96) + altitude above take-off + "
+    "EGM96 geoid height";
+
+/// Each vehicle's flight as a GeoJSON LineString: (lon, lat, height above
+/// the WGS84 ellipsoid, m), as RFC 7946 positions carry, which is
+/// `ground_elevation_m` (above sea level) + the waypoint's altitude above
+/// the take-off point + the EGM96 geoid height there. Properties:
+/// `vehicle`, `height_reference`, `ground_elevation_m`,
+/// `altitudes_above_takeoff_m` (one per position), `planner`, `altitude_m`,
+/// `cells`, `turns`, `revisits`, `path_length_m`.
+std::string PathsGeoJson(const SurveyPlan& plan, double ground_elevation_m,
+                         const mission::Geoid& geoid);
 
 /// waypoints.csv: vehicle,seq,lat,lon,alt_m,action,hold_s,time_s (planned
 /// arrival after the fleet's start, take-off delays included).

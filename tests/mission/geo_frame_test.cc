@@ -1,4 +1,5 @@
 #include "mission/geo_frame.h"
+#include "mission/geoid.h"
 
 #include <gtest/gtest.h>
 
@@ -67,6 +68,17 @@ TEST(GeoFrame, WktNamesTheZone) {
   GeoFrame f = GeoFrame::ForZone(19, false);
   EXPECT_NE(f.Wkt().find("19S"), std::string::npos);
   EXPECT_EQ(f.ZoneName(), "19S");
+}
+
+// EGM96's geoid height at Belmonte, as `gdaltransform -s_srs EPSG:4326+5773
+// -t_srs EPSG:4979` gives it (51.71 m), and at Santiago de Chile (26.87 m).
+TEST(Geoid, UndulationIsEgm96sThroughProj) {
+  const Geoid geoid;
+  EXPECT_NEAR(geoid.UndulationM({40.19, -3.48}), 51.71, 0.01);
+  const std::vector<double> n = geoid.UndulationsM({{40.19, -3.48}, {-33.45, -70.66}});
+  ASSERT_EQ(n.size(), 2u);
+  EXPECT_NEAR(n[0], 51.71, 0.01);
+  EXPECT_NEAR(n[1], 26.87, 0.01);
 }
 
 }  // namespace

@@ -117,5 +117,32 @@ TEST_F(LaManchaPlan, GeofenceAndNoFlyPolygonsRunCounterClockwise) {
   EXPECT_GE(exclusions, plans);
 }
 
+// RFC 7946 positions carry heights above the WGS84 ellipsoid: the field's
+// elevation above sea level, plus the height above take-off, plus EGM96's
+// geoid height, as GDAL (PROJ) converts it.
+TEST_F(LaManchaPlan, PathHeightsAreAboveTheEllipsoidByTheEgm96Geoid) {
+  const json paths = json::parse(ReadFile(*out_ / "plan" / "paths.geojson"));
+  ASSERT_FALSE(paths["features"].empty());
+  for (const json& f : paths["features"]) {
+    const json& coords = f["geometry"]["coordinates"];
+    const json& relative = f["properties"]["altitudes_above_takeoff_m"];
+    ASSERT_EQ(coords.size(), relative.size());
+    const double ground_m = f["properties"]["ground_elevation_m"].get<double>();
+    // The first survey waypoint (after the take-off's), through gdaltransform.
+    const json& c = coords[1];
+    const fs::path dir = FreshDir("gdaltransform");
+    const std::string cmd = "echo '" + c[0].dump() + " " + c[1].dump() + " " +
+                            std::to_string(ground_m + relative[1].get<double>()) +
+                            "' | gdaltransform -s_srs EPSG:4326+5773 -t_srs EPSG:4979 > " +
+                            (dir / "h.txt").string();
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    double lon = 0, lat = 0, h = 0;
+    std::istringstream(ReadFile(dir / "h.txt")) >> lon >> lat >> h;
+    EXPECT_NEAR(c[2].get<double>(), h, 0.01) << f["properties"]["vehicle"];
+    EXPECT_GT(std::abs(c[2].get<double>() - ground_m - relative[1].get<double>()), 10.0)
+        << "the geoid height in Spain is about 50 m";
+  }
+}
+
 }  // namespace
 }  // namespace fleetmap
