@@ -113,9 +113,11 @@ double DecodeAll(const std::vector<fs::path>& files, int threads) {
 int ChildFleetmap(const std::string& source, const fs::path& images, const fs::path& out) {
   pipeline::Config config = pipeline::LoadConfig(source + "/datasets/belmonte/mission.yaml");
   imaging::MosaicInputs in = pipeline::MissionMosaicInputs(config, out);
+  const imaging::MosaicInputs project = pipeline::ImagesMosaicInputs(images);
   in.images = images;
-  in.gcp_file = images / "gcp_list.txt";
-  in.markers_file = images / "markers.csv";
+  in.gcp_file = project.gcp_file;
+  in.geo_file = project.geo_file;
+  in.markers_file = project.markers_file;
   std::ostringstream log;
   const pipeline::MosaicOutcome m = pipeline::RunMosaicStage(in, config.mosaic, out, config.digest, log);
   const nlohmann::json& q = m.summary;
@@ -141,10 +143,7 @@ int ChildFleetmap(const std::string& source, const fs::path& images, const fs::p
 
 // A folder of real photos, as `fleetmap mosaic --images DIR --band-order NGB`.
 int ChildImages(const fs::path& images, const fs::path& out) {
-  imaging::MosaicInputs in;
-  in.images = images;
-  in.gcp_file = images / "gcp_list.txt";
-  in.markers_file = images / "markers.csv";
+  const imaging::MosaicInputs in = pipeline::ImagesMosaicInputs(images);
   imaging::MosaicOptions o;
   o.band_order = "NGB";
   std::ostringstream log;
@@ -227,8 +226,10 @@ int main(int argc, char** argv) {
   fs::create_directories(sub);
   std::vector<fs::path> some(all.begin(), all.begin() + std::min<size_t>(subset, all.size()));
   for (const fs::path& f : some) fs::copy_file(f, sub / f.filename());
-  for (const char* side : {"cameras.csv", "markers.csv", "gcp_list.txt"}) {
-    fs::copy_file(work / "images" / side, sub / side);
+  // OpenDroneMap's project files and the markers, as ImagesMosaicInputs finds them.
+  for (const char* side : {"geo.txt", "gcp_list.txt", "truth/markers.csv"}) {
+    fs::create_directories((sub / side).parent_path());
+    fs::copy_file(work / side, sub / side);
   }
 
   std::printf("\n%-32s %8s %10s  %s\n", "run", "time_s", "peak_MB", "result");

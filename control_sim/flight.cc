@@ -36,6 +36,7 @@ const char* PhaseName(Phase p) {
 /// Running sums of the seed's error and speed figures.
 struct Sums {
   double err = 0, err_sq = 0, alt_err = 0, alt_err_sq = 0, alt = 0;
+  double est_err = 0;  ///< horizontal error of the estimate from the reference
   long err_n = 0;
   double speed = 0, wind = 0;
   long speed_n = 0, wind_n = 0;
@@ -406,6 +407,8 @@ void PlanFlight::Measure(double t) {
   const double he = std::abs(s.position.z() - r.position.z());
   sums_.err += e;
   sums_.err_sq += e * e;
+  // What the vehicle's own log would show (seed Table VII): its estimate.
+  sums_.est_err += (loop_.estimate().position.head<2>() - r.position.head<2>()).norm();
   m.position_error_max_m = std::max(m.position_error_max_m, e);
   sums_.alt_err += he;
   sums_.alt_err_sq += he * he;
@@ -443,6 +446,7 @@ void PlanFlight::Finish(double t) {
     m.altitude_error_rmse_m = std::sqrt(sums_.alt_err_sq / sums_.err_n);
     m.altitude_error_pct = 100.0 * (sums_.alt_err / sums_.err_n) / altitude;
     m.position_error_pct = 100.0 * m.position_error_mean_m / altitude;
+    m.position_error_estimate_pct = 100.0 * (sums_.est_err / sums_.err_n) / altitude;
   }
   // Even a controller that does not diverge can leave its altitude (an
   // attitude oscillation makes the mixer add thrust): say so.

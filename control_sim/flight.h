@@ -45,7 +45,10 @@ struct LogRow {
 
 /// What the seed measured (Tables III, IV, VII, VIII), per vehicle.
 struct VehicleMetrics {
-  double position_error_pct = 0.0;   ///< PE: mean horizontal error / altitude
+  double position_error_pct = 0.0;   ///< PE: mean horizontal error / altitude, against the truth
+  /// PE as the seed could measure it, from the vehicle's own log: its
+  /// estimated position against the reference (no GPS error in it).
+  double position_error_estimate_pct = 0.0;
   double position_error_mean_m = 0.0;
   double position_error_rmse_m = 0.0;
   double position_error_max_m = 0.0;

@@ -7,10 +7,12 @@ add_library(fleetmap_imaging
   bundle_adjust.cc
   camera_model.cc
   capture.cc
+  capture_files.cc
   exif_tags.cc
   flight_heights.cc
   gdal_output.cc
   ground_surface.cc
+  geo_file.cc
   ground_truth.cc
   matching.cc
   mosaic.cc

@@ -42,12 +42,26 @@ std::string DateTime(double t_s) {
   return buf;
 }
 
+}  // namespace
+
 CameraPose TruePose(const Shot& shot) {
   return NadirCameraPose(Eigen::Vector3d(shot.true_utm.x(), shot.true_utm.y(), shot.true_height_m),
                          shot.true_rpy);
 }
 
-}  // namespace
+double ShotGsdM(const Shot& shot, const CameraModel& model) {
+  return shot.true_height_m / model.fx();
+}
+
+std::map<std::string, std::unique_ptr<CameraModel>> CameraModels(const std::vector<Shot>& shots,
+                                                                 const CaptureOptions& options) {
+  std::map<std::string, std::unique_ptr<CameraModel>> models;
+  for (const Shot& s : shots) {
+    auto& m = models[s.camera.name];
+    if (!m) m = std::make_unique<CameraModel>(s.camera, options.distortion_k1, options.distortion_k2);
+  }
+  return models;
+}
 
 std::string PhotoName(const Shot& shot) {
   char buf[32];
@@ -79,12 +93,7 @@ CaptureReport WritePhotos(const GroundTruth& truth, const std::vector<Shot>& sho
   std::atomic<long long> rendered{0};
   CaptureReport report;
   const auto t0 = std::chrono::steady_clock::now();
-  // One camera model per distinct camera (the rays are computed once).
-  std::map<std::string, std::unique_ptr<CameraModel>> models;
-  for (const Shot& s : shots) {
-    auto& m = models[s.camera.name];
-    if (!m) m = std::make_unique<CameraModel>(s.camera, options.distortion_k1, options.distortion_k2);
-  }
+  const auto models = CameraModels(shots, options);  // the rays are computed once per camera
   std::vector<long long> sizes(shots.size(), 0);
   std::exception_ptr failure;
   std::mutex failure_mutex;
@@ -127,68 +136,8 @@ CaptureReport WritePhotos(const GroundTruth& truth, const std::vector<Shot>& sho
   report.photos = static_cast<int>(shots.size());
   for (long long b : sizes) report.bytes += b;
 
-  // cameras.csv: measured (what the tags say) and true pose, side by side.
-  std::ostringstream csv;
-  csv << "image,vehicle,index,time_s,lat_deg,lon_deg,alt_m,height_m,yaw_deg,pitch_deg,roll_deg,"
-         "true_lat_deg,true_lon_deg,true_alt_m,true_height_m,true_yaw_deg,true_pitch_deg,"
-         "true_roll_deg,true_easting_m,true_northing_m,speed_mps,gsd_m\n";
-  double gsd_sum = 0.0;
-  for (const Shot& s : shots) {
-    const mission::LatLon m = frame.ToLatLon(s.measured_utm);
-    const mission::LatLon t = frame.ToLatLon(s.true_utm);
-    const Eigen::Vector3d ma = AircraftAnglesDeg(s.measured_rpy);
-    const Eigen::Vector3d ta = AircraftAnglesDeg(s.true_rpy);
-    const double gsd = s.true_height_m / models.at(s.camera.name)->fx();
-    gsd_sum += gsd;
-    csv << PhotoName(s) << "," << s.vehicle << "," << s.index << "," << Fixed(s.t_s, 2) << ","
-        << Fixed(m.lat_deg, 8) << "," << Fixed(m.lon_deg, 8) << ","
-        << Fixed(ground_elevation_m + s.measured_height_m, 3) << ","
-        << Fixed(s.measured_height_m, 3) << "," << Fixed(ma.x(), 3) << "," << Fixed(ma.y(), 3)
-        << "," << Fixed(ma.z(), 3) << "," << Fixed(t.lat_deg, 8) << "," << Fixed(t.lon_deg, 8)
-        << "," << Fixed(ground_elevation_m + s.true_height_m, 3) << ","
-        << Fixed(s.true_height_m, 3) << "," << Fixed(ta.x(), 3) << "," << Fixed(ta.y(), 3) << ","
-        << Fixed(ta.z(), 3) << "," << Fixed(s.true_utm.x(), 3) << "," << Fixed(s.true_utm.y(), 3)
-        << "," << Fixed(s.true_velocity.norm(), 3) << "," << Fixed(gsd, 5) << "\n";
-  }
-  report.mean_gsd_m = shots.empty() ? 0.0 : gsd_sum / shots.size();
-  WriteFileAtomic(dir / "cameras.csv", csv.str());
-
-  std::ostringstream markers;
-  markers << "name,kind,easting_m,northing_m,lat_deg,lon_deg,elevation_m,size_m\n";
-  for (const Marker& m : truth.markers()) {
-    const mission::LatLon ll = frame.ToLatLon(m.utm);
-    markers << m.name << "," << (m.control ? "control" : "check") << "," << Fixed(m.utm.x(), 3)
-            << "," << Fixed(m.utm.y(), 3) << "," << Fixed(ll.lat_deg, 8) << ","
-            << Fixed(ll.lon_deg, 8) << "," << Fixed(ground_elevation_m, 3) << ","
-            << Fixed(m.size_m, 2) << "\n";
-  }
-  WriteFileAtomic(dir / "markers.csv", markers.str());
-
-  // gcp_list.txt (OpenDroneMap): CRS line, then geo_x geo_y geo_z im_x im_y
-  // image gcp_name, one line per control marker seen in a photo.
-  std::ostringstream gcp;
-  gcp << "EPSG:" << frame.epsg() << "\n";
-  for (const Marker& m : truth.markers()) {
-    if (!m.control) continue;
-    for (const Shot& s : shots) {
-      const CameraModel& model = *models.at(s.camera.name);
-      const CameraPose pose = TruePose(s);
-      const Eigen::Vector3d p =
-          pose.world_from_camera.transpose() *
-          (Eigen::Vector3d(m.utm.x(), m.utm.y(), 0.0) - pose.position);
-      cv::Point2d px;
-      constexpr double kBorder = 20.0;
-      if (!model.Project(p, &px) || px.x < kBorder || px.y < kBorder ||
-          px.x > model.width() - kBorder || px.y > model.height() - kBorder) {
-        continue;
-      }
-      gcp << Fixed(m.utm.x(), 3) << " " << Fixed(m.utm.y(), 3) << " "
-          << Fixed(ground_elevation_m, 3) << " " << Fixed(px.x, 2) << " " << Fixed(px.y, 2) << " "
-          << PhotoName(s) << " " << m.name << "\n";
-      ++report.gcp_observations;
-    }
-  }
-  WriteFileAtomic(dir / "gcp_list.txt", gcp.str());
+  for (const Shot& shot : shots) report.mean_gsd_m += ShotGsdM(shot, *models.at(shot.camera.name));
+  if (!shots.empty()) report.mean_gsd_m /= static_cast<double>(shots.size());
   return report;
 }
 

@@ -1,6 +1,8 @@
 #pragma once
 #include <Eigen/Core>
 #include <filesystem>
+#include <map>
+#include <memory>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
@@ -39,7 +41,7 @@ struct Shot {
 cv::Mat RenderShot(const GroundTruth& truth, const CameraModel& model, const Shot& shot,
                    const CaptureOptions& options, std::uint64_t seed);
 
-/// Where a capture run's files went and what they hold.
+/// What a capture run rendered.
 struct CaptureReport {
   int photos = 0;
   double render_time_s = 0.0;  ///< wall time of rendering and encoding
@@ -53,10 +55,18 @@ struct CaptureReport {
 /// The file name of a shot's photo: <vehicle>_<nnn>.jpg, from 001.
 std::string PhotoName(const Shot& shot);
 
+/// The camera's pose at the shot, as flown (not as measured).
+CameraPose TruePose(const Shot& shot);
+/// The ground sampling distance of the shot at the image centre, m.
+double ShotGsdM(const Shot& shot, const CameraModel& model);
+/// One camera model per distinct camera of `shots`, by camera name.
+std::map<std::string, std::unique_ptr<CameraModel>> CameraModels(const std::vector<Shot>& shots,
+                                                                 const CaptureOptions& options);
+
 /// Renders every shot in parallel into `dir` as JPEG with EXIF GPS (the
 /// measured position, altitude above sea level = `ground_elevation_m` +
-/// measured height), then cameras.csv, markers.csv and gcp_list.txt
-/// (OpenDroneMap format: the control markers' true image positions).
+/// measured height): the photos only (capture_files.h writes what goes
+/// beside them).
 CaptureReport WritePhotos(const GroundTruth& truth, const std::vector<Shot>& shots,
                           const CaptureOptions& options, const mission::GeoFrame& frame,
                           double ground_elevation_m, std::uint64_t seed,

@@ -9,7 +9,7 @@ struct CaptureOptions {
   /// Ground-truth raster resolution, m; 0 (`auto`): half the finest GSD
   /// the fleet's photos have, which is all the raster can show of them.
   double truth_gsd_m = 0.0;
-  bool write_truth = true;       ///< write OUT/images/truth.tif
+  bool write_truth = true;       ///< write OUT/truth/truth.tif
   double row_spacing_m = 2.5;    ///< vine row spacing
   double row_angle_deg = 0.0;    ///< row direction, clockwise from north
   double track_width_m = 3.0;    ///< headland track inside the boundary

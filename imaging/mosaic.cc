@@ -40,7 +40,7 @@ MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
   r.features = o.features;
   const auto start = std::chrono::steady_clock::now();
   auto t = start;
-  r.photos = LoadPhotoSet(in.images, in.camera, o.sensor_width_mm, in.gcp_file);
+  r.photos = LoadPhotoSet(in.images, in.camera, o.sensor_width_mm, in.gcp_file, in.geo_file);
   r.warnings = r.photos.warnings;
   r.photos_input = static_cast<int>(r.photos.photos.size() + r.photos.skipped.size());
   r.timing.load_s = SecondsSince(t);

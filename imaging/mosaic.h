@@ -16,6 +16,7 @@ namespace fleetmap::imaging {
 struct MosaicInputs {
   std::filesystem::path images;          ///< folder of geotagged photos
   std::filesystem::path gcp_file;        ///< OpenDroneMap gcp_list.txt, optional
+  std::filesystem::path geo_file;        ///< OpenDroneMap geo.txt, optional
   std::filesystem::path markers_file;    ///< markers.csv (synthetic runs), optional
   std::optional<mission::Camera> camera; ///< intrinsics when EXIF has none
   /// Every photo was taken on a survey leg (fleetmap's own capture, a

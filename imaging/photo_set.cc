@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "imaging/exif_tags.h"
+#include "imaging/geo_file.h"
 #include "imaging/photo_intrinsics.h"
 #include "mission/error.h"
 #include "mission/text_format.h"
@@ -21,45 +22,6 @@ bool IsImage(const std::filesystem::path& p) {
   std::string e = p.extension().string();
   std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
   return e == ".jpg" || e == ".jpeg" || e == ".tif" || e == ".tiff" || e == ".png";
-}
-
-// cameras.csv (fleetmap's sidecar): image -> measured geotag.
-std::map<std::string, Geotag> ReadSidecar(const std::filesystem::path& path) {
-  std::map<std::string, Geotag> out;
-  std::ifstream in(path);
-  if (!in) return out;
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> cols;
-  {
-    std::stringstream h(line);
-    for (std::string c; std::getline(h, c, ',');) cols.push_back(c);
-  }
-  auto col = [&](const char* name) {
-    const auto it = std::find(cols.begin(), cols.end(), name);
-    return it == cols.end() ? -1 : static_cast<int>(it - cols.begin());
-  };
-  const int ci = col("image"), clat = col("lat_deg"), clon = col("lon_deg"), calt = col("alt_m"),
-            cyaw = col("yaw_deg");
-  if (ci < 0 || clat < 0 || clon < 0 || calt < 0) return out;
-  while (std::getline(in, line)) {
-    std::vector<std::string> f;
-    std::stringstream s(line);
-    for (std::string c; std::getline(s, c, ',');) f.push_back(c);
-    if (static_cast<int>(f.size()) != static_cast<int>(cols.size())) continue;
-    Geotag t;
-    try {
-      t.lat_deg = std::stod(f[clat]);
-      t.lon_deg = std::stod(f[clon]);
-      t.alt_m = std::stod(f[calt]);
-      t.has_heading = cyaw >= 0;
-      t.heading_deg = cyaw >= 0 ? std::stod(f[cyaw]) : 0.0;
-    } catch (const std::exception&) {
-      continue;
-    }
-    out[f[ci]] = t;
-  }
-  return out;
 }
 
 // A JPEG ends with the end-of-image marker FF D9 (trailing padding aside);
@@ -182,11 +144,15 @@ std::optional<Photo> ReadPhoto(const std::filesystem::path& path,
   Geotag tag;
   if (sidecar) {
     tag = *sidecar;
+    if (!tag.has_altitude && tags->has_gps && tags->has_altitude) {
+      tag.alt_m = tags->alt_m;  // geo.txt without z: the altitude from EXIF
+      tag.has_altitude = true;
+    }
   } else if (tags->has_gps) {
     tag = {tags->lat_deg, tags->lon_deg, tags->alt_m, tags->has_heading, tags->heading_deg,
            tags->has_altitude};
   } else {
-    *why = "no GPS geotag in EXIF or cameras.csv";
+    *why = "no GPS geotag in EXIF or geo.txt";
     return std::nullopt;
   }
   if (!std::isfinite(tag.lat_deg) || !std::isfinite(tag.lon_deg) || !std::isfinite(tag.alt_m) ||
@@ -243,7 +209,8 @@ std::optional<Photo> ReadPhoto(const std::filesystem::path& path,
 
 PhotoSet LoadPhotoSet(const std::filesystem::path& dir,
                       const std::optional<mission::Camera>& fallback_camera,
-                      double sensor_width_mm, const std::filesystem::path& gcp_file) {
+                      double sensor_width_mm, const std::filesystem::path& gcp_file,
+                      const std::filesystem::path& geo_file) {
   PhotoSet set;
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) {
@@ -277,7 +244,7 @@ PhotoSet LoadPhotoSet(const std::filesystem::path& dir,
                               "its end (" + ec.message() + ")");
   }
   std::sort(files.begin(), files.end());
-  const std::map<std::string, Geotag> sidecar = ReadSidecar(dir / "cameras.csv");
+  const std::map<std::string, Geotag> sidecar = ReadGeoFile(geo_file, &set.warnings);
   struct Geo {
     Photo photo;
     Geotag tag;

@@ -49,7 +49,7 @@ struct GcpObservation {
   double u_px = 0.0, v_px = 0.0;
 };
 
-/// Where a photo says it was taken: from EXIF GPS or cameras.csv.
+/// Where a photo says it was taken: from EXIF GPS or geo.txt.
 struct Geotag {
   double lat_deg = 0.0, lon_deg = 0.0, alt_m = 0.0;
   bool has_heading = false;
@@ -93,8 +93,9 @@ struct PhotoSet {
   std::vector<std::string> warnings;  ///< the skipped files, and bad GCP lines
 };
 
-/// Reads every JPEG/TIFF/PNG in `dir`: the geotag from EXIF GPS, or from
-/// `dir`/cameras.csv when it lists the image (measured columns); the
+/// Reads every JPEG/TIFF/PNG in `dir`: the geotag from `geo_file`
+/// (OpenDroneMap's geo.txt, geo_file.h) when it lists the image, else from
+/// EXIF GPS; the
 /// intrinsics from EXIF (focal length with the focal-plane resolution or
 /// the 35 mm equivalent), else from `fallback_camera`. A file that cannot be
 /// decoded, has no geotag or no usable focal length is skipped with a
@@ -103,6 +104,7 @@ struct PhotoSet {
 /// than two photos are usable.
 PhotoSet LoadPhotoSet(const std::filesystem::path& dir,
                       const std::optional<mission::Camera>& fallback_camera,
-                      double sensor_width_mm, const std::filesystem::path& gcp_file);
+                      double sensor_width_mm, const std::filesystem::path& gcp_file,
+                      const std::filesystem::path& geo_file = {});
 
 }  // namespace fleetmap::imaging

@@ -19,6 +19,10 @@ struct Mission {
   GeoFrame frame = GeoFrame::ForZone(30, true);
   Field field;
   std::vector<Vehicle> fleet;
+  /// "belmonte" when the mission is the seed's field 1 (its Tables II,
+  /// VII, VIII and A.1 are then shown beside fleetmap's figures); empty
+  /// for any other field.
+  std::string paper_reference;
 
   /// The vehicle with this id, or nullptr.
   const Vehicle* FindVehicle(const std::string& id) const {

@@ -5,9 +5,11 @@
 #include <iomanip>
 #include <sstream>
 
+#include "imaging/capture_files.h"
 #include "imaging/ground_truth.h"
 #include "imaging/truth_raster.h"
 #include "mission/output_files.h"
+#include "mission/output_root.h"
 #include "mission/stopwatch.h"
 #include "mission/text_format.h"
 #include "pipeline/progress.h"
@@ -67,6 +69,31 @@ std::vector<std::string> CaptureWarnings(const Config& config, const PlanOutcome
   return w;
 }
 
+// OpenDroneMap's project files, for OUT's top, beside images/.
+struct ProjectFiles {
+  std::string gcp_list, geo;
+};
+
+// What goes beside the photos: the truth's sidecars into `truth_dir`; and
+// OpenDroneMap's gcp_list.txt and geo.txt, returned to be written once the
+// folders are in place.
+ProjectFiles WriteBesidePhotos(const Config& config, const imaging::GroundTruth& truth,
+                               const std::vector<imaging::Shot>& shots,
+                               const std::filesystem::path& truth_dir,
+                               imaging::CaptureReport* report) {
+  const mission::GeoFrame& frame = config.mission.frame;
+  const double elevation_m = config.mission.field.elevation_m;
+  WriteFileAtomic(truth_dir / "cameras.csv",
+                  imaging::CamerasCsv(shots, config.imaging, frame, elevation_m));
+  WriteFileAtomic(truth_dir / "markers.csv", imaging::MarkersCsv(truth, frame, elevation_m));
+  ProjectFiles odm;
+  odm.gcp_list = imaging::GcpList(truth, shots, config.imaging, frame, elevation_m,
+                                  &report->gcp_observations);
+  const control_sim::SensorOptions& gps = config.simulation.sensors;
+  odm.geo = imaging::GeoTxt(shots, frame, elevation_m, gps.gps_sigma_m, gps.gps_vertical_sigma_m);
+  return odm;
+}
+
 }  // namespace
 
 std::vector<imaging::Shot> ShotsOf(const Config& config, const FlightOutcome& flight) {
@@ -113,6 +140,7 @@ CaptureOutcome RunCaptureStage(const Config& config, const PlanOutcome& plan,
   const imaging::GroundTruth truth(config.mission.field, config.imaging, config.mission.seed,
                                    margin);
   StagedDir images(out, "images", config.digest);
+  StagedDir truth_dir(out, "truth", config.digest);
   double truth_time = 0.0;
   const double gsd = TruthGsdM(config, plan);
   // truth.tif covers the field and a little more; the photos see further,
@@ -129,7 +157,7 @@ CaptureOutcome RunCaptureStage(const Config& config, const PlanOutcome& plan,
         << Fixed(gsd * 100, 1) << " cm\n";
     ProgressPrinter rows(log, "capture: truth.tif", "rows");
     imaging::WriteTruthGeoTiff(truth, extent, gsd, config.mission.frame.epsg(),
-                               images.path() / "truth.tif", rows.Fn());
+                               truth_dir.path() / "truth.tif", rows.Fn());
     truth_time = SecondsSince(t0);
   }
   ProgressPrinter progress(log, "capture", "photos");
@@ -138,7 +166,12 @@ CaptureOutcome RunCaptureStage(const Config& config, const PlanOutcome& plan,
                                        images.path(), progress.Fn());
   result.report.truth_time_s = truth_time;
   result.report.warnings = warnings;
+  const ProjectFiles odm = WriteBesidePhotos(config, truth, result.shots, truth_dir.path(),
+                                             &result.report);
   images.Commit();
+  truth_dir.Commit();
+  WriteOwnedFile(out, "gcp_list.txt", odm.gcp_list, config.digest);
+  WriteOwnedFile(out, "geo.txt", odm.geo, config.digest);
   log << "capture: " << result.report.photos << " photos, "
       << Fixed(result.report.bytes / 1048576.0, 1) << " MiB, mean GSD "
       << Fixed(result.report.mean_gsd_m * 100, 2) << " cm/px, "

@@ -23,10 +23,12 @@ struct CaptureOutcome {
 /// read at every camera trigger.
 std::vector<imaging::Shot> ShotsOf(const Config& config, const FlightOutcome& flight);
 
-/// Renders the ground truth and every photo and writes OUT/images/
-/// (<vehicle>_<nnn>.jpg, cameras.csv, markers.csv, gcp_list.txt, truth.tif).
-/// Warns about photo gaps and coarse GSD. Throws fleetmap::Error when an
-/// output cannot be written; then OUT/images is left as it was.
+/// Renders the ground truth and every photo and makes OUT an OpenDroneMap
+/// project: OUT/images/ (the photos, <vehicle>_<nnn>.jpg, alone), OUT/truth/
+/// (truth.tif, cameras.csv, markers.csv), then OUT/gcp_list.txt and
+/// OUT/geo.txt. Warns about photo gaps and coarse GSD. Throws
+/// fleetmap::Error when an output cannot be written; then the folders are
+/// left as they were.
 CaptureOutcome RunCaptureStage(const Config& config, const PlanOutcome& plan,
                                const FlightOutcome& flight, const std::filesystem::path& out,
                                std::ostream& log);

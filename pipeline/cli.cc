@@ -51,10 +51,10 @@ std::string FolderName(const std::filesystem::path& images) {
 // `mosaic --images` into a folder that holds a mission's stages would leave
 // a map beside another mission's plan and photos.
 void RefuseMissionOutputs(const std::filesystem::path& out, const std::string& digest) {
-  for (const std::string& folder : StageFolders()) {
-    if (folder == "map") continue;
-    if (StateOf(out, folder, digest) != EntryState::kAbsent) {
-      throw Error("output", (out / folder).string() +
+  for (const std::vector<std::string>& outputs : StageOutputs()) {
+    for (const std::string& entry : outputs) {
+      if (entry == "map" || StateOf(out, entry, digest) == EntryState::kAbsent) continue;
+      throw Error("output", (out / entry).string() +
                                 ": this folder holds a mission's outputs; give mosaic --images an "
                                 "output folder of its own");
     }
@@ -185,11 +185,9 @@ int RunCli(int argc, const char* const* argv, std::ostream& out,
         err << "fleetmap mosaic: give MISSION.yaml or --images, not both\n";
         return 1;
       }
-      imaging::MosaicInputs inputs;
-      inputs.images = images_dir;
-      inputs.gcp_file = std::filesystem::path(images_dir) / "gcp_list.txt";
-      inputs.markers_file = std::filesystem::path(images_dir) / "markers.csv";
-      ClaimOutputFolder(out_dir, {inputs.images, inputs.gcp_file, inputs.markers_file});
+      const imaging::MosaicInputs inputs = ImagesMosaicInputs(images_dir);
+      ClaimOutputFolder(out_dir,
+                        {inputs.images, inputs.gcp_file, inputs.geo_file, inputs.markers_file});
       const std::string digest = ImagesDigest(inputs.images, images_options);
       RefuseMissionOutputs(out_dir, digest);
       MarkReplaced(out_dir, StageIndex("mosaic"), StageIndex("report"), digest);
@@ -226,7 +224,7 @@ int RunCli(int argc, const char* const* argv, std::ostream& out,
         last = StageIndex("report");
         if (!only_stage.empty()) first = last = StageIndex(only_stage);
         if (!from_stage.empty()) first = StageIndex(from_stage);
-      } else if (c == mosaic && std::filesystem::exists(out_path / "images" / "cameras.csv") &&
+      } else if (c == mosaic && std::filesystem::exists(out_path / "geo.txt") &&
                  StateOf(out_path, "images", config.digest) == EntryState::kCurrent) {
         // The photos of this very mission are there from an earlier run:
         // map them again.

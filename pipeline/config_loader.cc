@@ -835,6 +835,9 @@ Config LoadConfigFromString(const std::string& yaml, const std::string& file_nam
   CheckFleetLimits(root["fleet"], vehicles, cfg.grid, root["grid"], &ctx);
   CheckAbortTimes(top.Raw("simulation"), vehicles, &cfg, &ctx);
   cfg.allow_partial = top.Bool("allow_partial", false);
+  if (top.Choice("paper_reference", "none", {"none", "belmonte"}) == "belmonte") {
+    cfg.mission.paper_reference = "belmonte";
+  }
   cfg.imaging = ReadImaging(top.Map("imaging"), &ctx);
   cfg.mosaic = ReadMosaic(top.Map("mosaic"), &ctx);
   top.Finish();

@@ -10,11 +10,39 @@
 #include "reports/mosaic_summary.h"
 
 namespace fleetmap::pipeline {
+namespace {
+
+// `name` in the photo folder, else, when the folder is an OpenDroneMap
+// project's images/, beside it in the project (where ODM reads it).
+std::filesystem::path ProjectFile(const std::filesystem::path& images, const std::string& name) {
+  std::error_code ec;
+  if (std::filesystem::exists(images / name, ec)) return images / name;
+  std::filesystem::path abs = std::filesystem::weakly_canonical(images, ec);
+  if (ec) abs = images;
+  if (abs.filename().empty()) abs = abs.parent_path();
+  if (abs.filename() == "images" && std::filesystem::exists(abs.parent_path() / name, ec)) {
+    return abs.parent_path() / name;
+  }
+  return images / name;  // absent: nothing is read
+}
+
+}  // namespace
+
+imaging::MosaicInputs ImagesMosaicInputs(const std::filesystem::path& images) {
+  imaging::MosaicInputs in;
+  in.images = images;
+  in.gcp_file = ProjectFile(images, "gcp_list.txt");
+  in.geo_file = ProjectFile(images, "geo.txt");
+  in.markers_file = ProjectFile(images, "truth/markers.csv");
+  return in;
+}
+
 imaging::MosaicInputs MissionMosaicInputs(const Config& config, const std::filesystem::path& out) {
   imaging::MosaicInputs in;
   in.images = out / "images";
-  in.gcp_file = in.images / "gcp_list.txt";
-  in.markers_file = in.images / "markers.csv";
+  in.gcp_file = out / "gcp_list.txt";
+  in.geo_file = out / "geo.txt";
+  in.markers_file = out / "truth" / "markers.csv";
   if (!config.mission.fleet.empty()) in.camera = config.mission.fleet.front().camera;
   in.survey_photos_only = true;
   mission::Box clip = config.mission.field.Bounds();

@@ -26,6 +26,11 @@ MosaicOutcome RunMosaicStage(const imaging::MosaicInputs& inputs,
                              const std::filesystem::path& out, const std::string& digest,
                              std::ostream& log);
 
+/// The inputs of `mosaic --images DIR`: the photos in DIR, and OpenDroneMap's
+/// gcp_list.txt and geo.txt (and fleetmap's truth/markers.csv) in DIR or,
+/// when DIR is a project's images/, beside it.
+imaging::MosaicInputs ImagesMosaicInputs(const std::filesystem::path& images);
+
 /// The inputs of a mission's own photos (OUT/images from `fleetmap
 /// capture`): its GCPs and markers, its camera, the field as clip and
 /// coverage area.

@@ -319,15 +319,17 @@ void RunReportStage(const Config& config, const fs::path& out, std::ostream& log
   const std::string rerun = "run fleetmap run " + config.mission.source.string() + " -o " +
                             out.string() + " to make them again";
   RequireCurrentOrAbsent(out, "summary.json", config.digest, rerun);
-  for (const std::string& folder : StageFolders()) {
-    if (folder != "report") RequireCurrentOrAbsent(out, folder, config.digest, rerun);
+  for (const std::vector<std::string>& outputs : StageOutputs()) {
+    for (const std::string& entry : outputs) {
+      if (entry != "report") RequireCurrentOrAbsent(out, entry, config.digest, rerun);
+    }
   }
   reports::ReportInputs in;
   in.title = "fleetmap report: " + config.mission.name;
   ReadSummary(out, &in);
   in.partition = ReadJson(out / "plan" / "partition.geojson");
   in.paths = ReadJson(out / "plan" / "paths.geojson");
-  in.footprints = Footprints(config, out / "images" / "cameras.csv");
+  in.footprints = Footprints(config, out / "truth" / "cameras.csv");
   in.fences = Geofences(out / "plan", in.paths);
   in.missed_cells = ReadJson(out / "flight" / "missed_cells.geojson");
   in.series = ReadSeries(config, out / "flight");

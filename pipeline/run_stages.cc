@@ -27,9 +27,10 @@ const std::vector<std::string>& StageNames() {
   return names;
 }
 
-const std::vector<std::string>& StageFolders() {
-  static const std::vector<std::string> folders = {"plan", "flight", "images", "map", "report"};
-  return folders;
+const std::vector<std::vector<std::string>>& StageOutputs() {
+  static const std::vector<std::vector<std::string>> outputs = {
+      {"plan"}, {"flight"}, {"images", "truth", "gcp_list.txt", "geo.txt"}, {"map"}, {"report"}};
+  return outputs;
 }
 
 int StageIndex(const std::string& name) {
@@ -73,14 +74,17 @@ void MarkReplaced(const std::filesystem::path& out, int first, int last,
                   const std::string& digest) {
   // Refused before any work, not when the stage commits: each folder the
   // run will replace must be fleetmap's.
-  for (int s = first; s <= last; ++s) CheckReplaceable(out, StageFolders()[s]);
+  for (int s = first; s <= last; ++s) {
+    for (const std::string& entry : StageOutputs()[s]) CheckReplaceable(out, entry);
+  }
   CheckReplaceable(out, "summary.json");
   CheckReplaceable(out, "timing.json");
   std::vector<std::string> replaced = {"timing.json"};
-  for (int s = first; s < static_cast<int>(StageFolders().size()); ++s) {
-    const std::string& folder = StageFolders()[s];
-    if (s <= last || StateOf(out, folder, digest) != EntryState::kCurrent) {
-      replaced.push_back(folder);
+  for (int s = first; s < static_cast<int>(StageOutputs().size()); ++s) {
+    for (const std::string& entry : StageOutputs()[s]) {
+      if (s <= last || StateOf(out, entry, digest) != EntryState::kCurrent) {
+        replaced.push_back(entry);
+      }
     }
   }
   MarkStale(out, replaced);
@@ -103,7 +107,9 @@ nlohmann::json RunStages(const Config& config, int first, int last,
                                   ": missing, or made from another mission file; " + rerun);
     }
     for (int s = kPlan; s < first; ++s) {
-      RequireCurrentOrAbsent(out, StageFolders()[s], digest, rerun);
+      for (const std::string& entry : StageOutputs()[s]) {
+        RequireCurrentOrAbsent(out, entry, digest, rerun);
+      }
     }
     summary = earlier;
     const nlohmann::json earlier_timing = ReadEarlierJson(out / "timing.json");

@@ -14,9 +14,11 @@ namespace fleetmap::pipeline {
 const std::vector<std::string>& StageNames();
 /// Index of a stage in StageNames(), or -1.
 int StageIndex(const std::string& name);
-/// The folder of OUT each stage writes, in the same order: plan, flight,
-/// images, map, report.
-const std::vector<std::string>& StageFolders();
+/// What each stage writes in OUT, in the same order: its folder first
+/// (plan, flight, images, map, report), then its other entries. The capture
+/// makes OUT an OpenDroneMap project: images/ holds only the photos, with
+/// gcp_list.txt and geo.txt beside it, and the ground truth in truth/.
+const std::vector<std::vector<std::string>>& StageOutputs();
 
 /// A JSON file as an earlier run left it; null when there is none or it is
 /// not valid JSON.

@@ -385,6 +385,7 @@ void CoverParts(const Grid& g, const std::vector<std::vector<int>>& parts,
     CoverageProblem problem{&g, parts[next], pos, exit, v.speed_mps};
     std::string why;
     CellPath path = PlanCoverage(problem, coverage, &why);
+    plan->boustrophedon_turns += MakeSweepPlanner()->Plan(problem, coverage).turns;
     std::vector<char> shot(g.state.size(), 0);
     for (int c : path.cells) {
       const bool first = !shot[c];
@@ -480,6 +481,7 @@ void PlannedQos(const mission::Mission& mission, SurveyPlan* out) {
   for (const VehiclePlan& v : out->vehicles) {
     out->sampled_cells += v.cells - v.photos_dropped;
     out->total_turns += v.turns;
+    out->total_boustrophedon_turns += v.boustrophedon_turns;
   }
   out->qos = out->target_cells > 0
                  ? static_cast<double>(out->sampled_cells) / out->target_cells

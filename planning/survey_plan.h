@@ -22,6 +22,9 @@ struct VehiclePlan {
   int cells = 0;          ///< photo cells
   int turns = 0;
   int revisits = 0;
+  /// The boustrophedon's turns on the same parts and grid: the baseline
+  /// the report compares with when there are no paper figures.
+  int boustrophedon_turns = 0;
   int detour_waypoints = 0;      ///< plain waypoints leading around no-fly zones
   double path_length_m = 0.0;    ///< whole flight, take-off to landing
   std::string planner;           ///< wavefront, sweep or mixed
@@ -48,6 +51,7 @@ struct SurveyPlan {
   int no_fly_cells = 0;
   double qos = 0.0;               ///< sampled / target (seed eq. 14)
   int total_turns = 0;
+  int total_boustrophedon_turns = 0;
   double planning_time_s = 0.0;
   double min_separation_m = 0.0;  ///< closest planned approach of two vehicles
   /// The same after the navigation margins (GridOptions), the figure that

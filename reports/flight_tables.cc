@@ -17,6 +17,7 @@ constexpr double kDeg = 180.0 / std::numbers::pi;
 /// Metric name (with unit) and value, in table order.
 std::vector<std::pair<std::string, double>> MetricColumns(const control_sim::VehicleMetrics& m) {
   return {{"position_error_pct", m.position_error_pct},
+          {"position_error_estimate_pct", m.position_error_estimate_pct},
           {"position_error_mean_m", m.position_error_mean_m},
           {"position_error_rmse_m", m.position_error_rmse_m},
           {"position_error_max_m", m.position_error_max_m},

@@ -43,15 +43,30 @@ constexpr double kPaperTableVIII[3][7] = {  // TE, T̄E, TC, TL, TM, P, battery 
     {213, 75, 288.02, 313.25, 601.27, 650.52, 12.39}};
 
 
+// On a screen, a tablet or a phone in the field, and in print. Each table
+// scrolls inside its own box (display:block), so the page never scrolls
+// sideways; the map fills the width; the charts go to one column on a
+// narrow screen. Print: landscape A4, the map one page high, no row or
+// chart split across pages.
 constexpr const char* kStyle =
-    "<style>body{font-family:sans-serif;margin:1.5em;max-width:1200px}"
-    "table{border-collapse:collapse;margin:0.5em 0 1.5em}"
-    "td,th{border:1px solid #bbb;padding:3px 8px;text-align:right}"
+    "<style>body{font-family:sans-serif;margin:1.5em;max-width:1200px;overflow-wrap:anywhere}"
+    "table{border-collapse:collapse;margin:0.5em 0 1.5em;display:block;overflow-x:auto;"
+    "width:max-content;max-width:100%}"
+    "td,th{border:1px solid #bbb;padding:3px 8px;text-align:right;overflow-wrap:normal}"
     "th{background:#eee}td:first-child,th:first-child{text-align:left}"
-    "#map{height:520px;margin-bottom:1em}.charts{display:grid;"
-    "grid-template-columns:1fr 1fr;gap:1em}.paper{color:#777}"
-    ".legend{display:flex;align-items:center;gap:0.6em;margin:0.5em 0 1.5em}"
-    ".ramp{width:320px;height:16px;border:1px solid #888}.bad{color:#b00000;font-weight:bold}</style>\n";
+    "#map{height:min(520px,70vh);margin-bottom:1em}.charts{display:grid;"
+    "grid-template-columns:1fr 1fr;gap:1em}.charts>div{min-width:0;position:relative}"
+    ".paper{color:#777}"
+    ".legend{display:flex;flex-wrap:wrap;align-items:center;gap:0.6em;margin:0.5em 0 1.5em}"
+    ".ramp{width:min(320px,60vw);height:16px;border:1px solid #888}"
+    ".bad{color:#b00000;font-weight:bold}"
+    "@media (max-width:700px){body{margin:0.6em}.charts{grid-template-columns:1fr}"
+    "td,th{padding:2px 5px}}"
+    "@page{size:A4 landscape;margin:12mm}"
+    "@media print{body{margin:0;max-width:none;font-size:10pt}"
+    "#map{height:150mm;break-inside:avoid}.leaflet-control-container{display:none}"
+    "table{display:table;width:auto;max-width:none;font-size:8pt}tr{break-inside:avoid}"
+    "h2{break-after:avoid}.charts>div{break-inside:avoid}}</style>\n";
 
 // The page's map, charts and data: Leaflet layers, one Chart.js chart per
 // canvas present.
@@ -136,6 +151,7 @@ constexpr const char* kScript = R"JS(<script>
 
 void Head(const ReportInputs& in, std::ostringstream& h) {
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n"
+    << "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
     << "<title>" << Escape(in.title) << "</title>\n"
     << "<style>" << in.leaflet_css << "</style>\n"
     << kStyle << "</head><body>\n<h1>" << Escape(in.title) << "</h1>\n";
@@ -157,8 +173,9 @@ void Intro(const json& s, std::ostringstream& h) {
   h << "<div id=\"map\"></div>\n";
 }
 
-// Table II / VI: partition and planning.
-void PartitionSection(const json& plan, const json& timing, std::ostringstream& h) {
+// Table II / VI: partition and planning, beside the paper's field 1 (only
+// for that field) or the boustrophedon on the same grid.
+void PartitionSection(const json& plan, const json& timing, bool paper, std::ostringstream& h) {
   const json& neg = plan.value("negotiation", json::object());
   h << "<h2>Partition and coverage (seed Tables II and VI)</h2>\n<table><tr><th></th>"
        "<th>negotiation rounds</th><th>messages</th><th>bytes</th><th>planning time (s)</th>"
@@ -167,9 +184,16 @@ void PartitionSection(const json& plan, const json& timing, std::ostringstream& 
     << neg.value("messages", 0) << "</td><td>" << neg.value("bytes", 0) << "</td><td>"
     << Num(timing.value("/plan/coverage_s"_json_pointer, json()), 4) << "</td><td>"
     << plan.value("total_turns", 0) << "</td><td>"
-    << Num(plan.value("qos", json(0.0)).get<double>() * 100, 1) << "</td></tr>\n"
-    << "<tr class=\"paper\"><td>paper, field 1</td><td>36</td><td>-</td><td>-</td><td>0.19</td>"
-       "<td>37 (9 / 8 / 20)</td><td>72</td></tr></table>\n";
+    << Num(plan.value("qos", json(0.0)).get<double>() * 100, 1) << "</td></tr>\n";
+  if (paper) {
+    h << "<tr class=\"paper\"><td>paper, field 1</td><td>36</td><td>-</td><td>-</td><td>0.19</td>"
+         "<td>37 (9 / 8 / 20)</td><td>72</td></tr></table>\n";
+  } else {
+    h << "<tr class=\"paper\"><td>boustrophedon, same grid and shares</td><td>-</td><td>-</td>"
+         "<td>-</td><td>-</td><td>"
+      << plan.value("boustrophedon_turns", 0) << "</td><td>"
+      << Num(plan.value("qos", json(0.0)).get<double>() * 100, 1) << "</td></tr></table>\n";
+  }
   h << "<table><tr><th>vehicle</th><th>area (m²)</th><th>share (%)</th><th>cells</th>"
        "<th>turns</th><th>path (m)</th><th>planner</th></tr>\n";
   for (const json& v : plan.value("vehicles", json::array())) {
@@ -187,7 +211,7 @@ void PaperFlightRow(int k, std::ostringstream& h) {
   const double* a = kPaperTableVII[k];
   const double* b = kPaperTableVIII[k];
   h << "<tr class=\"paper\"><td>paper UAV " << k + 1 << "</td><td>" << Fixed(a[1], 2)
-    << "</td><td>" << Fixed(a[2], 2) << "</td><td>-</td><td>13 (base)</td><td>"
+    << "</td><td>" << Fixed(a[2], 2) << "</td><td>-</td><td>13 (base)</td><td>-</td><td>"
     << Fixed(a[3], 1) << "</td>";
   for (int c = 0; c < 7; ++c) h << "<td>" << Fixed(b[c], c == 6 ? 2 : 0) << "</td>";
   h << "</tr>\n";
@@ -213,10 +237,14 @@ void SafetyList(const json& flight, std::ostringstream& h) {
   h << "</ul>\n";
 }
 
-// Tables VII and VIII: flight metrics.
-void FlightSection(const json& flight, std::ostringstream& h) {
+// Tables VII and VIII: flight metrics, with the paper's UAV 1-3 under
+// fleetmap's first three vehicles when the mission is its field 1. PE is
+// given against the truth and, as the seed could measure it, from the
+// vehicle's own estimate; the paper's PE sits under the second.
+void FlightSection(const json& flight, bool paper, std::ostringstream& h) {
   h << "<h2>Flights (seed Tables VII and VIII)</h2>\n<table><tr><th>vehicle</th>"
-       "<th>h (m)</th><th>HE (%)</th><th>V (m/s)</th><th>VW (m/s)</th><th>PE (%)</th>"
+       "<th>h (m)</th><th>HE (%)</th><th>V (m/s)</th><th>VW (m/s)</th>"
+       "<th>PE vs truth (%)</th><th>PE from its log (%)</th>"
        "<th>TE (s)</th><th>T̄E (s)</th><th>TC (s)</th><th>TL (s)</th><th>TM (s)</th>"
        "<th>P (m)</th><th>battery (%)</th><th>sorties</th><th>photos</th></tr>\n";
   int k = 0;
@@ -226,7 +254,8 @@ void FlightSection(const json& flight, std::ostringstream& h) {
       h << "<td>" << Num(v.value(key, json()), 2) << "</td>";
     }
     h << "<td>" << Num(v.value("wind_mean_mps", json()), 1) << "</td><td>"
-      << Num(v.value("position_error_pct", json()), 2) << "</td>";
+      << Num(v.value("position_error_pct", json()), 2) << "</td><td>"
+      << Num(v.value("position_error_estimate_pct", json()), 2) << "</td>";
     for (const char* key : {"effective_time_s", "hover_time_s", "coverage_time_s", "setup_time_s",
                             "mission_time_s", "path_length_m"}) {
       h << "<td>" << Num(v.value(key, json()), 0) << "</td>";
@@ -234,7 +263,7 @@ void FlightSection(const json& flight, std::ostringstream& h) {
     h << "<td>" << Num(v.value("battery_used_pct", json()), 1) << "</td><td>"
       << v.value("sorties", 1) << "</td><td>" << v.value("photos", 0) << " / "
       << v.value("photos_planned", 0) << FlightOutcomeNote(v) << "</td></tr>\n";
-    if (k < 3) PaperFlightRow(k, h);
+    if (paper && k < 3) PaperFlightRow(k, h);
     ++k;
   }
   h << "</table>\n<p>Closest approach of two vehicles: "
@@ -253,8 +282,9 @@ void FlightSection(const json& flight, std::ostringstream& h) {
   SafetyList(flight, h);
 }
 
-// Table A.1: controllers.
-void ControllerSection(const json& table_a1, std::ostringstream& h) {
+// Table A.1: controllers, fleetmap's PID against its backstepping+FST,
+// with the paper's rows for its field 1.
+void ControllerSection(const json& table_a1, bool paper, std::ostringstream& h) {
   h << "<h2>Controllers (seed Table A.1): position error on a 25 m circle at 20 m in 10 m/s "
        "wind</h2>\n<table><tr><th>controller</th><th>2 m/s</th><th>5 m/s</th><th>10 m/s</th>"
        "</tr>\n";
@@ -265,9 +295,12 @@ void ControllerSection(const json& table_a1, std::ostringstream& h) {
     }
     h << "</tr>\n";
   }
-  h << "<tr class=\"paper\"><td>paper PID</td><td>2.5 %</td><td>8 %</td><td>23 %</td></tr>\n"
-    << "<tr class=\"paper\"><td>paper backstepping+FST</td><td>1.2 %</td><td>3.8 %</td>"
-       "<td>6.7 %</td></tr></table>\n";
+  if (paper) {
+    h << "<tr class=\"paper\"><td>paper PID</td><td>2.5 %</td><td>8 %</td><td>23 %</td></tr>\n"
+      << "<tr class=\"paper\"><td>paper backstepping+FST</td><td>1.2 %</td><td>3.8 %</td>"
+         "<td>6.7 %</td></tr>";
+  }
+  h << "</table>\n";
 }
 
 // The map's quality.
@@ -299,6 +332,9 @@ void MapSection(const json& mosaic, bool mission, std::ostringstream& h) {
   if (mosaic.contains("checkpoints")) {
     row("checkpoints RMS (m / GSD)", Num(mosaic["checkpoints"]["rms"], 3) + " / " +
                                          Num(mosaic["checkpoints"]["rms_gsd"], 1));
+  }
+  if (mosaic.contains("expected_gps_only_rms_m")) {
+    row("placed by GPS alone, expected RMS (m)", Num(mosaic["expected_gps_only_rms_m"], 3));
   }
   h << "</table>\n";
 }
@@ -389,9 +425,11 @@ std::string HtmlReport(const ReportInputs& in) {
   std::ostringstream h;
   Head(in, h);
   Intro(s, h);
-  if (s.contains("planning")) PartitionSection(s["planning"], in.timing, h);
-  if (s.contains("flight")) FlightSection(s["flight"], h);
-  if (!in.table_a1.empty()) ControllerSection(in.table_a1, h);
+  // The paper's figures only beside its own field (mission paper_reference).
+  const bool paper = s.value("/mission/paper_reference"_json_pointer, json()) == "belmonte";
+  if (s.contains("planning")) PartitionSection(s["planning"], in.timing, paper, h);
+  if (s.contains("flight")) FlightSection(s["flight"], paper, h);
+  if (!in.table_a1.empty()) ControllerSection(in.table_a1, paper, h);
   if (!mosaic.empty()) MapSection(mosaic, s.contains("mission"), h);
   if (mosaic.contains("vegetation_index") && !in.vegetation.png_base64.empty()) {
     VegetationSection(mosaic["vegetation_index"], h);

@@ -22,7 +22,8 @@ json MissionSummary(const mission::Mission& m) {
           {"field_area_m2", Round(m.field.NetAreaM2(), 2)},
           {"field_gross_area_m2", Round(m.field.GrossAreaM2(), 2)},
           {"no_fly_zones", m.field.no_fly.size()},
-          {"vehicles", m.fleet.size()}};
+          {"vehicles", m.fleet.size()},
+          {"paper_reference", m.paper_reference.empty() ? json(nullptr) : json(m.paper_reference)}};
 }
 
 json NegotiationSummary(const planning::NegotiationResult& r) {
@@ -67,6 +68,7 @@ void AddSurveySummary(const planning::SurveyPlan& plan, json* planning) {
                {"security_cells", plan.security_cells},
                {"no_fly_cells", plan.no_fly_cells}};
   p["total_turns"] = plan.total_turns;
+  p["boustrophedon_turns"] = plan.total_boustrophedon_turns;
   p["min_separation_m"] = Round(plan.min_separation_m, 2);
   p["min_separation_with_margin_m"] = Round(plan.min_separation_with_margin_m, 2);
   p["warnings"] = plan.warnings;
@@ -79,6 +81,7 @@ void AddSurveySummary(const planning::SurveyPlan& plan, json* planning) {
       v["cells"] = vp.cells;
       v["turns"] = vp.turns;
       v["revisits"] = vp.revisits;
+      v["boustrophedon_turns"] = vp.boustrophedon_turns;
       v["detour_waypoints"] = vp.detour_waypoints;
       v["path_length_m"] = Round(vp.path_length_m, 2);
       v["planner"] = vp.planner;

@@ -5,6 +5,8 @@
 # own 10 x 10 grid, for Tables II and VI, is in paper_grid.yaml.
 name: belmonte
 seed: 2011
+# The seed's field 1: the report shows the paper's figures beside fleetmap's.
+paper_reference: belmonte
 
 field:
   name: Belmonte de Tajo vineyard

@@ -5,6 +5,8 @@
 # between them, as the paper's did; mission.yaml is the mapping job.
 name: belmonte_paper_grid
 seed: 2011
+# The seed's field 1: the report shows the paper's figures beside fleetmap's.
+paper_reference: belmonte
 
 field:
   name: Belmonte de Tajo vineyard

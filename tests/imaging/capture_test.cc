@@ -4,10 +4,12 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <sstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "imaging/capture.h"
+#include "imaging/capture_files.h"
 #include "imaging/exif_tags.h"
 #include "imaging/truth_raster.h"
 #include "tests/test_util.h"
@@ -261,17 +263,37 @@ TEST(Capture, ExifGpsReadsBackThroughExiv2AndGdal) {
     EXPECT_STREQ(lon_ref, "W");
     EXPECT_EQ(ds->GetRasterXSize(), 320);
   }
-  // The sidecar: one row per photo with measured and true columns.
-  std::ifstream csv(dir / "cameras.csv");
+  // The truth's sidecar: one row per photo with measured and true columns.
+  std::istringstream csv(CamerasCsv(shots, o, frame, 612.0));
   std::string header, line;
   std::getline(csv, header);
   EXPECT_NE(header.find("true_easting_m"), std::string::npos);
   int rows = 0;
   while (std::getline(csv, line)) ++rows;
   EXPECT_EQ(rows, 3);
-  std::ifstream gcp(dir / "gcp_list.txt");
+  int observations = -1;
+  std::istringstream gcp(GcpList(truth, shots, o, frame, 612.0, &observations));
   std::getline(gcp, line);
   EXPECT_EQ(line, "EPSG:32630");
+  EXPECT_GE(observations, 0);
+  // OpenDroneMap's geo.txt: the measured position and height, longitude first.
+  std::istringstream geo(GeoTxt(shots, frame, 612.0, 1.5, 3.0));
+  std::getline(geo, line);
+  EXPECT_EQ(line, "EPSG:4326");
+  for (const Shot& s : shots) {
+    ASSERT_TRUE(std::getline(geo, line));
+    std::istringstream f(line);
+    std::string image;
+    double lon = 0, lat = 0, alt = 0, yaw = 0, pitch = 0, roll = 0, h = 0, v = 0;
+    ASSERT_TRUE(f >> image >> lon >> lat >> alt >> yaw >> pitch >> roll >> h >> v) << line;
+    const mission::LatLon ll = frame.ToLatLon(s.measured_utm);
+    EXPECT_EQ(image, PhotoName(s));
+    EXPECT_NEAR(lon, ll.lon_deg, 1e-8);
+    EXPECT_NEAR(lat, ll.lat_deg, 1e-8);
+    EXPECT_NEAR(alt, 612.0 + s.measured_height_m, 1e-3);
+    EXPECT_NEAR(h, 1.5, 1e-9);
+    EXPECT_NEAR(v, 3.0, 1e-9);
+  }
 }
 
 TEST(Capture, ANonImageIsReportedNotCrashedOn) {

@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -426,6 +427,117 @@ TEST_F(MosaicRun, TheReportOpensInChromiumWithoutConsoleErrors) {
   }
   EXPECT_NE(testing_util::ReadFile(*out_ / "report" / "mosaic_quality.csv").find("checkpoints.rms,"),
             std::string::npos);
+}
+
+// The report on a tablet in the field, 390 px wide: the page itself never
+// scrolls sideways (tables scroll in their own boxes), the map fills the
+// width, the charts go to one column as wide as the screen. And printed
+// to PDF: readable pages with the map and every table. Before, the page
+// had no viewport, the charts stayed two to a row and the tables pushed
+// the page wider than the screen.
+TEST_F(MosaicRun, TheReportFitsAPhoneAndPrintsToPdf) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  const fs::path dir = testing_util::FreshDir("report_phone");
+  // A copy of the page that says, once drawn, how it is laid out.
+  std::string page = testing_util::ReadFile(*out_ / "report" / "index.html");
+  const std::string probe = R"(<script>window.addEventListener('load', () => setTimeout(() => {
+  const de = document.documentElement, r = (e) => e.getBoundingClientRect();
+  console.log('layout ' + JSON.stringify({scroll: de.scrollWidth, width: de.clientWidth,
+    map: r(document.getElementById('map')).width,
+    charts: [...document.querySelectorAll('canvas')].map((c) => Math.round(r(c).width)),
+    tables: [...document.querySelectorAll('table')].map((t) => Math.round(r(t).right))}));
+}, 300));</script>)";
+  page.insert(page.rfind("</body>"), probe);
+  testing_util::WriteFile(dir / "index.html", page);
+  // Headless Chromium's window is at least 500 px wide: the phone is a
+  // 390 px frame.
+  const fs::path phone = testing_util::WriteFile(
+      dir / "phone.html", "<!DOCTYPE html><html><body style=\"margin:0\"><iframe src=\"index.html\" "
+                          "style=\"width:390px;height:2400px;border:0\"></iframe></body></html>");
+  testing_util::RunChromium(phone, "--window-size=600,2400 --screenshot=" + (dir / "phone.png").string(),
+                            dir / "chromium.log");
+  nlohmann::json layout;
+  for (const std::string& m : testing_util::ConsoleMessages(dir / "chromium.log")) {
+    if (m.rfind("layout ", 0) == 0) layout = nlohmann::json::parse(m.substr(7));
+  }
+  ASSERT_TRUE(layout.is_object()) << testing_util::ReadFile(dir / "chromium.log");
+  const double width = layout["width"].get<double>();
+  EXPECT_GE(width, 370) << "390 px less a scroll bar";
+  EXPECT_LE(width, 390);
+  EXPECT_LE(layout["scroll"].get<double>(), width) << layout.dump() << ": the page scrolls sideways";
+  EXPECT_GE(layout["map"].get<double>(), 0.9 * width) << layout.dump();
+  ASSERT_EQ(layout["charts"].size(), 5u) << layout.dump();
+  for (const auto& c : layout["charts"]) {
+    EXPECT_GE(c.get<double>(), 0.8 * width) << layout.dump() << ": charts two to a row";
+    EXPECT_LE(c.get<double>(), width) << layout.dump();
+  }
+  for (const auto& t : layout["tables"]) EXPECT_LE(t.get<double>(), width) << layout.dump();
+
+  const fs::path pdf = dir / "report.pdf";
+  const int pages = testing_util::PrintToPdf(*out_ / "report" / "index.html", pdf);
+  EXPECT_GE(pages, 3) << "the map, the tables and the charts";
+  EXPECT_LE(pages, 12);
+  EXPECT_GT(fs::file_size(pdf), 100000u) << "the map and the charts are pictures";
+}
+
+// OUT as OpenDroneMap loads a project (ODM's stages/dataset.py and
+// opendm/types.py, opendm/gcp.py, opendm/geo.py): every file in images/
+// with an extension ODM reads is taken as a photo; gcp_list.txt and geo.txt
+// are looked for in the project's top folder only (io.find); their first
+// line is a CRS ODM parses ("EPSG:<code>"); a GCP line has at least 6
+// fields, a geo line at least 3 (9 with yaw, pitch, roll and accuracies).
+// Before, images/ held truth.tif (ODM would load it as a photo) and
+// gcp_list.txt, where ODM does not look for it.
+TEST_F(MosaicRun, TheOutputFolderIsAnOpenDroneMapProject) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  const std::set<std::string> odm_reads = {".jpg", ".jpeg", ".png", ".tif", ".tiff",
+                                           ".bmp", ".raw",  ".dng", ".nef", ".jxl"};
+  std::set<std::string> photos;
+  for (const auto& e : fs::directory_iterator(*out_ / "images")) {
+    std::string ext = e.path().extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), ::tolower);
+    EXPECT_TRUE(odm_reads.count(ext)) << e.path().filename() << " is not a photo";
+    EXPECT_EQ(ext, ".jpg") << e.path().filename() << ": ODM would load it as a photo";
+    photos.insert(e.path().filename().string());
+  }
+  EXPECT_GT(photos.size(), 50u);
+  auto lines_of = [](const fs::path& f) {
+    std::vector<std::vector<std::string>> lines;
+    std::istringstream in(testing_util::ReadFile(f));
+    for (std::string line; std::getline(in, line);) {
+      std::istringstream words(line);
+      lines.push_back({});
+      for (std::string w; words >> w;) lines.back().push_back(w);
+    }
+    return lines;
+  };
+  const auto gcp = lines_of(*out_ / "gcp_list.txt");
+  ASSERT_GT(gcp.size(), 5u);
+  EXPECT_EQ(gcp[0], (std::vector<std::string>{"EPSG:32630"}));
+  for (size_t i = 1; i < gcp.size(); ++i) {
+    ASSERT_GE(gcp[i].size(), 6u) << "gcp_list.txt:" << i + 1;
+    EXPECT_TRUE(photos.count(gcp[i][5])) << "gcp_list.txt:" << i + 1 << ": " << gcp[i][5];
+  }
+  const auto geo = lines_of(*out_ / "geo.txt");
+  EXPECT_EQ(geo[0], (std::vector<std::string>{"EPSG:4326"}));
+  std::set<std::string> tagged;
+  for (size_t i = 1; i < geo.size(); ++i) {
+    ASSERT_EQ(geo[i].size(), 9u) << "geo.txt:" << i + 1;
+    tagged.insert(geo[i][0]);
+    EXPECT_NEAR(std::stod(geo[i][1]), -3.48, 0.01) << "longitude first";
+    EXPECT_NEAR(std::stod(geo[i][2]), 40.19, 0.01);
+    EXPECT_NEAR(std::stod(geo[i][5]), 0.0, 15.0) << "pitch 0 is a level, nadir camera";
+  }
+  EXPECT_EQ(tagged, photos);
+  EXPECT_TRUE(fs::exists(*out_ / "truth" / "truth.tif"));
+  // `mosaic --images OUT/images` reads geo.txt and gcp_list.txt beside the
+  // folder, as ODM does.
+  const fs::path again = testing_util::FreshDir("odm_project_images");
+  const auto r = RunFleetmap({"mosaic", "--images", (*out_ / "images").string(), "-o",
+                              (again / "out").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json q = nlohmann::json::parse(testing_util::ReadFile(again / "out" / "map" / "quality.json"));
+  EXPECT_GT(q["gcp_observations"].get<int>(), 0) << q.dump(1);
 }
 
 TEST_F(MosaicRun, RunFromAStageKeepsWhatCameBefore) {

@@ -3,6 +3,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "imaging/exif_tags.h"
+#include "imaging/geo_file.h"
 #include "imaging/photo_intrinsics.h"
 #include "imaging/photo_set.h"
 #include "tests/support/small_photo.h"
@@ -99,7 +100,7 @@ TEST(ReadPhoto, AnImageSmallerThanTheReducedDecodeIsAReasonNotACrash) {
   EXPECT_EQ(why, "the image data cannot be decoded");
 }
 
-// A PNG without EXIF is a photo when cameras.csv and the configured camera
+// A PNG without EXIF is a photo when geo.txt and the configured camera
 // give what EXIF would (its signature was once compared as signed chars,
 // so no PNG ever passed).
 // Issue 14: a PNG renamed .jpg was "the JPEG is truncated"; the bytes say
@@ -117,6 +118,49 @@ TEST(ReadPhoto, APngNamedJpgIsReadAsThePngItIs) {
                            &why);
   ASSERT_TRUE(p) << why;
   EXPECT_EQ(p->width_px, camera.width_px);
+}
+
+// OpenDroneMap's geo.txt, in degrees or in UTM: each line's position,
+// altitude and yaw; a bad line is a warning with its number, and a CRS
+// fleetmap does not read leaves the geotags to EXIF, with a warning.
+TEST(ReadGeoFile, ReadsDegreesAndUtmAndNamesWhatItLeavesOut) {
+  const fs::path dir = testing_util::FreshDir("geo_file");
+  std::vector<std::string> warnings;
+  const auto degrees = ReadGeoFile(testing_util::WriteFile(dir / "geo.txt",
+      "EPSG:4326\n"
+      "a.jpg -3.48 40.19 712.5 90 1 2 1.5 3\n"
+      "# a comment\n"
+      "b.jpg -3.49 40.18\n"
+      "c.jpg nowhere\n"), &warnings);
+  ASSERT_EQ(degrees.size(), 2u);
+  EXPECT_NEAR(degrees.at("a.jpg").lat_deg, 40.19, 1e-12);
+  EXPECT_NEAR(degrees.at("a.jpg").lon_deg, -3.48, 1e-12);
+  EXPECT_NEAR(degrees.at("a.jpg").alt_m, 712.5, 1e-12);
+  EXPECT_TRUE(degrees.at("a.jpg").has_heading);
+  EXPECT_NEAR(degrees.at("a.jpg").heading_deg, 90.0, 1e-12);
+  EXPECT_FALSE(degrees.at("b.jpg").has_altitude);
+  EXPECT_FALSE(degrees.at("b.jpg").has_heading);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_EQ(warnings[0], "geo.txt:5: not 'image x y [z [yaw pitch roll]]'; line ignored");
+
+  const mission::GeoFrame utm = mission::GeoFrame::ForZone(30, true);
+  const mission::Utm p = utm.ToUtm({40.19, -3.48});
+  warnings.clear();
+  const auto in_utm = ReadGeoFile(testing_util::WriteFile(dir / "utm.txt",
+      "WGS84 UTM 30N\nd.jpg " + std::to_string(p.x()) + " " + std::to_string(p.y()) + " 700\n"),
+      &warnings);
+  ASSERT_EQ(in_utm.size(), 1u);
+  EXPECT_NEAR(in_utm.at("d.jpg").lat_deg, 40.19, 1e-7);
+  EXPECT_NEAR(in_utm.at("d.jpg").lon_deg, -3.48, 1e-7);
+  EXPECT_TRUE(warnings.empty());
+
+  const auto other = ReadGeoFile(testing_util::WriteFile(dir / "lambert.txt",
+      "EPSG:2154\ne.jpg 652000 6862000\n"), &warnings);
+  EXPECT_TRUE(other.empty());
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("lambert.txt: CRS 'EPSG:2154' is not one fleetmap reads"),
+            std::string::npos) << warnings[0];
+  EXPECT_TRUE(ReadGeoFile(dir / "absent.txt", &warnings).empty());
 }
 
 // Issue 14: a GCP line with z = 1e300 reached the bundle adjustment and

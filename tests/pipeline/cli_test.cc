@@ -189,14 +189,17 @@ TEST(CliCapture, WritesGeotaggedPhotosTheSidecarAndTheTruth) {
     jpgs += e.path().extension() == ".jpg" ? 1 : 0;
   }
   EXPECT_EQ(jpgs, flown);
-  std::ifstream csv(out / "images" / "cameras.csv");
+  std::ifstream csv(out / "truth" / "cameras.csv");
   std::string line;
   int rows = -1;
   while (std::getline(csv, line)) ++rows;
   EXPECT_EQ(rows, flown);
-  EXPECT_TRUE(std::filesystem::exists(out / "images" / "truth.tif"));
-  EXPECT_TRUE(std::filesystem::exists(out / "images" / "gcp_list.txt"));
-  EXPECT_TRUE(std::filesystem::exists(out / "images" / "markers.csv"));
+  // An OpenDroneMap project: the photos alone in images/, ODM's files beside
+  // it, the ground truth in truth/.
+  EXPECT_TRUE(std::filesystem::exists(out / "truth" / "truth.tif"));
+  EXPECT_TRUE(std::filesystem::exists(out / "truth" / "markers.csv"));
+  EXPECT_TRUE(std::filesystem::exists(out / "gcp_list.txt"));
+  EXPECT_TRUE(std::filesystem::exists(out / "geo.txt"));
   EXPECT_FALSE(std::filesystem::exists(out / ".images.partial"));
 }
 
