@@ -57,6 +57,96 @@ double ScaleHeight(const HeightClues& c) {
   return h.empty() ? NAN : Median(h);
 }
 
+// A photo's image-scale height when its pairs agree on it: at least two,
+// all within 25 % of their median (one pair matched wrongly gives a scale
+// far off). NaN otherwise.
+double AgreedScaleHeight(const HeightClues& c) {
+  const std::vector<double> h = ScaleHeights(c);
+  if (h.size() < 2) return NAN;
+  const double m = Median(h);
+  for (double v : h) {
+    if (v > 1.25 * m || v < m / 1.25) return NAN;
+  }
+  return m;
+}
+
+// Each photo's height above the ground, for the layer test: its own image
+// scale where its pairs agree on one (GPS altitude noise does not enter
+// it), else its altitude less the running median of the ground beneath its
+// neighbours (altitude less image scale). NaN when neither is known.
+std::vector<double> OwnHeights(const std::vector<HeightClues>& photos, const std::vector<int>& seq,
+                               const std::vector<double>& ground,
+                               const std::vector<std::string>& left_out) {
+  const std::vector<double> level = RunningMedian(seq, ground, left_out);
+  std::vector<double> h(photos.size(), NAN);
+  for (size_t s = 0; s < seq.size(); ++s) {
+    const double scale = AgreedScaleHeight(photos[seq[s]]);
+    h[seq[s]] = std::isfinite(scale) ? scale : photos[seq[s]].altitude_m - level[s];
+    if (!(h[seq[s]] > 0)) h[seq[s]] = NAN;
+  }
+  return h;
+}
+
+// The heights of the photos of `seq` that fly in one of the survey's
+// layers: shared, within kLayerFactor, by at least max(kLayerPhotos, 10 %)
+// of the photos. A fleet flies several layers at once; the climb and the
+// descent leave a few photos at heights of their own.
+std::vector<double> LayerHeights(const std::vector<int>& seq, const std::vector<double>& h) {
+  constexpr double kLayerFactor = 1.25;
+  constexpr size_t kLayerPhotos = 8;
+  std::vector<double> sorted;
+  for (int i : seq) {
+    if (std::isfinite(h[i])) sorted.push_back(h[i]);
+  }
+  std::sort(sorted.begin(), sorted.end());
+  const size_t enough = std::max(kLayerPhotos, sorted.size() / 10);
+  std::vector<double> layers;
+  for (double v : sorted) {
+    const auto lo = std::lower_bound(sorted.begin(), sorted.end(), v / kLayerFactor);
+    const auto hi = std::upper_bound(sorted.begin(), sorted.end(), v * kLayerFactor);
+    if (static_cast<size_t>(hi - lo) >= enough) layers.push_back(v);
+  }
+  return layers;  // sorted
+}
+
+// With layers: a photo far (kSurveyHeightFactor) from the nearest photo of
+// every layer is not a survey photo.
+void LeaveOutByLayers(const std::vector<int>& seq, const std::vector<double>& h,
+                      const std::vector<double>& layers, FlightHeights* f) {
+  for (int i : seq) {
+    if (!f->left_out[i].empty() || !std::isfinite(h[i])) continue;
+    const auto above = std::lower_bound(layers.begin(), layers.end(), h[i]);
+    double nearest = above == layers.end() ? layers.back() : *above;
+    if (above != layers.begin() && h[i] / *(above - 1) < nearest / h[i]) nearest = *(above - 1);
+    if (FarFromSurvey(h[i], nearest)) {
+      f->left_out[i] = "taken " + Fixed(h[i], 1) +
+                       " m above the ground, far from every height the survey was flown at "
+                       "(nearest " + Fixed(nearest, 1) +
+                       " m): a photo of the climb, the descent or another flight";
+    }
+  }
+}
+
+// Without layers: a photo far below or above the running median of its
+// neighbours' altitudes is not a survey photo. Again without those found,
+// since the climb's own photos pull the median at the start.
+void LeaveOutByNeighbours(const std::vector<HeightClues>& photos, const std::vector<int>& seq,
+                          const std::vector<double>& altitude, FlightHeights* f) {
+  for (int round = 0; round < 3 && !seq.empty(); ++round) {
+    const std::vector<double> level = RunningMedian(seq, altitude, f->left_out);
+    bool changed = false;
+    for (size_t s = 0; s < seq.size(); ++s) {
+      const int i = seq[s];
+      const double h = photos[i].altitude_m - level[s] + f->survey_height_m;
+      if (f->left_out[i].empty() && FarFromSurvey(h, f->survey_height_m)) {
+        f->left_out[i] = Reason(h, f->survey_height_m, "its altitude against its neighbours'");
+        changed = true;
+      }
+    }
+    if (!changed) break;
+  }
+}
+
 }  // namespace
 
 FlightHeights EstimateHeights(const std::vector<HeightClues>& photos, const std::vector<int>& order) {
@@ -83,9 +173,7 @@ FlightHeights EstimateHeights(const std::vector<HeightClues>& photos, const std:
   if (votes.empty()) return f;
   f.known = true;
   f.survey_height_m = Median(votes);
-  // The altitudes in capture order: a photo far below or above the running
-  // median of its neighbours' is not a survey photo. Again without those
-  // found, since the climb's own photos pull the median at the start.
+  // The photos with an altitude, in capture order.
   std::vector<int> seq;
   for (int i : order) {
     if (photos[i].has_altitude && f.left_out[i].empty()) seq.push_back(i);
@@ -96,18 +184,15 @@ FlightHeights EstimateHeights(const std::vector<HeightClues>& photos, const std:
     altitude[i] = photos[i].altitude_m;
     ground[i] = photos[i].altitude_m - ScaleHeight(photos[i]);
   }
-  for (int round = 0; round < 3 && !seq.empty(); ++round) {
-    const std::vector<double> level = RunningMedian(seq, altitude, f.left_out);
-    bool changed = false;
-    for (size_t s = 0; s < seq.size(); ++s) {
-      const int i = seq[s];
-      const double h = photos[i].altitude_m - level[s] + f.survey_height_m;
-      if (f.left_out[i].empty() && FarFromSurvey(h, f.survey_height_m)) {
-        f.left_out[i] = Reason(h, f.survey_height_m, "its altitude against its neighbours'");
-        changed = true;
-      }
-    }
-    if (!changed) break;
+  // A fleet's layers interleave in time, so the neighbours' altitudes say
+  // little there: where the heights form layers, each photo is judged by
+  // the nearest.
+  const std::vector<double> own = OwnHeights(photos, seq, ground, f.left_out);
+  const std::vector<double> layers = LayerHeights(seq, own);
+  if (layers.empty()) {
+    LeaveOutByNeighbours(photos, seq, altitude, &f);
+  } else {
+    LeaveOutByLayers(seq, own, layers, &f);
   }
   // The drift: the ground that each photo's altitude less its image-scale
   // height puts beneath it, as a running median in capture order. It stays

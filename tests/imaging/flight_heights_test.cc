@@ -90,6 +90,36 @@ TEST(EstimateHeights, AFleetsAltitudeLayersInterleavedInTimeAreNoDrift) {
   }
 }
 
+// Belmonte's fleet in layers 12.2 m apart (20, 32.2 and 44.4 m: the
+// highest 2.2 times the lowest), interleaved in time, after three photos of
+// a climb at 8 m. Judged against one survey height (32 m), 20 m photos
+// among 44 m neighbours were taken for climb photos: mosaic --images left
+// av1_013, av1_034 and av1_036 out of Belmonte's map.
+TEST(EstimateHeights, EachLayerOfAFleetIsASurveyHeightAndTheClimbStillIsNot) {
+  Flight f;
+  std::mt19937 rng(2011);
+  std::normal_distribution<double> gps(0.0, 2.0), scale(1.0, 0.1);
+  std::uniform_int_distribution<int> layer(0, 2);
+  for (int i = 0; i < 153; ++i) {
+    const double h = i < 3 ? 8.0 : 20.0 + 12.2 * ((i / 2 + layer(rng)) % 3);
+    HeightClues c;
+    c.has_altitude = true;
+    c.altitude_m = 600.0 + h + gps(rng);
+    c.scale_heights_m = {h * scale(rng), h * scale(rng)};
+    f.clues.push_back(c);
+    f.order.push_back(i);
+  }
+  const FlightHeights h = EstimateHeights(f.clues, f.order);
+  for (int i = 0; i < 3; ++i) EXPECT_NE(h.left_out[i].find("climb"), std::string::npos) << i;
+  int kept = 0;
+  for (size_t i = 3; i < f.clues.size(); ++i) {
+    EXPECT_TRUE(h.left_out[i].empty()) << i << " at " << f.clues[i].altitude_m - 600.0
+                                       << " m: " << h.left_out[i];
+    kept += h.left_out[i].empty() ? 1 : 0;
+  }
+  EXPECT_EQ(kept, 150);
+}
+
 TEST(EstimateHeights, TheRelativeAltitudeTellsTheDescentApart) {
   Flight f = ConsumerFlight(0.0);
   for (size_t i = 0; i < f.clues.size(); ++i) {
