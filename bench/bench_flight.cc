@@ -9,6 +9,7 @@
 #include <string>
 
 #include "bench/bench_table.h"
+#include "control_sim/controller.h"
 #include "control_sim/flight.h"
 #include "control_sim/trajectories.h"
 #include "pipeline/config.h"
@@ -33,10 +34,12 @@ int main(int argc, char** argv) {
               "PE = mean horizontal tracking error / altitude\n", kRadius, kAltitude);
   std::printf("%-18s %8s %8s %10s %10s %8s %8s %10s\n", "controller", "v_ref", "v_mps", "PE_pct",
               "paper_pct", "rmse_m", "max_m", "HE_pct");
-  const double paper[2][3] = {{2.5, 8, 23}, {1.2, 3.8, 6.7}};
-  double pe[2][3] = {{0, 0, 0}, {0, 0, 0}};
-  const char* names[2] = {"pid", "backstepping_fst"};
-  for (int c = 0; c < 2; ++c) {
+  // The ablation: pid, pid_ff, backstepping, backstepping_fst; the paper
+  // has rows for the first and the last.
+  const std::vector<std::string>& names = control_sim::ControllerNames();
+  const double paper[4][3] = {{2.5, 8, 23}, {NAN, NAN, NAN}, {NAN, NAN, NAN}, {1.2, 3.8, 6.7}};
+  double pe[4][3] = {};
+  for (size_t c = 0; c < names.size(); ++c) {
     o.controller = names[c];
     int k = 0;
     for (double v : {2.0, 5.0, 10.0}) {
@@ -44,12 +47,12 @@ int main(int argc, char** argv) {
       try {
         r = control_sim::FlyReference(hb, o, control_sim::CircleReference(kRadius, kAltitude, v), 120.0, 20.0, 42);
       } catch (const std::exception& e) {
-        std::printf("%-18s %8.1f diverged: %s\n", names[c], v, e.what());
+        std::printf("%-18s %8.1f diverged: %s\n", names[c].c_str(), v, e.what());
         ++k;
         continue;
       }
       pe[c][k] = 100 * r.mean_error_m / kAltitude;
-      std::printf("%-18s %8.1f %8.2f %10.2f %10.1f %8.3f %8.3f %10.2f\n", names[c], v,
+      std::printf("%-18s %8.1f %8.2f %10.2f %10.1f %8.3f %8.3f %10.2f\n", names[c].c_str(), v,
                   r.mean_speed_mps, 100 * r.mean_error_m / kAltitude, paper[c][k++], r.rmse_m,
                   r.max_error_m, r.altitude_error_pct);
     }
@@ -57,10 +60,11 @@ int main(int argc, char** argv) {
   for (int k = 0; k < 3; ++k) {
     const double v[3] = {2, 5, 10};
     bench::TableRow("flight", bench::Format("Table A.1 circle, %.0f m/s, 10 m/s wind", v[k]),
-                    bench::Format("backstepping+FST PE %.2f %%", pe[1][k]),
-                    bench::Format("PID %.2f %% (paper: BS %.1f, PID %.1f %%)", pe[0][k],
-                                  paper[1][k], paper[0][k]),
-                    bench::Format("%.1f x lower error than PID", pe[0][k] / pe[1][k]));
+                    bench::Format("backstepping+FST PE %.2f %% (without FST %.2f %%)", pe[3][k],
+                                  pe[2][k]),
+                    bench::Format("PID %.2f %%, PID with feed-forward %.2f %% (paper: BS %.1f, "
+                                  "PID %.1f %%)", pe[0][k], pe[1][k], paper[3][k], paper[0][k]),
+                    bench::Format("%.2f x PID with feed-forward's error", pe[3][k] / pe[1][k]));
   }
   // Hover in a steady wind.
   control_sim::SimulationOptions h = o;

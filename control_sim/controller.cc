@@ -108,19 +108,23 @@ class OuterLoop {
   Eigen::Vector3d integral_ = Eigen::Vector3d::Zero();
 };
 
+/// Cascade PID; `feedforward` adds the reference's acceleration to its
+/// position loop, as the backstepping controllers have ("pid_ff"), so that
+/// Table A.1 can compare the attitude laws alone.
 class PidController : public Controller {
  public:
-  PidController(const mission::PlatformPhysics& p, const GainOptions& g)
+  PidController(const mission::PlatformPhysics& p, const GainOptions& g, bool feedforward)
       : outer_(p.mass_kg, g), J_(p.inertia_kgm2),
-        max_alpha_(Quadrotor(p).MaxAngularAcceleration()) {
+        max_alpha_(Quadrotor(p).MaxAngularAcceleration()), feedforward_(feedforward) {
     k_att_ = 2 * std::numbers::pi * g.attitude_hz;
     k_rate_ = kRateLoop * k_att_;
     ki_ = g.integral * k_rate_ * k_att_;
   }
-  std::string name() const override { return "pid"; }
+  std::string name() const override { return feedforward_ ? "pid_ff" : "pid"; }
   void Outer(double t, const Estimate& est, const ReferenceFn& ref, double dt) override {
     const Reference r = ref(t);
-    TiltFor(outer_.Acceleration(est, r, dt, false), est, r.yaw, outer_.mass(), &thrust_, &rpy_d_);
+    TiltFor(outer_.Acceleration(est, r, dt, feedforward_), est, r.yaw, outer_.mass(), &thrust_,
+            &rpy_d_);
   }
   Command Inner(const Estimate& est, double dt) override {
     // Cascade: attitude error -> rate set-point -> rate PI -> torque.
@@ -144,6 +148,7 @@ class PidController : public Controller {
   OuterLoop outer_;
   Eigen::Vector3d J_;
   Eigen::Vector3d max_alpha_;
+  bool feedforward_;
   double k_att_, k_rate_, ki_;
   double thrust_ = 0.0;
   Eigen::Vector3d rpy_d_ = Eigen::Vector3d::Zero();
@@ -157,20 +162,22 @@ class PidController : public Controller {
 /// limit on w_d stays stable. Eq. 13: angle_d' and angle_d'' come from the
 /// attitude the reference trajectory itself demands (its Frenet-Serret
 /// frame: tangent and curvature give the acceleration, hence the thrust
-/// direction), evaluated at t - h, t and t + h.
+/// direction), evaluated at t - h, t and t + h. Without `fst`
+/// ("backstepping"), angle_d' and angle_d'' are zero: the law alone.
 class BacksteppingFstController : public Controller {
  public:
-  BacksteppingFstController(const mission::PlatformPhysics& p, const GainOptions& g)
+  BacksteppingFstController(const mission::PlatformPhysics& p, const GainOptions& g, bool fst)
       : outer_(p.mass_kg, g), J_(p.inertia_kgm2),
-        max_alpha_(Quadrotor(p).MaxAngularAcceleration()) {
+        max_alpha_(Quadrotor(p).MaxAngularAcceleration()), fst_(fst) {
     c1_ = 2 * std::numbers::pi * g.attitude_hz;
     c2_ = kRateLoop * c1_;
     lambda_ = g.integral * c1_ * c1_;
   }
-  std::string name() const override { return "backstepping_fst"; }
+  std::string name() const override { return fst_ ? "backstepping_fst" : "backstepping"; }
   void Outer(double t, const Estimate& est, const ReferenceFn& ref, double dt) override {
     const Reference r = ref(t);
     TiltFor(outer_.Acceleration(est, r, dt, true), est, r.yaw, outer_.mass(), &thrust_, &rpy_d_);
+    if (!fst_) return;  // rate_d_ and accel_d_ stay zero
     // FST: desired angular rates and accelerations of the trajectory frame.
     constexpr double h = 0.1;
     Eigen::Vector3d a[3];
@@ -219,6 +226,7 @@ class BacksteppingFstController : public Controller {
   OuterLoop outer_;
   Eigen::Vector3d J_;
   Eigen::Vector3d max_alpha_;
+  bool fst_;
   double c1_, c2_, lambda_;
   double thrust_ = 0.0;
   Eigen::Vector3d rpy_d_ = Eigen::Vector3d::Zero();
@@ -232,12 +240,14 @@ class BacksteppingFstController : public Controller {
 std::unique_ptr<Controller> MakeController(const std::string& name,
                                            const mission::PlatformPhysics& physics,
                                            const GainOptions& gains) {
-  if (name == "pid") return std::make_unique<PidController>(physics, gains);
-  if (name == "backstepping_fst") {
-    return std::make_unique<BacksteppingFstController>(physics, gains);
+  if (name == "pid" || name == "pid_ff") {
+    return std::make_unique<PidController>(physics, gains, name == "pid_ff");
+  }
+  if (name == "backstepping" || name == "backstepping_fst") {
+    return std::make_unique<BacksteppingFstController>(physics, gains, name == "backstepping_fst");
   }
   throw Error("control_sim", "unknown controller '" + name +
-                                 "' (expected pid or backstepping_fst)");
+                                 "' (expected pid, pid_ff, backstepping or backstepping_fst)");
 }
 
 }  // namespace fleetmap::control_sim

@@ -3,6 +3,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "control_sim/sensors.h"
 #include "control_sim/simulation_options.h"
@@ -40,8 +41,16 @@ class Controller {
   virtual void Reset() = 0;
 };
 
-/// "pid" (cascade PID, the commercial baseline: no trajectory feedforward)
-/// or "backstepping_fst" (seed eqs. 7-13).
+/// The controllers of Table A.1's ablation: "pid" (cascade PID, the
+/// commercial baseline: no trajectory feed-forward), "pid_ff" (the same
+/// with the reference's acceleration fed forward, as the backstepping
+/// controllers have), "backstepping" (seed eqs. 7-12, without eq. 13's
+/// set-point rates) and "backstepping_fst" (seed eqs. 7-13).
+inline const std::vector<std::string>& ControllerNames() {
+  static const std::vector<std::string> names = {"pid", "pid_ff", "backstepping",
+                                                 "backstepping_fst"};
+  return names;
+}
 std::unique_ptr<Controller> MakeController(const std::string& name,
                                            const mission::PlatformPhysics& physics,
                                            const GainOptions& gains);

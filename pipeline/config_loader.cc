@@ -13,6 +13,7 @@
 #include <yaml-cpp/parser.h>
 
 #include "control_sim/battery.h"
+#include "control_sim/controller.h"
 #include "mission/digest.h"
 #include "mission/error.h"
 #include "mission/safe_name.h"
@@ -483,7 +484,7 @@ planning::NegotiationOptions ReadNegotiation(YamlMap n, YamlContext* ctx) {
 
 control_sim::SimulationOptions ReadSimulation(YamlMap s, YamlContext* ctx) {
   control_sim::SimulationOptions o;
-  o.controller = s.Choice("controller", o.controller, {"pid", "backstepping_fst"});
+  o.controller = s.Choice("controller", o.controller, control_sim::ControllerNames());
   o.physics_rate_hz = s.Number("physics_rate_hz", o.physics_rate_hz, {400, 100000});
   o.control_rate_hz = s.Number("control_rate_hz", o.control_rate_hz, {0, 10000, true});
   o.imu_rate_hz = s.Number("imu_rate_hz", o.imu_rate_hz, {0, 10000, true});

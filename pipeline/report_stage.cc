@@ -9,6 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
+#include "control_sim/controller.h"
 #include "control_sim/flight.h"
 #include "control_sim/trajectories.h"
 #include "mission/error.h"
@@ -222,7 +223,8 @@ void Overlays(const fs::path& map_dir, const json& summary, reports::ReportInput
   });
 }
 
-// Table A.1 for this build: both controllers on the paper's circle.
+// Table A.1 for this build: the four controllers of the ablation on the
+// paper's circle.
 json TableA1() {
   json rows = json::array();
   const auto hb = mission::BuiltinPlatforms().at("hummingbird").physics;
@@ -230,7 +232,7 @@ json TableA1() {
   o.wind.speed_mps = 10.0;
   o.wind.direction_deg = 270.0;
   o.sensors.ideal = true;
-  for (const char* c : {"pid", "backstepping_fst"}) {
+  for (const std::string& c : control_sim::ControllerNames()) {
     o.controller = c;
     for (double v : {2.0, 5.0, 10.0}) {
       const auto r = control_sim::FlyReference(hb, o, control_sim::CircleReference(25.0, 20.0, v),

@@ -1,5 +1,6 @@
 #include "reports/html_report.h"
 
+#include <cmath>
 #include <sstream>
 
 #include "mission/json_text.h"
@@ -31,6 +32,7 @@ std::string ScriptJson(const json& j) {
 std::string Num(const json& j, int digits) {
   return j.is_number() ? Fixed(j.get<double>(), digits) : "-";
 }
+std::string Num(double v, int digits) { return std::isfinite(v) ? Fixed(v, digits) : "-"; }
 
 // The seed's own figures (Barrientos et al. 2011, field 1, Belmonte).
 constexpr double kPaperTableVII[3][4] = {  // h_ref, h, HE %, PE %
@@ -282,25 +284,60 @@ void FlightSection(const json& flight, bool paper, std::ostringstream& h) {
   SafetyList(flight, h);
 }
 
-// Table A.1: controllers, fleetmap's PID against its backstepping+FST,
-// with the paper's rows for its field 1.
+// Table A.1 as an ablation: each row adds one thing to the one above it,
+// so each difference shows one cause.
+struct AblationRow {
+  const char* controller;
+  const char* shows;
+};
+constexpr AblationRow kAblation[] = {
+    {"pid", "cascade PID, no trajectory feed-forward (the commercial baseline)"},
+    {"pid_ff", "the same with the reference's acceleration fed forward: against pid, the "
+               "feed-forward"},
+    {"backstepping", "seed eqs. 7-12 with the same feed-forward: against pid_ff, the attitude law"},
+    {"backstepping_fst", "with eq. 13's set-point rates: against backstepping, the FST"}};
+
+// A controller's PE (%) at a speed, or NaN.
+double AblationPe(const json& table_a1, const std::string& controller, double speed_mps) {
+  for (const json& row : table_a1) {
+    if (row.value("controller", "") == controller && row.value("speed_mps", 0.0) == speed_mps) {
+      return row.value("pe_pct", NAN);
+    }
+  }
+  return NAN;
+}
+
+// What the ablation says at 10 m/s, in one sentence, from its figures.
+std::string AblationVerdict(const json& t) {
+  const double pid = AblationPe(t, "pid", 10), ff = AblationPe(t, "pid_ff", 10),
+               bs = AblationPe(t, "backstepping", 10), fst = AblationPe(t, "backstepping_fst", 10);
+  if (!std::isfinite(pid + ff + bs + fst)) return "";
+  std::string s = "At 10 m/s the feed-forward takes PID from " + Fixed(pid, 2) + " to " +
+                  Fixed(ff, 2) + " %; the backstepping law with the same feed-forward gives " +
+                  Fixed(bs, 2) + " %, and the FST set-points " + Fixed(fst, 2) + " %. ";
+  s += fst < ff ? "Backstepping+FST beats PID with the same feed-forward."
+                : "Backstepping+FST does not beat PID with the same feed-forward here: the "
+                  "difference from plain PID is the feed-forward, not the attitude law.";
+  return s;
+}
+
+// Table A.1: the four controllers of the ablation, with the paper's two
+// rows for its field 1.
 void ControllerSection(const json& table_a1, bool paper, std::ostringstream& h) {
   h << "<h2>Controllers (seed Table A.1): position error on a 25 m circle at 20 m in 10 m/s "
        "wind</h2>\n<table><tr><th>controller</th><th>2 m/s</th><th>5 m/s</th><th>10 m/s</th>"
-       "</tr>\n";
-  for (const char* c : {"pid", "backstepping_fst"}) {
-    h << "<tr><td>fleetmap " << c << "</td>";
-    for (const json& row : table_a1) {
-      if (row.value("controller", "") == c) h << "<td>" << Num(row["pe_pct"], 2) << " %</td>";
-    }
-    h << "</tr>\n";
+       "<th style=\"text-align:left\">what the row adds</th></tr>\n";
+  for (const AblationRow& r : kAblation) {
+    h << "<tr><td>fleetmap " << r.controller << "</td>";
+    for (double v : {2.0, 5.0, 10.0}) h << "<td>" << Num(AblationPe(table_a1, r.controller, v), 2) << " %</td>";
+    h << "<td style=\"text-align:left\">" << r.shows << "</td></tr>\n";
   }
   if (paper) {
-    h << "<tr class=\"paper\"><td>paper PID</td><td>2.5 %</td><td>8 %</td><td>23 %</td></tr>\n"
+    h << "<tr class=\"paper\"><td>paper PID</td><td>2.5 %</td><td>8 %</td><td>23 %</td><td></td></tr>\n"
       << "<tr class=\"paper\"><td>paper backstepping+FST</td><td>1.2 %</td><td>3.8 %</td>"
-         "<td>6.7 %</td></tr>";
+         "<td>6.7 %</td><td></td></tr>";
   }
-  h << "</table>\n";
+  h << "</table>\n<p>" << Escape(AblationVerdict(table_a1)) << "</p>\n";
 }
 
 // The map's quality.

@@ -4,9 +4,11 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numbers>
 
 #include "control_sim/battery.h"
+#include "control_sim/controller.h"
 #include "control_sim/trajectories.h"
 #include "control_sim/wind.h"
 #include "mission/error.h"
@@ -86,6 +88,30 @@ TEST(Flight, BacksteppingFstBeatsPidOnTableA1) {
     EXPECT_LE(bs_pct, paper[k++]) << v << " m/s";
     EXPECT_NEAR(bs.mean_speed_mps, v, 0.1 * v);
   }
+}
+
+// Table A.1 like for like (issue 18): PID had no acceleration feed-forward
+// and backstepping had it, so their difference mixed the two. The ablation
+// adds one thing per row. On this vehicle the feed-forward is what takes
+// PID's 10 m/s error down by more than 3 x; the backstepping law and the
+// FST set-points, given the same feed-forward, change it by less than
+// 15 %, and do not beat PID with feed-forward (an honest null result, as
+// the report says).
+TEST(Flight, TableA1sAblationSeparatesTheFeedForwardFromTheAttitudeLaw) {
+  SimulationOptions o;
+  o.sensors.ideal = true;
+  o.wind.speed_mps = 10.0;
+  o.wind.direction_deg = 270.0;
+  std::map<std::string, double> pe;
+  for (const std::string& c : ControllerNames()) {
+    o.controller = c;
+    const TrackingResult r = FlyReference(kHummingbird, o, CircleReference(25, 20, 10.0), 60, 20, 42);
+    pe[c] = 100 * r.mean_error_m / 20.0;
+  }
+  EXPECT_GT(pe["pid"], 3.0 * pe["pid_ff"]) << "the feed-forward";
+  EXPECT_NEAR(pe["backstepping"], pe["pid_ff"], 0.15 * pe["pid_ff"]) << "the attitude law";
+  EXPECT_NEAR(pe["backstepping_fst"], pe["backstepping"], 0.15 * pe["backstepping"]) << "the FST";
+  EXPECT_GE(pe["backstepping_fst"], pe["pid_ff"]) << "if it now wins, say so in the report";
 }
 
 struct Flown {

@@ -29,8 +29,12 @@ ReportInputs Inputs(const json& paper_reference) {
        {{"vehicles", json::array({{{"id", "q1"},
                                    {"position_error_pct", 5.31},
                                    {"position_error_estimate_pct", 1.87}}})}}}};
-  in.table_a1 = json::array({{{"controller", "pid"}, {"speed_mps", 2}, {"pe_pct", 1.0}},
-                             {{"controller", "backstepping_fst"}, {"speed_mps", 2}, {"pe_pct", 0.5}}});
+  in.table_a1 = json::array();
+  const std::pair<const char*, double> pe_at_10[] = {
+      {"pid", 1.61}, {"pid_ff", 0.43}, {"backstepping", 0.47}, {"backstepping_fst", 0.48}};
+  for (const auto& [c, pe] : pe_at_10) {
+    in.table_a1.push_back({{"controller", c}, {"speed_mps", 10.0}, {"pe_pct", pe}});
+  }
   return in;
 }
 
@@ -65,6 +69,21 @@ TEST(HtmlReport, PositionErrorIsGivenAgainstTheTruthAndFromTheLogBesideThePapers
   // paper UAV 1: h 20.67, HE 3.35, V -, VW 13 (base), PE vs truth -, PE 2.3
   EXPECT_TRUE(Has(page, "<td>paper UAV 1</td><td>20.67</td><td>3.35</td><td>-</td>"
                         "<td>13 (base)</td><td>-</td><td>2.3</td>"));
+}
+
+// Table A.1 as an ablation: four rows, each adding one thing, and what the
+// figures say, here that backstepping+FST does not beat PID given the same
+// feed-forward.
+TEST(HtmlReport, TableA1IsAnAblationThatSaysWhatEachRowAdds) {
+  const std::string page = HtmlReport(Inputs(nullptr));
+  for (const char* row : {"fleetmap pid<", "fleetmap pid_ff<", "fleetmap backstepping<",
+                          "fleetmap backstepping_fst<"}) {
+    EXPECT_TRUE(Has(page, row)) << row;
+  }
+  EXPECT_TRUE(Has(page, "<td>fleetmap pid_ff</td><td>- %</td><td>- %</td><td>0.43 %</td>"));
+  EXPECT_TRUE(Has(page, "against pid_ff, the attitude law"));
+  EXPECT_TRUE(Has(page, "At 10 m/s the feed-forward takes PID from 1.61 to 0.43 %"));
+  EXPECT_TRUE(Has(page, "Backstepping+FST does not beat PID with the same feed-forward here"));
 }
 
 }  // namespace
