@@ -49,9 +49,7 @@ CameraPose TruePose(const Shot& shot) {
                          shot.true_rpy);
 }
 
-double ShotGsdM(const Shot& shot, const CameraModel& model) {
-  return shot.true_height_m / model.fx();
-}
+double ShotGsdM(const Shot& shot) { return shot.true_height_m / shot.camera.FocalPx(); }
 
 std::map<std::string, std::unique_ptr<CameraModel>> CameraModels(const std::vector<Shot>& shots,
                                                                  const CaptureOptions& options) {
@@ -136,7 +134,7 @@ CaptureReport WritePhotos(const GroundTruth& truth, const std::vector<Shot>& sho
   report.photos = static_cast<int>(shots.size());
   for (long long b : sizes) report.bytes += b;
 
-  for (const Shot& shot : shots) report.mean_gsd_m += ShotGsdM(shot, *models.at(shot.camera.name));
+  for (const Shot& shot : shots) report.mean_gsd_m += ShotGsdM(shot);
   if (!shots.empty()) report.mean_gsd_m /= static_cast<double>(shots.size());
   return report;
 }

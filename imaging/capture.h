@@ -58,7 +58,7 @@ std::string PhotoName(const Shot& shot);
 /// The camera's pose at the shot, as flown (not as measured).
 CameraPose TruePose(const Shot& shot);
 /// The ground sampling distance of the shot at the image centre, m.
-double ShotGsdM(const Shot& shot, const CameraModel& model);
+double ShotGsdM(const Shot& shot);
 /// One camera model per distinct camera of `shots`, by camera name.
 std::map<std::string, std::unique_ptr<CameraModel>> CameraModels(const std::vector<Shot>& shots,
                                                                  const CaptureOptions& options);

@@ -6,9 +6,8 @@
 
 namespace fleetmap::imaging {
 
-std::string CamerasCsv(const std::vector<Shot>& shots, const CaptureOptions& options,
-                       const mission::GeoFrame& frame, double ground_elevation_m) {
-  const auto models = CameraModels(shots, options);
+std::string CamerasCsv(const std::vector<Shot>& shots, const mission::GeoFrame& frame,
+                       double ground_elevation_m) {
   std::ostringstream csv;
   csv << "image,vehicle,index,time_s,lat_deg,lon_deg,alt_m,height_m,yaw_deg,pitch_deg,roll_deg,"
          "true_lat_deg,true_lon_deg,true_alt_m,true_height_m,true_yaw_deg,true_pitch_deg,"
@@ -27,7 +26,7 @@ std::string CamerasCsv(const std::vector<Shot>& shots, const CaptureOptions& opt
         << Fixed(s.true_height_m, 3) << "," << Fixed(ta.x(), 3) << "," << Fixed(ta.y(), 3) << ","
         << Fixed(ta.z(), 3) << "," << Fixed(s.true_utm.x(), 3) << "," << Fixed(s.true_utm.y(), 3)
         << "," << Fixed(s.true_velocity.norm(), 3) << ","
-        << Fixed(ShotGsdM(s, *models.at(s.camera.name)), 5) << "\n";
+        << Fixed(ShotGsdM(s), 5) << "\n";
   }
   return csv.str();
 }

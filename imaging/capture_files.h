@@ -14,8 +14,8 @@ namespace fleetmap::imaging {
 
 /// cameras.csv: each photo's measured pose (what its tags say) and true
 /// pose side by side, its speed and GSD.
-std::string CamerasCsv(const std::vector<Shot>& shots, const CaptureOptions& options,
-                       const mission::GeoFrame& frame, double ground_elevation_m);
+std::string CamerasCsv(const std::vector<Shot>& shots, const mission::GeoFrame& frame,
+                       double ground_elevation_m);
 
 /// markers.csv: every surveyed ground marker (control and check), true.
 std::string MarkersCsv(const GroundTruth& truth, const mission::GeoFrame& frame,

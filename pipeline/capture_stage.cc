@@ -84,7 +84,7 @@ ProjectFiles WriteBesidePhotos(const Config& config, const imaging::GroundTruth&
   const mission::GeoFrame& frame = config.mission.frame;
   const double elevation_m = config.mission.field.elevation_m;
   WriteFileAtomic(truth_dir / "cameras.csv",
-                  imaging::CamerasCsv(shots, config.imaging, frame, elevation_m));
+                  imaging::CamerasCsv(shots, frame, elevation_m));
   WriteFileAtomic(truth_dir / "markers.csv", imaging::MarkersCsv(truth, frame, elevation_m));
   ProjectFiles odm;
   odm.gcp_list = imaging::GcpList(truth, shots, config.imaging, frame, elevation_m,

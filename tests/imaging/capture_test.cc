@@ -264,7 +264,7 @@ TEST(Capture, ExifGpsReadsBackThroughExiv2AndGdal) {
     EXPECT_EQ(ds->GetRasterXSize(), 320);
   }
   // The truth's sidecar: one row per photo with measured and true columns.
-  std::istringstream csv(CamerasCsv(shots, o, frame, 612.0));
+  std::istringstream csv(CamerasCsv(shots, frame, 612.0));
   std::string header, line;
   std::getline(csv, header);
   EXPECT_NE(header.find("true_easting_m"), std::string::npos);
