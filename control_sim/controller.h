@@ -41,16 +41,7 @@ class Controller {
   virtual void Reset() = 0;
 };
 
-/// The controllers of Table A.1's ablation: "pid" (cascade PID, the
-/// commercial baseline: no trajectory feed-forward), "pid_ff" (the same
-/// with the reference's acceleration fed forward, as the backstepping
-/// controllers have), "backstepping" (seed eqs. 7-12, without eq. 13's
-/// set-point rates) and "backstepping_fst" (seed eqs. 7-13).
-inline const std::vector<std::string>& ControllerNames() {
-  static const std::vector<std::string> names = {"pid", "pid_ff", "backstepping",
-                                                 "backstepping_fst"};
-  return names;
-}
+/// One of ControllerNames() (simulation_options.h).
 std::unique_ptr<Controller> MakeController(const std::string& name,
                                            const mission::PlatformPhysics& physics,
                                            const GainOptions& gains);

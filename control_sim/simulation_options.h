@@ -1,8 +1,21 @@
 #pragma once
+#include <algorithm>
 #include <map>
 #include <string>
+#include <vector>
 
 namespace fleetmap::control_sim {
+
+/// The controllers of Table A.1's ablation: "pid" (cascade PID, the
+/// commercial baseline: no trajectory feed-forward), "pid_ff" (the same
+/// with the reference's acceleration fed forward, as the backstepping
+/// controllers have), "backstepping" (seed eqs. 7-12, without eq. 13's
+/// set-point rates) and "backstepping_fst" (seed eqs. 7-13).
+inline const std::vector<std::string>& ControllerNames() {
+  static const std::vector<std::string> names = {"pid", "pid_ff", "backstepping",
+                                                 "backstepping_fst"};
+  return names;
+}
 
 /// Mean wind plus turbulence (YAML section `simulation.wind`).
 struct WindOptions {
@@ -42,7 +55,7 @@ struct GainOptions {
 
 /// Options of the flight simulation (YAML section `simulation`).
 struct SimulationOptions {
-  std::string controller = "backstepping_fst";  ///< or "pid"
+  std::string controller = "backstepping_fst";  ///< one of ControllerNames()
   double physics_rate_hz = 400.0;
   double control_rate_hz = 30.0;   ///< outer (position) loop, seed §5.1
   double imu_rate_hz = 100.0;
@@ -67,8 +80,9 @@ struct SimulationOptions {
       if (why) *why = m;
       return false;
     };
-    if (controller != "pid" && controller != "backstepping_fst") {
-      return fail("controller must be pid or backstepping_fst");
+    const auto& names = ControllerNames();
+    if (std::find(names.begin(), names.end(), controller) == names.end()) {
+      return fail("controller must be pid, pid_ff, backstepping or backstepping_fst");
     }
     if (!(physics_rate_hz >= 400)) return fail("physics_rate_hz must be >= 400");
     if (!(control_rate_hz > 0 && control_rate_hz <= physics_rate_hz)) {

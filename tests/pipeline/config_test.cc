@@ -5,6 +5,7 @@
 #include <regex>
 
 #include "control_sim/battery.h"
+#include "control_sim/controller.h"
 #include "pipeline/config.h"
 #include "pipeline/diagnostics.h"
 #include "tests/support/square_mission.h"
@@ -106,6 +107,19 @@ TEST(Config, TruthGsdIsANumberOrAuto) {
   EXPECT_EQ(load("0.02").imaging.truth_gsd_m, 0.02);
   EXPECT_TRUE(FailsWith(std::string(kValid) + "imaging: {truth_gsd_m: fine}\n",
                         "imaging.truth_gsd_m: expected a number [0.001, 1] or auto, got 'fine'", 23));
+}
+
+// Every controller of Table A.1's ablation can be chosen in a mission file
+// (issue 18: pid_ff and backstepping were listed but then refused).
+TEST(Config, EveryControllerOfTheAblationLoads) {
+  const auto dir = FreshDir("controllers");
+  for (const std::string& name : control_sim::ControllerNames()) {
+    const Config c = LoadConfig(WriteFile(
+        dir / "mission.yaml", std::string(kValid) + "simulation: {controller: " + name + "}\n"));
+    EXPECT_EQ(c.simulation.controller, name);
+  }
+  EXPECT_TRUE(FailsWith(std::string(kValid) + "simulation: {controller: lqr}\n",
+                        "simulation.controller", 23));
 }
 
 TEST(Config, NanIsReported) {
