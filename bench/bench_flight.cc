@@ -66,6 +66,22 @@ int main(int argc, char** argv) {
                                   "PID %.1f %%)", pe[0][k], pe[1][k], paper[3][k], paper[0][k]),
                     bench::Format("%.2f x PID with feed-forward's error", pe[3][k] / pe[1][k]));
   }
+  // The seed runs backstepping+FST at 30 Hz on the HL processor: the
+  // attitude law's update rate, the torque held in between.
+  std::printf("\nAttitude law's update rate (simulation.attitude_rate_hz), 10 m/s circle:\n");
+  std::printf("%-18s %14s %10s %8s\n", "controller", "update_hz", "PE_pct", "max_m");
+  for (const char* name : {"pid_ff", "backstepping_fst"}) {
+    for (double rate : {0.0, 100.0, 30.0}) {
+      control_sim::SimulationOptions a = o;
+      a.controller = name;
+      a.attitude_rate_hz = rate;
+      const std::string hz = rate > 0 ? bench::Format("%.0f", rate) : "400 (physics)";
+      const auto r = control_sim::FlyReference(
+          hb, a, control_sim::CircleReference(kRadius, kAltitude, 10.0), 120.0, 20.0, 42);
+      std::printf("%-18s %14s %10.2f %8.3f\n", name, hz.c_str(), 100 * r.mean_error_m / kAltitude,
+                  r.max_error_m);
+    }
+  }
   // Hover in a steady wind.
   control_sim::SimulationOptions h = o;
   h.wind.turbulence = false;

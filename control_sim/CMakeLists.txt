@@ -2,6 +2,7 @@ add_library(fleetmap_control_sim
   battery.cc
   controller.cc
   fleet_flight.cc
+  frenet_serret.cc
   flight.cc
   quadrotor.cc
   sensors.cc

@@ -5,6 +5,7 @@
 #include <numbers>
 #include <Eigen/Geometry>
 
+#include "control_sim/frenet_serret.h"
 #include "control_sim/quadrotor.h"
 #include "mission/error.h"
 
@@ -16,6 +17,8 @@ constexpr double kMaxTiltRad = 35.0 * std::numbers::pi / 180.0;
 constexpr double kZeta = 0.9;
 constexpr double kMaxRateRadps = 3.0;     // attitude rate limit
 constexpr double kRateLoop = 3.0;         // rate loop / attitude loop bandwidth
+constexpr double kMaxPathRateRadps = 1.5;     // FST set-point rates
+constexpr double kMaxPathAccelRadps2 = 15.0;  // and their rate
 
 Eigen::Vector3d ClampEach(const Eigen::Vector3d& v, double limit) {
   return v.cwiseMax(-limit).cwiseMin(limit);
@@ -25,18 +28,6 @@ Eigen::Vector3d ClampEach(const Eigen::Vector3d& v, const Eigen::Vector3d& limit
   return v.cwiseMax(-limit).cwiseMin(limit);
 }
 
-double Wrap(double a) {
-  while (a > std::numbers::pi) a -= 2 * std::numbers::pi;
-  while (a < -std::numbers::pi) a += 2 * std::numbers::pi;
-  return a;
-}
-
-Eigen::Matrix3d RotationOf(const Eigen::Vector3d& rpy) {
-  return (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
-          Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
-          Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
-      .toRotationMatrix();
-}
 
 /// The rotation from the attitude `rpy` to `rpy_d`, as a rotation vector in
 /// the body frame (what body rates would turn the body there); for small
@@ -44,7 +35,7 @@ Eigen::Matrix3d RotationOf(const Eigen::Vector3d& rpy) {
 /// Euler-angle differences are not body rates once roll and pitch are
 /// large, which coupled the axes in big manoeuvres.
 Eigen::Vector3d AttitudeError(const Eigen::Vector3d& rpy_d, const Eigen::Vector3d& rpy) {
-  const Eigen::AngleAxisd e(RotationOf(rpy).transpose() * RotationOf(rpy_d));
+  const Eigen::AngleAxisd e(FromEuler(rpy).conjugate() * FromEuler(rpy_d));
   return e.angle() * e.axis();
 }
 
@@ -57,14 +48,7 @@ void AttitudeFor(const Eigen::Vector3d& a, double yaw, double mass, double* thru
   const double horiz = f.head<2>().norm(), limit = f.z() * std::tan(kMaxTiltRad);
   if (horiz > limit) f.head<2>() *= limit / horiz;
   *thrust = f.norm();
-  const Eigen::Vector3d zb = f.normalized();
-  const Eigen::Vector3d xc(std::cos(yaw), std::sin(yaw), 0);
-  const Eigen::Vector3d yb = zb.cross(xc).normalized();
-  const Eigen::Vector3d xb = yb.cross(zb);
-  Eigen::Matrix3d R;
-  R << xb, yb, zb;
-  *rpy = Eigen::Vector3d(std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)),
-                         std::atan2(R(1, 0), R(0, 0)));
+  *rpy = EulerOf(Eigen::Quaterniond(BodyFrameFor(f.normalized(), yaw)));
 }
 
 /// The attitude set-point for acceleration `a`: roll and pitch that tilt
@@ -159,11 +143,12 @@ class PidController : public Controller {
 /// w_d = c1 e1 + angle_d' + lambda1 int(e1), e2 = w_d - w, torque
 /// J (e1 (1 - c1^2 + lambda1) - c1 lambda1 int(e1) + e2 (c1 + c2) +
 /// angle_d'') + w x J w, computed as J (w_d' + e1 + c2 e2) so that a rate
-/// limit on w_d stays stable. Eq. 13: angle_d' and angle_d'' come from the
-/// attitude the reference trajectory itself demands (its Frenet-Serret
-/// frame: tangent and curvature give the acceleration, hence the thrust
-/// direction), evaluated at t - h, t and t + h. Without `fst`
-/// ("backstepping"), angle_d' and angle_d'' are zero: the law alone.
+/// limit on w_d stays stable. Eq. 13 (FST): angle_d' and angle_d'' are the
+/// body rates, and their rate, of the attitude the reference path itself
+/// demands, from its Frenet-Serret frame, curvature and torsion
+/// (frenet_serret.h): the rates from the path's jerk at t, their rate from
+/// those at t - h and t + h. Without `fst` ("backstepping"), angle_d' and
+/// angle_d'' are zero: the law alone.
 class BacksteppingFstController : public Controller {
  public:
   BacksteppingFstController(const mission::PlatformPhysics& p, const GainOptions& g, bool fst)
@@ -178,20 +163,14 @@ class BacksteppingFstController : public Controller {
     const Reference r = ref(t);
     TiltFor(outer_.Acceleration(est, r, dt, true), est, r.yaw, outer_.mass(), &thrust_, &rpy_d_);
     if (!fst_) return;  // rate_d_ and accel_d_ stay zero
-    // FST: desired angular rates and accelerations of the trajectory frame.
-    constexpr double h = 0.1;
-    Eigen::Vector3d a[3];
-    for (int k = 0; k < 3; ++k) {
-      const Reference rk = ref(t + (k - 1) * h);
-      double thrust;
-      AttitudeFor(rk.acceleration, rk.yaw, outer_.mass(), &thrust, &a[k]);
-    }
-    for (int i = 0; i < 3; ++i) {
-      const double d1 = Wrap(a[2][i] - a[0][i]) / (2 * h);
-      const double d2 = (Wrap(a[2][i] - a[1][i]) - Wrap(a[1][i] - a[0][i])) / (h * h);
-      rate_d_[i] = std::clamp(d1, -1.5, 1.5);
-      accel_d_[i] = std::clamp(d2, -15.0, 15.0);
-    }
+    const auto path_rates = [&](double at) {
+      const Reference rk = ref(at);
+      return SetPointOf(FrenetSerretOf(rk.velocity, rk.acceleration, rk.jerk), rk.yaw, 0.0)
+          .body_rates;
+    };
+    constexpr double h = 0.05;
+    rate_d_ = ClampEach(path_rates(t), kMaxPathRateRadps);
+    accel_d_ = ClampEach((path_rates(t + h) - path_rates(t - h)) / (2 * h), kMaxPathAccelRadps2);
   }
   Command Inner(const Estimate& est, double dt) override {
     Eigen::Vector3d alpha;

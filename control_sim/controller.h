@@ -16,6 +16,7 @@ struct Reference {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
   Eigen::Vector3d acceleration = Eigen::Vector3d::Zero();
+  Eigen::Vector3d jerk = Eigen::Vector3d::Zero();  ///< m/s^3; 0 where it is an impulse
   double yaw = 0.0;
 };
 /// The reference as a function of time: controllers may look ahead.

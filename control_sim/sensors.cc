@@ -4,6 +4,9 @@
 #include <numbers>
 
 namespace fleetmap::control_sim {
+namespace {
+constexpr double kGravityMps2 = 9.81;
+}
 
 SensorSuite::SensorSuite(const SimulationOptions& options, unsigned seed)
     : o_(options), rng_(seed) {}
@@ -48,6 +51,7 @@ void SensorSuite::Update(double t_s, const QuadState& truth, const Eigen::Vector
     raw_.gps_time_s = t_s;
     raw_.baro_altitude_m = truth.position.z();
     raw_.ahrs_rpy = est_.rpy;
+    raw_.accel_enu_mps2 = accel_world;
     return;
   }
   const double deg = std::numbers::pi / 180.0;
@@ -55,15 +59,22 @@ void SensorSuite::Update(double t_s, const QuadState& truth, const Eigen::Vector
     const double dt = std::max(1e-4, t_s - last_imu_);
     last_imu_ = t_s;
     next_imu_ = t_s + 1.0 / o_.imu_rate_hz;
-    // AHRS: attitude and rates with noise; accelerometer rotated to ENU with
-    // the measured attitude.
+    // AHRS: attitude and rates with noise.
     est_.rpy = EulerOf(truth.attitude) + Noise3(n.attitude_sigma_deg) * deg;
     est_.rates = truth.rates + Noise3(n.gyro_sigma_dps) * deg;
     raw_.ahrs_rpy = est_.rpy;
-    const double accel_var = std::pow(std::max(n.accel_sigma_mps2, 0.05), 2) + 0.1;
-    for (int i = 0; i < 3; ++i) {
-      axis_[i].Predict(accel_world[i] + Noise(n.accel_sigma_mps2), dt, accel_var);
-    }
+    // Accelerometer: the specific force in the body frame (the true
+    // attitude), with noise, rotated to ENU with the measured attitude, so
+    // that an attitude error tilts gravity into the horizontal.
+    const Eigen::Vector3d g(0, 0, kGravityMps2);
+    const Eigen::Vector3d specific_body =
+        truth.attitude.conjugate() * (accel_world + g) + Noise3(n.accel_sigma_mps2);
+    const Eigen::Vector3d accel_measured = FromEuler(est_.rpy) * specific_body - g;
+    raw_.accel_enu_mps2 = accel_measured;
+    const double tilt_mps2 = kGravityMps2 * n.attitude_sigma_deg * deg;
+    const double accel_var =
+        std::pow(std::max(n.accel_sigma_mps2, 0.05), 2) + tilt_mps2 * tilt_mps2 + 0.1;
+    for (int i = 0; i < 3; ++i) axis_[i].Predict(accel_measured[i], dt, accel_var);
   }
   if (t_s + 1e-12 >= next_gps_) {
     next_gps_ = t_s + 1.0 / o_.gps_rate_hz;

@@ -21,6 +21,9 @@ struct RawReadings {
   double gps_time_s = -1.0;
   double baro_altitude_m = 0.0;
   Eigen::Vector3d ahrs_rpy = Eigen::Vector3d::Zero();
+  /// The accelerometer's last reading rotated to ENU with the AHRS
+  /// attitude, gravity removed, m/s^2: what the filter integrates.
+  Eigen::Vector3d accel_enu_mps2 = Eigen::Vector3d::Zero();
 };
 
 /// IMU (gyro, accelerometer, AHRS attitude) at imu_rate_hz, GPS at

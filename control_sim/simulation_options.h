@@ -58,6 +58,11 @@ struct SimulationOptions {
   std::string controller = "backstepping_fst";  ///< one of ControllerNames()
   double physics_rate_hz = 400.0;
   double control_rate_hz = 30.0;   ///< outer (position) loop, seed §5.1
+  /// Inner (attitude) loop's update rate, the torque held in between: the
+  /// seed's 30 samples per second on the HL processor (§5.1), for every
+  /// controller so that Table A.1 compares like with like. 0: every physics
+  /// step.
+  double attitude_rate_hz = 0.0;
   double imu_rate_hz = 100.0;
   double gps_rate_hz = 1.0;
   double baro_rate_hz = 20.0;
@@ -87,6 +92,9 @@ struct SimulationOptions {
     if (!(physics_rate_hz >= 400)) return fail("physics_rate_hz must be >= 400");
     if (!(control_rate_hz > 0 && control_rate_hz <= physics_rate_hz)) {
       return fail("control_rate_hz must be in (0, physics_rate_hz]");
+    }
+    if (!(attitude_rate_hz >= 0 && attitude_rate_hz <= physics_rate_hz)) {
+      return fail("attitude_rate_hz must be in [0, physics_rate_hz] (0: the physics rate)");
     }
     if (!(imu_rate_hz > 0 && imu_rate_hz <= physics_rate_hz)) {
       return fail("imu_rate_hz must be in (0, physics_rate_hz]");

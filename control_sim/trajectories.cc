@@ -19,6 +19,9 @@ ReferenceFn CircleReference(double radius_m, double altitude_m, double speed_mps
     r.velocity = Eigen::Vector3d(-R * rate * s, R * rate * c, 0);
     r.acceleration = Eigen::Vector3d(-R * rate * rate * c - R * rate_dot * s,
                                      -R * rate * rate * s + R * rate_dot * c, 0);
+    // The phase's third derivative is 0: j = 3 R rate rate' (-c, -s) + R rate^3 (s, -c).
+    r.jerk = Eigen::Vector3d(-3 * R * rate * rate_dot * c + R * rate * rate * rate * s,
+                             -3 * R * rate * rate_dot * s - R * rate * rate * rate * c, 0);
     return r;
   };
 }

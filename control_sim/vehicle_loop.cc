@@ -13,6 +13,32 @@ using Eigen::Vector3d;
 
 double Segment::Duration() const { return mission::TrapezoidTimeS((b - a).norm(), vmax, amax); }
 
+void Segment::Profile(double t, double* s, double* v, double* acc) const {
+  const double d = (b - a).norm();
+  const double T = Duration();
+  const double tau = std::clamp(t - t0, 0.0, T);
+  double ta = vmax / amax, v_peak = vmax;
+  if (amax * ta * ta >= d) {
+    ta = T / 2;
+    v_peak = amax * ta;
+  }
+  if (tau < ta) {
+    *s = 0.5 * amax * tau * tau;
+    *v = amax * tau;
+    *acc = amax;
+  } else if (tau < T - ta) {
+    *s = 0.5 * amax * ta * ta + v_peak * (tau - ta);
+    *v = v_peak;
+    *acc = 0;
+  } else {
+    const double rem = T - tau;
+    *s = d - 0.5 * amax * rem * rem;
+    *v = amax * rem;
+    *acc = -amax;
+  }
+  if (t - t0 <= 0 || t - t0 >= T) *acc = 0;
+}
+
 Reference Segment::At(double t) const {
   Reference r;
   r.yaw = yaw;
@@ -22,32 +48,17 @@ Reference Segment::At(double t) const {
     return r;
   }
   const Vector3d u = (b - a) / d;
-  const double T = Duration();
-  const double tau = std::clamp(t - t0, 0.0, T);
-  double ta = vmax / amax, v_peak = vmax;
-  if (amax * ta * ta >= d) {
-    ta = T / 2;
-    v_peak = amax * ta;
-  }
   double s, v, acc;
-  if (tau < ta) {
-    s = 0.5 * amax * tau * tau;
-    v = amax * tau;
-    acc = amax;
-  } else if (tau < T - ta) {
-    s = 0.5 * amax * ta * ta + v_peak * (tau - ta);
-    v = v_peak;
-    acc = 0;
-  } else {
-    const double rem = T - tau;
-    s = d - 0.5 * amax * rem * rem;
-    v = amax * rem;
-    acc = -amax;
-  }
-  if (t - t0 <= 0 || t - t0 >= T) acc = 0;
+  Profile(t, &s, &v, &acc);
   r.position = a + s * u;
   r.velocity = v * u;
   r.acceleration = acc * u;
+  // The trapezoid's jerk is an impulse at each corner: spread over
+  // +-kCornerS, as a jerk-limited profile would have it.
+  double s0, v0, a0, s1, v1, a1;
+  Profile(t - kCornerS, &s0, &v0, &a0);
+  Profile(t + kCornerS, &s1, &v1, &a1);
+  r.jerk = (a1 - a0) / (2 * kCornerS) * u;
   return r;
 }
 
@@ -61,7 +72,8 @@ VehicleLoop::VehicleLoop(const mission::PlatformPhysics& physics, const Simulati
       controller_(MakeController(o.controller, physics, o.gains)),
       battery_(physics.battery_wh),
       dt_(1.0 / o.physics_rate_hz),
-      control_period_(1.0 / o.control_rate_hz) {
+      control_period_(1.0 / o.control_rate_hz),
+      attitude_period_(o.attitude_rate_hz > 0 ? 1.0 / o.attitude_rate_hz : 0.0) {
   state_.position = start;
   state_.attitude = Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Vector3d::UnitZ()));
   state_.rotor_speed.setConstant(airborne ? quad_.HoverRotorSpeed() : 0.0);
@@ -69,22 +81,24 @@ VehicleLoop::VehicleLoop(const mission::PlatformPhysics& physics, const Simulati
 }
 
 void VehicleLoop::Step(double t, const ReferenceFn& ref) {
-  const double airspeed = (state_.velocity - wind_now_).norm();
-  wind_now_ = wind_->Step(state_.position, airspeed + o_.wind.speed_mps, dt_);
+  wind_now_ = wind_->Step(state_.position, state_.velocity, dt_);
   const Vector3d accel = quad_.Acceleration(state_, wind_now_);
   sensors_.Update(t, state_, accel);
   if (t + 1e-12 >= next_control_) {
     next_control_ = t + control_period_;
     controller_->Outer(t, sensors_.estimate(), ref, control_period_);
   }
-  const Command c = controller_->Inner(sensors_.estimate(), dt_);
-  const Eigen::Vector4d w = quad_.Mix(c.thrust_n, c.torque);
+  if (t + 1e-12 >= next_attitude_) {
+    const double period = attitude_period_ > 0 ? attitude_period_ : dt_;
+    next_attitude_ = t + period;
+    command_ = controller_->Inner(sensors_.estimate(), period);
+  }
+  const Eigen::Vector4d w = quad_.Mix(command_.thrust_n, command_.torque);
   quad_.Step(&state_, w, wind_now_, dt_);
   double thrust = 0;
   Vector3d torque;
   quad_.Forces(state_.rotor_speed, &thrust, &torque);
-  power_w_ = PowerW(quad_.physics(), thrust, (state_.velocity - wind_now_).norm(),
-                    state_.velocity.z());
+  power_w_ = PowerW(quad_.physics(), thrust, AirspeedMps(), state_.velocity.z());
   battery_.Drain(power_w_, dt_);
 }
 
@@ -93,10 +107,10 @@ void VehicleLoop::Idle(double t) {
   state_.rates.setZero();
   state_.rotor_speed.setZero();
   state_.position.z() = 0.0;
-  wind_now_ = wind_->Step(state_.position, o_.wind.speed_mps, dt_);
+  wind_now_ = wind_->Step(state_.position, state_.velocity, dt_);
   sensors_.Initialise(state_);
   controller_->Reset();
-  next_control_ = t;
+  next_control_ = next_attitude_ = t;
   power_w_ = 0.0;
 }
 

@@ -23,6 +23,11 @@ struct Segment {
 
   double Duration() const;
   Reference At(double t) const;
+
+ private:
+  static constexpr double kCornerS = 0.1;
+  /// Distance, speed and acceleration along the segment at time t.
+  void Profile(double t, double* s, double* v, double* acc) const;
 };
 
 /// One vehicle in the loop: model, wind, sensors, controller, battery.
@@ -49,6 +54,8 @@ class VehicleLoop {
   double power_w() const { return power_w_; }
   const Battery& battery() const { return battery_; }
   double dt() const { return dt_; }
+  /// The speed of the air past the vehicle, m/s.
+  double AirspeedMps() const { return (state_.velocity - wind_now_).norm(); }
 
  private:
   SimulationOptions o_;
@@ -61,6 +68,8 @@ class VehicleLoop {
   QuadState state_;
   Eigen::Vector3d wind_now_ = Eigen::Vector3d::Zero();
   double dt_, control_period_, next_control_ = 0.0, power_w_ = 0.0;
+  double attitude_period_, next_attitude_ = 0.0;
+  Command command_;
 };
 
 }  // namespace fleetmap::control_sim

@@ -33,16 +33,22 @@ DrydenWind::DrydenWind(const WindOptions& options, unsigned seed) : o_(options),
   next_gust_ = first(rng_);
 }
 
-Eigen::Vector3d DrydenWind::Step(const Eigen::Vector3d& position, double airspeed_mps,
+Eigen::Vector3d DrydenWind::MeanWind(const Eigen::Vector3d& position) const {
+  const double mean = MeanWindAt(o_.speed_mps, std::max(position.z(), 1.0));
+  return {dir_.x() * mean, dir_.y() * mean, 0.0};
+}
+
+Eigen::Vector3d DrydenWind::Step(const Eigen::Vector3d& position, const Eigen::Vector3d& velocity,
                                  double dt) {
   t_ += dt;
   const double h = std::max(position.z(), 1.0);
-  const double mean = MeanWindAt(o_.speed_mps, h);
-  Eigen::Vector3d wind(dir_.x() * mean, dir_.y() * mean, 0.0);
+  Eigen::Vector3d wind = MeanWind(position);
   turb_.setZero();
   if (o_.turbulence && o_.speed_mps > 0) {
     const DrydenScales s = DrydenAt(o_.speed_mps, h);
-    const double V = std::max(airspeed_mps, 1.0);
+    // The airspeed through the mean air, once: with the turbulence in it,
+    // a gust would shorten its own time scale and feed on itself.
+    const double V = std::max((velocity - wind).norm(), 1.0);
     // u: H(s) = sigma sqrt(2L/(pi V)) / (1 + L/V s): an Ornstein-Uhlenbeck
     // process with time constant L/V, exact discretisation.
     const double a = std::exp(-V * dt / s.length_u);

@@ -12,9 +12,9 @@ class WindModel {
  public:
   virtual ~WindModel() = default;
   /// Advances the model by dt at a vehicle at `position` (ENU, m; z =
-  /// height above ground) flying at `airspeed_mps`; returns the air velocity
-  /// (ENU, m/s).
-  virtual Eigen::Vector3d Step(const Eigen::Vector3d& position, double airspeed_mps,
+  /// height above ground) moving at `velocity` (ENU, m/s, over the ground);
+  /// returns the air velocity (ENU, m/s).
+  virtual Eigen::Vector3d Step(const Eigen::Vector3d& position, const Eigen::Vector3d& velocity,
                                double dt) = 0;
 };
 
@@ -31,14 +31,19 @@ double MeanWindAt(double wind20_mps, double height_m);
 
 /// Mean wind (log profile) + Dryden turbulence (u along the mean wind:
 /// first-order filter; v, w: second-order Dryden filters, all driven by
-/// white noise and integrated at the physics step) + 1-cosine gusts at
+/// white noise and integrated at the physics step, their time scale the
+/// length over the vehicle's speed through the mean air: frozen turbulence,
+/// so the filters never feed on their own gusts) + 1-cosine gusts at
 /// random times + a vertical slope stream varying along the wind.
 /// Deterministic for a seed.
 class DrydenWind : public WindModel {
  public:
   DrydenWind(const WindOptions& options, unsigned seed);
-  Eigen::Vector3d Step(const Eigen::Vector3d& position, double airspeed_mps,
+  Eigen::Vector3d Step(const Eigen::Vector3d& position, const Eigen::Vector3d& velocity,
                        double dt) override;
+  /// The mean wind at `position` (ENU, m/s): the log profile along the
+  /// wind's direction.
+  Eigen::Vector3d MeanWind(const Eigen::Vector3d& position) const;
   /// The turbulence part of the last Step (body of the gust excluded).
   const Eigen::Vector3d& turbulence() const { return turb_; }
 

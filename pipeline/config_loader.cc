@@ -487,6 +487,7 @@ control_sim::SimulationOptions ReadSimulation(YamlMap s, YamlContext* ctx) {
   o.controller = s.Choice("controller", o.controller, control_sim::ControllerNames());
   o.physics_rate_hz = s.Number("physics_rate_hz", o.physics_rate_hz, {400, 100000});
   o.control_rate_hz = s.Number("control_rate_hz", o.control_rate_hz, {0, 10000, true});
+  o.attitude_rate_hz = s.Number("attitude_rate_hz", o.attitude_rate_hz, {0, 100000});
   o.imu_rate_hz = s.Number("imu_rate_hz", o.imu_rate_hz, {0, 10000, true});
   o.gps_rate_hz = s.Number("gps_rate_hz", o.gps_rate_hz, {0, 100, true});
   o.baro_rate_hz = s.Number("baro_rate_hz", o.baro_rate_hz, {0, 1000, true});

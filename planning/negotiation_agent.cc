@@ -267,11 +267,18 @@ void NegotiationAgent::FinishConnection(MessageBus& bus) {
   for (double c : field_->EqualCuts(static_cast<int>(joined_.size()))) {
     p.values.push_back(AsFloat(c));
   }
+  // The silent ones, as many as the text's one-byte length holds.
+  int unlisted = 0;
   for (std::uint8_t id : roster_) {
-    if (std::find(answered_.begin(), answered_.end(), id) == answered_.end()) {
-      p.text += (p.text.empty() ? "" : ",") + std::to_string(id);
+    if (std::find(answered_.begin(), answered_.end(), id) != answered_.end()) continue;
+    const std::string item = (p.text.empty() ? "" : ",") + std::to_string(id);
+    if (p.text.size() + item.size() > 240) {
+      ++unlisted;
+    } else {
+      p.text += item;
     }
   }
+  if (unlisted) p.text += " and " + std::to_string(unlisted) + " more";
   const bool self_joined = self_.cannot_fly.empty();
   p.to = Message::kGroundStation;
   Send(p, bus);

@@ -120,6 +120,11 @@ std::vector<std::uint8_t> Encode(const Message& m, const mission::Utm& origin) {
   w.U16(m.session);
   w.U16(m.round);
   w.U16(m.clock);
+  if (m.direction > 1 || m.flag > 1) {
+    throw Error("planning", "negotiation " + ToString(m.type) + " message: direction " +
+                                std::to_string(m.direction) + " and flag " +
+                                std::to_string(m.flag) + " must be 0 or 1 (one bit each)");
+  }
   w.U8(static_cast<std::uint8_t>(m.direction | (m.flag << 1)));
   w.Count8(m.ids.size());
   for (std::uint8_t id : m.ids) w.U8(id);
@@ -138,8 +143,16 @@ std::vector<std::uint8_t> Encode(const Message& m, const mission::Utm& origin) {
     ring(p.outer);
     for (const mission::Ring& h : p.holes) ring(h);
   }
-  w.U8(static_cast<std::uint8_t>(std::min<size_t>(m.text.size(), 255)));
-  for (size_t i = 0; i < m.text.size() && i < 255; ++i) w.U8(m.text[i]);
+  // The text's length is one byte on the air: a longer text is a bug to
+  // report, not a message to cut short.
+  if (m.text.size() > 255) {
+    throw Error("planning", "negotiation " + ToString(m.type) + " message: its text of " +
+                                std::to_string(m.text.size()) +
+                                " bytes exceeds the 255 its one-byte length can say ('" +
+                                m.text.substr(0, 40) + "...')");
+  }
+  w.U8(static_cast<std::uint8_t>(m.text.size()));
+  for (char c : m.text) w.U8(static_cast<std::uint8_t>(c));
   return w.Take();
 }
 

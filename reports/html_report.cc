@@ -295,7 +295,8 @@ constexpr AblationRow kAblation[] = {
     {"pid_ff", "the same with the reference's acceleration fed forward: against pid, the "
                "feed-forward"},
     {"backstepping", "seed eqs. 7-12 with the same feed-forward: against pid_ff, the attitude law"},
-    {"backstepping_fst", "with eq. 13's set-point rates: against backstepping, the FST"}};
+    {"backstepping_fst", "with eq. 13's Frenet-Serret set-point rates (from the path's tangent, "
+                         "normal, curvature and torsion): against backstepping, the FST"}};
 
 // A controller's PE (%) at a speed, or NaN.
 double AblationPe(const json& table_a1, const std::string& controller, double speed_mps) {

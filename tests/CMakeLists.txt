@@ -24,6 +24,7 @@ add_executable(fleetmap_tests
   planning/fleet_plan_test.cc
   planning/survey_plan_test.cc
   control_sim/flight_test.cc
+  control_sim/frenet_serret_test.cc
   reports/html_report_test.cc
   imaging/capture_test.cc
   imaging/block_order_test.cc

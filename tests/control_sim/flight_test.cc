@@ -10,6 +10,7 @@
 #include "control_sim/battery.h"
 #include "control_sim/controller.h"
 #include "control_sim/trajectories.h"
+#include "control_sim/vehicle_loop.h"
 #include "control_sim/wind.h"
 #include "mission/error.h"
 #include "pipeline/config.h"
@@ -25,29 +26,158 @@ namespace {
 const mission::PlatformPhysics kHummingbird =
     mission::BuiltinPlatforms().at("hummingbird").physics;
 
-TEST(Wind, DrydenTurbulenceHasTheModelsSigma) {
+/// Along-wind (u), cross-wind (v) and vertical (w) turbulence met by a
+/// vehicle flying east at `airspeed` through the mean air of a 10 m/s wind
+/// from the north, at 20 m, sampled every dt after the filters settle.
+struct Uvw {
+  std::vector<double> u, v, w;
+};
+Uvw DrydenSeries(unsigned seed, double airspeed, double dt, int steps) {
   WindOptions o;
   o.speed_mps = 10.0;
-  DrydenWind wind(o, 7);
-  const double height = 20.0, airspeed = 12.0, dt = 0.02;
-  const DrydenScales s = DrydenAt(o.speed_mps, height);
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero(), sq = Eigen::Vector3d::Zero();
-  long n = 0;
-  for (int i = 0; i < 1'500'000; ++i) {  // 30 000 s, thousands of length scales
-    wind.Step(Eigen::Vector3d(0, 0, height), airspeed, dt);
+  DrydenWind wind(o, seed);
+  const Eigen::Vector3d position(0, 0, 20.0);
+  const Eigen::Vector3d velocity = wind.MeanWind(position) + Eigen::Vector3d(airspeed, 0, 0);
+  Uvw s;
+  for (int i = 0; i < steps; ++i) {
+    wind.Step(position, velocity, dt);
     if (i < 10000) continue;  // let the filters reach their stationary state
-    // Along-wind (u), cross-wind (v) and vertical (w) for a wind from north.
     const Eigen::Vector3d t = wind.turbulence();
-    const Eigen::Vector3d uvw(-t.y(), t.x(), t.z());
-    sum += uvw;
-    sq += uvw.cwiseProduct(uvw);
+    s.u.push_back(-t.y());
+    s.v.push_back(t.x());
+    s.w.push_back(t.z());
+  }
+  return s;
+}
+
+double Sigma(const std::vector<double>& x) {
+  double sum = 0, sq = 0;
+  for (double v : x) sum += v, sq += v * v;
+  const double n = static_cast<double>(x.size()), mean = sum / n;
+  return std::sqrt(sq / n - mean * mean);
+}
+
+TEST(Wind, DrydenTurbulenceHasTheModelsSigma) {
+  const DrydenScales s = DrydenAt(10.0, 20.0);
+  const Uvw t = DrydenSeries(7, 12.0, 0.02, 1'500'000);  // 30 000 s, thousands of length scales
+  EXPECT_NEAR(Sigma(t.u), s.sigma_u, 0.05 * s.sigma_u);
+  EXPECT_NEAR(Sigma(t.v), s.sigma_v, 0.05 * s.sigma_v);
+  EXPECT_NEAR(Sigma(t.w), s.sigma_w, 0.05 * s.sigma_w);
+}
+
+/// MIL-F-8785C Dryden autocorrelations, normalised: u (first order)
+/// exp(-V tau / L); v and w (second order) (1 - V tau / 2L) exp(-V tau / L).
+double DrydenCorrelation(bool first_order, double length_m, double airspeed_mps, double tau_s) {
+  const double x = airspeed_mps * tau_s / length_m;
+  return first_order ? std::exp(-x) : (1 - x / 2) * std::exp(-x);
+}
+
+/// The normalised autocorrelation of `x` at a lag of `lag` samples.
+double Autocorrelation(const std::vector<double>& x, int lag) {
+  double mean = 0;
+  for (double v : x) mean += v;
+  mean /= static_cast<double>(x.size());
+  double c0 = 0, c = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    c0 += (x[i] - mean) * (x[i] - mean);
+    if (i + lag < x.size()) c += (x[i] - mean) * (x[i + lag] - mean);
+  }
+  return c / c0;
+}
+
+// The spectrum, not only the sigma (issue 18): each component's
+// autocorrelation at lags of a quarter to two of its time scales L / V.
+TEST(Wind, DrydenTurbulenceHasTheModelsAutocorrelation) {
+  const double airspeed = 12.0, dt = 0.02;
+  const DrydenScales s = DrydenAt(10.0, 20.0);
+  const Uvw t = DrydenSeries(11, airspeed, dt, 1'500'000);
+  for (double scales : {0.25, 0.5, 1.0, 2.0}) {
+    const auto lag = [&](double length) {
+      return static_cast<int>(std::lround(scales * length / airspeed / dt));
+    };
+    const double tu = lag(s.length_u) * dt, tw = lag(s.length_w) * dt;
+    EXPECT_NEAR(Autocorrelation(t.u, lag(s.length_u)), DrydenCorrelation(true, s.length_u, airspeed, tu), 0.05)
+        << "u at " << scales << " L/V";
+    EXPECT_NEAR(Autocorrelation(t.v, lag(s.length_v)), DrydenCorrelation(false, s.length_v, airspeed, tu), 0.05)
+        << "v at " << scales << " L/V";
+    EXPECT_NEAR(Autocorrelation(t.w, lag(s.length_w)), DrydenCorrelation(false, s.length_w, airspeed, tw), 0.05)
+        << "w at " << scales << " L/V";
+  }
+}
+
+// The filters are fed the airspeed once (issue 18: the loop added the
+// 20 ft wind to it, which halved the turbulence's time scale at a hover).
+// A vehicle hovering at 20 m in a 5 m/s wind: the vertical gusts it meets
+// decorrelate at its airspeed, fitted from their autocorrelation.
+TEST(Flight, TheTurbulenceAtAHoverDecorrelatesAtTheAirspeed) {
+  SimulationOptions o;
+  o.sensors.ideal = true;
+  o.wind.speed_mps = 5.0;
+  o.wind.direction_deg = 270.0;
+  VehicleLoop loop(kHummingbird, o, 5, Eigen::Vector3d(0, 0, 20), true);
+  const ReferenceFn hold = HoldReference(Eigen::Vector3d(0, 0, 20));
+  std::vector<double> w;
+  double airspeed_sum = 0;
+  const int per_sample = 20;  // 20 Hz
+  for (int i = 0; i < 1800 * 400; ++i) {
+    loop.Step(i * loop.dt(), hold);
+    if (i % per_sample) continue;
+    w.push_back(loop.wind().z());
+    airspeed_sum += loop.AirspeedMps();
+  }
+  const double airspeed = airspeed_sum / static_cast<double>(w.size());
+  const double length = DrydenAt(o.wind.speed_mps, 20.0).length_w;
+  const double sample_s = per_sample * loop.dt();
+  std::vector<double> measured;
+  for (int lag = 1; lag <= 40; ++lag) measured.push_back(Autocorrelation(w, lag));
+  double best_v = 0, best = 1e9;
+  for (double v = 1.0; v <= 30.0; v += 0.05) {
+    double e = 0;
+    for (int lag = 1; lag <= 40; ++lag) {
+      e += std::pow(measured[lag - 1] - DrydenCorrelation(false, length, v, lag * sample_s), 2);
+    }
+    if (e < best) best = e, best_v = v;
+  }
+  RecordProperty("fitted_airspeed_mps", std::to_string(best_v));
+  RecordProperty("mean_airspeed_mps", std::to_string(airspeed));
+  EXPECT_NEAR(best_v, airspeed, 0.15 * airspeed) << "the mean airspeed was " << airspeed << " m/s";
+}
+
+// The accelerometer reads the specific force in the body frame and the
+// filter rotates it to ENU with the attitude it measured (issue 18: the
+// noise was added to the true ENU acceleration, so an attitude error never
+// leaked gravity into the horizontal). Level and still, with a 2 degree
+// AHRS error and a perfect accelerometer: the horizontal reading is g x the
+// attitude error; with an exact AHRS, a tilted vehicle reads its true
+// acceleration.
+TEST(Sensors, TheAccelerometerIsRotatedWithTheMeasuredAttitude) {
+  SimulationOptions o;
+  o.sensors.attitude_sigma_deg = 2.0;
+  o.sensors.accel_sigma_mps2 = 0.0;
+  SensorSuite sensors(o, 3);
+  QuadState level;
+  sensors.Initialise(level);
+  double horizontal_sq = 0, vertical_sq = 0;
+  int n = 0;
+  for (int i = 1; i <= 4000; ++i) {
+    sensors.Update(i / o.imu_rate_hz, level, Eigen::Vector3d::Zero());
+    const Eigen::Vector3d a = sensors.raw().accel_enu_mps2;
+    horizontal_sq += a.head<2>().squaredNorm() / 2;
+    vertical_sq += a.z() * a.z();
     ++n;
   }
-  const Eigen::Vector3d mean = sum / n;
-  const Eigen::Vector3d sigma = (sq / n - mean.cwiseProduct(mean)).cwiseSqrt();
-  EXPECT_NEAR(sigma.x(), s.sigma_u, 0.05 * s.sigma_u);
-  EXPECT_NEAR(sigma.y(), s.sigma_v, 0.05 * s.sigma_v);
-  EXPECT_NEAR(sigma.z(), s.sigma_w, 0.05 * s.sigma_w);
+  const double tilt_mps2 = 9.81 * 2.0 * std::numbers::pi / 180.0;
+  EXPECT_NEAR(std::sqrt(horizontal_sq / n), tilt_mps2, 0.1 * tilt_mps2);
+  EXPECT_LT(std::sqrt(vertical_sq / n), 0.15 * tilt_mps2);  // second order: g (1 - cos)
+
+  o.sensors.attitude_sigma_deg = 0.0;
+  SensorSuite exact(o, 3);
+  QuadState tilted;
+  tilted.attitude = FromEuler(Eigen::Vector3d(0.3, -0.2, 1.0));
+  exact.Initialise(tilted);
+  const Eigen::Vector3d accel(1.5, -0.5, 0.2);
+  exact.Update(1.0, tilted, accel);
+  EXPECT_LT((exact.raw().accel_enu_mps2 - accel).norm(), 1e-9);
 }
 
 TEST(Wind, MilSpecScalesAtTwentyMetres) {

@@ -122,6 +122,11 @@ TEST(Config, EveryControllerOfTheAblationLoads) {
                         "simulation.controller", 23));
 }
 
+TEST(Config, AnAttitudeRateAboveThePhysicsRateIsReported) {
+  EXPECT_TRUE(FailsWith(std::string(kValid) + "simulation: {attitude_rate_hz: 1000}\n",
+                        "attitude_rate_hz must be in [0, physics_rate_hz]", 23));
+}
+
 TEST(Config, NanIsReported) {
   EXPECT_TRUE(FailsWith(Replace(kValid, "front_overlap: 0.6", "front_overlap: .nan"),
                         "grid.front_overlap: expected a finite number, got '.nan'",

@@ -292,6 +292,26 @@ TEST(NegotiationMessages, CountsPastOneAndTwoBytesRoundTrip) {
   }
 }
 
+// Issue 18: a text longer than its one-byte length was cut to 255 bytes,
+// and a direction or flag beyond one bit silently lost its high bits.
+TEST(NegotiationMessages, AFieldLongerThanItsLengthFailsEncodingLoudly) {
+  Message m;
+  m.type = MessageType::kDecline;
+  m.text = std::string(255, 'x');
+  EXPECT_EQ(Decode(Encode(m, kCentre), kCentre).text, m.text);
+  m.text = std::string(256, 'x');
+  try {
+    Encode(m, kCentre);
+    ADD_FAILURE() << "a 256-byte text was encoded";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("decline message: its text of 256 bytes exceeds the 255"),
+              std::string::npos) << e.what();
+  }
+  m.text.clear();
+  m.flag = 2;
+  EXPECT_THROW(Encode(m, kCentre), Error);
+}
+
 TEST(SlabGeometry, AreasMatchGeosAndCutsInvertThem) {
   int kind = 0;
   const mission::Mission m = RandomMission(4, &kind);  // star-shaped with a hole
