@@ -91,8 +91,8 @@ FleetPlan PlanFleet(const mission::Mission& mission, const GridOptions& grid,
   for (fp.bargains = 1;; ++fp.bargains) {
     NegotiationResult n = Negotiate(mission, grid, negotiation);
     if (!stretched && NoShares(n)) {
-      // The field is beyond the fleet's estimate: share it in proportion to
-      // what each can fly (every capacity stretched alike), and let the
+      // The field is beyond the fleet's estimate: bargain over it with every
+      // capacity stretched alike, and let the
       // plans say what the packs allow. Not for a field many times the
       // fleet's reach: that stays the negotiation's error.
       stretched = true;
@@ -105,7 +105,7 @@ FleetPlan PlanFleet(const mission::Mission& mission, const GridOptions& grid,
         }
         fp.events.push_back("the fleet can fly about " + Fixed(capacity_m2 / 1e4, 2) +
                             " ha of the field's " + Fixed(n.field_area_m2 / 1e4, 2) +
-                            " ha; it is shared in proportion to what each can fly");
+                            " ha; it is bargained over with every estimate stretched alike");
         n = Negotiate(mission, grid, negotiation);
       }
     }

@@ -31,7 +31,7 @@ struct FleetPlan {
 /// capacity estimate by the ratio of the time it estimated for its share to
 /// the time its plan takes, and the fleet bargains again (at most
 /// `max_bargains` times). A field beyond the estimated capacity (up to 4
-/// times it) is shared in proportion to capacity and planned, so that the
+/// times it) is bargained over with every capacity stretched alike and planned, so that the
 /// plans say what is short. Returns after a failed negotiation with an
 /// empty survey (the caller reports it).
 FleetPlan PlanFleet(const mission::Mission& mission, const GridOptions& grid,

@@ -11,7 +11,8 @@ void MessageBus::Attach(std::uint8_t id, Endpoint* endpoint) {
 
 bool MessageBus::IsLost(std::uint8_t id) const {
   return faults_.lose_agent >= 0 && id == faults_.lose_agent &&
-         stats_.messages >= faults_.lose_agent_after;
+         stats_.messages >= faults_.lose_agent_after &&
+         (faults_.lose_agent_until < 0 || stats_.messages < faults_.lose_agent_until);
 }
 
 void MessageBus::Send(const Message& m) {

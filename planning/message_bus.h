@@ -25,6 +25,7 @@ struct BusFaults {
   std::map<int, double> delay_messages;  ///< send index -> extra delay, s
   int lose_agent = -1;              ///< roster index that goes silent...
   int lose_agent_after = 0;         ///< ...after this many bus messages
+  int lose_agent_until = -1;        ///< ...and back from this many (-1: never)
 };
 
 /// Traffic counters.

@@ -192,6 +192,7 @@ NegotiationResult Negotiate(const mission::Mission& mission,
       s.area = field.Slab(r.values.at(0), r.values.at(1));
       s.area_m2 = mission::AreaM2(s.area);
       s.share = result.field_area_m2 > 0 ? s.area_m2 / result.field_area_m2 : 0;
+      s.utility = r.values.size() > 4 ? r.values[4] : 0.0;
       if (r.flag) s.note = r.text;
     } else if (s.note.empty() && gcs.agreed()) {
       s.note = "did not answer the call for participation; the negotiation "

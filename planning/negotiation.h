@@ -25,6 +25,7 @@ struct VehicleShare {
   double area_m2 = 0.0;
   double share = 0.0;        ///< area_m2 / field area
   double capacity_m2 = 0.0;  ///< what it said it can survey (its own figure)
+  double utility = 0.0;      ///< its seed eq. 2 value of the agreed share
   std::string note;          ///< why it is out, or why it cannot fly its share
 };
 

@@ -10,6 +10,8 @@ namespace fleetmap::planning {
 namespace {
 
 constexpr int kMaxClock = 60000;
+constexpr double kSettledShare = 0.015;
+constexpr int kRoundsPerTick = 6;
 
 float AsFloat(double v) { return static_cast<float>(v); }
 
@@ -62,18 +64,22 @@ NegotiationAgent::NegotiationAgent(std::uint8_t index, AgentSelf self,
   tolerance_m_ = 2e-4 * std::max(1.0, field_->max_cut() - field_->min_cut());
 }
 
-double NegotiationAgent::Claim(int clock) const {
-  return std::pow(options_.discount, clock) * self_.capacity_m2;
+double NegotiationAgent::Discount(int round) const {
+  // Every kRoundsPerTick rounds without agreement the bargaining's time
+  // step halves (down to 1/16): claims move by finer steps and the first
+  // mover's edge shrinks, so the chain's rounds settle instead of cycling
+  // between the splits of two neighbouring ticks.
+  const int halvings = std::min(round / kRoundsPerTick, 4);
+  return std::pow(options_.discount, std::ldexp(1.0, -halvings));
+}
+
+double NegotiationAgent::Claim(int clock, int round) const {
+  return std::pow(Discount(round), clock) * self_.capacity_m2;
 }
 
 bool NegotiationAgent::HasPartner(Side side) const {
   const int p = PartnerPos(side);
   return pos_ >= 0 && p >= 0 && p < static_cast<int>(chain_.size());
-}
-
-double NegotiationAgent::ShareArea(Side side, double cut) const {
-  return side == kUp ? field_->AreaBetween(lo_, cut)
-                     : field_->AreaBetween(cut, hi_);
 }
 
 double NegotiationAgent::CutForShare(Side side, double area_m2) const {
@@ -87,19 +93,46 @@ std::vector<mission::Polygon> NegotiationAgent::SharePolygons(Side side,
   return side == kUp ? field_->Slab(lo_, cut) : field_->Slab(cut, hi_);
 }
 
-double NegotiationAgent::Utility(
-    const std::vector<mission::Polygon>& share,
-    const std::vector<mission::Polygon>& others) const {
-  const double area = mission::AreaM2(share);
-  const double outside = mission::AreaM2(mission::Difference(share, field_->field()));
-  const double overlap =
-      others.empty() ? 0.0 : mission::AreaM2(mission::Intersection(share, others));
-  const double dist = share.empty() ? 0.0 : DistanceToPolygons(self_.start, share);
+double NegotiationAgent::Utility(Side side, double cut, double partner_cut) const {
+  const double lo = side == kUp ? lo_ : cut, hi = side == kUp ? cut : hi_;
+  const double area = field_->AreaBetween(lo, hi);
+  if (area <= 0.0) return 0.0;  // nothing to fly: the disagreement point
+  const double outside = field_->OutsideBetween(lo, hi);
+  // What this share and the partner's claim both hold.
+  const double overlap = side == kUp ? field_->AreaBetween(partner_cut, cut)
+                                     : field_->AreaBetween(cut, partner_cut);
+  const double dist = DistanceToPolygons(self_.start, field_->Slab(lo, hi));
   // Beyond its capacity an area is a liability, not a reward.
   const double flyable = std::min(area, self_.capacity_m2);
   const double excess = std::max(0.0, area - self_.capacity_m2);
   return options_.alpha * (flyable - excess) - options_.beta * outside -
          options_.gamma * overlap - options_.phi * dist;
+}
+
+int NegotiationAgent::CounterClock(Side side, const Message& offer, double pie) const {
+  // One tick after the offer, skipping the ticks at which this agent would
+  // claim more than the whole pie and, in a later round, those before two
+  // ticks ahead of where the last agreement on this cut was reached, scaled
+  // to the pie as it is now.
+  const Bargain& b = bargain_[side];
+  const double log_discount = std::log(Discount(offer.round));
+  double skip_to = offer.clock + 1;
+  if (self_.capacity_m2 > pie && pie > 0) {
+    skip_to = std::max(skip_to, std::log(pie / self_.capacity_m2) / log_discount);
+  }
+  if (b.agreed_pie_m2 > 0 && pie > 0) {
+    skip_to = std::max(skip_to, std::log(b.level * pie / b.agreed_pie_m2) / log_discount - 2);
+  }
+  return ClockFor(side, static_cast<int>(std::ceil(std::min<double>(skip_to, kMaxClock))));
+}
+
+int NegotiationAgent::ClockFor(Side side, int at_least) const {
+  // Alternate offers on the shared clock: the lower agent of a pair offers
+  // at even times, the upper at odd ones, whoever opened the bargain, so
+  // that a bargain over the same pie always ends the same way.
+  const int parity = side == kUp ? 0 : 1;
+  const int t = std::max(0, at_least);
+  return std::min(t + ((t - parity) % 2 + 2) % 2, kMaxClock);
 }
 
 double NegotiationAgent::RoundTimeoutS() const {
@@ -340,14 +373,14 @@ void NegotiationAgent::StartBargain(Side side, int direction,
   b.round = round;
   b.direction = direction;
   b.cut_before = Cut(side);
-  // Resume a little before the last agreement: the pie may have grown.
-  SendClaim(side, std::max(0, b.clock - 2), true, bus);
+  // Open by claiming the whole good (seed §2.3): what it can fly.
+  SendClaim(side, ClockFor(side, 0), true, bus);
 }
 
 void NegotiationAgent::SendClaim(Side side, int clock, bool first,
                                  MessageBus& bus) {
   Bargain& b = bargain_[side];
-  const double cut = CutForShare(side, Claim(clock));
+  const double cut = CutForShare(side, Claim(clock, b.round));
   Message offer;
   offer.type = MessageType::kOffer;
   offer.to = chain_[PartnerPos(side)];
@@ -377,49 +410,36 @@ void NegotiationAgent::OnOffer(const Message& m, MessageBus& bus) {
     b.direction = m.direction;
     b.cut_before = Cut(side);
   }
-  const double cut = m.values[0];
+  // The offer: the proposer claims the pie up to `cut`, this agent gets the
+  // rest, as made; a claim beyond the pie claims only the pie.
   const double their_other = m.values[1];
+  const double cut = side == kUp ? std::clamp<double>(m.values[0], lo_, their_other)
+                                 : std::clamp<double>(m.values[0], their_other, hi_);
   const double pie = side == kUp ? field_->AreaBetween(lo_, their_other)
                                  : field_->AreaBetween(their_other, hi_);
-  const double offered = ShareArea(side, cut);
-  // Fast-forward the shared clock past claims that would be the whole pie.
-  int next = m.clock + 1;
-  if (self_.capacity_m2 > pie && pie > 0) {
-    next = std::max(next, static_cast<int>(std::ceil(
-                              std::log(pie / self_.capacity_m2) /
-                              std::log(options_.discount))));
-  }
-  next = std::min(next, kMaxClock);
-  const double counter_cut = CutForShare(side, Claim(next));
-  const double g_offer = Utility(SharePolygons(side, cut), m.polygons);
-  const double g_counter = Utility(SharePolygons(side, counter_cut), {});
-  if (g_offer < g_counter && next < kMaxClock) {
+  const int next = CounterClock(side, m, pie);
+  const double counter_cut = CutForShare(side, Claim(next, m.round));
+  // Rubinstein: accept when the offer now is worth at least the counter-offer
+  // one tick later, each valued by seed eq. 2 against the proposer's claim
+  // (the counter-offer overlaps it, which gamma charges). A tick's delay
+  // costs (1 - discount) of the counter's value, a gain or a loss alike (a
+  // discounted loss would make waiting pay).
+  const double g_offer = Utility(side, cut, cut);
+  const double g_counter = Utility(side, counter_cut, cut);
+  const double waited = g_counter - (1.0 - Discount(m.round)) * std::abs(g_counter);
+  if (g_offer < waited && next < kMaxClock) {
     return SendClaim(side, next, false, bus);
   }
-  // Good share found. The offer reveals the proposer's claim at time t, so
-  // the perfect-equilibrium split of the continuous game is known: shares in
-  // proportion to capacity. Settle there, within what was on the table.
-  const double claimed = mission::AreaM2(m.polygons);
-  double final_share = offered;
-  if (claimed > 0 && claimed < pie) {
-    const double their_capacity = claimed / std::pow(options_.discount, m.clock);
-    final_share = pie * self_.capacity_m2 / (self_.capacity_m2 + their_capacity);
-    // Never beyond what was on the table: between this agent's next claim
-    // and the claim it made before (or the whole pie).
-    const double upper =
-        std::min(pie, m.clock > 0 ? Claim(m.clock - 1) : pie);
-    final_share = std::clamp(final_share, std::min(offered, Claim(next)),
-                             std::max(offered, upper));
-  }
-  const double final_cut = CutForShare(side, final_share);
-  Cut(side) = final_cut;
-  b.clock = next;
+  Cut(side) = cut;
+  b.clock = m.clock;  // the tick of the offer accepted, for both
+  b.level = std::pow(Discount(m.round), m.clock);
+  b.agreed_pie_m2 = pie;
   Message accept;
   accept.type = MessageType::kAccept;
   accept.to = m.from;
   accept.round = m.round;
-  accept.clock = static_cast<std::uint16_t>(next);
-  accept.values = {AsFloat(final_cut)};
+  accept.clock = m.clock;
+  accept.values = {AsFloat(cut), AsFloat(OtherCut(side))};
   Send(accept, bus);
   Conclude(side, bus);
 }
@@ -433,13 +453,21 @@ void NegotiationAgent::OnAccept(const Message& m, MessageBus& bus) {
   b.timer = 0;
   Cut(side) = m.values[0];
   b.clock = m.clock;
+  b.level = std::pow(Discount(b.round), m.clock);
+  b.agreed_pie_m2 = side == kUp ? field_->AreaBetween(lo_, m.values.size() > 1 ? m.values[1] : hi_)
+                                : field_->AreaBetween(m.values.size() > 1 ? m.values[1] : lo_, hi_);
   Conclude(side, bus);
 }
 
 void NegotiationAgent::Conclude(Side side, MessageBus& bus) {
   Bargain& b = bargain_[side];
   b.active = false;
-  const bool moved = std::abs(Cut(side) - b.cut_before) > tolerance_m_;
+  // Settled: the cut moved by less than kSettledShare of the pie, finer
+  // than the bargaining's finest ticks resolve.
+  const double moved_m2 = field_->AreaBetween(std::min(Cut(side), b.cut_before),
+                                              std::max(Cut(side), b.cut_before));
+  const bool moved = std::abs(Cut(side) - b.cut_before) > tolerance_m_ &&
+                     moved_m2 > kSettledShare * b.agreed_pie_m2;
   const std::uint8_t changed = b.changed_in | (moved ? 1 : 0);
   if (b.outward) {
     const Side next = side == kUp ? kDown : kUp;
@@ -509,7 +537,11 @@ void NegotiationAgent::OnAgreement(std::uint16_t round, MessageBus& bus) {
   r.round = round;
   const std::vector<mission::Polygon> share = field_->Slab(lo_, hi_);
   const double area = mission::AreaM2(share);
-  r.values = {AsFloat(lo_), AsFloat(hi_), AsFloat(area), AsFloat(self_.capacity_m2)};
+  // Its eq. 2 value of the agreed share, against its neighbours' (which it
+  // does not overlap): what it settled for.
+  const double utility = HasPartner(kUp) ? Utility(kUp, hi_, hi_) : Utility(kDown, lo_, lo_);
+  r.values = {AsFloat(lo_), AsFloat(hi_), AsFloat(area), AsFloat(self_.capacity_m2),
+              AsFloat(utility)};
   r.polygons = share;
   if (area > self_.capacity_m2 * 1.001) {
     r.flag = 1;

@@ -38,8 +38,11 @@ double SurveyRateM2PerS(const mission::Vehicle& vehicle, const GridOptions& grid
 /// AgentSelf and the task T0 (the field, common to all) and talks only
 /// through the bus. Sub-areas are slabs of the field along a common axis, so
 /// a bargain between chain neighbours is over the position of the cut
-/// between them: Rubinstein alternate offers on a shared clock t, each claim
-/// discount^t x capacity, with a search for the cut that realises a claim.
+/// between them: Rubinstein alternate offers on a shared clock t (the lower
+/// agent offers at even t, the upper at odd), each claim discount^t x
+/// capacity, with a search for the cut that realises a claim. The responder
+/// values the offer and its own next counter-offer by seed eq. 2 and accepts
+/// the offer as made when it is worth at least discount x the counter.
 class NegotiationAgent : public Endpoint {
  public:
   NegotiationAgent(std::uint8_t index, AgentSelf self, const SlabGeometry* field,
@@ -58,7 +61,9 @@ class NegotiationAgent : public Endpoint {
     std::uint8_t changed_in = 0;
     std::uint16_t round = 0;
     int direction = 0;      // 0: the round propagates to higher indices
-    int clock = 0;          // last agreed clock, resumed next round
+    int clock = 0;          // last agreed tick
+    double level = 1.0;     // discount^tick there: resumed next round
+    double agreed_pie_m2 = 0.0;  // the pie it was reached over
     double cut_before = 0.0;
     std::uint32_t timer = 0;
   };
@@ -87,13 +92,22 @@ class NegotiationAgent : public Endpoint {
   bool HasPartner(Side side) const;
   double& Cut(Side side) { return side == kUp ? hi_ : lo_; }
   double OtherCut(Side side) const { return side == kUp ? lo_ : hi_; }
-  double ShareArea(Side side, double cut) const;
   double CutForShare(Side side, double area_m2) const;
   std::vector<mission::Polygon> SharePolygons(Side side, double cut) const;
-  double Claim(int clock) const;
-  /// Seed eq. 2 for a candidate share, bounded by what the vehicle can fly.
-  double Utility(const std::vector<mission::Polygon>& share,
-                 const std::vector<mission::Polygon>& others) const;
+  /// The discount factor per tick in `round`.
+  double Discount(int round) const;
+  /// Its claim at tick `clock` of `round`: discount^clock x capacity, m^2.
+  double Claim(int clock, int round) const;
+  /// Seed eq. 2 for this agent's share ending at `cut` on `side`, against
+  /// the partner's claim ending at `partner_cut`: alpha x the area it can
+  /// fly (less what exceeds its capacity), minus beta x its extent outside
+  /// the field, gamma x its overlap with the claim, phi x the distance from
+  /// the start. An empty share is worth 0, the disagreement utility.
+  double Utility(Side side, double cut, double partner_cut) const;
+  /// The tick of this agent's counter to `offer` over a pie of `pie` m^2.
+  int CounterClock(Side side, const Message& offer, double pie) const;
+  /// The first tick >= at_least at which this agent offers on `side`.
+  int ClockFor(Side side, int at_least) const;
   double RoundTimeoutS() const;
 
   std::uint8_t index_;

@@ -9,7 +9,7 @@ namespace fleetmap::planning {
 struct NegotiationOptions {
   double alpha = 1.0;     ///< reward per m^2 of the agent's own area
   double beta = 0.5;      ///< penalty per m^2 outside the field T0
-  double gamma = 2.0;     ///< penalty per m^2 shared with another agent
+  double gamma = 0.5;     ///< penalty per m^2 shared with another agent, < alpha
   double phi = 5.0;       ///< penalty per m of distance start -> area
   double discount = 0.95; ///< Rubinstein discount factor per round, (0, 1)
   double reserve_fraction = 0.2;  ///< endurance kept back for the return

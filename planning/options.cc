@@ -46,6 +46,12 @@ bool NegotiationOptions::IsValid(std::string* why) const {
     }
   }
   if (!(alpha > 0)) return fail("alpha must be > 0");
+  if (!(gamma < alpha)) {
+    return fail("gamma (" + std::to_string(gamma) + ") must be below alpha (" +
+                std::to_string(alpha) +
+                "): an overlap that costs more than the area earns makes every counter-offer "
+                "worth less than any offer, so the first claim would always win");
+  }
   if (!(discount > 0 && discount < 1)) return fail("discount must be in (0, 1)");
   if (!(reserve_fraction >= 0 && reserve_fraction < 1)) {
     return fail("reserve_fraction must be in [0, 1)");

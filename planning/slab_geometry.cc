@@ -129,6 +129,7 @@ void SlabGeometry::Init() {
     // Orientation-independent: an outer ring counts +, a hole -.
     const double s = mission::SignedAreaM2(r);
     ar.sign = (hole ? -1.0 : 1.0) * (s >= 0 ? 1.0 : -1.0);
+    ar.hole = hole;
     rings_.push_back(std::move(ar));
   };
   for (const Polygon& p : field_) {
@@ -137,6 +138,11 @@ void SlabGeometry::Init() {
   }
   if (rings_.empty()) min_ = max_ = 0.0;
   total_ = AreaBelow(max_ + 1.0);
+  std::vector<Utm> outer;
+  for (size_t i = 0; i < rings_.size(); ++i) {
+    if (!rings_[i].hole) outer.insert(outer.end(), rings_[i].points.begin(), rings_[i].points.end());
+  }
+  if (outer.size() >= 3) hull_ = mission::ConvexHull(outer);
 }
 
 double SlabGeometry::Project(const Utm& p) const { return (p - origin_).dot(u_); }
@@ -150,6 +156,12 @@ double SlabGeometry::AreaBelow(double c) const {
 double SlabGeometry::AreaBetween(double lo, double hi) const {
   if (hi <= lo) return 0.0;
   return std::max(0.0, AreaBelow(hi) - AreaBelow(lo));
+}
+
+double SlabGeometry::OutsideBetween(double lo, double hi) const {
+  if (hi <= lo || hull_.size() < 3) return 0.0;
+  const double hull = std::abs(ClippedArea(hull_, hi) - ClippedArea(hull_, lo));
+  return std::max(0.0, hull - AreaBetween(lo, hi));
 }
 
 double SlabGeometry::CutAbove(double lo, double area_m2) const {

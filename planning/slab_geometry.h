@@ -34,6 +34,11 @@ class SlabGeometry {
   double CutAbove(double lo, double area_m2) const;
   /// The cut c <= hi with AreaBetween(c, hi) == area (clamped to the field).
   double CutBelow(double hi, double area_m2) const;
+  /// Area between lo and hi inside the field's extent (the convex hull of
+  /// its outer rings) but not in the field: the notches, no-fly zones and
+  /// gaps that a vehicle surveying that slab passes over, m^2 (seed eq. 2's
+  /// part of a sub-area outside T0).
+  double OutsideBetween(double lo, double hi) const;
   /// The field between lo and hi as polygons (GEOS).
   std::vector<mission::Polygon> Slab(double lo, double hi) const;
   /// Cuts dividing the field into `n` slabs of equal area.
@@ -52,8 +57,10 @@ class SlabGeometry {
   struct AxisRing {
     std::vector<mission::Utm> points;
     double sign;
+    bool hole;
   };
   std::vector<AxisRing> rings_;
+  std::vector<mission::Utm> hull_;  // the extent, in axis coordinates
   double min_ = 0.0, max_ = 0.0, total_ = 0.0;
 };
 

@@ -33,7 +33,8 @@ json NegotiationSummary(const planning::NegotiationResult& r) {
               {"participated", s.participated},
               {"area_m2", Round(s.area_m2, 2)},
               {"share", Round(s.share, 6)},
-              {"capacity_m2", Round(s.capacity_m2, 2)}};
+              {"capacity_m2", Round(s.capacity_m2, 2)},
+              {"utility", Round(s.utility, 1)}};
     if (!s.note.empty()) v["note"] = s.note;
     vehicles.push_back(v);
   }

@@ -97,7 +97,7 @@ TEST(SafeFlights, WithAllowPartialOnePackEachFliesWhatItCanAndSaysWhatIsMissed) 
   const double planned = s["flight"]["qos_planned"].get<double>();
   EXPECT_LT(planned, 0.95);
   EXPECT_GT(planned, 0.3);
-  EXPECT_GT(s["planning"]["unplanned_area_m2"].get<double>(), 1e4);
+  EXPECT_GT(s["planning"]["unplanned_area_m2"].get<double>(), 5e3);  // 0.94 ha since issue 18
 
   // What was planned was flown on one pack each, the reserve kept (the
   // footprints also hold some cells beyond the planned ones).
