@@ -474,5 +474,25 @@ TEST(NegotiationFaults, AnAgentThatComesBackAfterDroppingOutTakesPartAgain) {
   EXPECT_TRUE(ExactPartition(r));
 }
 
+// Phi charges the distance from the start to the share. b starts north of
+// the field's west half, in what a's share would be: as phi grows, b holds
+// out for the part nearer its start, and the cut moves towards it.
+TEST(NegotiationWeights, AHigherPhiMovesTheCutTowardsAVehicleStartingBeyondIt) {
+  mission::Mission m = MakeMission(Rect(400, 200));
+  m.fleet.push_back(MakeVehicle("a", "ar100", kCentre + Utm(-260, 0), m.frame));
+  m.fleet.push_back(MakeVehicle("b", "ar100", kCentre + Utm(-100, 130), m.frame));
+  const NegotiationResult r0 = NegotiateWith(m, &NegotiationOptions::phi, 0.0);
+  const NegotiationResult r1 = NegotiateWith(m, &NegotiationOptions::phi, 50.0);
+  ASSERT_TRUE(r0.ok() && r1.ok());
+  EXPECT_TRUE(ExactPartition(r1));
+  RecordProperty("b_share_phi0", std::to_string(r0.shares[1].share));
+  RecordProperty("b_share_phi50", std::to_string(r1.shares[1].share));
+  EXPECT_GT(r1.shares[1].share, r0.shares[1].share + 0.02);
+  const Utm start = m.fleet[1].takeoff.utm;
+  EXPECT_LT(DistanceToPolygons(start, r1.shares[1].area),
+            DistanceToPolygons(start, r0.shares[1].area) - 5.0);
+  EXPECT_GE(r1.messages, r0.messages) << "holding out takes offers";
+}
+
 }  // namespace
 }  // namespace fleetmap::planning
