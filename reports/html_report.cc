@@ -56,6 +56,8 @@ constexpr const char* kStyle =
     "width:max-content;max-width:100%}"
     "td,th{border:1px solid #bbb;padding:3px 8px;text-align:right;overflow-wrap:normal}"
     "th{background:#eee}td:first-child,th:first-child{text-align:left}"
+    // A figure and its unit stay on one line; text cells wrap.
+    "td{white-space:nowrap}td[style*=left]{white-space:normal}"
     "#map{height:min(520px,70vh);margin-bottom:1em}.charts{display:grid;"
     "grid-template-columns:1fr 1fr;gap:1em}.charts>div{min-width:0;position:relative}"
     ".paper{color:#777}"
