@@ -127,10 +127,13 @@ int NegotiationAgent::CounterClock(Side side, const Message& offer, double pie) 
 }
 
 int NegotiationAgent::ClockFor(Side side, int at_least) const {
-  // Alternate offers on the shared clock: the lower agent of a pair offers
-  // at even times, the upper at odd ones, whoever opened the bargain, so
-  // that a bargain over the same pie always ends the same way.
-  const int parity = side == kUp ? 0 : 1;
+  // Alternate offers on the shared clock: in every other pair along the
+  // chain the lower agent offers at even times and the upper at odd ones,
+  // in the pairs between the other way round, whoever opened the bargain:
+  // a bargain over the same pie always ends the same way, and the edge of
+  // the side that offers first does not pile up along the chain.
+  const int pair = side == kUp ? pos_ : pos_ - 1;
+  const int parity = (side == kUp ? 0 : 1) ^ (pair & 1);
   const int t = std::max(0, at_least);
   return std::min(t + ((t - parity) % 2 + 2) % 2, kMaxClock);
 }

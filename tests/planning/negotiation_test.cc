@@ -25,7 +25,7 @@ using testing_support::Rect;
 
 /// Alternate offers give the side that makes the accepted offer an edge:
 /// loads agree within it, not exactly (the old capacity-proportional split).
-constexpr double kRubinsteinEdge = 0.35;
+constexpr double kRubinsteinEdge = 0.25;
 
 /// Loads (area / capacity) of the participants agree within `tolerance`.
 ::testing::AssertionResult LoadsBalanced(const NegotiationResult& r,
