@@ -72,6 +72,37 @@ int main(int argc, char** argv) {
                 p.cells.size(), best.planner.c_str(), best.turns, best.revisits, sweep.turns,
                 sweep.revisits, t, static_cast<double>(best.turns) / sweep.turns);
   }
+  // Where the exact min-turn search finishes within its node budget: on
+  // rectangles and L-shapes (what slabs of a field look like) of growing
+  // size, the entry at a corner.
+  std::printf("\nexact search within its node budget (%ld nodes):\n%-12s %6s %9s %10s %9s\n",
+              planning::CoverageOptions{}.node_budget, "shape", "cells", "complete", "nodes",
+              "time_s");
+  for (int side : {4, 5, 6, 7, 8, 10, 12, 16, 20}) {
+    for (int shape = 0; shape < 2; ++shape) {
+      planning::Grid g;
+      g.rows = side;
+      g.cols = side + side / 2;
+      g.cell_w_m = g.cell_h_m = 10.0;
+      g.state.assign(g.rows * g.cols, CellState::kTarget);
+      g.owner.assign(g.rows * g.cols, 0);
+      if (shape == 1) {
+        for (int r = g.rows / 2; r < g.rows; ++r)
+          for (int c = g.cols / 2; c < g.cols; ++c) g.state[g.Index(r, c)] = CellState::kOutside;
+      }
+      planning::CoverageProblem p;
+      p.grid = &g;
+      for (int i = 0; i < static_cast<int>(g.state.size()); ++i) {
+        if (g.state[i] == CellState::kTarget) p.cells.push_back(i);
+      }
+      p.entry = mission::Utm(-10, -10);
+      p.exit = mission::Utm(-10, -10);
+      const auto t0 = std::chrono::steady_clock::now();
+      const planning::CellPath w = planning::MakeWavefrontPlanner()->Plan(p, planning::CoverageOptions{});
+      std::printf("%-12s %6zu %9s %10ld %9.4f\n", shape ? "L-shape" : "rectangle", p.cells.size(),
+                  w.search_complete ? "yes" : "no", w.nodes, Seconds(t0));
+    }
+  }
   const auto c = pipeline::LoadConfig(source + "/datasets/belmonte/paper_grid.yaml");
   const auto neg = planning::Negotiate(c.mission, c.grid, c.negotiation);
   double total = 1e9;
