@@ -430,7 +430,12 @@ void NegotiationAgent::OnOffer(const Message& m, MessageBus& bus) {
   const double g_offer = Utility(side, cut, cut);
   const double g_counter = Utility(side, counter_cut, cut);
   const double waited = g_counter - (1.0 - Discount(m.round)) * std::abs(g_counter);
-  if (g_offer < waited && next < kMaxClock) {
+  // An offer that leaves nothing is never taken while the pie holds
+  // something: against a claim of the whole good every counter-offer is all
+  // overlap, and taking nothing would only hand the pie to whoever opens.
+  const double offered_m2 = side == kUp ? field_->AreaBetween(lo_, cut) : field_->AreaBetween(cut, hi_);
+  const bool empty = offered_m2 <= 0.0 && pie > 0.0;
+  if ((g_offer < waited || empty) && next < kMaxClock) {
     return SendClaim(side, next, false, bus);
   }
   Cut(side) = cut;

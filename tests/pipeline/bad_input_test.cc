@@ -52,11 +52,11 @@ const char* kVehicle =
     "    takeoff: base\n    batteries: 3\n";
 
 // The fixture with `n` vehicles v0, v1, ... instead of its one.
-std::string Fleet(int n, const std::string& grid = "", int altitude_m = 20) {
+std::string Fleet(int n, const std::string& grid = "") {
   std::string fleet;
   for (int i = 0; i < n; ++i) {
-    fleet += "  - {id: v" + std::to_string(i) + ", platform: hummingbird, altitude_m: " +
-             std::to_string(altitude_m) + ", takeoff: base}\n";
+    fleet += "  - {id: v" + std::to_string(i) + ", platform: hummingbird, altitude_m: 20, "
+             "takeoff: base}\n";
   }
   return Replace(Replace(kValid, kVehicle, fleet), "grid:\n", "grid:\n" + grid);
 }
@@ -242,12 +242,9 @@ std::vector<BadInput> Catalogue() {
       {"search_budget_past_its_maximum",
        edit("grid:\n", "coverage:\n  node_budget: 1000000000000\ngrid:\n"), 2,
        {":21: coverage.node_budget: expected a number [1, 1e+09], got 1000000000000"}},
-      // Eight vehicles at 60 m: shares narrower than two strips. (40 at
-      // 20 m did it before issue 18; alternate offers do not settle a chain
-      // of 40 within max_rounds.)
-      {"strips_that_leave_nothing_to_photograph", [](const fs::path&) { return Fleet(8, "", 60); }, 2,
-       {"the plans photograph none of the field's 70 target cells (QoS 0 %): 70 of them are "
-        "security strips between 8 vehicles' shares"}},
+      {"strips_that_leave_nothing_to_photograph", [](const fs::path&) { return Fleet(40); }, 2,
+       {"the plans photograph none of the field's 587 target cells (QoS 0 %): 587 of them are "
+        "security strips between 40 vehicles' shares"}},
       {"corrupt_field_file",
        [](const fs::path& dir) {
          WriteFile(dir / "field.geojson", "{\"type\": \"FeatureCollection\", \"features\": [{");

@@ -494,5 +494,24 @@ TEST(NegotiationWeights, AHigherPhiMovesTheCutTowardsAVehicleStartingBeyondIt) {
   EXPECT_GE(r1.messages, r0.messages) << "holding out takes offers";
 }
 
+// Two vehicles starting on the same side, phi far above alpha: every share
+// is worth less than nothing to b, and the bargain over their cut used to
+// cycle (b took nothing against a's opening claim of the whole field, then
+// everything) until max_rounds. Now an offer of nothing is never taken:
+// they settle, the field is covered, and b's utility says what it cost.
+TEST(NegotiationWeights, APhiFarAboveAlphaStillSettles) {
+  mission::Mission m = MakeMission(Rect(400, 200));
+  m.fleet.push_back(MakeVehicle("a", "hummingbird", kCentre + Utm(-260, 0), m.frame));
+  m.fleet.push_back(MakeVehicle("b", "hummingbird", kCentre + Utm(-230, 30), m.frame));
+  for (double phi : {500.0, 3000.0}) {
+    const NegotiationResult r = NegotiateWith(m, &NegotiationOptions::phi, phi);
+    ASSERT_TRUE(r.ok()) << "phi " << phi << ": " << r.message;
+    EXPECT_TRUE(ExactPartition(r));
+    EXPECT_GT(r.shares[0].area_m2, 0.0);
+    EXPECT_GT(r.shares[1].area_m2, 0.0);
+    EXPECT_LT(r.shares[1].utility, 0.0) << "every share costs b more than it earns";
+  }
+}
+
 }  // namespace
 }  // namespace fleetmap::planning
