@@ -38,11 +38,13 @@ double SurveyRateM2PerS(const mission::Vehicle& vehicle, const GridOptions& grid
 /// AgentSelf and the task T0 (the field, common to all) and talks only
 /// through the bus. Sub-areas are slabs of the field along a common axis, so
 /// a bargain between chain neighbours is over the position of the cut
-/// between them: Rubinstein alternate offers on a shared clock t (the lower
-/// agent offers at even t, the upper at odd), each claim discount^t x
-/// capacity, with a search for the cut that realises a claim. The responder
-/// values the offer and its own next counter-offer by seed eq. 2 and accepts
-/// the offer as made when it is worth at least discount x the counter.
+/// between them: Rubinstein alternate offers on a shared clock t (one agent
+/// of a pair offers at even t, the other at odd, alternating along the
+/// chain; see ClockFor), each claim discount^t x capacity, with a search
+/// for the cut that realises a claim. The responder values the offer and
+/// its own next counter-offer by seed eq. 2 and accepts the offer as made
+/// when it holds something and is worth at least the counter less one
+/// tick's delay.
 class NegotiationAgent : public Endpoint {
  public:
   NegotiationAgent(std::uint8_t index, AgentSelf self, const SlabGeometry* field,
