@@ -1,4 +1,5 @@
 #include <cmath>
+#include <sstream>
 
 #include "planning/grid_options.h"
 #include "planning/negotiation_options.h"
@@ -47,10 +48,11 @@ bool NegotiationOptions::IsValid(std::string* why) const {
   }
   if (!(alpha > 0)) return fail("alpha must be > 0");
   if (!(gamma < alpha)) {
-    return fail("gamma (" + std::to_string(gamma) + ") must be below alpha (" +
-                std::to_string(alpha) +
-                "): an overlap that costs more than the area earns makes every counter-offer "
-                "worth less than any offer, so the first claim would always win");
+    std::ostringstream m;
+    m << "gamma (" << gamma << ") must be below alpha (" << alpha
+      << "): an overlap that costs more than the area earns makes every counter-offer worth "
+         "less than any offer, so the first claim would always win";
+    return fail(m.str());
   }
   if (!(discount > 0 && discount < 1)) return fail("discount must be in (0, 1)");
   if (!(reserve_fraction >= 0 && reserve_fraction < 1)) {

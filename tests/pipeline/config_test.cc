@@ -127,6 +127,12 @@ TEST(Config, AnAttitudeRateAboveThePhysicsRateIsReported) {
                         "attitude_rate_hz must be in [0, physics_rate_hz]", 23));
 }
 
+// Issue 18: gamma at or above alpha makes every counter-offer worthless.
+TEST(Config, AGammaNotBelowAlphaIsReported) {
+  EXPECT_TRUE(FailsWith(std::string(kValid) + "negotiation: {gamma: 2}\n",
+                        "negotiation: gamma (2) must be below alpha (1)", 23));
+}
+
 TEST(Config, NanIsReported) {
   EXPECT_TRUE(FailsWith(Replace(kValid, "front_overlap: 0.6", "front_overlap: .nan"),
                         "grid.front_overlap: expected a finite number, got '.nan'",
