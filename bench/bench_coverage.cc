@@ -36,6 +36,18 @@ planning::Grid LShapeWithHoles(int n) {
   return g;
 }
 
+/// Every target cell of `g`, entered and left from beyond its corner.
+planning::CoverageProblem WholeGrid(const planning::Grid& g) {
+  planning::CoverageProblem p;
+  p.grid = &g;
+  for (int i = 0; i < static_cast<int>(g.state.size()); ++i) {
+    if (g.state[i] == CellState::kTarget) p.cells.push_back(i);
+  }
+  p.entry = mission::Utm(-10, -10);
+  p.exit = mission::Utm(-10, -10);
+  return p;
+}
+
 double Seconds(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -48,13 +60,7 @@ int main(int argc, char** argv) {
               "turns", "revisits", "sweep", "sweep_rev", "time_s", "ratio");
   for (int n : {1000, 10000, 100000}) {
     const planning::Grid g = LShapeWithHoles(n);
-    planning::CoverageProblem p;
-    p.grid = &g;
-    for (int i = 0; i < static_cast<int>(g.state.size()); ++i) {
-      if (g.state[i] == CellState::kTarget) p.cells.push_back(i);
-    }
-    p.entry = mission::Utm(-10, -10);
-    p.exit = mission::Utm(-10, -10);
+    const planning::CoverageProblem p = WholeGrid(g);
     planning::CoverageOptions o;
     const auto t0 = std::chrono::steady_clock::now();
     std::string why;
@@ -90,13 +96,7 @@ int main(int argc, char** argv) {
         for (int r = g.rows / 2; r < g.rows; ++r)
           for (int c = g.cols / 2; c < g.cols; ++c) g.state[g.Index(r, c)] = CellState::kOutside;
       }
-      planning::CoverageProblem p;
-      p.grid = &g;
-      for (int i = 0; i < static_cast<int>(g.state.size()); ++i) {
-        if (g.state[i] == CellState::kTarget) p.cells.push_back(i);
-      }
-      p.entry = mission::Utm(-10, -10);
-      p.exit = mission::Utm(-10, -10);
+      const planning::CoverageProblem p = WholeGrid(g);
       const auto t0 = std::chrono::steady_clock::now();
       const planning::CellPath w = planning::MakeWavefrontPlanner()->Plan(p, planning::CoverageOptions{});
       std::printf("%-12s %6zu %9s %10ld %9.4f\n", shape ? "L-shape" : "rectangle", p.cells.size(),
