@@ -11,6 +11,7 @@ add_library(fleetmap_imaging
   exif_tags.cc
   flight_heights.cc
   gdal_output.cc
+  homography.cc
   ground_surface.cc
   geo_file.cc
   ground_truth.cc

@@ -14,6 +14,7 @@
 #include "imaging/camera_model.h"
 #include "imaging/flight_heights.h"
 #include "imaging/grid_cell.h"
+#include "imaging/homography.h"
 #include "imaging/median.h"
 #include "imaging/projection.h"
 #include "mission/union_find.h"
@@ -28,18 +29,19 @@ constexpr int kMaxMatchesPerPair = 100;
 constexpr int kMinObservations = 15;  // to count a photo as registered
 constexpr double kTiltSigmaRad = 0.2;
 constexpr double kFocalSigma = 0.05;  // relative prior on the focal length
+// A pair's median transfer error over the adjusted block's ground plane
+// beyond this, in photos of kReferenceDiagonalPx and in proportion in
+// larger ones, is a wrong pair: relief, trees and houses off the plane
+// shift a right pair's points by a share of the photo's size, not by a
+// fixed number of pixels (Seneca's 3600 x 2700 px photos lost 26 right
+// pairs at a flat 3 px, and the block came apart in the turns).
 constexpr double kPairErrorPx = 3.0;
 // A loop of three homographies closes within this, in photos of
-// kLoopReferenceDiagonalPx (1280 x 960), and in proportion in larger ones
+// kReferenceDiagonalPx (1280 x 960), and in proportion in larger ones
 // (a homography misses lens distortion by more pixels there); a repeated
 // vine row is several times farther.
 constexpr double kLoopErrorPx = 12.0;
-constexpr double kLoopReferenceDiagonalPx = 1600.0;
-
-cv::Point2d Apply(const cv::Matx33d& h, cv::Point2d p) {
-  const cv::Vec3d q = h * cv::Vec3d(p.x, p.y, 1.0);
-  return {q[0] / q[2], q[1] / q[2]};
-}
+constexpr double kReferenceDiagonalPx = 1600.0;
 
 struct ReprojectionError {
   ReprojectionError(double u, double v, double aspect, double cx, double cy)
@@ -171,7 +173,7 @@ std::vector<PhotoPair> DropInconsistentLoops(std::vector<PhotoPair> pairs,
       }
       if (worst < 0) continue;  // no common ground to test
       const double limit =
-          kLoopErrorPx * std::max(1.0, std::hypot(pb.width_px, pb.height_px) / kLoopReferenceDiagonalPx);
+          kLoopErrorPx * std::max(1.0, std::hypot(pb.width_px, pb.height_px) / kReferenceDiagonalPx);
       const int k_bc = index[{std::min(b, c), std::max(b, c)}];
       const int k_ac = index[{std::min(a, c), std::max(a, c)}];
       for (int q : {static_cast<int>(k), k_bc, k_ac}) {
@@ -551,17 +553,6 @@ struct PairVotes {
   std::vector<std::vector<std::pair<double, double>>> yaw;       // (angle, weight)
 };
 
-// How much a homography magnifies around `p`: the square root of its
-// Jacobian's determinant there (the projective terms included: a tilted
-// camera's homography scales differently across the image).
-double LocalScale(const cv::Matx33d& h, cv::Point2d p) {
-  const double w = h(2, 0) * p.x + h(2, 1) * p.y + h(2, 2);
-  const cv::Point2d q = Apply(h, p);
-  const cv::Matx22d j((h(0, 0) - q.x * h(2, 0)) / w, (h(0, 1) - q.x * h(2, 1)) / w,
-                      (h(1, 0) - q.y * h(2, 0)) / w, (h(1, 1) - q.y * h(2, 1)) / w);
-  return std::sqrt(std::fabs(cv::determinant(j)));
-}
-
 // Step 2.
 PairVotes VotesFromPairs(const PhotoSet& set, const std::vector<PhotoPair>& pairs) {
   PairVotes v;
@@ -576,7 +567,7 @@ PairVotes VotesFromPairs(const PhotoSet& set, const std::vector<PhotoPair>& pair
     const cv::Point2d D = ca - hc;  // b's displacement, in b's pixels
     const double shift = std::hypot(D.x, D.y);
     if (d.norm() < 4.0 || shift < 20.0) continue;
-    const double scale = LocalScale(pr.a_to_b, ca);  // gsd_a / gsd_b
+    const double scale = std::fabs(LocalScale(pr.a_to_b, ca));  // gsd_a / gsd_b
     const double gsd_b = d.norm() / shift;
     const double gsd_a = gsd_b * scale;
     v.heights[pr.b].push_back(gsd_b * pb.focal_px);
@@ -813,7 +804,10 @@ std::vector<Track> AdjustRounds(const PhotoSet& set, const std::vector<PhotoFeat
     }
     std::vector<PhotoPair> agreeing;
     for (PhotoPair& pr : *pairs) {
-      if (PairMedianError(pr, features, view) <= kPairErrorPx) agreeing.push_back(std::move(pr));
+      const Photo& pb = set.photos[pr.b];
+      const double allowed =
+          kPairErrorPx * std::max(1.0, std::hypot(pb.width_px, pb.height_px) / kReferenceDiagonalPx);
+      if (PairMedianError(pr, features, view) <= allowed) agreeing.push_back(std::move(pr));
     }
     const int dropped = static_cast<int>(pairs->size() - agreeing.size());
     *pairs = std::move(agreeing);

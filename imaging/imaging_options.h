@@ -47,7 +47,12 @@ struct MosaicOptions {
   double gsd_m = 0.0;          ///< output resolution; 0 = the photos' median GSD
   int neighbours = 8;          ///< k nearest geotags to match each photo with
   std::string features = "orb";  ///< orb, sift or akaze
-  int max_features = 2000;     ///< per photo
+  /// Features detected per photo. The strongest `guided_features` of each
+  /// are matched first; the rest only in pairs with fewer than 100 inliers
+  /// among those: on Seneca's bare soil 2 000 a photo left the block in 12
+  /// groups (152 of 167 photos in the largest), 6 000 in 5 (161).
+  int max_features = 6000;
+  int guided_features = 2000;  ///< per photo, matched in every pair
   int anchor_features = 800;   ///< per photo, for the coarse stage of matching
   int pyramid_levels = 3;      ///< ORB's scale levels (1.2 apart); 8 when the block splits
   int feature_width_px = 2100; ///< detect on photos reduced to at most this width

@@ -14,6 +14,7 @@
 #include <set>
 
 #include "imaging/grid_cell.h"
+#include "imaging/homography.h"
 
 namespace fleetmap::imaging {
 namespace {
@@ -22,6 +23,9 @@ namespace {
 constexpr int kCoarseInliers = 12;
 // The guided search radius, in RANSAC thresholds.
 constexpr double kGuideRadius = 3.0;
+// Fewer inliers than this among the strongest features, and a pair is
+// matched again with every feature (the bundle takes up to 100 a pair).
+constexpr int kEnoughGuidedInliers = 100;
 
 // ORB's FAST threshold: 20 grey levels, and 10 for a photo with too little
 // contrast to give its features at 20 (bare soil, haze).
@@ -129,6 +133,23 @@ std::vector<int> PickAnchors(const std::vector<cv::KeyPoint>& kps, cv::Size imag
   return picked;
 }
 
+// Orders keypoints and their descriptors' rows by response, strongest
+// first (ties by index).
+void StrongestFirst(std::vector<cv::KeyPoint>* kps, cv::Mat* descriptors) {
+  std::vector<int> order(kps->size());
+  for (size_t k = 0; k < order.size(); ++k) order[k] = static_cast<int>(k);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return (*kps)[a].response > (*kps)[b].response; });
+  std::vector<cv::KeyPoint> sorted(kps->size());
+  cv::Mat rows(descriptors->rows, descriptors->cols, descriptors->type());
+  for (size_t k = 0; k < order.size(); ++k) {
+    sorted[k] = (*kps)[order[k]];
+    if (order[k] < descriptors->rows) descriptors->row(order[k]).copyTo(rows.row(static_cast<int>(k)));
+  }
+  *kps = std::move(sorted);
+  *descriptors = rows;
+}
+
 // The features of one photo bucketed in square cells, for radius queries.
 class PointGrid {
  public:
@@ -175,17 +196,20 @@ class PointGrid {
 
 // Ratio-tested matches of every feature of a among the features of b
 // within `radius` of where `h` maps it.
+// Only the first `count_a` features of a and `count_b` of b take part
+// (the strongest: DetectFeatures orders them so).
 __attribute__((target("popcnt"))) std::vector<std::pair<int, int>> GuidedMatches(
     const PhotoFeatures& fa, const PhotoFeatures& fb, const PointGrid& grid, const cv::Matx33d& h,
-    double ratio) {
+    double ratio, int count_a, int count_b) {
   std::vector<std::pair<int, int>> out;
-  for (int i = 0; i < static_cast<int>(fa.points.size()); ++i) {
+  for (int i = 0; i < count_a; ++i) {
     const cv::Point2f p = fa.points[i];
     const cv::Vec3d q = h * cv::Vec3d(p.x, p.y, 1.0);
     if (!(q[2] > 1e-9)) continue;
     const cv::Point2f at(static_cast<float>(q[0] / q[2]), static_cast<float>(q[1] / q[2]));
     int best = 1 << 30, second = 1 << 30, best_j = -1;
     grid.Near(at, [&](int j) {
+      if (j >= count_b) return;
       const int d = HammingWords(fa.descriptors.ptr<std::uint64_t>(i),
                                  fb.descriptors.ptr<std::uint64_t>(j), fa.descriptors.cols / 8);
       if (d < best) {
@@ -227,6 +251,9 @@ bool RefitPair(const std::vector<PhotoFeatures>& features, const MosaicOptions& 
   const cv::Mat h = cv::findHomography(pa, pb, cv::USAC_MAGSAC, o.ransac_px, inlier, 2000, 0.999);
   if (h.empty()) return false;
   pair->a_to_b = cv::Matx33d(h);
+  if (fa.size.area() > 0 && !PlausibleBetweenNadirPhotos(pair->a_to_b, fa.size.width, fa.size.height)) {
+    return false;
+  }
   for (size_t k = 0; k < idx.size(); ++k) {
     if (inlier[k]) pair->matches.push_back(idx[k]);
   }
@@ -242,20 +269,33 @@ void MatchTwoStage(const std::vector<PhotoFeatures>& features, const PointGrid& 
                    const MosaicOptions& o, bool all_features, PhotoPair* pair) {
   const PhotoFeatures& fa = features[pair->a];
   const PhotoFeatures& fb = features[pair->b];
-  const Knn2 knn = HammingKnn2(all_features ? fa.descriptors : fa.anchor_descriptors,
-                               all_features ? fb.descriptors : fb.anchor_descriptors);
+  const Knn2 knn = HammingKnn2(all_features ? fa.descriptors.rowRange(0, fa.strong) : fa.anchor_descriptors,
+                               all_features ? fb.descriptors.rowRange(0, fb.strong) : fb.anchor_descriptors);
   pair->candidates.clear();
   for (size_t q = 0; q < knn.size(); ++q) {
     if (knn[q][1].second < 0 || knn[q][0].first >= o.ratio * knn[q][1].first) continue;
     const int i = static_cast<int>(q), j = knn[q][0].second;
     pair->candidates.emplace_back(all_features ? i : fa.anchors[i], all_features ? j : fb.anchors[j]);
   }
-  std::vector<std::pair<int, int>> guided;
-  if (RefitPair(features, o, nullptr, pair, kCoarseInliers)) {
-    guided = GuidedMatches(fa, fb, grid_b, pair->a_to_b, o.ratio);
+  if (!RefitPair(features, o, nullptr, pair, kCoarseInliers)) {
+    pair->candidates.clear();
+    return;
   }
-  pair->candidates = std::move(guided);
+  const cv::Matx33d coarse = pair->a_to_b;
+  pair->candidates = GuidedMatches(fa, fb, grid_b, coarse, o.ratio, fa.strong, fb.strong);
   RefitPair(features, o, nullptr, pair);
+  const int all_a = static_cast<int>(fa.points.size()), all_b = static_cast<int>(fb.points.size());
+  if (static_cast<int>(pair->matches.size()) >= kEnoughGuidedInliers ||
+      (fa.strong >= all_a && fb.strong >= all_b)) {
+    return;
+  }
+  // Few matches among the strongest (bare soil, young crops, a small
+  // overlap): every feature of both photos, kept if that ties more.
+  PhotoPair wide = *pair;
+  wide.a_to_b = coarse;
+  wide.candidates = GuidedMatches(fa, fb, grid_b, coarse, o.ratio, all_a, all_b);
+  RefitPair(features, o, nullptr, &wide);
+  if (wide.matches.size() > pair->matches.size()) *pair = std::move(wide);
 }
 
 }  // namespace
@@ -268,6 +308,7 @@ std::vector<PhotoFeatures> DetectFeatures(const PhotoSet& set, const MosaicOptio
         const cv::Ptr<cv::Feature2D> detector = MakeDetector(options);
         for (int i = r.start; i < r.end; ++i) {
           const Photo& p = set.photos[i];
+          out[i].size = cv::Size2d(p.width_px, p.height_px);
           const int flag = ReducedFlag(p.width_px, options.feature_width_px);
           const auto t0 = std::chrono::steady_clock::now();
           const cv::Mat gray = DecodeImage(p.path, flag);
@@ -277,12 +318,16 @@ std::vector<PhotoFeatures> DetectFeatures(const PhotoSet& set, const MosaicOptio
           const double sx = static_cast<double>(p.width_px) / gray.cols;
           const double sy = static_cast<double>(p.height_px) / gray.rows;
           std::vector<cv::KeyPoint> kps;
-          detector->detectAndCompute(gray, cv::noArray(), kps, out[i].descriptors);
+          cv::Mat descriptors;
+          detector->detectAndCompute(gray, cv::noArray(), kps, descriptors);
           if (options.features == "orb" &&
-              static_cast<int>(kps.size()) < options.max_features * 4 / 5) {
+              static_cast<int>(kps.size()) < options.guided_features * 4 / 5) {
             MakeDetector(options, kLowContrastFastThreshold)
-                ->detectAndCompute(gray, cv::noArray(), kps, out[i].descriptors);
+                ->detectAndCompute(gray, cv::noArray(), kps, descriptors);
           }
+          StrongestFirst(&kps, &descriptors);
+          out[i].descriptors = descriptors;
+          out[i].strong = std::min(static_cast<int>(kps.size()), options.guided_features);
           out[i].points.reserve(kps.size());
           for (const cv::KeyPoint& k : kps) {
             out[i].points.emplace_back(static_cast<float>((k.pt.x + 0.5) * sx),

@@ -13,13 +13,17 @@ namespace fleetmap::imaging {
 /// Keypoints of one photo in full-resolution pixel coordinates (from the
 /// image's top-left corner; the first pixel's centre is at 0.5, 0.5).
 struct PhotoFeatures {
-  std::vector<cv::Point2f> points;
+  std::vector<cv::Point2f> points;  ///< strongest first
   cv::Mat descriptors;
+  /// The first `strong` points, the strongest, are matched in the guided
+  /// stage; the rest too in pairs with few matches among those.
+  int strong = 0;
   /// The strongest features, spread over the photo in a grid, for the
   /// coarse stage of matching: their indices into `points` and their
   /// descriptors' rows.
   std::vector<int> anchors;
   cv::Mat anchor_descriptors;
+  cv::Size2d size;  ///< the photo's full-resolution size, px
   double decode_time_s = 0.0;
 };
 
@@ -59,7 +63,9 @@ std::vector<PhotoPair> MatchPairs(const std::vector<PhotoFeatures>& features,
 
 /// Fits the homography of `pair` again on the candidate matches that
 /// `keep` accepts (a's point, b's point); false when fewer than
-/// `min_inliers` (0: `options.min_inliers`) survive.
+/// `min_inliers` (0: `options.min_inliers`) survive, or when the
+/// homography could not map one nadir photo onto another
+/// (PlausibleBetweenNadirPhotos), and then `pair->matches` is empty.
 bool RefitPair(const std::vector<PhotoFeatures>& features, const MosaicOptions& options,
                const std::function<bool(cv::Point2f, cv::Point2f)>& keep, PhotoPair* pair,
                int min_inliers = 0);

@@ -571,6 +571,7 @@ imaging::MosaicOptions ReadMosaic(YamlMap m, YamlContext* ctx) {
   o.neighbours = m.Integer("neighbours", o.neighbours, {1, 100});
   o.features = m.Choice("features", o.features, {"sift", "orb", "akaze"});
   o.max_features = m.Integer("max_features", o.max_features, {100, 100000});
+  o.guided_features = m.Integer("guided_features", o.guided_features, {100, 100000});
   o.anchor_features = m.Integer("anchor_features", o.anchor_features, {50, 100000});
   o.pyramid_levels = m.Integer("pyramid_levels", o.pyramid_levels, {1, 16});
   o.feature_width_px = m.Integer("feature_width_px", o.feature_width_px, {200, 20000});

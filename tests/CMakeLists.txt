@@ -29,6 +29,7 @@ add_executable(fleetmap_tests
   imaging/capture_test.cc
   imaging/block_order_test.cc
   imaging/matching_test.cc
+  imaging/homography_test.cc
   imaging/mosaic_test.cc
   imaging/photo_set_test.cc
   imaging/flight_heights_test.cc

@@ -27,8 +27,10 @@ TEST(RealPhotos, SenecaMapsFromAFreshCloneInItsUtmZoneAtItsOwnResolution) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::ifstream in(out / "map" / "quality.json");
   const nlohmann::json q = nlohmann::json::parse(in);
-  EXPECT_GE(q["photos_registered"].get<int>(), 7) << q.dump(1);
-  EXPECT_GE(q["largest_component"].get<int>(), 7);
+  // 8 of 9: IMG_0500 (bare soil and a field edge) ties in only with more
+  // than the 2 000 strongest features a photo (7 of 9 with those alone).
+  EXPECT_GE(q["photos_registered"].get<int>(), 8) << q.dump(1);
+  EXPECT_GE(q["largest_component"].get<int>(), 8);
   EXPECT_LT(q["reprojection_rms_px"].get<double>(), 1.5);
   // The fixed wing banks: its pairs disagree with the geotags by more than
   // 2 m GPS and 10 % of the height allow. The allowance now widens to the
