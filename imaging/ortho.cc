@@ -406,6 +406,10 @@ void ComposeBlock(const BlockContext& ctx, const PhotoSet& set, PhotoCache& cach
         }
         us[k] = u;
         vs[k] = v;
+        if (list.size() == 1) {  // alone in its cell: no score to compare
+          best = k;
+          break;
+        }
         const float s = Interpolate(cd.score, w);
         if (s < s1) {
           s2 = s1;
