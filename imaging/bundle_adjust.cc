@@ -739,16 +739,18 @@ std::vector<PhotoPair> CheckAgainstGeotags(const PhotoSet& set,
   return DropInconsistentLoops(std::move(kept), features, set, &result->pairs_rejected_loops);
 }
 
-// Step 5: the connected groups of the pair graph, and a warning for each
-// group outside the largest.
-void CountComponents(const PhotoSet& set, const std::vector<PhotoPair>& pairs,
-                     const std::vector<std::string>& left_out, BundleResult* b) {
+// Step 8: the connected groups of registered photos over the pairs the
+// adjustment kept, and a warning for each group outside the largest. After
+// the adjustment, not before: a photo tied by pairs but with too few tie
+// points is in no group (Seneca's largest group read 162 photos with 161
+// registered), and a pair the adjusted block dropped ties nothing.
+void CountComponents(const PhotoSet& set, const std::vector<PhotoPair>& pairs, BundleResult* b) {
   const int n = static_cast<int>(set.photos.size());
   UnionFind uf(n);
   for (const PhotoPair& pr : pairs) uf.Join(pr.a, pr.b);
   std::map<int, int> size;
   for (int i = 0; i < n; ++i) {
-    if (left_out[i].empty()) ++size[uf.Find(i)];
+    if (b->cameras[i].registered) ++size[uf.Find(i)];
   }
   b->components = static_cast<int>(size.size());
   b->component.resize(n);
@@ -763,12 +765,13 @@ void CountComponents(const PhotoSet& set, const std::vector<PhotoPair>& pairs,
   }
   std::map<int, std::vector<std::string>> others;
   for (int i = 0; i < n; ++i) {
-    if (uf.Find(i) != largest_root && left_out[i].empty()) {
+    if (uf.Find(i) != largest_root && b->cameras[i].registered) {
       others[uf.Find(i)].push_back(set.photos[i].name);
     }
   }
   for (const auto& [root, names] : others) {
-    // A photo alone ties to nothing: it is left out, and Summarize says so.
+    // A group of one is not named here: a photo with too few tie points
+    // is not registered, and Summarize names it.
     if (names.size() < 2) continue;
     std::string list;
     for (size_t k = 0; k < names.size() && k < 6; ++k) list += (k ? ", " : "") + names[k];
@@ -779,7 +782,7 @@ void CountComponents(const PhotoSet& set, const std::vector<PhotoPair>& pairs,
   }
 }
 
-// Step 6: adjust, then drop the pairs the adjusted block disagrees with
+// Step 5: adjust, then drop the pairs the adjusted block disagrees with
 // (their median transfer error is large: a wrong homography that fooled
 // the checks above) and adjust again, from the poses just adjusted (the
 // Huber loss kept the wrong pairs from pulling them far; on Seneca, which
@@ -818,7 +821,7 @@ std::vector<Track> AdjustRounds(const PhotoSet& set, const std::vector<PhotoFeat
   return tracks;
 }
 
-// Step 7: which photos are registered, and the residuals.
+// Step 6: which photos are registered, and the residuals.
 void Summarize(const PhotoSet& set, const MosaicOptions& o, const std::vector<std::string>& left_out,
                BundleResult* result) {
   BundleResult& b = *result;
@@ -861,7 +864,7 @@ void Summarize(const PhotoSet& set, const MosaicOptions& o, const std::vector<st
   }
 }
 
-// Step 8: the tracks as tie points, for the ground surface: their
+// Step 7: the tracks as tie points, for the ground surface: their
 // observations by registered photos, two or more.
 void KeepTiePoints(const std::vector<PhotoFeatures>& features, const std::vector<Track>& tracks,
                    BundleResult* b) {
@@ -893,12 +896,12 @@ BundleResult AdjustBundle(const PhotoSet& set, const std::vector<PhotoFeatures>&
     if (left_out[pr.a].empty() && left_out[pr.b].empty()) kept.push_back(std::move(pr));
   }
   pairs = CheckAgainstGeotags(set, features, o, std::move(kept), &b);
-  CountComponents(set, pairs, left_out, &b);
   const std::vector<Track> tracks = AdjustRounds(set, features, o, &pairs, &b);
   b.pairs_used = static_cast<int>(pairs.size());
   b.tracks = static_cast<int>(tracks.size());
   Summarize(set, o, left_out, &b);
   KeepTiePoints(features, tracks, &b);
+  CountComponents(set, pairs, &b);
   return b;
 }
 

@@ -31,6 +31,11 @@ TEST(RealPhotos, SenecaMapsFromAFreshCloneInItsUtmZoneAtItsOwnResolution) {
   // than the 2 000 strongest features a photo (7 of 9 with those alone).
   EXPECT_GE(q["photos_registered"].get<int>(), 8) << q.dump(1);
   EXPECT_GE(q["largest_component"].get<int>(), 8);
+  // The groups are of registered photos: IMG_0506, with too few tie
+  // points, is not a group of its own (it was, and "2 component(s)" read
+  // as a block in two pieces).
+  EXPECT_EQ(q["components"].get<int>(), 1);
+  EXPECT_EQ(q["largest_component"].get<int>(), q["photos_registered"].get<int>());
   EXPECT_LT(q["reprojection_rms_px"].get<double>(), 1.5);
   // The fixed wing banks: its pairs disagree with the geotags by more than
   // 2 m GPS and 10 % of the height allow. The allowance now widens to the
