@@ -33,8 +33,9 @@ constexpr double kFocalSigma = 0.05;  // relative prior on the focal length
 // beyond this, in photos of kReferenceDiagonalPx and in proportion in
 // larger ones, is a wrong pair: relief, trees and houses off the plane
 // shift a right pair's points by a share of the photo's size, not by a
-// fixed number of pixels (Seneca's 3600 x 2700 px photos lost 26 right
-// pairs at a flat 3 px, and the block came apart in the turns).
+// fixed number of pixels (Seneca's 3600 x 2700 px photos lost 26 pairs at
+// a flat 3 px and the adjustment ran three rounds; in proportion, none
+// and one round, with the same photos registered).
 constexpr double kPairErrorPx = 3.0;
 // A loop of three homographies closes within this, in photos of
 // kReferenceDiagonalPx (1280 x 960), and in proportion in larger ones
