@@ -44,6 +44,12 @@ constexpr double kPairErrorPx = 3.0;
 constexpr double kLoopErrorPx = 12.0;
 constexpr double kReferenceDiagonalPx = 1600.0;
 
+// How many times a photo's diagonal is kReferenceDiagonalPx's, at least 1:
+// what the pixel limits above grow by.
+double SizeFactor(const Photo& p) {
+  return std::max(1.0, std::hypot(p.width_px, p.height_px) / kReferenceDiagonalPx);
+}
+
 struct ReprojectionError {
   ReprojectionError(double u, double v, double aspect, double cx, double cy)
       : u(u), v(v), aspect(aspect), cx(cx), cy(cy) {}
@@ -173,8 +179,7 @@ std::vector<PhotoPair> DropInconsistentLoops(std::vector<PhotoPair> pairs,
         worst = std::max(worst, std::hypot(via.x - straight.x, via.y - straight.y));
       }
       if (worst < 0) continue;  // no common ground to test
-      const double limit =
-          kLoopErrorPx * std::max(1.0, std::hypot(pb.width_px, pb.height_px) / kReferenceDiagonalPx);
+      const double limit = kLoopErrorPx * SizeFactor(pb);
       const int k_bc = index[{std::min(b, c), std::max(b, c)}];
       const int k_ac = index[{std::min(a, c), std::max(a, c)}];
       for (int q : {static_cast<int>(k), k_bc, k_ac}) {
@@ -809,8 +814,7 @@ std::vector<Track> AdjustRounds(const PhotoSet& set, const std::vector<PhotoFeat
     std::vector<PhotoPair> agreeing;
     for (PhotoPair& pr : *pairs) {
       const Photo& pb = set.photos[pr.b];
-      const double allowed =
-          kPairErrorPx * std::max(1.0, std::hypot(pb.width_px, pb.height_px) / kReferenceDiagonalPx);
+      const double allowed = kPairErrorPx * SizeFactor(pb);
       if (PairMedianError(pr, features, view) <= allowed) agreeing.push_back(std::move(pr));
     }
     const int dropped = static_cast<int>(pairs->size() - agreeing.size());

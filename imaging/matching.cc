@@ -101,15 +101,31 @@ Knn2 HammingKnn2(const cv::Mat& a, const cv::Mat& b) {
   return out;
 }
 
+// Orders keypoints and their descriptors' rows by response, strongest
+// first (ties by index).
+void StrongestFirst(std::vector<cv::KeyPoint>* kps, cv::Mat* descriptors) {
+  std::vector<int> order(kps->size());
+  for (size_t k = 0; k < order.size(); ++k) order[k] = static_cast<int>(k);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return (*kps)[a].response > (*kps)[b].response; });
+  std::vector<cv::KeyPoint> sorted(kps->size());
+  cv::Mat rows(descriptors->rows, descriptors->cols, descriptors->type());
+  for (size_t k = 0; k < order.size(); ++k) {
+    sorted[k] = (*kps)[order[k]];
+    if (order[k] < descriptors->rows) descriptors->row(order[k]).copyTo(rows.row(static_cast<int>(k)));
+  }
+  *kps = std::move(sorted);
+  *descriptors = rows;
+}
+
 // Up to `count` of the strongest keypoints, at most their share from each
 // cell of an 8 x 6 grid over the image (so that a textured corner does not
-// take them all), then the strongest of the rest; ties by index.
+// take them all), then the strongest of the rest. `kps` come strongest
+// first (StrongestFirst).
 std::vector<int> PickAnchors(const std::vector<cv::KeyPoint>& kps, cv::Size image, int count) {
   constexpr int kCols = 8, kRows = 6;
   std::vector<int> order(kps.size());
   for (size_t k = 0; k < order.size(); ++k) order[k] = static_cast<int>(k);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](int a, int b) { return kps[a].response > kps[b].response; });
   if (static_cast<int>(order.size()) <= count) {
     std::sort(order.begin(), order.end());
     return order;
@@ -131,23 +147,6 @@ std::vector<int> PickAnchors(const std::vector<cv::KeyPoint>& kps, cv::Size imag
   }
   std::sort(picked.begin(), picked.end());
   return picked;
-}
-
-// Orders keypoints and their descriptors' rows by response, strongest
-// first (ties by index).
-void StrongestFirst(std::vector<cv::KeyPoint>* kps, cv::Mat* descriptors) {
-  std::vector<int> order(kps->size());
-  for (size_t k = 0; k < order.size(); ++k) order[k] = static_cast<int>(k);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](int a, int b) { return (*kps)[a].response > (*kps)[b].response; });
-  std::vector<cv::KeyPoint> sorted(kps->size());
-  cv::Mat rows(descriptors->rows, descriptors->cols, descriptors->type());
-  for (size_t k = 0; k < order.size(); ++k) {
-    sorted[k] = (*kps)[order[k]];
-    if (order[k] < descriptors->rows) descriptors->row(order[k]).copyTo(rows.row(static_cast<int>(k)));
-  }
-  *kps = std::move(sorted);
-  *descriptors = rows;
 }
 
 // The features of one photo bucketed in square cells, for radius queries.
