@@ -369,6 +369,41 @@ double PairMedianError(const PhotoPair& pr, const std::vector<PhotoFeatures>& fe
   return Median(err);
 }
 
+// The unknowns other than the ground points, in one block of memory in a
+// fixed order: each camera's rotation and centre, each camera model's
+// intrinsics, the ground's height. Ceres orders the parameter blocks of an
+// elimination group by their addresses, so blocks in separate vectors came
+// in an order that changed with the heap from run to run, and the reduced
+// system's sums with it (Seneca's nine photos gave two maps, a pixel apart).
+class PoseBlock {
+ public:
+  PoseBlock(const BundleResult& b, const std::vector<std::array<double, 3>>& intr)
+      : n_(b.cameras.size()), v_(6 * n_ + 3 * intr.size() + 1) {
+    for (size_t i = 0; i < n_; ++i) {
+      std::copy_n(b.cameras[i].angle_axis.data(), 3, angle_axis(i));
+      std::copy_n(b.cameras[i].center.data(), 3, center(i));
+    }
+    for (size_t k = 0; k < intr.size(); ++k) std::copy_n(intr[k].data(), 3, intrinsics(k));
+    *ground_z() = b.ground_z_m;
+  }
+  double* angle_axis(size_t i) { return &v_[6 * i]; }
+  double* center(size_t i) { return &v_[6 * i + 3]; }
+  double* intrinsics(size_t k) { return &v_[6 * n_ + 3 * k]; }
+  double* ground_z() { return &v_.back(); }
+  void CopyOut(BundleResult* b, std::vector<std::array<double, 3>>* intr) {
+    for (size_t i = 0; i < n_; ++i) {
+      std::copy_n(angle_axis(i), 3, b->cameras[i].angle_axis.data());
+      std::copy_n(center(i), 3, b->cameras[i].center.data());
+    }
+    for (size_t k = 0; k < intr->size(); ++k) std::copy_n(intrinsics(k), 3, (*intr)[k].data());
+    b->ground_z_m = *ground_z();
+  }
+
+ private:
+  size_t n_;
+  std::vector<double> v_;
+};
+
 // Two Ceres passes: all observations, then without those beyond 4 px.
 void Solve(const PhotoSet& set, const std::vector<PhotoFeatures>& features,
            const MosaicOptions& o, std::vector<Track>* tracks,
@@ -381,6 +416,7 @@ void Solve(const PhotoSet& set, const std::vector<PhotoFeatures>& features,
     ceres::Problem::Options po;
     po.loss_function_ownership = ceres::TAKE_OWNERSHIP;
     ceres::Problem problem(po);
+    PoseBlock x(b, intr);
     std::vector<int> obs_count(n, 0);
     size_t obs_index = 0;
     for (Track& t : *tracks) {
@@ -393,8 +429,8 @@ void Solve(const PhotoSet& set, const std::vector<PhotoFeatures>& features,
         problem.AddResidualBlock(
             new ceres::AutoDiffCostFunction<ReprojectionError, 2, 3, 3, 3, 1, 2>(
                 new ReprojectionError(pt.x, pt.y, in.aspect, in.cx, in.cy)),
-            new ceres::HuberLoss(2.0), b.cameras[p].angle_axis.data(), b.cameras[p].center.data(),
-            intr[b.cameras[p].intrinsics].data(), &b.ground_z_m, t.xy);
+            new ceres::HuberLoss(2.0), x.angle_axis(p), x.center(p),
+            x.intrinsics(b.cameras[p].intrinsics), x.ground_z(), t.xy);
         ++obs_count[p];
       }
     }
@@ -404,9 +440,8 @@ void Solve(const PhotoSet& set, const std::vector<PhotoFeatures>& features,
         const Intrinsics& in = b.intrinsics[b.cameras[g.photo].intrinsics];
         problem.AddResidualBlock(new ceres::AutoDiffCostFunction<GcpError, 2, 3, 3, 3>(
                                      new GcpError(g, in.aspect, in.cx, in.cy)),
-                                 new ceres::HuberLoss(2.0), b.cameras[g.photo].angle_axis.data(),
-                                 b.cameras[g.photo].center.data(),
-                                 intr[b.cameras[g.photo].intrinsics].data());
+                                 new ceres::HuberLoss(2.0), x.angle_axis(g.photo),
+                                 x.center(g.photo), x.intrinsics(b.cameras[g.photo].intrinsics));
         ++b.gcp_observations;
       }
     }
@@ -416,17 +451,17 @@ void Solve(const PhotoSet& set, const std::vector<PhotoFeatures>& features,
                                                    b.cameras[i].altitude_prior_m),
                                    o.gps_sigma_m,
                                    set.photos[i].has_altitude ? o.gps_vertical_sigma_m : 0.0)),
-                               nullptr, b.cameras[i].center.data());
+                               nullptr, x.center(i));
       problem.AddResidualBlock(new ceres::AutoDiffCostFunction<TiltPrior, 2, 3>(new TiltPrior),
-                               nullptr, b.cameras[i].angle_axis.data());
+                               nullptr, x.angle_axis(i));
     }
     for (size_t k = 0; k < intr.size(); ++k) {
-      if (!problem.HasParameterBlock(intr[k].data())) continue;
+      if (!problem.HasParameterBlock(x.intrinsics(k))) continue;
       problem.AddResidualBlock(new ceres::AutoDiffCostFunction<FocalPrior, 1, 3>(
                                    new FocalPrior(b.intrinsics[k].f)),
-                               nullptr, intr[k].data());
+                               nullptr, x.intrinsics(k));
     }
-    if (problem.HasParameterBlock(&b.ground_z_m) && o.use_gcps && set.gcps.empty()) {
+    if (problem.HasParameterBlock(x.ground_z()) && o.use_gcps && set.gcps.empty()) {
       // Without ground control the plane's height is tied to the GPS
       // altitudes only through the image scale; nothing more to add.
     }
@@ -450,6 +485,7 @@ void Solve(const PhotoSet& set, const std::vector<PhotoFeatures>& features,
     so.logging_type = ceres::SILENT;
     ceres::Solver::Summary summary;
     ceres::Solve(so, &problem, &summary);
+    x.CopyOut(&b, &intr);
     b.iterations += static_cast<int>(summary.iterations.size());
     for (int i = 0; i < n; ++i) b.cameras[i].observations = obs_count[i];
     for (size_t k = 0; k < intr.size(); ++k) {
