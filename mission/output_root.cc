@@ -1,11 +1,14 @@
 #include "mission/output_root.h"
 
 #include <sys/stat.h>
+#include <xxhash.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
 #include <optional>
+#include <vector>
 #include <nlohmann/json.hpp>
 
 #include "mission/json_text.h"
@@ -19,9 +22,17 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
+/// A file or folder below an entry: its size (-1 for a folder, -2 when it
+/// cannot be read), modification time and path.
+struct FileState {
+  long long size = 0;
+  long long mtime = 0;
+  fs::path path;
+};
+
 /// Every file and folder below an entry, by path relative to it ("" for a
-/// top-level file), with its size (-1 for a folder) and modification time.
-using Listing = std::map<std::string, std::pair<long long, long long>>;
+/// top-level file).
+using Listing = std::map<std::string, FileState>;
 
 [[noreturn]] void Refuse(const fs::path& out, const std::string& why) {
   throw Error("output", out.string() + ": " + why, 2);
@@ -49,14 +60,14 @@ void ListInto(const fs::path& p, const std::string& rel, int depth, Listing* lis
   if (::lstat(p.c_str(), &st) != 0) return;
   const long long mtime = static_cast<long long>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec;
   if (!S_ISDIR(st.st_mode)) {
-    (*listing)[KeyOf(rel)] = {static_cast<long long>(st.st_size), mtime};
+    (*listing)[KeyOf(rel)] = {static_cast<long long>(st.st_size), mtime, p};
     return;
   }
-  if (!rel.empty()) (*listing)[KeyOf(rel + "/")] = {-1, 0};
+  if (!rel.empty()) (*listing)[KeyOf(rel + "/")] = {-1, 0, p};
   std::error_code ec;
   fs::directory_iterator it(p, ec);
   if (ec || depth > 32) {
-    (*listing)[KeyOf(rel + "/(unreadable)")] = {-2, 0};
+    (*listing)[KeyOf(rel + "/(unreadable)")] = {-2, 0, p};
     return;
   }
   for (const fs::directory_entry& e : it) {
@@ -71,10 +82,47 @@ Listing ListEntry(const fs::path& p) {
   return l;
 }
 
+// A digest of the file's bytes (XXH3, 64 bits, as hex); empty when it
+// cannot be read. Tools that touch a file without changing it (Snakemake
+// touches every output it declares) leave it the same.
+std::string ContentDigest(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) return "";
+  XXH3_state_t* state = XXH3_createState();
+  XXH3_64bits_reset(state);
+  std::vector<char> buf(1 << 20);
+  while (in) {
+    in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+    XXH3_64bits_update(state, buf.data(), static_cast<size_t>(in.gcount()));
+  }
+  const bool ok = in.eof();
+  const XXH64_hash_t h = XXH3_64bits_digest(state);
+  XXH3_freeState(state);
+  if (!ok) return "";
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
 json ToJson(const Listing& l) {
   json files = json::object();
-  for (const auto& [k, v] : l) files[k] = {v.first, v.second};
+  for (const auto& [k, v] : l) {
+    files[k] = v.size >= 0
+                   ? json::array({v.size, v.mtime, ContentDigest(v.path)})
+                   : json::array({v.size, v.mtime});
+  }
   return files;
+}
+
+// Whether the file is as recorded: the same size, and the same time or,
+// when the time differs, the same bytes (records without a digest: the
+// time alone).
+bool AsRecorded(const FileState& now, const json& r) {
+  if (!r.is_array() || r.size() < 2 || r.size() > 3 || r[0] != now.size) return false;
+  if (now.size < 0 || r[1] == now.mtime) return true;
+  if (r.size() < 3 || !r[2].is_string()) return false;
+  const std::string recorded = r[2].get<std::string>();
+  return !recorded.empty() && recorded == ContentDigest(now.path);
 }
 
 // The first file of `now` that `recorded` does not hold as it is (none when
@@ -85,8 +133,7 @@ std::optional<std::string> FirstForeign(const Listing& now, const json& recorded
       *changed = false;
       return k;
     }
-    const json& r = recorded[k];
-    if (!r.is_array() || r.size() != 2 || r[0] != v.first || (v.first >= 0 && r[1] != v.second)) {
+    if (!AsRecorded(v, recorded[k])) {
       *changed = true;
       return k;
     }
@@ -150,6 +197,7 @@ void RefuseUnlessEmpty(const fs::path& out) {
   std::string first;
   for (const fs::directory_entry& e : it) {
     const std::string name = e.path().filename().string();
+    if ((name == kLogsFolder && e.is_directory() && !e.is_symlink()) || HoldsNoFiles(e.path())) continue;
     if (first.empty() || name < first) first = name;
   }
   if (first.empty()) return;
@@ -166,6 +214,16 @@ void RefuseUnlessEmpty(const fs::path& out) {
 }
 
 }  // namespace
+
+bool HoldsNoFiles(const fs::path& folder) {
+  std::error_code ec;
+  const fs::file_status st = fs::symlink_status(folder, ec);
+  if (ec || !fs::is_directory(st)) return false;
+  for (fs::recursive_directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+    if (!it->is_directory(ec) || it->is_symlink(ec)) return false;
+  }
+  return !ec;
+}
 
 void ClaimOutputFolder(const fs::path& out, const std::vector<fs::path>& inputs) {
   const fs::path abs = Normal(out);

@@ -12,11 +12,22 @@ namespace fleetmap {
 /// its folder: fleetmap replaces only what this file says it wrote, unchanged.
 inline constexpr const char* kOutputMarker = ".fleetmap.json";
 
+/// The folder in OUT that a workflow keeps its logs in
+/// (`workflow/Snakefile` writes `OUT/logs/<stage>.log`): fleetmap never
+/// reads, replaces or removes it, so it does not make a new OUT non-empty.
+inline constexpr const char* kLogsFolder = "logs";
+
+/// Whether `folder` is a folder (not a link) holding nothing but folders: a
+/// workflow makes the folders of the files it expects before fleetmap runs,
+/// and there is nothing in them to lose.
+bool HoldsNoFiles(const std::filesystem::path& folder);
+
 /// Checks, before any work, that fleetmap may write into `out`. Refused
 /// with fleetmap::Error (exit 2), naming the folder and the reason: `/`, the
 /// home folder or the working folder; a folder holding any of `inputs` (the
 /// mission file, field file, photo folder, GCP file) or being one; a
-/// non-empty folder without fleetmap's marker (naming its first file); a
+/// non-empty folder without fleetmap's marker (naming its first file; a
+/// `kLogsFolder` folder, and folders that hold no files, leave it empty); a
 /// marker that is not fleetmap's. Writes nothing.
 void ClaimOutputFolder(const std::filesystem::path& out,
                        const std::vector<std::filesystem::path>& inputs);

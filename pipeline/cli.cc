@@ -53,7 +53,10 @@ std::string FolderName(const std::filesystem::path& images) {
 void RefuseMissionOutputs(const std::filesystem::path& out, const std::string& digest) {
   for (const std::vector<std::string>& outputs : StageOutputs()) {
     for (const std::string& entry : outputs) {
-      if (entry == "map" || StateOf(out, entry, digest) == EntryState::kAbsent) continue;
+      if (entry == "map" || HoldsNoFiles(out / entry) ||
+          StateOf(out, entry, digest) == EntryState::kAbsent) {
+        continue;
+      }
       throw Error("output", (out / entry).string() +
                                 ": this folder holds a mission's outputs; give mosaic --images an "
                                 "output folder of its own");

@@ -55,5 +55,11 @@ foreach(ds belmonte mendoza_pivots lamancha_large)
   add_test(NAME e2e.validate.${ds}
     COMMAND fleetmap validate ${CMAKE_SOURCE_DIR}/datasets/${ds}/mission.yaml)
 endforeach()
+# The batch workflow, locally and through a one-node Slurm cluster it starts
+# (needs root; fails, saying why, when Slurm cannot start).
+add_test(NAME workflow.batch_through_slurm
+  COMMAND bash ${CMAKE_SOURCE_DIR}/tests/workflow/batch_test.sh $<TARGET_FILE:fleetmap>)
+# Started first: it is the longest (3 to 4 min), and ctest has no timings on a fresh clone.
+set_tests_properties(workflow.batch_through_slurm PROPERTIES TIMEOUT 1200 COST 10000)
 add_test(NAME e2e.validate.belmonte_paper_grid
   COMMAND fleetmap validate ${CMAKE_SOURCE_DIR}/datasets/belmonte/paper_grid.yaml)

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -97,6 +98,34 @@ TEST(ClaimOutputFolder, TakesANewOrEmptyFolderAndRefusesAFolderOfUserFiles) {
             std::string::npos);
 }
 
+// A workflow writes its logs into OUT/logs, and makes the folders of the
+// files it expects, before fleetmap first runs there (workflow/Snakefile);
+// those alone do not make OUT someone else's, and the logs are left as they
+// are. A file called logs, or a file deep in a folder, does.
+TEST(ClaimOutputFolder, TakesAFolderHoldingOnlyAWorkflowsLogsAndEmptyFolders) {
+  const fs::path dir = FreshDir("claim_logs");
+  for (const char* d : {"job/logs", "file", "more/logs"}) fs::create_directories(dir / d);
+  WriteFile(dir / "job" / "logs" / "plan.log", "error: mission.yaml:3: ...");
+  fs::create_directories(dir / "job" / "plan");  // made by Snakemake for plan/waypoints.csv
+  fs::create_directories(dir / "job" / "map" / "deeper");
+  ClaimOutputFolder(dir / "job", {});
+  EXPECT_TRUE(fs::exists(dir / "job" / kOutputMarker));
+  EXPECT_TRUE(fs::exists(dir / "job" / "logs" / "plan.log"));
+  WriteFile(dir / "file" / "logs", "not a folder");
+  fs::create_directories(dir / "nested" / "map" / "deeper");
+  WriteFile(dir / "nested" / "map" / "deeper" / "mine.tif", "a file deep down");
+  EXPECT_NE(ErrorOf([&] { ClaimOutputFolder(dir / "nested", {}); }).find("(it holds 'map'"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { ClaimOutputFolder(dir / "file", {}); })
+                .find("is not empty and fleetmap did not make it (it holds 'logs'"),
+            std::string::npos);
+  WriteFile(dir / "more" / "logs" / "plan.log", "log");
+  WriteFile(dir / "more" / "notes.txt", "mine");
+  EXPECT_NE(ErrorOf([&] { ClaimOutputFolder(dir / "more", {}); })
+                .find("(it holds 'notes.txt'"),
+            std::string::npos);
+}
+
 TEST(ClaimOutputFolder, RefusesTheRootTheHomeAndTheWorkingFolderAndAnyFolderHoldingAnInput) {
   const fs::path dir = FreshDir("places");
   EXPECT_NE(ErrorOf([] { ClaimOutputFolder("/", {}); }).find("is the root folder"),
@@ -160,6 +189,29 @@ TEST(StagedDir, ReplacesOnlyWhatFleetmapWroteAndKeepsAUserFileByteForByte) {
   // A file of fleetmap's that the user changed is kept too.
   fs::remove(out / "plan" / "final.docx");
   WriteFile(out / "plan" / "b.plan", "edited by hand");
+  EXPECT_NE(ErrorOf([&] { CheckReplaceable(out, "plan"); }).find("changed since fleetmap wrote it"),
+            std::string::npos);
+}
+
+// Snakemake touches every output a rule declares when the rule ends: a
+// file touched but not changed is still fleetmap's, one changed to other
+// bytes of the same size and time is not.
+TEST(OutputRecord, AFileOnlyTouchedIsUnchangedAndOneRewrittenIsChanged) {
+  const fs::path out = FreshDir("touched");
+  ClaimOutputFolder(out, {});
+  {
+    StagedDir plan(out, "plan", "m1");
+    WriteFileAtomic(plan.path() / "a.plan", "four");
+    plan.Commit();
+  }
+  const fs::path a = out / "plan" / "a.plan";
+  const auto written = fs::last_write_time(a);
+  fs::last_write_time(a, written + std::chrono::seconds(5));
+  EXPECT_EQ(StateOf(out, "plan", "m1"), EntryState::kCurrent);
+  CheckReplaceable(out, "plan");
+  WriteFile(a, "FOUR");  // same size, other bytes, touched as before
+  fs::last_write_time(a, written + std::chrono::seconds(5));
+  EXPECT_EQ(StateOf(out, "plan", "m1"), EntryState::kNotOurs);
   EXPECT_NE(ErrorOf([&] { CheckReplaceable(out, "plan"); }).find("changed since fleetmap wrote it"),
             std::string::npos);
 }
