@@ -1,6 +1,8 @@
 #include "imaging/ortho.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -638,6 +640,20 @@ std::vector<Overlap> Overlaps(const PhotoSet& set, const BundleResult& b,
 
 constexpr double kSigmaN = 10.0;  // DN, of a mean over an overlap
 
+// The solution of (A + prior I) x = rhs, A given as triplets (summed where
+// they repeat): each overlap ties two photos, so A is sparse (a dense 2n x
+// 2n matrix would take 3.2 GB at 10 000 photos, and its factorisation grows
+// as n^3). `fallback` (what the prior pulls towards) if it cannot be solved.
+Eigen::VectorXd SolveNormalEquations(int n, std::vector<Eigen::Triplet<double>>* a, double prior,
+                                     const Eigen::VectorXd& rhs, double fallback) {
+  for (int i = 0; i < n; ++i) a->emplace_back(i, i, prior);
+  Eigen::SparseMatrix<double> m(n, n);
+  m.setFromTriplets(a->begin(), a->end());
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(m);
+  if (ldlt.info() != Eigen::Success) return Eigen::VectorXd::Constant(n, fallback);
+  return ldlt.solve(rhs);
+}
+
 // Per photo and channel, the level: least squares of sum N (g_a m_a -
 // g_b m_b)^2 / sn^2 over the overlaps' means + sum (1 - g)^2 / sg^2
 // (OpenCV's GainCompensator model).
@@ -645,7 +661,7 @@ std::vector<cv::Vec3d> Levels(const std::vector<Overlap>& overlaps, int n) {
   constexpr double kSigmaG = 0.1;
   std::vector<cv::Vec3d> levels(n, cv::Vec3d(1, 1, 1));
   for (int ch = 0; ch < 3; ++ch) {
-    cv::Mat a = cv::Mat::zeros(n, n, CV_64F), rhs = cv::Mat::zeros(n, 1, CV_64F);
+    std::vector<Eigen::Triplet<double>> a;
     for (const Overlap& o : overlaps) {
       double ma = 0, mb = 0;
       int count = 0;
@@ -654,18 +670,14 @@ std::vector<cv::Vec3d> Levels(const std::vector<Overlap>& overlaps, int n) {
       }
       ma /= count, mb /= count;
       const double w = count / (kSigmaN * kSigmaN);
-      a.at<double>(o.a, o.a) += w * ma * ma;
-      a.at<double>(o.b, o.b) += w * mb * mb;
-      a.at<double>(o.a, o.b) -= w * ma * mb;
-      a.at<double>(o.b, o.a) -= w * ma * mb;
+      a.emplace_back(o.a, o.a, w * ma * ma);
+      a.emplace_back(o.b, o.b, w * mb * mb);
+      a.emplace_back(o.a, o.b, -w * ma * mb);
+      a.emplace_back(o.b, o.a, -w * ma * mb);
     }
-    for (int i = 0; i < n; ++i) {
-      a.at<double>(i, i) += 1.0 / (kSigmaG * kSigmaG);
-      rhs.at<double>(i) = 1.0 / (kSigmaG * kSigmaG);
-    }
-    cv::Mat x;
-    cv::solve(a, rhs, x, cv::DECOMP_CHOLESKY);
-    for (int i = 0; i < n; ++i) levels[i][ch] = std::clamp(x.at<double>(i), 0.5, 2.0);
+    const Eigen::VectorXd rhs = Eigen::VectorXd::Constant(n, 1.0 / (kSigmaG * kSigmaG));
+    const Eigen::VectorXd x = SolveNormalEquations(n, &a, 1.0 / (kSigmaG * kSigmaG), rhs, 1.0);
+    for (int i = 0; i < n; ++i) levels[i][ch] = std::clamp(x(i), 0.5, 2.0);
   }
   return levels;
 }
@@ -681,7 +693,7 @@ std::vector<Eigen::Vector2d> Tilts(const std::vector<Overlap>& overlaps,
   auto luminance = [](const cv::Vec3d& bgr, const cv::Vec3d& level) {
     return 0.114 * bgr[0] * level[0] + 0.587 * bgr[1] * level[1] + 0.299 * bgr[2] * level[2];
   };
-  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(2 * n, 2 * n);
+  std::vector<Eigen::Triplet<double>> a;
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(2 * n);
   for (const Overlap& o : overlaps) {
     for (const OverlapPart& p : o.parts) {
@@ -692,12 +704,11 @@ std::vector<Eigen::Vector2d> Tilts(const std::vector<Overlap>& overlaps,
       const double w = p.count / (kSigmaN * kSigmaN);
       for (int r = 0; r < 4; ++r) {
         rhs(at[r]) -= w * row[r] * (ya - yb);
-        for (int c = 0; c < 4; ++c) a(at[r], at[c]) += w * row[r] * row[c];
+        for (int c = 0; c < 4; ++c) a.emplace_back(at[r], at[c], w * row[r] * row[c]);
       }
     }
   }
-  a.diagonal().array() += 1.0 / (kSigmaTilt * kSigmaTilt);
-  const Eigen::VectorXd t = a.ldlt().solve(rhs);
+  const Eigen::VectorXd t = SolveNormalEquations(2 * n, &a, 1.0 / (kSigmaTilt * kSigmaTilt), rhs, 0.0);
   std::vector<Eigen::Vector2d> tilts(n);
   for (int i = 0; i < n; ++i) {
     tilts[i] = Eigen::Vector2d(std::clamp(t(2 * i), -0.5, 0.5), std::clamp(t(2 * i + 1), -0.5, 0.5));
