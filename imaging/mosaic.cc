@@ -62,6 +62,12 @@ MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
     t = std::chrono::steady_clock::now();
     k.pairs = MatchPairs(k.features, candidates, with, matching);
     r.timing.matching_s += SecondsSince(t);
+    // The descriptors serve only to match: freed before the adjustment
+    // (6 000 features of 32 bytes a photo are 1.9 GB at 10 000 photos).
+    for (PhotoFeatures& f : k.features) {
+      f.descriptors.release();
+      f.anchor_descriptors.release();
+    }
     t = std::chrono::steady_clock::now();
     k.bundle = AdjustBundle(r.photos, k.features, k.pairs, with, in.survey_photos_only);
     r.timing.bundle_s += SecondsSince(t);
