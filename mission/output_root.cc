@@ -197,7 +197,9 @@ void RefuseUnlessEmpty(const fs::path& out) {
   std::string first;
   for (const fs::directory_entry& e : it) {
     const std::string name = e.path().filename().string();
-    if ((name == kLogsFolder && e.is_directory() && !e.is_symlink()) || HoldsNoFiles(e.path())) continue;
+    std::error_code kind;
+    const bool logs = name == kLogsFolder && e.is_directory(kind) && !e.is_symlink(kind);
+    if (logs || HoldsNoFiles(e.path())) continue;
     if (first.empty() || name < first) first = name;
   }
   if (first.empty()) return;
