@@ -84,7 +84,8 @@ def find_jobs(folder):
         stem, suffix = os.path.splitext(entry)
         if os.path.isfile(path) and suffix.lower() in (".yaml", ".yml"):
             name, kind = stem, "mission"
-            inputs = [path] + ([_field_file(path)] if _field_file(path) else [])
+            field = _field_file(path)
+            inputs = [path] + ([field] if field else [])
         elif os.path.isdir(os.path.join(path, "images")):
             name, kind, inputs = entry, "photos", [os.path.join(path, "images")]
             path = inputs[0]
@@ -138,9 +139,16 @@ def _jpeg_size(path):
         return None
 
 
+_MEGAPIXELS = {}  # folder -> megapixels, once its photos are there
+
+
 def photo_megapixels(folder):
     """The photos' pixels in the folder, in millions (12 MP for a photo
-    whose size its header does not give, as a common drone camera's)."""
+    whose size its header does not give, as a common drone camera's);
+    None while the folder is not there. Read once per folder: the memory
+    and the time limit both ask."""
+    if folder in _MEGAPIXELS:
+        return _MEGAPIXELS[folder]
     total = 0.0
     try:
         names = os.listdir(folder)
@@ -151,6 +159,7 @@ def photo_megapixels(folder):
             continue
         size = _jpeg_size(os.path.join(folder, n))
         total += size[0] * size[1] / 1e6 if size else 12.0
+    _MEGAPIXELS[folder] = total
     return total
 
 
