@@ -52,32 +52,85 @@ double Seconds(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+
+/// Best of `n` runs of `plan`, s.
+template <typename Plan>
+double BestTime(int n, Plan plan) {
+  double best = 1e300;
+  for (int i = 0; i < n; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    plan();
+    best = std::min(best, Seconds(t0));
+  }
+  return best;
+}
+
+/// One row of the coverage table: fleetmap's planner (auto) against the
+/// boustrophedon sweep, turns, revisits and time (best of several runs).
+void CompareRow(const std::string& name, int cells, const std::string& planner, int turns,
+                int revisits, double t, int sweep_turns, int sweep_revisits, double t_sweep) {
+  std::printf("%-34s %7d %-13s %6d %8d %9.5f %6d %8d %9.5f %6.2f %6.1f\n", name.c_str(), cells,
+              planner.c_str(), turns, revisits, t, sweep_turns, sweep_revisits, t_sweep,
+              static_cast<double>(turns) / sweep_turns, t / t_sweep);
+  bench::TableRow("coverage", name,
+                  bench::Format("%d turns, %d revisits, %.5f s", turns, revisits, t),
+                  bench::Format("boustrophedon: %d turns, %d revisits, %.5f s", sweep_turns,
+                                sweep_revisits, t_sweep),
+                  bench::Format("%.2f x the turns, %.1f x the time",
+                                static_cast<double>(turns) / sweep_turns, t / t_sweep));
+}
+
+/// A shipped mission planned with `auto` and with the sweep alone.
+void CompareSurvey(const std::string& name, const std::string& file) {
+  const auto c = pipeline::LoadConfig(file);
+  const auto neg = planning::Negotiate(c.mission, c.grid, c.negotiation);
+  auto sweep_options = c.coverage;
+  sweep_options.planner = "sweep";
+  planning::SurveyPlan a, b;
+  const double t = BestTime(3, [&] {
+    a = planning::PlanSurvey(c.mission, neg, c.grid, c.coverage, c.negotiation.reserve_fraction);
+  });
+  const double t_sweep = BestTime(3, [&] {
+    b = planning::PlanSurvey(c.mission, neg, c.grid, sweep_options, c.negotiation.reserve_fraction);
+  });
+  int revisits = 0, sweep_revisits = 0;
+  for (const auto& v : a.vehicles) revisits += v.revisits;
+  for (const auto& v : b.vehicles) sweep_revisits += v.revisits;
+  CompareRow(name + " (plan)", a.target_cells, "auto", a.total_turns, revisits, t, b.total_turns,
+             sweep_revisits, t_sweep);
+  for (size_t i = 0; i < a.vehicles.size() && i < b.vehicles.size(); ++i) {
+    std::printf("    %-6s %5d cells %4d turns (sweep %4d) %4d revisits (sweep %4d) "
+                "flight %7.1f s (sweep %7.1f s) in %d (%d) sorties, %.0f m (%.0f m)  %s\n",
+                a.vehicles[i].id.c_str(), a.vehicles[i].cells, a.vehicles[i].turns,
+                b.vehicles[i].turns, a.vehicles[i].revisits, b.vehicles[i].revisits,
+                a.vehicles[i].flight_time_s, b.vehicles[i].flight_time_s, a.vehicles[i].sorties,
+                b.vehicles[i].sorties, a.vehicles[i].path_length_m, b.vehicles[i].path_length_m,
+                a.vehicles[i].planner.c_str());
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const std::string source = argc > 1 ? argv[1] : ".";
-  std::printf("%-28s %8s %9s %6s %9s %7s %9s %10s %6s\n", "case", "cells", "planner",
-              "turns", "revisits", "sweep", "sweep_rev", "time_s", "ratio");
+  std::printf("%-34s %7s %-13s %6s %8s %9s %6s %8s %9s %6s %6s\n", "case", "cells", "planner",
+              "turns", "revisits", "time_s", "sweep", "sweep_rv", "sweep_s", "turns", "time");
   for (int n : {1000, 10000, 100000}) {
     const planning::Grid g = LShapeWithHoles(n);
     const planning::CoverageProblem p = WholeGrid(g);
     planning::CoverageOptions o;
-    const auto t0 = std::chrono::steady_clock::now();
+    planning::CellPath best, sweep;
     std::string why;
-    const planning::CellPath best = planning::PlanCoverage(p, o, &why);
-    const double t = Seconds(t0);
-    const auto t1 = std::chrono::steady_clock::now();
-    const planning::CellPath sweep = planning::MakeSweepPlanner()->Plan(p, o);
-    const double t_sweep = Seconds(t1);
-    bench::TableRow("coverage", bench::Format("L-shape, 2 holes, %zu cells", p.cells.size()),
-                    bench::Format("%d turns, %.4f s", best.turns, t),
-                    bench::Format("boustrophedon: %d turns, %.4f s", sweep.turns, t_sweep),
-                    bench::Format("%.2f x the turns, %.1f x the time",
-                                  static_cast<double>(best.turns) / sweep.turns, t / t_sweep));
-    std::printf("%-28s %8zu %9s %6d %9d %7d %9d %10.4f %6.2f\n", "L-shape with 2 holes",
-                p.cells.size(), best.planner.c_str(), best.turns, best.revisits, sweep.turns,
-                sweep.revisits, t, static_cast<double>(best.turns) / sweep.turns);
+    const int reps = n >= 100000 ? 5 : n >= 10000 ? 20 : 100;
+    const double t = BestTime(reps, [&] { best = planning::PlanCoverage(p, o, &why); });
+    const double t_sweep = BestTime(reps, [&] { sweep = planning::MakeSweepPlanner()->Plan(p, o); });
+    CompareRow(bench::Format("L-shape, 2 holes, %zu cells", p.cells.size()),
+               static_cast<int>(p.cells.size()), best.planner, best.turns, best.revisits, t,
+               sweep.turns, sweep.revisits, t_sweep);
+    std::printf("    %s\n", why.c_str());
   }
+  CompareSurvey("Mendoza pivots", source + "/datasets/mendoza_pivots/mission.yaml");
+  CompareSurvey("La Mancha", source + "/datasets/lamancha_large/mission.yaml");
   // Where the exact min-turn search finishes within its node budget: on
   // rectangles and L-shapes (what slabs of a field look like) of growing
   // size, the entry at a corner.

@@ -1,5 +1,8 @@
 add_library(fleetmap_planning
+  cell_decomposition.cc
+  cell_graph.cc
   coverage.cc
+  decomposition.cc
   detour.cc
   fleet_plan.cc
   flown_coverage.cc
@@ -12,6 +15,7 @@ add_library(fleetmap_planning
   options.cc
   plan_export.cc
   plan_timing.cc
+  route_order.cc
   sorties.cc
   slab_geometry.cc
   survey_plan.cc

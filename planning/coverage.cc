@@ -1,56 +1,18 @@
 #include "planning/coverage.h"
 
+#include "planning/cell_decomposition.h"
+#include "planning/cell_graph.h"
+#include "planning/decomposition.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
-#include <array>
-#include <map>
-#include <unordered_map>
 
 namespace fleetmap::planning {
 namespace {
 
 using mission::Utm;
-
-/// The problem's cells with local numbering and local adjacency.
-struct Local {
-  const Grid* grid;
-  std::vector<int> cells;                 // local -> grid index
-  std::unordered_map<int, int> local_of;  // grid index -> local
-  std::vector<std::array<int, 4>> nb;     // local neighbours, -1 = none
-  std::vector<int> degree;
-
-  explicit Local(const CoverageProblem& p) : grid(p.grid), cells(p.cells) {
-    local_of.reserve(cells.size() * 2);
-    for (size_t i = 0; i < cells.size(); ++i) local_of[cells[i]] = static_cast<int>(i);
-    nb.resize(cells.size());
-    degree.assign(cells.size(), 0);
-    for (size_t i = 0; i < cells.size(); ++i) {
-      const int r = grid->Row(cells[i]), c = grid->Col(cells[i]);
-      // Direction codes: 0 +col, 1 +row, 2 -col, 3 -row.
-      const int dr[4] = {0, 1, 0, -1}, dc[4] = {1, 0, -1, 0};
-      for (int d = 0; d < 4; ++d) {
-        nb[i][d] = -1;
-        if (!grid->Inside(r + dr[d], c + dc[d])) continue;
-        auto it = local_of.find(grid->Index(r + dr[d], c + dc[d]));
-        if (it != local_of.end()) {
-          nb[i][d] = it->second;
-          ++degree[i];
-        }
-      }
-    }
-  }
-  int size() const { return static_cast<int>(cells.size()); }
-};
-
-int Direction(const Grid& g, int from, int to) {
-  const int dr = g.Row(to) - g.Row(from), dc = g.Col(to) - g.Col(from);
-  if (dc == 1) return 0;
-  if (dr == 1) return 1;
-  if (dc == -1) return 2;
-  return 3;
-}
 
 int Nearest(const CoverageProblem& p, const mission::Utm& to) {
   int best = 0;
@@ -65,43 +27,10 @@ int Nearest(const CoverageProblem& p, const mission::Utm& to) {
   return best;
 }
 
-/// BFS from local cell `from` to `to` through the problem's cells; the path
-/// excludes `from` and includes `to`.
-class PathFinder {
- public:
-  explicit PathFinder(const Local& l) : l_(l), stamp_(l.size(), 0), parent_(l.size(), -1) {}
-  std::vector<int> Path(int from, const std::vector<char>& target) {
-    ++round_;
-    std::vector<int> queue{from};
-    stamp_[from] = round_;
-    for (size_t head = 0; head < queue.size(); ++head) {
-      const int c = queue[head];
-      if (c != from && target[c]) {
-        std::vector<int> path;
-        for (int x = c; x != from; x = parent_[x]) path.push_back(x);
-        std::reverse(path.begin(), path.end());
-        return path;
-      }
-      for (int w : l_.nb[c]) {
-        if (w < 0 || stamp_[w] == round_) continue;
-        stamp_[w] = round_;
-        parent_[w] = c;
-        queue.push_back(w);
-      }
-    }
-    return {};
-  }
-
- private:
-  const Local& l_;
-  std::vector<int> stamp_, parent_;
-  int round_ = 0;
-};
-
 /// Branch-and-bound Hamiltonian path search with the fewest turns.
 class MinTurnSearch {
  public:
-  MinTurnSearch(const Local& l, const std::vector<int>& potential, long budget)
+  MinTurnSearch(const CellGraph& l, const std::vector<int>& potential, long budget)
       : l_(l), pot_(potential), budget_(budget) {}
 
   /// Searches from `start`; returns false if the budget ran out.
@@ -132,7 +61,7 @@ class MinTurnSearch {
         while (!frames_.empty()) Pop();
         return false;
       }
-      const int d = Direction(*l_.grid, l_.cells[f.cell], l_.cells[next]);
+      const int d = StepDirection(*l_.grid, l_.cells[f.cell], l_.cells[next]);
       const int turns = f.turns + (f.dir >= 0 && d != f.dir ? 1 : 0);
       if (turns > best_turns_ || (turns == best_turns_ && best_end_ == 0)) continue;
       Visit(next);
@@ -212,8 +141,8 @@ class MinTurnSearch {
     }
     // Straight on first (fewer turns), then up the gradient (seed §3.3).
     auto before = [&](int a, int b) {
-      const bool sa = dir >= 0 && Direction(*l_.grid, l_.cells[cell], l_.cells[a]) == dir;
-      const bool sb = dir >= 0 && Direction(*l_.grid, l_.cells[cell], l_.cells[b]) == dir;
+      const bool sa = dir >= 0 && StepDirection(*l_.grid, l_.cells[cell], l_.cells[a]) == dir;
+      const bool sb = dir >= 0 && StepDirection(*l_.grid, l_.cells[cell], l_.cells[b]) == dir;
       if (sa != sb) return sa;
       if (pot_[a] != pot_[b]) return pot_[a] > pot_[b];
       return a < b;
@@ -235,7 +164,7 @@ class MinTurnSearch {
     }
   }
 
-  const Local& l_;
+  const CellGraph& l_;
   const std::vector<int>& pot_;
   long budget_;
   long nodes_ = 0;
@@ -251,7 +180,7 @@ class MinTurnSearch {
 
 /// Gradient walk that crosses visited cells to the nearest unvisited one
 /// when it is stuck: complete coverage with revisits.
-std::vector<int> WalkWithRevisits(const Local& l, const std::vector<int>& pot,
+std::vector<int> WalkWithRevisits(const CellGraph& l, const std::vector<int>& pot,
                                   int start) {
   const int n = l.size();
   std::vector<char> unvisited(n, 1);
@@ -269,11 +198,11 @@ std::vector<int> WalkWithRevisits(const Local& l, const std::vector<int>& pot,
         best = w;
         continue;
       }
-      const bool best_straight = Direction(*l.grid, l.cells[cur], l.cells[best]) == dir;
+      const bool best_straight = StepDirection(*l.grid, l.cells[cur], l.cells[best]) == dir;
       if ((straight && !best_straight) || (straight == best_straight && pot[w] > pot[best])) best = w;
     }
     if (best >= 0) {
-      dir = Direction(*l.grid, l.cells[cur], l.cells[best]);
+      dir = StepDirection(*l.grid, l.cells[cur], l.cells[best]);
       path.push_back(best);
       unvisited[best] = 0;
       --left;
@@ -289,7 +218,7 @@ std::vector<int> WalkWithRevisits(const Local& l, const std::vector<int>& pot,
         --left;
       }
     }
-    dir = hop.size() >= 1 ? Direction(*l.grid, l.cells[path[path.size() - 2]], l.cells[hop.back()]) : -1;
+    dir = hop.size() >= 1 ? StepDirection(*l.grid, l.cells[path[path.size() - 2]], l.cells[hop.back()]) : -1;
     cur = hop.back();
   }
   return path;
@@ -299,7 +228,7 @@ class WavefrontPlanner : public CoveragePlanner {
  public:
   std::string name() const override { return "wavefront"; }
   CellPath Plan(const CoverageProblem& p, const CoverageOptions& o) const override {
-    const Local l(p);
+    const CellGraph l(p);
     const std::vector<int> pot = WavefrontPotential(p);
     CellPath out;
     out.planner = name();
@@ -342,7 +271,11 @@ class SweepPlanner : public CoveragePlanner {
  public:
   std::string name() const override { return "sweep"; }
   CellPath Plan(const CoverageProblem& p, const CoverageOptions& o) const override {
-    const Local l(p);
+    return PlanSweep(p, o, CellGraph(p));
+  }
+
+  static CellPath PlanSweep(const CoverageProblem& p, const CoverageOptions& o,
+                            const CellGraph& l) {
     CellPath best;
     bool have = false;
     for (int by_cols = 0; by_cols < 2; ++by_cols) {
@@ -357,64 +290,10 @@ class SweepPlanner : public CoveragePlanner {
   }
 
  private:
-  struct Run {
-    int line, lo, hi;  // cells (line, lo..hi) along the line
-  };
-  struct Block {
-    std::vector<Run> runs;  // consecutive lines
-  };
-
-  static CellPath Sweep(const CoverageProblem& p, const Local& l, bool by_cols) {
+  static CellPath Sweep(const CoverageProblem& p, const CellGraph& l, bool by_cols) {
     const Grid& g = *p.grid;
-    auto line_of = [&](int c) { return by_cols ? g.Col(c) : g.Row(c); };
-    auto pos_of = [&](int c) { return by_cols ? g.Row(c) : g.Col(c); };
-    auto cell_at = [&](int line, int pos) {
-      return by_cols ? g.Index(pos, line) : g.Index(line, pos);
-    };
-    // Runs per line.
-    std::map<int, std::vector<int>> by_line;
-    for (int c : l.cells) by_line[line_of(c)].push_back(pos_of(c));
-    std::map<int, std::vector<Run>> runs;
-    for (auto& [line, v] : by_line) {
-      std::sort(v.begin(), v.end());
-      for (size_t i = 0; i < v.size();) {
-        size_t j = i;
-        while (j + 1 < v.size() && v[j + 1] == v[j] + 1) ++j;
-        runs[line].push_back({line, v[i], v[j]});
-        i = j + 1;
-      }
-    }
-    // Blocks: extend while the runs of consecutive lines overlap one to one.
-    std::vector<Block> blocks;
-    std::map<std::pair<int, int>, int> block_of;  // (line, lo) -> block
-    auto overlaps = [](const Run& a, const Run& b) { return a.lo <= b.hi && b.lo <= a.hi; };
-    for (auto& [line, rs] : runs) {
-      auto prev = runs.find(line - 1);
-      for (const Run& r : rs) {
-        int extend = -1;
-        if (prev != runs.end()) {
-          int count = 0;
-          const Run* only = nullptr;
-          for (const Run& q : prev->second) {
-            if (overlaps(q, r)) {
-              ++count;
-              only = &q;
-            }
-          }
-          if (count == 1) {
-            int back = 0;
-            for (const Run& q : rs) back += overlaps(*only, q);
-            if (back == 1) extend = block_of.at({only->line, only->lo});
-          }
-        }
-        if (extend < 0) {
-          extend = static_cast<int>(blocks.size());
-          blocks.emplace_back();
-        }
-        blocks[extend].runs.push_back(r);
-        block_of[{r.line, r.lo}] = extend;
-      }
-    }
+    const LineAxis axis{&g, by_cols};
+    const std::vector<std::vector<Run>> blocks = BoustrophedonBlocks(LineRuns(axis, l.cells));
     // Visit blocks nearest first, each from its nearest corner.
     CellPath path;
     path.planner = "sweep";
@@ -422,36 +301,13 @@ class SweepPlanner : public CoveragePlanner {
     std::vector<char> target(l.size(), 0);
     std::vector<char> done(blocks.size(), 0);
     Utm here = p.entry;
-    auto go_to = [&](int cell) {
-      if (path.cells.empty()) {
-        path.cells.push_back(cell);
-        return;
-      }
-      const int from = l.local_of.at(path.cells.back());
-      const int to = l.local_of.at(cell);
-      if (from == to) return;
-      bool adjacent = false;
-      for (int w : l.nb[from]) adjacent = adjacent || w == to;
-      if (adjacent) {
-        path.cells.push_back(cell);
-        return;
-      }
-      target[to] = 1;
-      for (int c : finder.Path(from, target)) path.cells.push_back(l.cells[c]);
-      target[to] = 0;
-    };
     for (size_t k = 0; k < blocks.size(); ++k) {
       int pick = -1, corner = 0;
       double best = std::numeric_limits<double>::infinity();
       for (size_t b = 0; b < blocks.size(); ++b) {
         if (done[b]) continue;
-        const auto& rs = blocks[b].runs;
-        const int corners[4] = {cell_at(rs.front().line, rs.front().lo),
-                                cell_at(rs.front().line, rs.front().hi),
-                                cell_at(rs.back().line, rs.back().lo),
-                                cell_at(rs.back().line, rs.back().hi)};
         for (int q = 0; q < 4; ++q) {
-          const double d = (g.Center(corners[q]) - here).squaredNorm();
+          const double d = (g.Center(SnakeEnds(axis, blocks[b], q).first_cell) - here).squaredNorm();
           if (d < best) {
             best = d;
             pick = static_cast<int>(b);
@@ -460,17 +316,8 @@ class SweepPlanner : public CoveragePlanner {
         }
       }
       done[pick] = 1;
-      std::vector<Run> rs = blocks[pick].runs;
-      if (corner >= 2) std::reverse(rs.begin(), rs.end());
-      bool forward = corner % 2 == 0;
-      for (const Run& r : rs) {
-        if (forward) {
-          for (int q = r.lo; q <= r.hi; ++q) go_to(cell_at(r.line, q));
-        } else {
-          for (int q = r.hi; q >= r.lo; --q) go_to(cell_at(r.line, q));
-        }
-        forward = !forward;
-      }
+      SnakeCells(axis, blocks[pick], corner,
+                 [&](int cell, int) { AppendCell(l, finder, target, cell, &path.cells); });
       here = g.Center(path.cells.back());
     }
     return path;
@@ -484,8 +331,9 @@ bool CoverageOptions::IsValid(std::string* why) const {
     if (why) *why = m;
     return false;
   };
-  if (planner != "auto" && planner != "wavefront" && planner != "sweep") {
-    return fail("planner must be auto, wavefront or sweep");
+  if (planner != "auto" && planner != "decomposition" && planner != "wavefront" &&
+      planner != "sweep") {
+    return fail("planner must be auto, decomposition, wavefront or sweep");
   }
   if (node_budget < 1) return fail("node_budget must be >= 1");
   if (!(turn_time_s >= 0)) return fail("turn_time_s must be >= 0");
@@ -503,7 +351,7 @@ std::vector<int> StartCells(const CoverageProblem& p, int k) {
 }
 
 std::vector<int> WavefrontPotential(const CoverageProblem& p) {
-  const Local l(p);
+  const CellGraph l(p);
   std::vector<int> pot(l.size(), -1);
   const int goal = Nearest(p, p.exit);
   std::vector<int> queue{goal};
@@ -523,7 +371,7 @@ std::vector<int> WavefrontPotential(const CoverageProblem& p) {
 int CountTurns(const Grid& grid, const std::vector<int>& cells) {
   int turns = 0, dir = -1;
   for (size_t i = 1; i < cells.size(); ++i) {
-    const int d = Direction(grid, cells[i - 1], cells[i]);
+    const int d = StepDirection(grid, cells[i - 1], cells[i]);
     if (dir >= 0 && d != dir) ++turns;
     dir = d;
   }
@@ -545,15 +393,24 @@ void Score(const CoverageProblem& p, const CoverageOptions& o, CellPath* path) {
 std::unique_ptr<CoveragePlanner> MakeWavefrontPlanner() {
   return std::make_unique<WavefrontPlanner>();
 }
+CellPath PlanSweep(const CoverageProblem& problem, const CoverageOptions& options,
+                   const CellGraph& graph) {
+  return SweepPlanner::PlanSweep(problem, options, graph);
+}
+
 std::unique_ptr<CoveragePlanner> MakeSweepPlanner() {
   return std::make_unique<SweepPlanner>();
 }
 
 CellPath PlanCoverage(const CoverageProblem& problem,
                       const CoverageOptions& options, std::string* why) {
+  const std::string& asked = options.planner;
+  const int cells = static_cast<int>(problem.cells.size());
+  const bool search = asked == "wavefront" || (asked == "auto" && cells <= kExactSearchCells);
   std::vector<std::unique_ptr<CoveragePlanner>> planners;
-  if (options.planner != "sweep") planners.push_back(MakeWavefrontPlanner());
-  if (options.planner != "wavefront") planners.push_back(MakeSweepPlanner());
+  if (asked == "auto" || asked == "decomposition") planners.push_back(MakeDecompositionPlanner());
+  if (search) planners.push_back(MakeWavefrontPlanner());
+  if (asked == "sweep") planners.push_back(MakeSweepPlanner());
   std::vector<CellPath> paths;
   for (const auto& planner : planners) paths.push_back(planner->Plan(problem, options));
   size_t best = 0;
@@ -573,15 +430,22 @@ CellPath PlanCoverage(const CoverageProblem& problem,
     s << std::fixed;
     auto describe = [&](const CellPath& c) {
       s << c.planner << " (" << c.turns << " turns, " << c.revisits
-        << " revisits, " << c.time_s << " s)";
+        << " revisits, " << c.time_s << " s";
+      if (!c.detail.empty()) s << "; " << c.detail;
+      s << ")";
     };
     describe(paths[best]);
     for (size_t i = 0; i < paths.size(); ++i) {
       if (i == best) continue;
-      s << (paths.size() > 1 ? " beat " : "");
+      s << " beat ";
       describe(paths[i]);
     }
-    if (paths.size() == 1) s << " (the only planner asked for)";
+    if (asked != "auto") {
+      s << " (the only planner asked for)";
+    } else if (!search) {
+      s << "; the wavefront's exact search not run: " << cells << " cells, above the "
+        << kExactSearchCells << " it finishes within";
+    }
     *why = s.str();
   }
   return paths[best];

@@ -9,7 +9,7 @@ namespace fleetmap::planning {
 
 /// Options of the coverage planners (YAML section `coverage`).
 struct CoverageOptions {
-  std::string planner = "auto";  ///< auto, wavefront or sweep
+  std::string planner = "auto";  ///< auto, decomposition, wavefront or sweep
   long node_budget = 2'000'000;  ///< min-turn search nodes per sub-area
   double turn_time_s = 3.0;      ///< stop, yaw and accelerate at a turn
   double photo_hold_s = 1.0;     ///< hover at a photo waypoint
@@ -30,6 +30,7 @@ struct CoverageProblem {
 /// visit of each cell takes its photo, later visits are revisits.
 struct CellPath {
   std::string planner;
+  std::string detail;  ///< how the planner made it
   std::vector<int> cells;
   int turns = 0;
   int revisits = 0;
@@ -62,8 +63,16 @@ std::unique_ptr<CoveragePlanner> MakeWavefrontPlanner();
 /// optimised for the field), the best of its four start corners.
 std::unique_ptr<CoveragePlanner> MakeSweepPlanner();
 
-/// Runs the planners `options.planner` names (both for auto) and returns the
-/// faster path; `why` says which won and by how much.
+/// Parts of at most this many cells get the wavefront's exact search under
+/// `auto`, beside the decomposition: bench/run's table of the search on
+/// rectangles and L-shapes finishes within the default node budget up to
+/// 39 cells, and larger parts ran it out.
+inline constexpr int kExactSearchCells = 40;
+
+/// Runs the planners `options.planner` names and returns the faster path;
+/// `auto` runs the decomposition, and the wavefront search too on parts of
+/// at most kExactSearchCells cells. `why` says which ran, which won and by
+/// how much.
 CellPath PlanCoverage(const CoverageProblem& problem,
                       const CoverageOptions& options, std::string* why);
 

@@ -1,5 +1,7 @@
 #include "planning/survey_plan.h"
 
+#include "planning/decomposition.h"
+
 #include <algorithm>
 #include <numeric>
 #include <chrono>
@@ -22,20 +24,24 @@ using mission::Utm;
 using mission::Waypoint;
 using mission::WaypointAction;
 
-/// Maximal runs of same-owner target cells along rows: a boustrophedon needs
-/// about two turns per run, so fewer runs means fewer turns.
-long RowRuns(const Grid& g) {
-  long runs = 0;
-  for (int r = 0; r < g.rows; ++r) {
-    int prev = -2;
-    for (int c = 0; c < g.cols; ++c) {
-      const int i = g.Index(r, c);
-      const int owner = g.state[i] == CellState::kTarget ? g.owner[i] : -2;
-      if (owner != -2 && owner != prev) ++runs;
-      prev = owner;
+/// Each vehicle's decomposed plan on grid `g` (EstimateDecomposition on its
+/// target cells), the turns and times summed.
+DecompositionEstimate DecomposedPlans(const Grid& g, const CoverageOptions& coverage,
+                                      const std::vector<double>& speed_mps) {
+  std::vector<std::vector<int>> cells(speed_mps.size());
+  for (int i = 0; i < static_cast<int>(g.state.size()); ++i) {
+    const int owner = g.owner[i];
+    if (g.state[i] == CellState::kTarget && owner >= 0 && owner < static_cast<int>(cells.size())) {
+      cells[owner].push_back(i);
     }
   }
-  return runs;
+  DecompositionEstimate all;
+  for (size_t k = 0; k < cells.size(); ++k) {
+    const DecompositionEstimate e = EstimateDecomposition(g, cells[k], coverage, speed_mps[k]);
+    all.turns += e.turns;
+    all.time_s += e.time_s;
+  }
+  return all;
 }
 
 std::vector<double> CandidateAngles(const mission::Field& field,
@@ -225,18 +231,24 @@ GridInputs GridInputsOf(const mission::Mission& mission, const NegotiationResult
   return in;
 }
 
-/// The grid at the asked angle, or at the candidate angle with the fewest
-/// row runs (`angle_deg: auto`).
-Grid ChooseGrid(const mission::Mission& mission, const GridOptions& options, GridInputs* in) {
+/// The grid at the asked angle, or at the candidate angle whose decomposed
+/// plans fly the shortest time, their turns included (`angle_deg: auto`):
+/// the fewest turns alone would, on cells longer than wide, sweep along
+/// their long side and fly further.
+Grid ChooseGrid(const mission::Mission& mission, const GridOptions& options,
+                const CoverageOptions& coverage, const std::vector<int>& members,
+                GridInputs* in) {
   if (options.optimise_angle && options.mode == GridMode::kFootprint) {
+    std::vector<double> speed_mps;
+    for (int m : members) speed_mps.push_back(mission.fleet[m].speed_mps);
     Grid best;
-    long best_runs = std::numeric_limits<long>::max();
+    DecompositionEstimate best_plans{0, std::numeric_limits<double>::infinity()};
     for (double a : CandidateAngles(mission.field, in->flyable)) {
       in->angle_rad = a;
       Grid g = BuildGrid(*in);
-      const long runs = RowRuns(g);
-      if (runs < best_runs) {
-        best_runs = runs;
+      const DecompositionEstimate plans = DecomposedPlans(g, coverage, speed_mps);
+      if (plans.time_s < best_plans.time_s - 1e-9) {
+        best_plans = plans;
         best = std::move(g);
       }
     }
@@ -549,7 +561,7 @@ SurveyPlan PlanSurvey(const mission::Mission& mission, const NegotiationResult& 
   SurveyPlan out;
   std::vector<int> members;
   GridInputs in = GridInputsOf(mission, negotiation, options, &members);
-  out.grid = ChooseGrid(mission, options, &in);
+  out.grid = ChooseGrid(mission, options, coverage, members, &in);
   CountCells(options, &out);
   const std::vector<double> altitude = FlownAltitudes(mission, members, options, &out.warnings);
   for (size_t m = 0; m < members.size(); ++m) {

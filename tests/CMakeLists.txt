@@ -19,6 +19,7 @@ add_executable(fleetmap_tests
   pipeline/output_formats_test.cc
   planning/negotiation_test.cc
   planning/coverage_test.cc
+  planning/route_order_test.cc
   planning/detour_test.cc
   planning/flown_coverage_test.cc
   planning/fleet_plan_test.cc

@@ -236,8 +236,8 @@ std::vector<BadInput> Catalogue() {
        {":20: allow_partial: expected true or false, got 'maybe'"}},
       // One pack for a field that takes three: by how much, in ha and min.
       {"fleet_short_of_batteries", edit("    batteries: 3\n", "    batteries: 1\n"), 2,
-       {"the fleet cannot cover the field with the batteries it has: 5.04 ha and 33.4 min of "
-        "flight short", "(a lacks 33.4 min for 379 of its 587 cells with 1 pack(s))",
+       {"the fleet cannot cover the field with the batteries it has: 5.20 ha and 34.6 min of "
+        "flight short", "(a lacks 34.6 min for 391 of its 600 cells with 1 pack(s))",
         "allow_partial: true"}},
       {"search_budget_past_its_maximum",
        edit("grid:\n", "coverage:\n  node_budget: 1000000000000\ngrid:\n"), 2,

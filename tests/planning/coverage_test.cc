@@ -6,6 +6,7 @@
 #include <random>
 #include <set>
 
+#include "planning/decomposition.h"
 #include "planning/grid.h"
 
 namespace fleetmap::planning {
@@ -129,7 +130,8 @@ TEST(Coverage, PathsAreFourConnectedAndCoverEveryCell) {
     const std::vector<int> cells = RandomBlob(rng, 20 + trial);
     const Grid g = MakeGrid(8, 8, cells);
     CoverageProblem p{&g, cells, mission::Utm(-5, -5), mission::Utm(85, 85), 5.0};
-    for (const auto& planner : {MakeWavefrontPlanner(), MakeSweepPlanner()}) {
+    for (const auto& planner :
+         {MakeWavefrontPlanner(), MakeSweepPlanner(), MakeDecompositionPlanner()}) {
       const CellPath path = planner->Plan(p, CoverageOptions{});
       std::set<int> seen(path.cells.begin(), path.cells.end());
       EXPECT_EQ(seen.size(), cells.size()) << planner->name();
@@ -141,6 +143,51 @@ TEST(Coverage, PathsAreFourConnectedAndCoverEveryCell) {
       EXPECT_EQ(path.revisits, static_cast<int>(path.cells.size() - cells.size()));
     }
   }
+}
+
+/// A 20 x 20 grid: four full rows on top of an arm three cells wide.
+std::vector<int> WideTopOnANarrowArm() {
+  std::vector<int> cells;
+  for (int r = 0; r < 20; ++r) {
+    for (int c = 0; c < 20; ++c) {
+      if (r < 4 || c < 3) cells.push_back(r * 20 + c);
+    }
+  }
+  return cells;
+}
+
+TEST(Coverage, DecompositionSweepsEachPieceItsOwnWay) {
+  const std::vector<int> cells = WideTopOnANarrowArm();
+  const Grid g = MakeGrid(20, 20, cells);
+  CoverageProblem p{&g, cells, mission::Utm(-5, -5), mission::Utm(-5, -5), 5.0};
+  const CellPath sweep = MakeSweepPlanner()->Plan(p, CoverageOptions{});
+  const CellPath pieces = MakeDecompositionPlanner()->Plan(p, CoverageOptions{});
+  // Rows or columns alone: 19 line changes of two turns each.
+  EXPECT_EQ(sweep.turns, 38);
+  // The top along its 4 rows (6 turns), the arm along its 3 columns (4),
+  // and the way from one to the other.
+  EXPECT_LE(pieces.turns, 13) << pieces.detail;
+  EXPECT_EQ(pieces.revisits, 0) << pieces.detail;
+  EXPECT_NE(pieces.detail.find("2 pieces, 1 along rows and 1 along columns"), std::string::npos)
+      << pieces.detail;
+  EXPECT_LT(pieces.time_s, sweep.time_s);
+}
+
+TEST(Coverage, AutoSearchesOnlySmallParts) {
+  const std::vector<int> cells = WideTopOnANarrowArm();
+  const Grid g = MakeGrid(20, 20, cells);
+  CoverageProblem p{&g, cells, mission::Utm(-5, -5), mission::Utm(-5, -5), 5.0};
+  std::string why;
+  const CellPath big = PlanCoverage(p, CoverageOptions{}, &why);
+  EXPECT_EQ(big.planner, "decomposition");
+  EXPECT_EQ(big.nodes, 0);
+  EXPECT_NE(why.find("not run: 128 cells"), std::string::npos) << why;
+  std::vector<int> small;
+  for (int i = 0; i < 5 * 6; ++i) small.push_back(i);
+  const Grid h = MakeGrid(5, 6, small);
+  CoverageProblem q{&h, small, mission::Utm(-5, -5), mission::Utm(-5, 60), 5.0};
+  PlanCoverage(q, CoverageOptions{}, &why);
+  EXPECT_NE(why.find("wavefront"), std::string::npos) << why;
 }
 
 TEST(Grid, BresenhamDrawsAConnectedLine) {

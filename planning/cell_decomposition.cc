@@ -1,0 +1,74 @@
+#include "planning/cell_decomposition.h"
+
+#include <algorithm>
+#include <utility>
+
+namespace fleetmap::planning {
+
+std::vector<Run> LineRuns(const LineAxis& axis, const std::vector<int>& cells) {
+  std::vector<std::pair<int, int>> at;  // (line, pos)
+  at.reserve(cells.size());
+  for (int c : cells) at.emplace_back(axis.Line(c), axis.Pos(c));
+  std::sort(at.begin(), at.end());
+  std::vector<Run> runs;
+  for (size_t i = 0; i < at.size();) {
+    size_t j = i;
+    while (j + 1 < at.size() && at[j + 1].first == at[i].first && at[j + 1].second == at[j].second + 1) ++j;
+    runs.push_back({at[i].first, at[i].second, at[j].second});
+    i = j + 1;
+  }
+  return runs;
+}
+
+std::vector<std::vector<Run>> BoustrophedonBlocks(const std::vector<Run>& runs) {
+  std::vector<std::vector<Run>> blocks;
+  std::vector<int> block_of(runs.size(), -1);
+  auto overlaps = [](const Run& a, const Run& b) { return a.lo <= b.hi && b.lo <= a.hi; };
+  size_t prev_begin = 0, prev_end = 0;  // the previous line's runs
+  for (size_t begin = 0; begin < runs.size();) {
+    size_t end = begin;
+    while (end < runs.size() && runs[end].line == runs[begin].line) ++end;
+    const bool consecutive = prev_end > prev_begin && runs[prev_begin].line == runs[begin].line - 1;
+    for (size_t i = begin; i < end; ++i) {
+      int extend = -1;
+      if (consecutive) {
+        int count = 0;
+        size_t only = 0;
+        for (size_t q = prev_begin; q < prev_end; ++q) {
+          if (overlaps(runs[q], runs[i])) {
+            ++count;
+            only = q;
+          }
+        }
+        if (count == 1) {
+          int back = 0;
+          for (size_t q = begin; q < end; ++q) back += overlaps(runs[only], runs[q]);
+          if (back == 1) extend = block_of[only];
+        }
+      }
+      if (extend < 0) {
+        extend = static_cast<int>(blocks.size());
+        blocks.emplace_back();
+      }
+      blocks[extend].push_back(runs[i]);
+      block_of[i] = extend;
+    }
+    prev_begin = begin;
+    prev_end = end;
+    begin = end;
+  }
+  return blocks;
+}
+
+Snake SnakeEnds(const LineAxis& axis, const std::vector<Run>& block, int corner) {
+  const int n = static_cast<int>(block.size());
+  const bool first_forward = corner % 2 == 0;
+  const bool last_forward = (n % 2 == 1) == first_forward;
+  const Run& first = corner >= 2 ? block.back() : block.front();
+  const Run& last = corner >= 2 ? block.front() : block.back();
+  return {axis.Cell(first.line, first_forward ? first.lo : first.hi),
+          axis.Cell(last.line, last_forward ? last.hi : last.lo), axis.Along(first_forward),
+          axis.Along(last_forward)};
+}
+
+}  // namespace fleetmap::planning
