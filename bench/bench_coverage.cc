@@ -53,9 +53,12 @@ double Seconds(std::chrono::steady_clock::time_point t0) {
 }
 
 
-/// Best of `n` runs of `plan`, s.
+/// Best of `n` runs of `plan`, s, after one run untimed (so that neither
+/// planner pays for the allocator's first page faults: whichever ran
+/// second was otherwise up to five times faster at 100 000 cells).
 template <typename Plan>
 double BestTime(int n, Plan plan) {
+  plan();
   double best = 1e300;
   for (int i = 0; i < n; ++i) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -122,8 +125,8 @@ int main(int argc, char** argv) {
     planning::CellPath best, sweep;
     std::string why;
     const int reps = n >= 100000 ? 5 : n >= 10000 ? 20 : 100;
-    const double t = BestTime(reps, [&] { best = planning::PlanCoverage(p, o, &why); });
     const double t_sweep = BestTime(reps, [&] { sweep = planning::MakeSweepPlanner()->Plan(p, o); });
+    const double t = BestTime(reps, [&] { best = planning::PlanCoverage(p, o, &why); });
     CompareRow(bench::Format("L-shape, 2 holes, %zu cells", p.cells.size()),
                static_cast<int>(p.cells.size()), best.planner, best.turns, best.revisits, t,
                sweep.turns, sweep.revisits, t_sweep);

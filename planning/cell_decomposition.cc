@@ -1,20 +1,39 @@
 #include "planning/cell_decomposition.h"
 
 #include <algorithm>
-#include <utility>
 
 namespace fleetmap::planning {
 
 std::vector<Run> LineRuns(const LineAxis& axis, const std::vector<int>& cells) {
-  std::vector<std::pair<int, int>> at;  // (line, pos)
-  at.reserve(cells.size());
-  for (int c : cells) at.emplace_back(axis.Line(c), axis.Pos(c));
-  std::sort(at.begin(), at.end());
+  if (cells.empty()) return {};
+  // Counting sort by position, then stably by line: O(cells + extent).
+  int line0 = axis.Line(cells[0]), line1 = line0, pos0 = axis.Pos(cells[0]), pos1 = pos0;
+  for (int c : cells) {
+    line0 = std::min(line0, axis.Line(c));
+    line1 = std::max(line1, axis.Line(c));
+    pos0 = std::min(pos0, axis.Pos(c));
+    pos1 = std::max(pos1, axis.Pos(c));
+  }
+  auto counting_sort = [](const std::vector<int>& in, int lo, int hi, auto key) {
+    std::vector<int> start(hi - lo + 2, 0), out(in.size());
+    for (int c : in) ++start[key(c) - lo + 1];
+    for (size_t k = 1; k < start.size(); ++k) start[k] += start[k - 1];
+    for (int c : in) out[start[key(c) - lo]++] = c;
+    return out;
+  };
+  const std::vector<int> by_pos =
+      counting_sort(cells, pos0, pos1, [&](int c) { return axis.Pos(c); });
+  const std::vector<int> sorted =
+      counting_sort(by_pos, line0, line1, [&](int c) { return axis.Line(c); });
   std::vector<Run> runs;
-  for (size_t i = 0; i < at.size();) {
+  for (size_t i = 0; i < sorted.size();) {
+    const int line = axis.Line(sorted[i]);
     size_t j = i;
-    while (j + 1 < at.size() && at[j + 1].first == at[i].first && at[j + 1].second == at[j].second + 1) ++j;
-    runs.push_back({at[i].first, at[i].second, at[j].second});
+    while (j + 1 < sorted.size() && axis.Line(sorted[j + 1]) == line &&
+           axis.Pos(sorted[j + 1]) == axis.Pos(sorted[j]) + 1) {
+      ++j;
+    }
+    runs.push_back({line, axis.Pos(sorted[i]), axis.Pos(sorted[j])});
     i = j + 1;
   }
   return runs;

@@ -17,13 +17,43 @@ CellGraph::CellGraph(const CoverageProblem& p) : grid(p.grid), cells(p.cells) {
     }
     rows_ = r1 - row0_ + 1;
     cols_ = c1 - col0_ + 1;
-    member_.assign(static_cast<size_t>(rows_) * cols_, 0);
-    for (int c : cells) {
-      member_[static_cast<size_t>(grid->Row(c) - row0_) * cols_ + (grid->Col(c) - col0_)] = 1;
+    local_.assign(static_cast<size_t>(rows_) * cols_, -1);
+    for (size_t i = 0; i < cells.size(); ++i) {
+      const int c = cells[i];
+      local_[static_cast<size_t>(grid->Row(c) - row0_) * cols_ + (grid->Col(c) - col0_)] =
+          static_cast<int>(i);
     }
   }
-  local_of.reserve(cells.size() * 2);
-  for (size_t i = 0; i < cells.size(); ++i) local_of[cells[i]] = static_cast<int>(i);
+  // Runs: a cell's run along its row is that of its -col neighbour, if any.
+  row_run_.assign(cells.size(), -1);
+  col_run_.assign(cells.size(), -1);
+  // Scanned row by row: the row runs in order and each cell's run ids.
+  for (int r = 0; r < rows_; ++r) {
+    for (int c = 0; c < cols_; ++c) {
+      const int i = local_[static_cast<size_t>(r) * cols_ + c];
+      if (i < 0) continue;
+      const int left = c > 0 ? local_[static_cast<size_t>(r) * cols_ + c - 1] : -1;
+      const int up = r > 0 ? local_[static_cast<size_t>(r - 1) * cols_ + c] : -1;
+      row_run_[i] = left >= 0 ? row_run_[left] : i;
+      col_run_[i] = up >= 0 ? col_run_[up] : i;
+      if (left >= 0) {
+        row_runs_.back().hi = col0_ + c;
+      } else {
+        row_runs_.push_back({row0_ + r, col0_ + c, col0_ + c});
+      }
+    }
+  }
+  // Column by column: the column runs in order.
+  for (int c = 0; c < cols_; ++c) {
+    for (int r = 0; r < rows_; ++r) {
+      if (local_[static_cast<size_t>(r) * cols_ + c] < 0) continue;
+      if (r > 0 && local_[static_cast<size_t>(r - 1) * cols_ + c] >= 0) {
+        col_runs_.back().hi = row0_ + r;
+      } else {
+        col_runs_.push_back({col0_ + c, row0_ + r, row0_ + r});
+      }
+    }
+  }
   nb.resize(cells.size());
   degree.assign(cells.size(), 0);
   const int dr[4] = {0, 1, 0, -1}, dc[4] = {1, 0, -1, 0};
@@ -31,10 +61,9 @@ CellGraph::CellGraph(const CoverageProblem& p) : grid(p.grid), cells(p.cells) {
     const int r = grid->Row(cells[i]), c = grid->Col(cells[i]);
     for (int d = 0; d < 4; ++d) {
       nb[i][d] = -1;
-      if (!grid->Inside(r + dr[d], c + dc[d])) continue;
-      auto it = local_of.find(grid->Index(r + dr[d], c + dc[d]));
-      if (it != local_of.end()) {
-        nb[i][d] = it->second;
+      const int w = Local(r + dr[d], c + dc[d]);
+      if (w >= 0) {
+        nb[i][d] = w;
         ++degree[i];
       }
     }
@@ -69,9 +98,13 @@ std::vector<int> PathFinder::Path(int from, const std::vector<char>& target) {
 
 bool StraightLegs(const CellGraph& l, int from, int to, bool rows_first, std::vector<int>* out) {
   const Grid& g = *l.grid;
-  int r = g.Row(from), c = g.Col(from);
-  const int r1 = g.Row(to), c1 = g.Col(to);
+  const int r0 = g.Row(from), c0 = g.Col(from), r1 = g.Row(to), c1 = g.Col(to);
+  // The corner: the row leg first ends at (r0, c1), the column leg at (r1, c0).
+  const bool open = rows_first ? l.RowOpen(r0, c0, c1) && l.ColOpen(c1, r0, r1)
+                               : l.ColOpen(c0, r0, r1) && l.RowOpen(r1, c0, c1);
+  if (!open || !out) return open;
   out->clear();
+  int r = r0, c = c0;
   for (int leg = 0; leg < 2; ++leg) {
     const bool along_row = (leg == 0) == rows_first;  // moving along a row: the column changes
     while (along_row ? c != c1 : r != r1) {
@@ -80,7 +113,6 @@ bool StraightLegs(const CellGraph& l, int from, int to, bool rows_first, std::ve
       } else {
         r += r1 > r ? 1 : -1;
       }
-      if (!l.Contains(r, c)) return false;
       out->push_back(g.Index(r, c));
     }
   }
@@ -93,8 +125,8 @@ void AppendCell(const CellGraph& l, PathFinder& finder, std::vector<char>& targe
     path->push_back(cell);
     return;
   }
-  const int from = l.local_of.at(path->back());
-  const int to = l.local_of.at(cell);
+  const int from = l.Local(path->back());
+  const int to = l.Local(cell);
   if (from == to) return;
   if (l.Adjacent(from, to)) {
     path->push_back(cell);

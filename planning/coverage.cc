@@ -239,7 +239,7 @@ class WavefrontPlanner : public CoveragePlanner {
     const long budget = o.node_budget / static_cast<long>(starts.size());
     for (int s : starts) {
       MinTurnSearch search(l, pot, budget);
-      complete = search.Run(l.local_of.at(s)) && complete;
+      complete = search.Run(l.Local(s)) && complete;
       out.nodes += search.nodes();
       if (!search.found()) continue;
       const std::vector<int>& path = search.best_path();
@@ -254,7 +254,7 @@ class WavefrontPlanner : public CoveragePlanner {
       }
     }
     if (best.empty()) {
-      const int start = l.local_of.at(starts.front());
+      const int start = l.Local(starts.front());
       for (int c : WalkWithRevisits(l, pot, start)) best.push_back(l.cells[c]);
     }
     out.cells = best;
@@ -293,7 +293,7 @@ class SweepPlanner : public CoveragePlanner {
   static CellPath Sweep(const CoverageProblem& p, const CellGraph& l, bool by_cols) {
     const Grid& g = *p.grid;
     const LineAxis axis{&g, by_cols};
-    const std::vector<std::vector<Run>> blocks = BoustrophedonBlocks(LineRuns(axis, l.cells));
+    const std::vector<std::vector<Run>> blocks = BoustrophedonBlocks(l.Runs(by_cols));
     // Visit blocks nearest first, each from its nearest corner.
     CellPath path;
     path.planner = "sweep";
@@ -384,7 +384,11 @@ void Score(const CoverageProblem& p, const CoverageOptions& o, CellPath* path) {
   path->revisits = static_cast<int>(path->cells.size()) - static_cast<int>(p.cells.size());
   path->length_m = 0.0;
   for (size_t i = 1; i < path->cells.size(); ++i) {
-    path->length_m += (g.Center(path->cells[i]) - g.Center(path->cells[i - 1])).norm();
+    const int a = path->cells[i - 1], b = path->cells[i];
+    const int dr = std::abs(g.Row(b) - g.Row(a)), dc = std::abs(g.Col(b) - g.Col(a));
+    // A step to a neighbour is a cell's width or height (no trigonometry).
+    path->length_m += dr + dc == 1 ? (dc == 1 ? g.cell_w_m : g.cell_h_m)
+                                   : (g.Center(b) - g.Center(a)).norm();
   }
   path->time_s = path->length_m / p.speed_mps + path->turns * o.turn_time_s +
                  static_cast<double>(p.cells.size()) * o.photo_hold_s;

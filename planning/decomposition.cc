@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <string>
 
 #include "planning/cell_decomposition.h"
@@ -56,8 +57,8 @@ struct SnakeCost {
 /// and L - 1 across; across its C positions, 2 (C - 1) turns, which needs
 /// each position's lines to be consecutive. A split costs two turns. Exact
 /// over the split points (O(lines^2)). Returns the estimated turns and time.
-DecompositionEstimate SplitBlock(const LineAxis& axis, const std::vector<Run>& block, const SnakeCost& cost,
-               std::vector<Piece>* out) {
+DecompositionEstimate SplitBlock(const LineAxis& axis, const std::vector<Run>& block,
+                                 const SnakeCost& cost, std::vector<Piece>* out) {
   const int n = static_cast<int>(block.size());
   constexpr double kNone = 1e300;
   std::vector<double> best(n + 1, kNone);
@@ -137,8 +138,7 @@ struct Transit {
   bool straight = false;
   bool row_first = true;
 };
-Transit PlanTransit(const CellGraph& l, int from, int last_dir, int to, int first_dir,
-                    std::vector<int>* scratch) {
+Transit PlanTransit(const CellGraph& l, int from, int last_dir, int to, int first_dir) {
   const Grid& g = *l.grid;
   const int dr = g.Row(to) - g.Row(from), dc = g.Col(to) - g.Col(from);
   Transit t;
@@ -147,7 +147,7 @@ Transit PlanTransit(const CellGraph& l, int from, int last_dir, int to, int firs
   for (const bool row_first : {true, false}) {
     if (!row_first && (dr == 0 || dc == 0)) break;  // one leg: the same either way
     const int turns = LegTurns(last_dir, dr, dc, first_dir, row_first);
-    if (turns < t.turns && StraightLegs(l, from, to, row_first, scratch)) {
+    if (turns < t.turns && StraightLegs(l, from, to, row_first, nullptr)) {
       t = {turns, t.length_m, true, row_first};
     }
   }
@@ -161,7 +161,6 @@ Transit PlanTransit(const CellGraph& l, int from, int last_dir, int to, int firs
 
 RouteCosts CostsOf(const CoverageProblem& p, const CoverageOptions& o, const CellGraph& l,
                    const std::vector<Piece>& pieces) {
-  std::vector<int> scratch;
   const Grid& g = *p.grid;
   const int n = static_cast<int>(pieces.size()), states = n * kPieceEntries;
   std::vector<Snake> ends;
@@ -179,7 +178,7 @@ RouteCosts CostsOf(const CoverageProblem& p, const CoverageOptions& o, const Cel
     for (int t = 0; t < states; ++t) {
       if (s / kPieceEntries == t / kPieceEntries) continue;
       const Transit move = PlanTransit(l, ends[s].last_cell, ends[s].last_dir,
-                                       ends[t].first_cell, ends[t].first_dir, &scratch);
+                                       ends[t].first_cell, ends[t].first_dir);
       c.transit[static_cast<size_t>(s) * states + t] =
           move.length_m / p.speed_mps + o.turn_time_s * move.turns;
     }
@@ -187,7 +186,9 @@ RouteCosts CostsOf(const CoverageProblem& p, const CoverageOptions& o, const Cel
   return c;
 }
 
-std::vector<Piece> Decompose(const Grid& g, const std::vector<int>& cells, bool by_cols,
+/// The pieces of the cells whose `runs` are along rows (by_cols false) or
+/// columns, and the estimate of their snakes alone.
+std::vector<Piece> Decompose(const Grid& g, const std::vector<Run>& runs, bool by_cols,
                              const CoverageOptions& o, double speed_mps,
                              DecompositionEstimate* estimate) {
   const LineAxis axis{&g, by_cols};
@@ -195,24 +196,51 @@ std::vector<Piece> Decompose(const Grid& g, const std::vector<int>& cells, bool 
                  by_cols ? g.cell_w_m : g.cell_h_m};
   std::vector<Piece> pieces;
   *estimate = {};
-  for (const std::vector<Run>& block : BoustrophedonBlocks(LineRuns(axis, cells))) {
+  for (const std::vector<Run>& block : BoustrophedonBlocks(runs)) {
     const DecompositionEstimate e = SplitBlock(axis, block, cost, &pieces);
     estimate->turns += e.turns;
     estimate->time_s += e.time_s;
   }
-  // Two turns and a cell's way from one piece to the next; a photo a cell.
-  const int joins = std::max(0, static_cast<int>(pieces.size()) - 1);
-  estimate->turns += 2 * joins;
-  estimate->time_s += joins * (2 * o.turn_time_s + std::min(g.cell_w_m, g.cell_h_m) / speed_mps) +
-                      static_cast<double>(cells.size()) * o.photo_hold_s;
   return pieces;
 }
 
-CellPath PlanAlong(const CoverageProblem& p, const CoverageOptions& o, const CellGraph& l,
-                   bool by_cols) {
+/// The pieces along one axis, in their route's order.
+struct Decomposition {
+  std::vector<Piece> pieces;
+  RouteCosts costs;
+  RouteOrder route;
+  double snakes_s = 0.0;  ///< estimated time of the pieces' snakes
+  double time_s() const { return snakes_s + route.cost; }
+};
+
+/// Pieces beyond which the route problem is not built (its costs are
+/// 16 pieces² numbers): the part is left to the boustrophedon.
+constexpr int kMaxRoutePieces = 400;
+
+/// The pieces along one axis in the heuristic's order (cheap, to compare
+/// the axes; the one flown is then ordered exactly when it can be). No
+/// route beyond kMaxRoutePieces.
+Decomposition DecomposeAndOrder(const CoverageProblem& p, const CoverageOptions& o,
+                                const CellGraph& l, bool by_cols) {
+  Decomposition d;
   DecompositionEstimate estimate;
-  const std::vector<Piece> pieces = Decompose(*p.grid, l.cells, by_cols, o, p.speed_mps, &estimate);
-  const RouteOrder route = OrderPieces(CostsOf(p, o, l, pieces));
+  d.pieces = Decompose(*p.grid, l.Runs(by_cols), by_cols, o, p.speed_mps, &estimate);
+  d.snakes_s = estimate.time_s;
+  if (static_cast<int>(d.pieces.size()) > kMaxRoutePieces) {
+    d.route.cost = std::numeric_limits<double>::infinity();
+    return d;
+  }
+  d.costs = CostsOf(p, o, l, d.pieces);
+  d.route = HeuristicOrder(d.costs);
+  return d;
+}
+
+/// The decomposition's cells in order, each piece's snake from its entry
+/// corner, joined over straight legs or else the shortest paths.
+CellPath FlyPieces(const CoverageProblem& p, const CoverageOptions& o, const CellGraph& l,
+                   const Decomposition& d) {
+  const std::vector<Piece>& pieces = d.pieces;
+  const RouteOrder& route = d.route;
   CellPath path;
   path.planner = "decomposition";
   PathFinder finder(l);
@@ -222,10 +250,10 @@ CellPath PlanAlong(const CoverageProblem& p, const CoverageOptions& o, const Cel
   // the shortest path.
   auto go_to = [&](int cell, int dir) {
     std::vector<int>& cells = path.cells;
-    if (!cells.empty() && cells.back() != cell && !l.Adjacent(l.local_of.at(cells.back()), l.local_of.at(cell))) {
+    if (!cells.empty() && cells.back() != cell && !l.Adjacent(l.Local(cells.back()), l.Local(cell))) {
       const int n = static_cast<int>(cells.size());
       const int last_dir = n >= 2 ? StepDirection(*p.grid, cells[n - 2], cells[n - 1]) : -1;
-      const Transit move = PlanTransit(l, cells.back(), last_dir, cell, dir, &legs);
+      const Transit move = PlanTransit(l, cells.back(), last_dir, cell, dir);
       if (move.straight) {
         StraightLegs(l, cells.back(), cell, move.row_first, &legs);
         cells.insert(cells.end(), legs.begin(), legs.end());
@@ -257,12 +285,21 @@ class DecompositionPlanner : public CoveragePlanner {
   std::string name() const override { return "decomposition"; }
   CellPath Plan(const CoverageProblem& p, const CoverageOptions& o) const override {
     const CellGraph l(p);
-    CellPath best = PlanAlong(p, o, l, false);
-    CellPath cols = PlanAlong(p, o, l, true);
-    if (cols.time_s < best.time_s - 1e-9) best = std::move(cols);
+    // Both axes decomposed and ordered; the one estimated faster is flown.
+    Decomposition rows = DecomposeAndOrder(p, o, l, false);
+    Decomposition cols = DecomposeAndOrder(p, o, l, true);
+    Decomposition& faster = cols.time_s() < rows.time_s() - 1e-9 ? cols : rows;
+    CellPath sweep = PlanSweep(p, o, l);
+    if (faster.route.pieces.empty()) {
+      sweep.detail = "the plain boustrophedon: " + std::to_string(faster.pieces.size()) +
+                     " pieces, more than the " + std::to_string(kMaxRoutePieces) +
+                     " the route problem takes";
+      return sweep;
+    }
+    if (faster.costs.pieces <= kExactRoutePieces) faster.route = ExactOrder(faster.costs);
+    const CellPath best = FlyPieces(p, o, l, faster);
     // The plain boustrophedon, whose blocks are the decomposition's before
     // any split, when its order happens to fly faster.
-    CellPath sweep = PlanSweep(p, o, l);
     if (sweep.time_s < best.time_s - 1e-9 ||
         (sweep.time_s <= best.time_s + 1e-9 && sweep.turns < best.turns)) {
       sweep.detail = "the plain boustrophedon, faster than the decomposition's " +
@@ -283,10 +320,20 @@ std::unique_ptr<CoveragePlanner> MakeDecompositionPlanner() {
 DecompositionEstimate EstimateDecomposition(const Grid& grid, const std::vector<int>& cells,
                                             const CoverageOptions& options, double speed_mps) {
   if (cells.empty()) return {};
-  DecompositionEstimate rows, cols;
-  Decompose(grid, cells, false, options, speed_mps, &rows);
-  Decompose(grid, cells, true, options, speed_mps, &cols);
-  return cols.time_s < rows.time_s ? cols : rows;
+  DecompositionEstimate best{0, std::numeric_limits<double>::infinity()};
+  for (const bool by_cols : {false, true}) {
+    DecompositionEstimate e;
+    const size_t pieces =
+        Decompose(grid, LineRuns({&grid, by_cols}, cells), by_cols, options, speed_mps, &e).size();
+    // Two turns and a cell's flight from one piece to the next; a photo a cell.
+    const int joins = static_cast<int>(pieces) - 1;
+    e.turns += 2 * joins;
+    e.time_s += joins * (2 * options.turn_time_s +
+                         std::min(grid.cell_w_m, grid.cell_h_m) / speed_mps) +
+                static_cast<double>(cells.size()) * options.photo_hold_s;
+    if (e.time_s < best.time_s) best = e;
+  }
+  return best;
 }
 
 }  // namespace fleetmap::planning
