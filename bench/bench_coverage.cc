@@ -3,6 +3,7 @@
 // non-convex sub-areas with holes; and the Belmonte plan on the paper's grid.
 #include <chrono>
 #include <cstdio>
+#include <numbers>
 #include <string>
 
 #include "bench/bench_table.h"
@@ -93,8 +94,13 @@ void CompareSurvey(const std::string& name, const std::string& file) {
   const double t = BestTime(3, [&] {
     a = planning::PlanSurvey(c.mission, neg, c.grid, c.coverage, c.negotiation.reserve_fraction);
   });
+  // The boustrophedon on the very grid auto chose.
+  auto same_grid = c.grid;
+  same_grid.optimise_angle = false;
+  same_grid.angle_deg = a.grid.angle_rad * 180.0 / std::numbers::pi;
   const double t_sweep = BestTime(3, [&] {
-    b = planning::PlanSurvey(c.mission, neg, c.grid, sweep_options, c.negotiation.reserve_fraction);
+    b = planning::PlanSurvey(c.mission, neg, same_grid, sweep_options,
+                             c.negotiation.reserve_fraction);
   });
   int revisits = 0, sweep_revisits = 0;
   for (const auto& v : a.vehicles) revisits += v.revisits;

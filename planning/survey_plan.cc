@@ -6,6 +6,7 @@
 #include <numeric>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <numbers>
 #include <sstream>
@@ -231,33 +232,66 @@ GridInputs GridInputsOf(const mission::Mission& mission, const NegotiationResult
   return in;
 }
 
-/// The grid at the asked angle, or at the candidate angle whose decomposed
-/// plans fly the shortest time, their turns included (`angle_deg: auto`):
-/// the fewest turns alone would, on cells longer than wide, sweep along
-/// their long side and fly further.
-Grid ChooseGrid(const mission::Mission& mission, const GridOptions& options,
-                const CoverageOptions& coverage, const std::vector<int>& members,
-                GridInputs* in) {
+/// The grids to plan on: the one at the asked angle or, for `angle_deg:
+/// auto`, one at each candidate angle, the one whose decomposed plans are
+/// estimated to fly the shortest (their turns included) first.
+std::vector<Grid> CandidateGrids(const mission::Mission& mission, const GridOptions& options,
+                                 const CoverageOptions& coverage, const std::vector<int>& members,
+                                 GridInputs* in) {
   if (options.optimise_angle && options.mode == GridMode::kFootprint) {
     std::vector<double> speed_mps;
     for (int m : members) speed_mps.push_back(mission.fleet[m].speed_mps);
-    Grid best;
-    DecompositionEstimate best_plans{0, std::numeric_limits<double>::infinity()};
+    std::vector<std::pair<double, Grid>> grids;
     for (double a : CandidateAngles(mission.field, in->flyable)) {
       in->angle_rad = a;
       Grid g = BuildGrid(*in);
-      const DecompositionEstimate plans = DecomposedPlans(g, coverage, speed_mps);
-      if (plans.time_s < best_plans.time_s - 1e-9) {
-        best_plans = plans;
-        best = std::move(g);
-      }
+      const double estimate_s = DecomposedPlans(g, coverage, speed_mps).time_s;
+      grids.emplace_back(estimate_s, std::move(g));
     }
-    return best;
+    std::stable_sort(grids.begin(), grids.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    std::vector<Grid> out;
+    for (auto& [estimate_s, g] : grids) out.push_back(std::move(g));
+    return out;
   }
   in->angle_rad = options.optimise_angle && options.mode == GridMode::kFixed
                       ? 0.0
                       : options.angle_deg * std::numbers::pi / 180.0;
-  return BuildGrid(*in);
+  return {BuildGrid(*in)};
+}
+
+/// When the fleet is done: the last landing, start delays included, s.
+double FleetDoneS(const SurveyPlan& s) {
+  double done = 0.0;
+  for (const VehiclePlan& v : s.vehicles) {
+    done = std::max(done, v.flight.start_delay_s + v.flight_time_s);
+  }
+  return done;
+}
+
+/// QoS within this of each other counts as the same when grids are compared.
+constexpr double kSameQos = 0.01;
+
+/// Whether plan `a` is better than `b`: more of the field photographed
+/// (QoS: a grid at another angle can put more cells under the security
+/// strips; Mendoza's angles give 88.6, 91.6 and 91.9 %), by more than
+/// kSameQos, then fewer photos the packs drop, then the fleet done sooner,
+/// then less flight in all.
+bool Better(const SurveyPlan& a, const SurveyPlan& b) {
+  auto dropped = [](const SurveyPlan& s) {
+    int n = 0;
+    for (const VehiclePlan& v : s.vehicles) n += v.photos_dropped;
+    return n;
+  };
+  auto flown = [](const SurveyPlan& s) {
+    double t = 0.0;
+    for (const VehiclePlan& v : s.vehicles) t += v.flight_time_s;
+    return t;
+  };
+  if (std::abs(a.qos - b.qos) > kSameQos) return a.qos > b.qos;
+  if (dropped(a) != dropped(b)) return dropped(a) < dropped(b);
+  if (std::abs(FleetDoneS(a) - FleetDoneS(b)) > 1e-6) return FleetDoneS(a) < FleetDoneS(b);
+  return flown(a) < flown(b) - 1e-6;
 }
 
 /// The cell counts of eq. 14, and whether photos across a strip overlap.
@@ -554,14 +588,13 @@ double LayerStepM(const GridOptions& options) {
   return std::max(options.layer_spacing_m, options.min_separation_m + options.vertical_margin_m);
 }
 
-SurveyPlan PlanSurvey(const mission::Mission& mission, const NegotiationResult& negotiation,
-                      const GridOptions& options, const CoverageOptions& coverage,
-                      const SurveyLimits& limits) {
-  const auto t0 = std::chrono::steady_clock::now();
+/// The survey on one grid: cells, altitudes, each vehicle's plan, QoS and
+/// the start delays that keep the vehicles apart.
+SurveyPlan PlanOnGrid(const mission::Mission& mission, const GridOptions& options,
+                      const CoverageOptions& coverage, const SurveyLimits& limits,
+                      const std::vector<int>& members, Grid grid) {
   SurveyPlan out;
-  std::vector<int> members;
-  GridInputs in = GridInputsOf(mission, negotiation, options, &members);
-  out.grid = ChooseGrid(mission, options, coverage, members, &in);
+  out.grid = std::move(grid);
   CountCells(options, &out);
   const std::vector<double> altitude = FlownAltitudes(mission, members, options, &out.warnings);
   for (size_t m = 0; m < members.size(); ++m) {
@@ -571,8 +604,34 @@ SurveyPlan PlanSurvey(const mission::Mission& mission, const NegotiationResult& 
   }
   PlannedQos(mission, &out);
   Separate(options, &out);
-  out.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
+}
+
+SurveyPlan PlanSurvey(const mission::Mission& mission, const NegotiationResult& negotiation,
+                      const GridOptions& options, const CoverageOptions& coverage,
+                      const SurveyLimits& limits) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<int> members;
+  GridInputs in = GridInputsOf(mission, negotiation, options, &members);
+  // Every candidate grid is planned and the best plan kept (`angle_deg:
+  // auto`): the estimate orders them, but only the plans know the sorties
+  // and the start delays. A grid whose plan fails is passed over; when all
+  // fail, the error is the one of the grid estimated best.
+  SurveyPlan best;
+  bool have = false;
+  std::exception_ptr first_error;
+  for (Grid& g : CandidateGrids(mission, options, coverage, members, &in)) {
+    try {
+      SurveyPlan s = PlanOnGrid(mission, options, coverage, limits, members, std::move(g));
+      if (!have || Better(s, best)) best = std::move(s);
+      have = true;
+    } catch (const Error&) {
+      if (!first_error) first_error = std::current_exception();
+    }
+  }
+  if (!have) std::rethrow_exception(first_error);
+  best.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return best;
 }
 
 SurveyPlan PlanSurvey(const mission::Mission& mission, const NegotiationResult& negotiation,
