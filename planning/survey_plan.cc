@@ -19,6 +19,27 @@
 #include "planning/sorties.h"
 
 namespace fleetmap::planning {
+
+std::vector<double> CandidateGridAngles(const mission::Field& field,
+                                    const std::vector<mission::Polygon>& flyable) {
+  std::vector<double> angles{0.0, LongAxisAngle(flyable)};
+  const double perimeter = field.PerimeterM();
+  for (size_t i = 0; i < field.boundary.size(); ++i) {
+    const mission::Utm e = field.boundary[(i + 1) % field.boundary.size()] - field.boundary[i];
+    if (e.norm() > 0.1 * perimeter) angles.push_back(std::atan2(e.y(), e.x()));
+  }
+  // Fold into [0, pi/2): a grid looks the same every quarter turn.
+  for (double& a : angles) {
+    a = std::fmod(a, std::numbers::pi / 2);
+    if (a < 0) a += std::numbers::pi / 2;
+  }
+  std::sort(angles.begin(), angles.end());
+  angles.erase(std::unique(angles.begin(), angles.end(),
+                           [](double a, double b) { return std::abs(a - b) < 1e-3; }),
+               angles.end());
+  return angles;
+}
+
 namespace {
 
 using mission::Utm;
@@ -45,25 +66,6 @@ DecompositionEstimate DecomposedPlans(const Grid& g, const CoverageOptions& cove
   return all;
 }
 
-std::vector<double> CandidateAngles(const mission::Field& field,
-                                    const std::vector<mission::Polygon>& flyable) {
-  std::vector<double> angles{0.0, LongAxisAngle(flyable)};
-  const double perimeter = field.PerimeterM();
-  for (size_t i = 0; i < field.boundary.size(); ++i) {
-    const Utm e = field.boundary[(i + 1) % field.boundary.size()] - field.boundary[i];
-    if (e.norm() > 0.1 * perimeter) angles.push_back(std::atan2(e.y(), e.x()));
-  }
-  // Fold into [0, pi/2): a grid looks the same every quarter turn.
-  for (double& a : angles) {
-    a = std::fmod(a, std::numbers::pi / 2);
-    if (a < 0) a += std::numbers::pi / 2;
-  }
-  std::sort(angles.begin(), angles.end());
-  angles.erase(std::unique(angles.begin(), angles.end(),
-                           [](double a, double b) { return std::abs(a - b) < 1e-3; }),
-               angles.end());
-  return angles;
-}
 
 /// Nearest cell of `cells` to `p`.
 int NearestCell(const Grid& g, const std::vector<int>& cells, const Utm& p) {
@@ -242,7 +244,7 @@ std::vector<Grid> CandidateGrids(const mission::Mission& mission, const GridOpti
     std::vector<double> speed_mps;
     for (int m : members) speed_mps.push_back(mission.fleet[m].speed_mps);
     std::vector<std::pair<double, Grid>> grids;
-    for (double a : CandidateAngles(mission.field, in->flyable)) {
+    for (double a : CandidateGridAngles(mission.field, in->flyable)) {
       in->angle_rad = a;
       Grid g = BuildGrid(*in);
       const double estimate_s = DecomposedPlans(g, coverage, speed_mps).time_s;
@@ -269,29 +271,47 @@ double FleetDoneS(const SurveyPlan& s) {
   return done;
 }
 
-/// QoS within this of each other counts as the same when grids are compared.
-constexpr double kSameQos = 0.01;
+/// How `angle_deg: auto` compares its grids' plans (PickPlan).
+constexpr double kSameQos = 0.01;       ///< QoS this close to the best is as good
+constexpr double kSameDoneShare = 0.02;  ///< finishing this much later is as soon
 
-/// Whether plan `a` is better than `b`: more of the field photographed
-/// (QoS: a grid at another angle can put more cells under the security
-/// strips; Mendoza's angles give 88.6, 91.6 and 91.9 %), by more than
-/// kSameQos, then fewer photos the packs drop, then the fleet done sooner,
-/// then less flight in all.
-bool Better(const SurveyPlan& a, const SurveyPlan& b) {
+/// The plan to keep of those on the candidate grids: of the plans that
+/// photograph as much of the field as the best (QoS within kSameQos: a grid
+/// at another angle can put more cells under the security strips; Mendoza's
+/// angles give 88.6 to 91.9 %) and drop the fewest photos for want of
+/// packs, those that have the fleet done about as soon as the soonest
+/// (within kSameDoneShare, start delays included), and of those the one
+/// with the fewest turns, then the soonest done. Ties: the first.
+size_t PickPlan(const std::vector<SurveyPlan>& plans) {
   auto dropped = [](const SurveyPlan& s) {
     int n = 0;
     for (const VehiclePlan& v : s.vehicles) n += v.photos_dropped;
     return n;
   };
-  auto flown = [](const SurveyPlan& s) {
-    double t = 0.0;
-    for (const VehiclePlan& v : s.vehicles) t += v.flight_time_s;
-    return t;
-  };
-  if (std::abs(a.qos - b.qos) > kSameQos) return a.qos > b.qos;
-  if (dropped(a) != dropped(b)) return dropped(a) < dropped(b);
-  if (std::abs(FleetDoneS(a) - FleetDoneS(b)) > 1e-6) return FleetDoneS(a) < FleetDoneS(b);
-  return flown(a) < flown(b) - 1e-6;
+  double best_qos = 0.0;
+  for (const SurveyPlan& s : plans) best_qos = std::max(best_qos, s.qos);
+  std::vector<size_t> keep;
+  for (size_t i = 0; i < plans.size(); ++i) {
+    if (plans[i].qos >= best_qos - kSameQos) keep.push_back(i);
+  }
+  int fewest_dropped = std::numeric_limits<int>::max();
+  for (size_t i : keep) fewest_dropped = std::min(fewest_dropped, dropped(plans[i]));
+  double soonest = std::numeric_limits<double>::infinity();
+  for (size_t i : keep) {
+    if (dropped(plans[i]) == fewest_dropped) soonest = std::min(soonest, FleetDoneS(plans[i]));
+  }
+  size_t pick = keep.front();
+  bool have = false;
+  for (size_t i : keep) {
+    const SurveyPlan& s = plans[i];
+    if (dropped(s) != fewest_dropped || FleetDoneS(s) > soonest * (1 + kSameDoneShare)) continue;
+    if (!have || s.total_turns < plans[pick].total_turns ||
+        (s.total_turns == plans[pick].total_turns && FleetDoneS(s) < FleetDoneS(plans[pick]))) {
+      pick = i;
+      have = true;
+    }
+  }
+  return pick;
 }
 
 /// The cell counts of eq. 14, and whether photos across a strip overlap.
@@ -614,22 +634,20 @@ SurveyPlan PlanSurvey(const mission::Mission& mission, const NegotiationResult& 
   std::vector<int> members;
   GridInputs in = GridInputsOf(mission, negotiation, options, &members);
   // Every candidate grid is planned and the best plan kept (`angle_deg:
-  // auto`): the estimate orders them, but only the plans know the sorties
-  // and the start delays. A grid whose plan fails is passed over; when all
+  // auto`, PickPlan): the estimate orders them, but only the plans know the
+  // sorties and the start delays. A grid whose plan fails is passed over; when all
   // fail, the error is the one of the grid estimated best.
-  SurveyPlan best;
-  bool have = false;
+  std::vector<SurveyPlan> plans;
   std::exception_ptr first_error;
   for (Grid& g : CandidateGrids(mission, options, coverage, members, &in)) {
     try {
-      SurveyPlan s = PlanOnGrid(mission, options, coverage, limits, members, std::move(g));
-      if (!have || Better(s, best)) best = std::move(s);
-      have = true;
+      plans.push_back(PlanOnGrid(mission, options, coverage, limits, members, std::move(g)));
     } catch (const Error&) {
       if (!first_error) first_error = std::current_exception();
     }
   }
-  if (!have) std::rethrow_exception(first_error);
+  if (plans.empty()) std::rethrow_exception(first_error);
+  SurveyPlan best = std::move(plans[PickPlan(plans)]);
   best.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return best;
 }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <sstream>
 
 #include "mission/error.h"
@@ -68,6 +69,66 @@ TEST(SurveyPlan, BelmonteOnThePapersGridMatchesOrBeatsTablesIIAndVI) {
     EXPECT_LE(v.flight_time_s, v.endurance_s) << v.id;
   }
   EXPECT_GE(s.min_separation_m, p.config.grid.min_separation_m);
+}
+
+/// When the last vehicle of `s` lands, start delays included, s.
+double FleetDoneS(const SurveyPlan& s) {
+  double done = 0.0;
+  for (const VehiclePlan& v : s.vehicles) {
+    done = std::max(done, v.flight.start_delay_s + v.flight_time_s);
+  }
+  return done;
+}
+
+/// Plans `dataset` with `angle_deg: auto`, then on each candidate grid: the
+/// plan kept photographs as much as the best (within a point); of those
+/// that do, it is done within 2 % of the soonest, and none done that soon
+/// takes fewer turns.
+SurveyPlan ExpectAutoAngleIsTheBestCandidate(const std::string& dataset) {
+  const pipeline::Config c = pipeline::LoadConfig(testing_util::SourcePath(dataset));
+  const NegotiationResult n = Negotiate(c.mission, c.grid, c.negotiation);
+  const SurveyPlan chosen =
+      PlanSurvey(c.mission, n, c.grid, c.coverage, c.negotiation.reserve_fraction);
+  std::vector<SurveyPlan> fixed_plans;
+  bool found = false;
+  for (double a : CandidateGridAngles(c.mission.field, c.mission.field.Flyable())) {
+    GridOptions fixed = c.grid;
+    fixed.optimise_angle = false;
+    fixed.angle_deg = a * 180.0 / std::numbers::pi;
+    fixed_plans.push_back(
+        PlanSurvey(c.mission, n, fixed, c.coverage, c.negotiation.reserve_fraction));
+    found = found || std::abs(fixed_plans.back().grid.angle_rad - chosen.grid.angle_rad) < 1e-9;
+  }
+  EXPECT_GE(fixed_plans.size(), 2u);
+  EXPECT_TRUE(found) << dataset << ": the chosen angle is none of the candidates";
+  double best_qos = 0.0, soonest = 1e300;
+  for (const SurveyPlan& s : fixed_plans) best_qos = std::max(best_qos, s.qos);
+  for (const SurveyPlan& s : fixed_plans) {
+    if (s.qos >= best_qos - 0.01) soonest = std::min(soonest, FleetDoneS(s));
+  }
+  EXPECT_GE(chosen.qos, best_qos - 0.01) << dataset;
+  EXPECT_LE(FleetDoneS(chosen), soonest * 1.02) << dataset;
+  for (const SurveyPlan& s : fixed_plans) {
+    if (s.qos >= best_qos - 0.01 && FleetDoneS(s) <= soonest * 1.02) {
+      EXPECT_GE(s.total_turns, chosen.total_turns) << dataset << ", angle " << s.grid.angle_rad;
+    }
+  }
+  return chosen;
+}
+
+TEST(SurveyPlan, AutoAngleKeepsTheBestPlanOfItsCandidateGrids) {
+  // Mendoza: the grid estimated to fly shortest puts 3 points more of the
+  // field under the security strips (QoS 88.6 % against 91.6 %); of the
+  // grids that photograph as much and finish as soon, the one kept takes
+  // 87 turns, the others 111 and 120.
+  const SurveyPlan mendoza = ExpectAutoAngleIsTheBestCandidate("datasets/mendoza_pivots/mission.yaml");
+  EXPECT_GT(mendoza.qos, 0.91);
+  EXPECT_LT(mendoza.total_turns, 95);
+  // La Mancha: the grid with the fewest row runs (what auto chose before) is
+  // done in 2 230 s and takes 145 turns.
+  const SurveyPlan lamancha = ExpectAutoAngleIsTheBestCandidate("datasets/lamancha_large/mission.yaml");
+  EXPECT_LT(FleetDoneS(lamancha), 2100.0);
+  EXPECT_LT(lamancha.total_turns, 100);
 }
 
 TEST(SurveyPlan, PhotosStayInsideTheVehiclesOwnShare) {
