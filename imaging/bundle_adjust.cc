@@ -17,6 +17,7 @@
 #include "imaging/homography.h"
 #include "imaging/median.h"
 #include "imaging/projection.h"
+#include "mission/release_memory.h"
 #include "mission/union_find.h"
 #include "mission/error.h"
 #include "mission/text_format.h"
@@ -26,6 +27,17 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kMaxMatchesPerPair = 100;
+// Matches the bundle takes in all: past kMatchBudget / kMaxMatchesPerPair
+// pairs (15 000: about 3 000 photos) each pair gives fewer, down to
+// kMinMatchesPerPair, so that memory stays under 4 GB at 10 000 photos
+// (3.7 million observations took 4.7 GB in the solver).
+constexpr long kMatchBudget = 1'500'000;
+constexpr int kMinMatchesPerPair = 30;
+int MatchesPerPair(size_t pairs) {
+  if (pairs == 0) return kMaxMatchesPerPair;
+  const long share = kMatchBudget / static_cast<long>(pairs);
+  return static_cast<int>(std::clamp<long>(share, kMinMatchesPerPair, kMaxMatchesPerPair));
+}
 constexpr int kMinObservations = 15;  // to count a photo as registered
 constexpr double kTiltSigmaRad = 0.2;
 constexpr double kFocalSigma = 0.05;  // relative prior on the focal length
@@ -302,9 +314,10 @@ std::vector<Track> BuildTracks(const std::vector<PhotoPair>& pairs,
   for (int i = 0; i < n; ++i) offset[i + 1] = offset[i] + static_cast<int>(features[i].points.size());
   UnionFind uf(offset[n]);
   std::vector<std::vector<size_t>> chosen(pairs.size());
+  const int per_pair = MatchesPerPair(pairs.size());
   for (size_t p = 0; p < pairs.size(); ++p) {
     const Intrinsics& in = b.intrinsics[b.cameras[pairs[p].a].intrinsics];
-    chosen[p] = SpreadMatches(pairs[p], features[pairs[p].a], in.width, in.height, kMaxMatchesPerPair);
+    chosen[p] = SpreadMatches(pairs[p], features[pairs[p].a], in.width, in.height, per_pair);
   }
   auto each_match = [&](auto&& fn) {
     for (size_t p = 0; p < pairs.size(); ++p) {
@@ -413,8 +426,12 @@ void Solve(const PhotoSet& set, const std::vector<PhotoFeatures>& features,
   const int n = static_cast<int>(set.photos.size());
   std::vector<char> active;
   for (int pass = 0; pass < 2; ++pass) {
+    mission::ReleaseFreedMemory();  // the last pass's problem and solver
+    // One loss for every observation (it holds no state): a separate one
+    // each was 4.7 million small allocations at 10 000 photos.
+    ceres::HuberLoss huber(2.0);
     ceres::Problem::Options po;
-    po.loss_function_ownership = ceres::TAKE_OWNERSHIP;
+    po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
     ceres::Problem problem(po);
     PoseBlock x(b, intr);
     std::vector<int> obs_count(n, 0);
@@ -429,7 +446,7 @@ void Solve(const PhotoSet& set, const std::vector<PhotoFeatures>& features,
         problem.AddResidualBlock(
             new ceres::AutoDiffCostFunction<ReprojectionError, 2, 3, 3, 3, 1, 2>(
                 new ReprojectionError(pt.x, pt.y, in.aspect, in.cx, in.cy)),
-            new ceres::HuberLoss(2.0), x.angle_axis(p), x.center(p),
+            &huber, x.angle_axis(p), x.center(p),
             x.intrinsics(b.cameras[p].intrinsics), x.ground_z(), t.xy);
         ++obs_count[p];
       }
@@ -440,7 +457,7 @@ void Solve(const PhotoSet& set, const std::vector<PhotoFeatures>& features,
         const Intrinsics& in = b.intrinsics[b.cameras[g.photo].intrinsics];
         problem.AddResidualBlock(new ceres::AutoDiffCostFunction<GcpError, 2, 3, 3, 3>(
                                      new GcpError(g, in.aspect, in.cx, in.cy)),
-                                 new ceres::HuberLoss(2.0), x.angle_axis(g.photo),
+                                 &huber, x.angle_axis(g.photo),
                                  x.center(g.photo), x.intrinsics(b.cameras[g.photo].intrinsics));
         ++b.gcp_observations;
       }

@@ -1,9 +1,12 @@
 #include "imaging/mosaic.h"
 
+#include <sys/resource.h>
+
 #include <chrono>
 #include <cmath>
 
 #include "imaging/matching.h"
+#include "mission/release_memory.h"
 #include "mission/stopwatch.h"
 #include "mission/text_format.h"
 
@@ -33,6 +36,17 @@ double WidestScaleRatio(const BundleResult& b, const std::vector<std::pair<int, 
   return widest;
 }
 
+namespace {
+
+/// The process's peak resident memory so far, MB.
+double PeakMb() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss / 1024.0;
+}
+
+}  // namespace
+
 MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
                          const std::filesystem::path& map_path, const ProgressFn& matching,
                          const ProgressFn& composing) {
@@ -59,18 +73,22 @@ MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
     k.features = DetectFeatures(r.photos, with);
     for (const PhotoFeatures& p : k.features) r.timing.feature_decode_s += p.decode_time_s;
     r.timing.features_s += SecondsSince(t);
+    r.timing.features_peak_mb = PeakMb();
     t = std::chrono::steady_clock::now();
     k.pairs = MatchPairs(k.features, candidates, with, matching);
     r.timing.matching_s += SecondsSince(t);
+    r.timing.matching_peak_mb = PeakMb();
     // The descriptors serve only to match: freed before the adjustment
     // (6 000 features of 32 bytes a photo are 1.9 GB at 10 000 photos).
     for (PhotoFeatures& f : k.features) {
       f.descriptors.release();
       f.anchor_descriptors.release();
     }
+    mission::ReleaseFreedMemory();
     t = std::chrono::steady_clock::now();
     k.bundle = AdjustBundle(r.photos, k.features, k.pairs, with, in.survey_photos_only);
     r.timing.bundle_s += SecondsSince(t);
+    r.timing.bundle_peak_mb = PeakMb();
     return k;
   };
   Block block = adjust(o);
@@ -120,6 +138,7 @@ MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
                        map_path.parent_path() / "dsm.tif");
   }
   r.timing.ground_s = SecondsSince(t);
+  r.timing.ground_peak_mb = PeakMb();
 
   PhotoCache cache(r.photos, o.cache_mb);
   r.ortho = WriteOrthomosaic(r.photos, r.bundle, r.ground.used ? &r.ground.surface : nullptr,
@@ -140,6 +159,7 @@ MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
     r.warnings.push_back(r.photos.photos[i].name + ": " + why + "; the map has none of its pixels");
   }
   r.timing.compose_s = r.ortho.compose_time_s;
+  r.timing.map_peak_mb = PeakMb();
   r.timing.cog_s = r.ortho.cog_time_s;
 
   BandOrder order = BandOrder::kRgb;

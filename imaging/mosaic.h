@@ -34,6 +34,10 @@ struct MosaicTiming {
   double photo_decode_s = 0;    ///< decoding the full photos for the map
   int photo_decodes = 0;
   long long peak_cache_bytes = 0;
+  /// The process's peak memory (resident) once each step is done, MB: the
+  /// step where it rises is the one that needs it.
+  double features_peak_mb = 0, matching_peak_mb = 0, bundle_peak_mb = 0, ground_peak_mb = 0,
+         map_peak_mb = 0;
 };
 
 /// Everything a mosaic run found out.

@@ -89,6 +89,10 @@ MosaicOutcome RunMosaicStage(const imaging::MosaicInputs& inputs,
       << Fixed(r.timing.bundle_s, 2) << ", ground " << Fixed(r.timing.ground_s, 2) << ", map " << Fixed(r.timing.compose_s, 2) << ", COG "
       << Fixed(r.timing.cog_s, 2) << ", vegetation index " << Fixed(r.timing.vegetation_s, 2)
       << ", quality " << Fixed(r.timing.quality_s, 2) << "\n";
+  log << "  peak memory after features " << Fixed(r.timing.features_peak_mb, 0) << " MB, matching "
+      << Fixed(r.timing.matching_peak_mb, 0) << ", bundle " << Fixed(r.timing.bundle_peak_mb, 0)
+      << ", ground " << Fixed(r.timing.ground_peak_mb, 0) << ", map "
+      << Fixed(r.timing.map_peak_mb, 0) << "\n";
   return {summary, reports::MosaicTimingJson(r.timing)};
 }
 

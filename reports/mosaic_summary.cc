@@ -128,7 +128,13 @@ nlohmann::json MosaicTimingJson(const imaging::MosaicTiming& t) {
           {"total_s", Round(t.total_s, 3)},
           {"photo_decode_s", Round(t.photo_decode_s, 3)},
           {"photo_decodes", t.photo_decodes},
-          {"peak_cache_mb", Round(t.peak_cache_bytes / 1048576.0, 1)}};
+          {"peak_cache_mb", Round(t.peak_cache_bytes / 1048576.0, 1)},
+          {"peak_mb_after",
+           {{"features", Round(t.features_peak_mb, 1)},
+            {"matching", Round(t.matching_peak_mb, 1)},
+            {"bundle", Round(t.bundle_peak_mb, 1)},
+            {"ground", Round(t.ground_peak_mb, 1)},
+            {"map", Round(t.map_peak_mb, 1)}}}};
 }
 
 }  // namespace fleetmap::reports

@@ -1,0 +1,13 @@
+#pragma once
+#include <malloc.h>
+
+namespace fleetmap::mission {
+
+/// Hands the heap's free pages back to the system (glibc's malloc_trim).
+/// After a large step frees much (the descriptors after matching, a bundle
+/// pass), the next step otherwise grows the resident memory by what it
+/// cannot fit in the freed, fragmented space: at 3 066 photos the bundle's
+/// second pass grew it by 280 MB more than its first.
+inline void ReleaseFreedMemory() { malloc_trim(0); }
+
+}  // namespace fleetmap::mission
