@@ -1,13 +1,13 @@
 #include "planning/coverage.h"
 
-#include "planning/cell_decomposition.h"
-#include "planning/cell_graph.h"
-#include "planning/decomposition.h"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
+
+#include "planning/cell_decomposition.h"
+#include "planning/cell_graph.h"
+#include "planning/decomposition.h"
 
 namespace fleetmap::planning {
 namespace {

@@ -250,7 +250,8 @@ CellPath FlyPieces(const CoverageProblem& p, const CoverageOptions& o, const Cel
   // the shortest path.
   auto go_to = [&](int cell, int dir) {
     std::vector<int>& cells = path.cells;
-    if (!cells.empty() && cells.back() != cell && !l.Adjacent(l.Local(cells.back()), l.Local(cell))) {
+    if (!cells.empty() && cells.back() != cell &&
+        !l.Adjacent(l.Local(cells.back()), l.Local(cell))) {
       const int n = static_cast<int>(cells.size());
       const int last_dir = n >= 2 ? StepDirection(*p.grid, cells[n - 2], cells[n - 1]) : -1;
       const Transit move = PlanTransit(l, cells.back(), last_dir, cell, dir);

@@ -12,7 +12,9 @@ namespace fleetmap::planning {
 /// (dynamic programming over the split points); then the pieces' order and
 /// each one's entry corner as a small route problem over turns and transit
 /// (route_order.h). Photos stay at the grid's cell centres. Both axes are
-/// tried; the faster plan is kept, and `detail` says how it was made.
+/// decomposed and the one estimated faster is flown; the plain
+/// boustrophedon is kept instead when it flies faster. `detail` says which
+/// and how.
 std::unique_ptr<CoveragePlanner> MakeDecompositionPlanner();
 
 /// The decomposed plan of some cells, estimated without its route: the

@@ -1,7 +1,5 @@
 #include "planning/survey_plan.h"
 
-#include "planning/decomposition.h"
-
 #include <algorithm>
 #include <numeric>
 #include <chrono>
@@ -14,6 +12,7 @@
 #include "mission/error.h"
 #include "mission/plane_geometry.h"
 #include "mission/text_format.h"
+#include "planning/decomposition.h"
 #include "planning/detour.h"
 #include "planning/slab_geometry.h"
 #include "planning/sorties.h"
@@ -21,7 +20,7 @@
 namespace fleetmap::planning {
 
 std::vector<double> CandidateGridAngles(const mission::Field& field,
-                                    const std::vector<mission::Polygon>& flyable) {
+                                        const std::vector<mission::Polygon>& flyable) {
   std::vector<double> angles{0.0, LongAxisAngle(flyable)};
   const double perimeter = field.PerimeterM();
   for (size_t i = 0; i < field.boundary.size(); ++i) {

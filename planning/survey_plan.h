@@ -27,7 +27,7 @@ struct VehiclePlan {
   int boustrophedon_turns = 0;
   int detour_waypoints = 0;      ///< plain waypoints leading around no-fly zones
   double path_length_m = 0.0;    ///< whole flight, take-off to landing
-  std::string planner;           ///< wavefront, sweep or mixed
+  std::string planner;           ///< the planners that won its parts, joined by +
   bool search_complete = false;          ///< every part's min-turn search finished
   double planning_time_s = 0.0;
   /// Estimated flight time of all sorties (take-off to touchdown, as
