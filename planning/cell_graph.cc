@@ -24,10 +24,10 @@ CellGraph::CellGraph(const CoverageProblem& p) : grid(p.grid), cells(p.cells) {
           static_cast<int>(i);
     }
   }
-  // Runs: a cell's run along its row is that of its -col neighbour, if any.
   row_run_.assign(cells.size(), -1);
   col_run_.assign(cells.size(), -1);
-  // Scanned row by row: the row runs in order and each cell's run ids.
+  // Each cell's run ids: a cell's run along its row is that of its -col
+  // neighbour, along its column that of its -row neighbour.
   for (int r = 0; r < rows_; ++r) {
     for (int c = 0; c < cols_; ++c) {
       const int i = local_[static_cast<size_t>(r) * cols_ + c];
@@ -36,24 +36,10 @@ CellGraph::CellGraph(const CoverageProblem& p) : grid(p.grid), cells(p.cells) {
       const int up = r > 0 ? local_[static_cast<size_t>(r - 1) * cols_ + c] : -1;
       row_run_[i] = left >= 0 ? row_run_[left] : i;
       col_run_[i] = up >= 0 ? col_run_[up] : i;
-      if (left >= 0) {
-        row_runs_.back().hi = col0_ + c;
-      } else {
-        row_runs_.push_back({row0_ + r, col0_ + c, col0_ + c});
-      }
     }
   }
-  // Column by column: the column runs in order.
-  for (int c = 0; c < cols_; ++c) {
-    for (int r = 0; r < rows_; ++r) {
-      if (local_[static_cast<size_t>(r) * cols_ + c] < 0) continue;
-      if (r > 0 && local_[static_cast<size_t>(r - 1) * cols_ + c] >= 0) {
-        col_runs_.back().hi = row0_ + r;
-      } else {
-        col_runs_.push_back({col0_ + c, row0_ + r, row0_ + r});
-      }
-    }
-  }
+  row_runs_ = LineRuns({grid, false}, cells);
+  col_runs_ = LineRuns({grid, true}, cells);
   nb.resize(cells.size());
   degree.assign(cells.size(), 0);
   const int dr[4] = {0, 1, 0, -1}, dc[4] = {1, 0, -1, 0};
