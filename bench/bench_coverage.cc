@@ -84,9 +84,12 @@ void CompareRow(const std::string& name, int cells, const std::string& planner, 
                                 static_cast<double>(turns) / sweep_turns, t / t_sweep));
 }
 
-/// A shipped mission planned with `auto` and with the sweep alone.
-void CompareSurvey(const std::string& name, const std::string& file) {
-  const auto c = pipeline::LoadConfig(file);
+/// A shipped mission planned with `auto` (under `objective`) and with the
+/// sweep alone.
+void CompareSurvey(const std::string& name, const std::string& file,
+                   const std::string& objective) {
+  auto c = pipeline::LoadConfig(file);
+  c.coverage.objective = objective;
   const auto neg = planning::Negotiate(c.mission, c.grid, c.negotiation);
   auto sweep_options = c.coverage;
   sweep_options.planner = "sweep";
@@ -105,7 +108,7 @@ void CompareSurvey(const std::string& name, const std::string& file) {
   int revisits = 0, sweep_revisits = 0;
   for (const auto& v : a.vehicles) revisits += v.revisits;
   for (const auto& v : b.vehicles) sweep_revisits += v.revisits;
-  CompareRow(name + " (plan)", a.target_cells, "auto", a.total_turns, revisits, t, b.total_turns,
+  CompareRow(name + (objective == "turns" ? " (plan, turns)" : " (plan)"), a.target_cells, "auto", a.total_turns, revisits, t, b.total_turns,
              sweep_revisits, t_sweep);
   for (size_t i = 0; i < a.vehicles.size() && i < b.vehicles.size(); ++i) {
     std::printf("    %-6s %5d cells %4d turns (sweep %4d) %4d revisits (sweep %4d) "
@@ -124,22 +127,30 @@ int main(int argc, char** argv) {
   const std::string source = argc > 1 ? argv[1] : ".";
   std::printf("%-34s %7s %-13s %6s %8s %9s %6s %8s %9s %6s %6s\n", "case", "cells", "planner",
               "turns", "revisits", "time_s", "sweep", "sweep_rv", "sweep_s", "turns", "time");
-  for (int n : {1000, 10000, 100000}) {
+  // Each case under the default objective (flight time), then under
+  // `coverage.objective: turns`.
+  for (const auto& [n, objective] : std::vector<std::pair<int, std::string>>{
+           {1000, "flight_time"}, {1000, "turns"}, {10000, "flight_time"}, {10000, "turns"},
+           {100000, "flight_time"}, {100000, "turns"}}) {
     const planning::Grid g = LShapeWithHoles(n);
     const planning::CoverageProblem p = WholeGrid(g);
     planning::CoverageOptions o;
+    o.objective = objective;
     planning::CellPath best, sweep;
     std::string why;
     const int reps = n >= 100000 ? 5 : n >= 10000 ? 20 : 100;
     const double t_sweep = BestTime(reps, [&] { sweep = planning::MakeSweepPlanner()->Plan(p, o); });
     const double t = BestTime(reps, [&] { best = planning::PlanCoverage(p, o, &why); });
-    CompareRow(bench::Format("L-shape, 2 holes, %zu cells", p.cells.size()),
+    CompareRow(bench::Format("L-shape, 2 holes, %zu cells%s", p.cells.size(),
+                             objective == "turns" ? ", turns" : ""),
                static_cast<int>(p.cells.size()), best.planner, best.turns, best.revisits, t,
                sweep.turns, sweep.revisits, t_sweep);
     std::printf("    %s\n", why.c_str());
   }
-  CompareSurvey("Mendoza pivots", source + "/datasets/mendoza_pivots/mission.yaml");
-  CompareSurvey("La Mancha", source + "/datasets/lamancha_large/mission.yaml");
+  for (const std::string objective : {"flight_time", "turns"}) {
+    CompareSurvey("Mendoza pivots", source + "/datasets/mendoza_pivots/mission.yaml", objective);
+    CompareSurvey("La Mancha", source + "/datasets/lamancha_large/mission.yaml", objective);
+  }
   // Where the exact min-turn search finishes within its node budget: on
   // rectangles and L-shapes (what slabs of a field look like) of growing
   // size, the entry at a corner.
@@ -185,6 +196,14 @@ int main(int argc, char** argv) {
     std::printf("  %-5s %3d cells %3d turns %2d revisits  %s\n", v.id.c_str(), v.cells, v.turns,
                 v.revisits, v.planner.c_str());
   }
+  auto fewest = c;
+  fewest.coverage.objective = "turns";
+  const planning::SurveyPlan t = planning::PlanSurvey(fewest.mission, neg, fewest.grid,
+                                                      fewest.coverage,
+                                                      fewest.negotiation.reserve_fraction);
+  std::printf("Belmonte, 10 x 10 grid, objective turns: QoS %.1f %%, %d turns, done in %.0f s "
+              "(flight time: %.0f s)\n",
+              100 * t.qos, t.total_turns, planning::FleetDoneS(t), planning::FleetDoneS(s));
   auto alt = c;
   alt.grid.separation = planning::GridOptions{}.separation == planning::Separation::kStrips
                             ? planning::Separation::kAltitude

@@ -456,6 +456,7 @@ planning::GridOptions ReadGrid(YamlMap g, YamlContext* ctx) {
 planning::CoverageOptions ReadCoverage(YamlMap c, YamlContext* ctx) {
   planning::CoverageOptions o;
   o.planner = c.Choice("planner", o.planner, {"auto", "decomposition", "wavefront", "sweep"});
+  o.objective = c.Choice("objective", o.objective, {"flight_time", "turns"});
   o.node_budget = c.Integer("node_budget", o.node_budget, {1, 1e9});
   o.turn_time_s = c.Number("turn_time_s", o.turn_time_s, Range::NonNegative());
   o.photo_hold_s = c.Number("photo_hold_s", o.photo_hold_s, Range::NonNegative());

@@ -281,7 +281,7 @@ class SweepPlanner : public CoveragePlanner {
     for (int by_cols = 0; by_cols < 2; ++by_cols) {
       CellPath path = Sweep(p, l, by_cols != 0);
       Score(p, o, &path);
-      if (!have || path.time_s < best.time_s - 1e-9) {
+      if (!have || PlanCostS(path, o) < PlanCostS(best, o) - 1e-9) {
         best = std::move(path);
         have = true;
       }
@@ -335,6 +335,9 @@ bool CoverageOptions::IsValid(std::string* why) const {
       planner != "sweep") {
     return fail("planner must be auto, decomposition, wavefront or sweep");
   }
+  if (objective != "flight_time" && objective != "turns") {
+    return fail("objective must be flight_time or turns");
+  }
   if (node_budget < 1) return fail("node_budget must be >= 1");
   if (!(turn_time_s >= 0)) return fail("turn_time_s must be >= 0");
   if (!(photo_hold_s >= 0)) return fail("photo_hold_s must be >= 0");
@@ -378,6 +381,14 @@ int CountTurns(const Grid& grid, const std::vector<int>& cells) {
   return turns;
 }
 
+double TurnCostS(const CoverageOptions& o) {
+  return o.turn_time_s + (o.objective == "turns" ? kTurnWeightS : 0.0);
+}
+
+double PlanCostS(const CellPath& path, const CoverageOptions& o) {
+  return path.time_s + (o.objective == "turns" ? kTurnWeightS * path.turns : 0.0);
+}
+
 void Score(const CoverageProblem& p, const CoverageOptions& o, CellPath* path) {
   const Grid& g = *p.grid;
   path->turns = CountTurns(g, path->cells);
@@ -419,7 +430,7 @@ CellPath PlanCoverage(const CoverageProblem& problem,
   for (const auto& planner : planners) paths.push_back(planner->Plan(problem, options));
   size_t best = 0;
   for (size_t i = 1; i < paths.size(); ++i) {
-    if (paths[i].time_s < paths[best].time_s - 1e-9) best = i;
+    if (PlanCostS(paths[i], options) < PlanCostS(paths[best], options) - 1e-9) best = i;
   }
   // The winner reports whether the min-turn search, if it ran, finished.
   for (const CellPath& c : paths) {
@@ -450,6 +461,7 @@ CellPath PlanCoverage(const CoverageProblem& problem,
       s << "; the wavefront's exact search not run: " << cells << " cells, above the "
         << kExactSearchCells << " it finishes within";
     }
+    if (options.objective == "turns") s << "; objective: the fewest turns";
     *why = s.str();
   }
   return paths[best];

@@ -10,6 +10,9 @@ namespace fleetmap::planning {
 /// Options of the coverage planners (YAML section `coverage`).
 struct CoverageOptions {
   std::string planner = "auto";  ///< auto, decomposition, wavefront or sweep
+  /// What the planners minimise: "flight_time", or "turns" (the fewest
+  /// turns, then the soonest done; each turn costs kTurnWeightS more).
+  std::string objective = "flight_time";
   long node_budget = 2'000'000;  ///< min-turn search nodes per sub-area
   double turn_time_s = 3.0;      ///< stop, yaw and accelerate at a turn
   double photo_hold_s = 1.0;     ///< hover at a photo waypoint
@@ -84,6 +87,16 @@ std::vector<int> StartCells(const CoverageProblem& problem, int k);
 std::vector<int> WavefrontPotential(const CoverageProblem& problem);
 /// Number of start cells the wavefront search tries.
 inline constexpr int kStartCandidates = 3;
+
+/// Under `objective: turns`, what the planners add for each turn to its
+/// flight: more than any transit or piece flight, so turns come first.
+inline constexpr double kTurnWeightS = 1e4;
+/// What a turn costs the planners' choices, s: turn_time_s, plus
+/// kTurnWeightS under `objective: turns`.
+double TurnCostS(const CoverageOptions& options);
+/// What the planners compare paths by, s: the path's time, plus
+/// kTurnWeightS a turn under `objective: turns`.
+double PlanCostS(const CellPath& path, const CoverageOptions& options);
 
 /// Turns of a cell path: direction changes between consecutive steps.
 int CountTurns(const Grid& grid, const std::vector<int>& cells);

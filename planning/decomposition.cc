@@ -180,7 +180,7 @@ RouteCosts CostsOf(const CoverageProblem& p, const CoverageOptions& o, const Cel
       const Transit move = PlanTransit(l, ends[s].last_cell, ends[s].last_dir,
                                        ends[t].first_cell, ends[t].first_dir);
       c.transit[static_cast<size_t>(s) * states + t] =
-          move.length_m / p.speed_mps + o.turn_time_s * move.turns;
+          move.length_m / p.speed_mps + TurnCostS(o) * move.turns;
     }
   }
   return c;
@@ -192,7 +192,7 @@ std::vector<Piece> Decompose(const Grid& g, const std::vector<Run>& runs, bool b
                              const CoverageOptions& o, double speed_mps,
                              DecompositionEstimate* estimate) {
   const LineAxis axis{&g, by_cols};
-  SnakeCost cost{o.turn_time_s, speed_mps, by_cols ? g.cell_h_m : g.cell_w_m,
+  SnakeCost cost{TurnCostS(o), speed_mps, by_cols ? g.cell_h_m : g.cell_w_m,
                  by_cols ? g.cell_w_m : g.cell_h_m};
   std::vector<Piece> pieces;
   *estimate = {};
@@ -209,7 +209,9 @@ struct Decomposition {
   std::vector<Piece> pieces;
   RouteCosts costs;
   RouteOrder route;
-  double snakes_s = 0.0;  ///< estimated time of the pieces' snakes
+  /// Estimated time of the pieces' snakes; with the route's, a cost in
+  /// seconds whose turns cost TurnCostS (so more under `objective: turns`).
+  double snakes_s = 0.0;
   double time_s() const { return snakes_s + route.cost; }
 };
 
@@ -286,7 +288,8 @@ class DecompositionPlanner : public CoveragePlanner {
   std::string name() const override { return "decomposition"; }
   CellPath Plan(const CoverageProblem& p, const CoverageOptions& o) const override {
     const CellGraph l(p);
-    // Both axes decomposed and ordered; the one estimated faster is flown.
+    // Both axes decomposed and ordered; the one estimated cheaper (faster,
+    // or under `objective: turns` fewer turns) is flown.
     Decomposition rows = DecomposeAndOrder(p, o, l, false);
     Decomposition cols = DecomposeAndOrder(p, o, l, true);
     Decomposition& faster = cols.time_s() < rows.time_s() - 1e-9 ? cols : rows;
@@ -301,9 +304,12 @@ class DecompositionPlanner : public CoveragePlanner {
     const CellPath best = FlyPieces(p, o, l, faster);
     // The plain boustrophedon, whose blocks are the decomposition's before
     // any split, when its order happens to fly faster.
-    if (sweep.time_s < best.time_s - 1e-9 ||
-        (sweep.time_s <= best.time_s + 1e-9 && sweep.turns < best.turns)) {
-      sweep.detail = "the plain boustrophedon, faster than the decomposition's " +
+    if (PlanCostS(sweep, o) < PlanCostS(best, o) - 1e-9 ||
+        (PlanCostS(sweep, o) <= PlanCostS(best, o) + 1e-9 && sweep.turns < best.turns)) {
+      sweep.detail = std::string("the plain boustrophedon, ") +
+                     (o.objective == "turns" ? "fewer turns (or as few, sooner) than"
+                                             : "faster than") +
+                     " the decomposition's " +
                      std::to_string(best.turns) + " turns and " + std::to_string(best.revisits) +
                      " revisits (" + best.detail + ")";
       return sweep;
@@ -329,7 +335,7 @@ DecompositionEstimate EstimateDecomposition(const Grid& grid, const std::vector<
     // Two turns and a cell's flight from one piece to the next; a photo a cell.
     const int joins = static_cast<int>(pieces) - 1;
     e.turns += 2 * joins;
-    e.time_s += joins * (2 * options.turn_time_s +
+    e.time_s += joins * (2 * TurnCostS(options) +
                          std::min(grid.cell_w_m, grid.cell_h_m) / speed_mps) +
                 static_cast<double>(cells.size()) * options.photo_hold_s;
     if (e.time_s < best.time_s) best = e;

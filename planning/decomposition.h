@@ -13,12 +13,14 @@ namespace fleetmap::planning {
 /// each one's entry corner as a small route problem over turns and transit
 /// (route_order.h). Photos stay at the grid's cell centres. Both axes are
 /// decomposed and the one estimated faster is flown; the plain
-/// boustrophedon is kept instead when it flies faster. `detail` says which
-/// and how.
+/// boustrophedon is kept instead when it flies faster. Under `objective:
+/// turns`, "faster" counts each turn kTurnWeightS more (PlanCostS). `detail`
+/// says which and how.
 std::unique_ptr<CoveragePlanner> MakeDecompositionPlanner();
 
 /// The decomposed plan of some cells, estimated without its route: the
-/// pieces' snakes, two turns and a cell's flight a join, a photo a cell.
+/// pieces' snakes, two turns and a cell's flight a join, a photo a cell
+/// (time_s counts each turn TurnCostS).
 struct DecompositionEstimate {
   int turns = 0;
   double time_s = 0.0;

@@ -261,15 +261,6 @@ std::vector<Grid> CandidateGrids(const mission::Mission& mission, const GridOpti
   return {BuildGrid(*in)};
 }
 
-/// When the fleet is done: the last landing, start delays included, s.
-double FleetDoneS(const SurveyPlan& s) {
-  double done = 0.0;
-  for (const VehiclePlan& v : s.vehicles) {
-    done = std::max(done, v.flight.start_delay_s + v.flight_time_s);
-  }
-  return done;
-}
-
 /// How `angle_deg: auto` compares its grids' plans (PickPlan).
 constexpr double kSameQos = 0.01;       ///< QoS this close to the best is as good
 constexpr double kSameDoneShare = 0.02;  ///< finishing this much later is as soon
@@ -280,8 +271,12 @@ constexpr double kSameDoneShare = 0.02;  ///< finishing this much later is as so
 /// angles give 88.6 to 91.9 %) and drop the fewest photos for want of
 /// packs, those that have the fleet done about as soon as the soonest
 /// (within kSameDoneShare, start delays included), and of those the one
-/// with the fewest turns, then the soonest done. Ties: the first.
-size_t PickPlan(const std::vector<SurveyPlan>& plans) {
+/// with the fewest turns, then the soonest done. Ties: the first. Under
+/// `objective: turns` the fewest turns of all, then the soonest done.
+size_t PickPlan(const std::vector<SurveyPlan>& plans, const CoverageOptions& coverage) {
+  const double same_done_share = coverage.objective == "turns"
+                                     ? std::numeric_limits<double>::infinity()
+                                     : kSameDoneShare;
   auto dropped = [](const SurveyPlan& s) {
     int n = 0;
     for (const VehiclePlan& v : s.vehicles) n += v.photos_dropped;
@@ -303,7 +298,7 @@ size_t PickPlan(const std::vector<SurveyPlan>& plans) {
   bool have = false;
   for (size_t i : keep) {
     const SurveyPlan& s = plans[i];
-    if (dropped(s) != fewest_dropped || FleetDoneS(s) > soonest * (1 + kSameDoneShare)) continue;
+    if (dropped(s) != fewest_dropped || FleetDoneS(s) > soonest * (1 + same_done_share)) continue;
     if (!have || s.total_turns < plans[pick].total_turns ||
         (s.total_turns == plans[pick].total_turns && FleetDoneS(s) < FleetDoneS(plans[pick]))) {
       pick = i;
@@ -589,6 +584,15 @@ void Separate(const GridOptions& options, SurveyPlan* out) {
 
 }  // namespace
 
+double FleetDoneS(const SurveyPlan& s) {
+  double done = 0.0;
+  for (const VehiclePlan& v : s.vehicles) {
+    done = std::max(done, v.flight.start_delay_s + v.flight_time_s);
+  }
+  return done;
+}
+
+
 void CheckSurveyGrid(const mission::Mission& mission, const GridOptions& options) {
   NegotiationResult everyone;
   for (const mission::Vehicle& v : mission.fleet) {
@@ -646,7 +650,7 @@ SurveyPlan PlanSurvey(const mission::Mission& mission, const NegotiationResult& 
     }
   }
   if (plans.empty()) std::rethrow_exception(first_error);
-  SurveyPlan best = std::move(plans[PickPlan(plans)]);
+  SurveyPlan best = std::move(plans[PickPlan(plans, coverage)]);
   best.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return best;
 }

@@ -106,4 +106,7 @@ SurveyPlan PlanSurvey(const mission::Mission& mission,
                       const GridOptions& grid, const CoverageOptions& coverage,
                       double reserve_fraction);
 
+/// When the fleet is done: the last landing, start delays included, s.
+double FleetDoneS(const SurveyPlan& survey);
+
 }  // namespace fleetmap::planning

@@ -73,6 +73,13 @@ TEST(Config, WrongTypeIsReported) {
                         17));
 }
 
+TEST(Config, AnUnknownCoverageObjectiveIsReported) {
+  const std::string yaml = std::string(kValid) + "coverage:\n  objective: fewest\n";
+  const int line = static_cast<int>(std::count(yaml.begin(), yaml.end(), '\n'));
+  EXPECT_TRUE(FailsWith(yaml, "coverage.objective: expected one of flight_time, turns, got 'fewest'",
+                        line));
+}
+
 TEST(Config, MissingRequiredKeyIsReported) {
   EXPECT_TRUE(FailsWith(Replace(kValid, "  - id: a\n", "  - name: a\n"),
                         "fleet[0].id: required key is missing", 0));

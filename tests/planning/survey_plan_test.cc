@@ -71,15 +71,6 @@ TEST(SurveyPlan, BelmonteOnThePapersGridMatchesOrBeatsTablesIIAndVI) {
   EXPECT_GE(s.min_separation_m, p.config.grid.min_separation_m);
 }
 
-/// When the last vehicle of `s` lands, start delays included, s.
-double FleetDoneS(const SurveyPlan& s) {
-  double done = 0.0;
-  for (const VehiclePlan& v : s.vehicles) {
-    done = std::max(done, v.flight.start_delay_s + v.flight_time_s);
-  }
-  return done;
-}
-
 /// Plans `dataset` with `angle_deg: auto`, then on each candidate grid: the
 /// plan kept photographs as much as the best (within a point); of those
 /// that do, it is done within 2 % of the soonest, and none done that soon
@@ -129,6 +120,31 @@ TEST(SurveyPlan, AutoAngleKeepsTheBestPlanOfItsCandidateGrids) {
   const SurveyPlan lamancha = ExpectAutoAngleIsTheBestCandidate("datasets/lamancha_large/mission.yaml");
   EXPECT_LT(FleetDoneS(lamancha), 2100.0);
   EXPECT_LT(lamancha.total_turns, 100);
+}
+
+TEST(SurveyPlan, TurnsObjectivePlansFewerTurnsThanTheSweepOnItsGrid) {
+  // Mendoza under `coverage.objective: turns`: at least 15 % fewer turns
+  // than the boustrophedon on the same grid, and fewer than the default
+  // objective (flight time), which takes 87; photographing as much.
+  pipeline::Config c = pipeline::LoadConfig(testing_util::SourcePath("datasets/mendoza_pivots/mission.yaml"));
+  const NegotiationResult n = Negotiate(c.mission, c.grid, c.negotiation);
+  const SurveyPlan fast = PlanSurvey(c.mission, n, c.grid, c.coverage, c.negotiation.reserve_fraction);
+  c.coverage.objective = "turns";
+  const SurveyPlan few = PlanSurvey(c.mission, n, c.grid, c.coverage, c.negotiation.reserve_fraction);
+  GridOptions same_grid = c.grid;
+  same_grid.optimise_angle = false;
+  same_grid.angle_deg = few.grid.angle_rad * 180.0 / std::numbers::pi;
+  CoverageOptions sweep = c.coverage;
+  sweep.planner = "sweep";
+  const SurveyPlan swept = PlanSurvey(c.mission, n, same_grid, sweep, c.negotiation.reserve_fraction);
+  EXPECT_LT(few.total_turns, fast.total_turns);
+  EXPECT_LE(few.total_turns, 0.85 * swept.total_turns)
+      << few.total_turns << " turns against the sweep's " << swept.total_turns;
+  EXPECT_GE(few.qos, fast.qos - 0.01);
+  // The plans' flight times stay true flight times (the turns' weight is
+  // only in the planners' choices): 1 980 s to be done against 1 500 s.
+  EXPECT_LT(FleetDoneS(few), 1.4 * FleetDoneS(fast));
+  EXPECT_GT(FleetDoneS(few), FleetDoneS(fast));
 }
 
 TEST(SurveyPlan, PhotosStayInsideTheVehiclesOwnShare) {
