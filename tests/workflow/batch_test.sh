@@ -4,7 +4,8 @@
 # as a Slurm job, the outputs are byte-identical to the local run's, a bad
 # mission fails alone and its rerun after the fix runs only it, and a job
 # cancelled halfway leaves no output that looks complete and its rerun
-# completes it. ctest: workflow.batch_through_slurm. Needs root (Slurm).
+# completes it. The jobs and results folders have spaces in their names.
+# ctest: workflow.batch_through_slurm. Needs root (Slurm).
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/../.." && pwd)
 tmp=$(mktemp -d /tmp/fleetmap_batch.XXXXXX)
@@ -49,15 +50,15 @@ stamps() {  # every output's path, size and time, below RESULTS/$2
 }
 seconds() { date +%s.%N; }
 
-mkdir -p "$tmp/jobs/seneca9"
-cp "$repo/tests/data/belmonte_small.yaml" "$tmp/jobs/small_a.yaml"
-sed 's/^seed: 2011$/seed: 7/' "$repo/tests/data/belmonte_small.yaml" > "$tmp/jobs/small_b.yaml"
-grep -q '^seed: 7$' "$tmp/jobs/small_b.yaml" || fail "small_b.yaml: the seed was not changed"
-cp -r "$repo/tests/data/seneca/images" "$tmp/jobs/seneca9/images"
+mkdir -p "$tmp/field jobs/seneca9"
+cp "$repo/tests/data/belmonte_small.yaml" "$tmp/field jobs/small_a.yaml"
+sed 's/^seed: 2011$/seed: 7/' "$repo/tests/data/belmonte_small.yaml" > "$tmp/field jobs/small_b.yaml"
+grep -q '^seed: 7$' "$tmp/field jobs/small_b.yaml" || fail "small_b.yaml: the seed was not changed"
+cp -r "$repo/tests/data/seneca/images" "$tmp/field jobs/seneca9/images"
 
 echo "== 1. three jobs on this machine"
 t0=$(seconds)
-batch "$tmp/jobs" -o "$tmp/local" > "$tmp/local.log" 2>&1 ||
+batch "$tmp/field jobs" -o "$tmp/local" > "$tmp/local.log" 2>&1 ||
   { tail -n 30 "$tmp/local.log"; fail "the local batch failed"; }
 t1=$(seconds)
 for job in small_a small_b seneca9; do
@@ -67,11 +68,11 @@ done
 echo "== 2. the same jobs through Slurm"
 eval "$("$cluster" start "$tmp/cluster")" || fail "the Slurm cluster did not start (see above)"
 t2=$(seconds)
-batch "$tmp/jobs" -o "$tmp/slurm" --cluster slurm > "$tmp/slurm.log" 2>&1 ||
+batch "$tmp/field jobs" -o "$tmp/slurm results" --cluster slurm > "$tmp/slurm.log" 2>&1 ||
   { tail -n 30 "$tmp/slurm.log"; fail "the batch through Slurm failed"; }
 t3=$(seconds)
 n=0
-for log in "$tmp"/slurm/*/logs/*.log; do
+for log in "$tmp/slurm results"/*/logs/*.log; do
   [[ "$(basename "$log")" == slurm-* ]] && continue
   id=$(sed -n 's/^slurm_job_id: //p' "$log" | head -n 1)
   [[ "$id" =~ ^[0-9]+$ ]] || fail "$log: ran outside Slurm (slurm_job_id: ${id:-missing})"
@@ -81,49 +82,49 @@ for log in "$tmp"/slurm/*/logs/*.log; do
 done
 ((n == 11)) || fail "expected 11 stage logs (5 + 5 + 1), found $n"
 echo "  $n stages ran as Slurm jobs, all COMPLETED"
-same_outputs "$tmp/local" "$tmp/slurm"
+same_outputs "$tmp/local" "$tmp/slurm results"
 awk -v a="$t0" -v b="$t1" -v c="$t2" -v d="$t3" \
   'BEGIN { printf "  local %.1f s, through Slurm %.1f s\n", b - a, d - c }'
 
 echo "== 3. a bad mission among good ones fails alone; after the fix only it runs"
-printf 'name: broken\nfield: [40.1, \n' > "$tmp/jobs/broken.yaml"
-before=$(stamps "$tmp/slurm" .)
-if batch "$tmp/jobs" -o "$tmp/slurm" --cluster slurm > "$tmp/broken.log" 2>&1; then
+printf 'name: broken\nfield: [40.1, \n' > "$tmp/field jobs/broken.yaml"
+before=$(stamps "$tmp/slurm results" .)
+if batch "$tmp/field jobs" -o "$tmp/slurm results" --cluster slurm > "$tmp/broken.log" 2>&1; then
   fail "the batch with a malformed mission file exited 0"
 fi
-grep -q 'error: .*broken.yaml' "$tmp/slurm/broken/logs/plan.log" ||
-  fail "broken/logs/plan.log does not name the file: $(cat "$tmp/slurm/broken/logs/plan.log")"
-[[ ! -e "$tmp/slurm/broken/plan/waypoints.csv" ]] || fail "the broken job left a plan"
-[[ "$(stamps "$tmp/slurm" .)" == "$before" ]] || fail "the good jobs' outputs changed"
-echo "  $(grep -m1 'error:' "$tmp/slurm/broken/logs/plan.log")"
-sed 's/^seed: 2011$/seed: 99/' "$repo/tests/data/belmonte_small.yaml" > "$tmp/jobs/broken.yaml"
-batch "$tmp/jobs" -o "$tmp/slurm" --cluster slurm > "$tmp/fixed.log" 2>&1 ||
+grep -q 'error: .*broken.yaml' "$tmp/slurm results/broken/logs/plan.log" ||
+  fail "broken/logs/plan.log does not name the file: $(cat "$tmp/slurm results/broken/logs/plan.log")"
+[[ ! -e "$tmp/slurm results/broken/plan/waypoints.csv" ]] || fail "the broken job left a plan"
+[[ "$(stamps "$tmp/slurm results" .)" == "$before" ]] || fail "the good jobs' outputs changed"
+echo "  $(grep -m1 'error:' "$tmp/slurm results/broken/logs/plan.log")"
+sed 's/^seed: 2011$/seed: 99/' "$repo/tests/data/belmonte_small.yaml" > "$tmp/field jobs/broken.yaml"
+batch "$tmp/field jobs" -o "$tmp/slurm results" --cluster slurm > "$tmp/fixed.log" 2>&1 ||
   { tail -n 30 "$tmp/fixed.log"; fail "the batch after the fix failed"; }
-[[ -f "$tmp/slurm/broken/report/index.html" ]] || fail "the fixed job has no report"
+[[ -f "$tmp/slurm results/broken/report/index.html" ]] || fail "the fixed job has no report"
 for job in small_a small_b seneca9; do
-  [[ "$(stamps "$tmp/slurm" "$job")" == "$(grep "^\./$job/" <<<"$before" | sed 's|^\./||')" ]] ||
+  [[ "$(stamps "$tmp/slurm results" "$job")" == "$(grep "^\./$job/" <<<"$before" | sed 's|^\./||')" ]] ||
     fail "$job ran again after the fix of another job"
 done
 echo "  only the fixed job ran"
 
 echo "== 4. a job cancelled halfway leaves nothing that looks complete; its rerun completes it"
-rm -rf "$tmp/slurm/small_b"
-batch "$tmp/jobs" -o "$tmp/slurm" --cluster slurm > "$tmp/killed.log" 2>&1 &
+rm -rf "$tmp/slurm results/small_b"
+batch "$tmp/field jobs" -o "$tmp/slurm results" --cluster slurm > "$tmp/killed.log" 2>&1 &
 bpid=$!
 for _ in $(seq 600); do
-  grep -q '^slurm_job_id:' "$tmp/slurm/small_b/logs/capture.log" 2>/dev/null && break
+  grep -q '^slurm_job_id:' "$tmp/slurm results/small_b/logs/capture.log" 2>/dev/null && break
   sleep 0.1
 done
-id=$(sed -n 's/^slurm_job_id: //p' "$tmp/slurm/small_b/logs/capture.log" 2>/dev/null || true)
+id=$(sed -n 's/^slurm_job_id: //p' "$tmp/slurm results/small_b/logs/capture.log" 2>/dev/null || true)
 [[ "$id" =~ ^[0-9]+$ ]] || { kill "$bpid"; fail "small_b's capture never started"; }
 scancel "$id"
 if wait "$bpid"; then fail "the batch whose job was cancelled exited 0"; fi
 scontrol show job -o "$id" | grep -q 'JobState=CANCELLED' || fail "job $id was not cancelled"
 for f in geo.txt gcp_list.txt truth/cameras.csv map/mosaic.tif report/index.html; do
-  [[ ! -e "$tmp/slurm/small_b/$f" ]] || fail "the cancelled job left small_b/$f"
+  [[ ! -e "$tmp/slurm results/small_b/$f" ]] || fail "the cancelled job left small_b/$f"
 done
 echo "  cancelled Slurm job $id during capture: no capture, map or report left"
-batch "$tmp/jobs" -o "$tmp/slurm" --cluster slurm > "$tmp/resumed.log" 2>&1 ||
+batch "$tmp/field jobs" -o "$tmp/slurm results" --cluster slurm > "$tmp/resumed.log" 2>&1 ||
   { tail -n 30 "$tmp/resumed.log"; fail "the rerun after the cancel failed"; }
-same_outputs "$tmp/local" "$tmp/slurm" small_b
+same_outputs "$tmp/local" "$tmp/slurm results" small_b
 echo "PASS"
