@@ -292,18 +292,18 @@ class DecompositionPlanner : public CoveragePlanner {
     // or under `objective: turns` fewer turns) is flown.
     Decomposition rows = DecomposeAndOrder(p, o, l, false);
     Decomposition cols = DecomposeAndOrder(p, o, l, true);
-    Decomposition& faster = cols.time_s() < rows.time_s() - 1e-9 ? cols : rows;
+    Decomposition& cheaper = cols.time_s() < rows.time_s() - 1e-9 ? cols : rows;
     CellPath sweep = PlanSweep(p, o, l);
-    if (faster.route.pieces.empty()) {
-      sweep.detail = "the plain boustrophedon: " + std::to_string(faster.pieces.size()) +
+    if (cheaper.route.pieces.empty()) {
+      sweep.detail = "the plain boustrophedon: " + std::to_string(cheaper.pieces.size()) +
                      " pieces, more than the " + std::to_string(kMaxRoutePieces) +
                      " the route problem takes";
       return sweep;
     }
-    if (faster.costs.pieces <= kExactRoutePieces) faster.route = ExactOrder(faster.costs);
-    const CellPath best = FlyPieces(p, o, l, faster);
+    if (cheaper.costs.pieces <= kExactRoutePieces) cheaper.route = ExactOrder(cheaper.costs);
+    const CellPath best = FlyPieces(p, o, l, cheaper);
     // The plain boustrophedon, whose blocks are the decomposition's before
-    // any split, when its order happens to fly faster.
+    // any split, when its order happens to be cheaper.
     if (PlanCostS(sweep, o) < PlanCostS(best, o) - 1e-9 ||
         (PlanCostS(sweep, o) <= PlanCostS(best, o) + 1e-9 && sweep.turns < best.turns)) {
       sweep.detail = std::string("the plain boustrophedon, ") +

@@ -592,7 +592,6 @@ double FleetDoneS(const SurveyPlan& s) {
   return done;
 }
 
-
 void CheckSurveyGrid(const mission::Mission& mission, const GridOptions& options) {
   NegotiationResult everyone;
   for (const mission::Vehicle& v : mission.fleet) {
