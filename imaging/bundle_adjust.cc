@@ -17,7 +17,7 @@
 #include "imaging/homography.h"
 #include "imaging/median.h"
 #include "imaging/projection.h"
-#include "mission/release_memory.h"
+#include "mission/process_memory.h"
 #include "mission/union_find.h"
 #include "mission/error.h"
 #include "mission/text_format.h"

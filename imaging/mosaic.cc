@@ -1,12 +1,10 @@
 #include "imaging/mosaic.h"
 
-#include <sys/resource.h>
-
 #include <chrono>
 #include <cmath>
 
 #include "imaging/matching.h"
-#include "mission/release_memory.h"
+#include "mission/process_memory.h"
 #include "mission/stopwatch.h"
 #include "mission/text_format.h"
 
@@ -36,17 +34,6 @@ double WidestScaleRatio(const BundleResult& b, const std::vector<std::pair<int, 
   return widest;
 }
 
-namespace {
-
-/// The process's peak resident memory so far, MB.
-double PeakMb() {
-  rusage usage{};
-  getrusage(RUSAGE_SELF, &usage);
-  return usage.ru_maxrss / 1024.0;
-}
-
-}  // namespace
-
 MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
                          const std::filesystem::path& map_path, const ProgressFn& matching,
                          const ProgressFn& composing) {
@@ -73,11 +60,11 @@ MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
     k.features = DetectFeatures(r.photos, with);
     for (const PhotoFeatures& p : k.features) r.timing.feature_decode_s += p.decode_time_s;
     r.timing.features_s += SecondsSince(t);
-    r.timing.features_peak_mb = PeakMb();
+    r.timing.features_peak_mb = mission::PeakMemoryMb();
     t = std::chrono::steady_clock::now();
     k.pairs = MatchPairs(k.features, candidates, with, matching);
     r.timing.matching_s += SecondsSince(t);
-    r.timing.matching_peak_mb = PeakMb();
+    r.timing.matching_peak_mb = mission::PeakMemoryMb();
     // The descriptors serve only to match: freed before the adjustment
     // (6 000 features of 32 bytes a photo are 1.9 GB at 10 000 photos).
     for (PhotoFeatures& f : k.features) {
@@ -88,7 +75,7 @@ MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
     t = std::chrono::steady_clock::now();
     k.bundle = AdjustBundle(r.photos, k.features, k.pairs, with, in.survey_photos_only);
     r.timing.bundle_s += SecondsSince(t);
-    r.timing.bundle_peak_mb = PeakMb();
+    r.timing.bundle_peak_mb = mission::PeakMemoryMb();
     return k;
   };
   Block block = adjust(o);
@@ -138,7 +125,7 @@ MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
                        map_path.parent_path() / "dsm.tif");
   }
   r.timing.ground_s = SecondsSince(t);
-  r.timing.ground_peak_mb = PeakMb();
+  r.timing.ground_peak_mb = mission::PeakMemoryMb();
 
   PhotoCache cache(r.photos, o.cache_mb);
   r.ortho = WriteOrthomosaic(r.photos, r.bundle, r.ground.used ? &r.ground.surface : nullptr,
@@ -159,7 +146,7 @@ MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
     r.warnings.push_back(r.photos.photos[i].name + ": " + why + "; the map has none of its pixels");
   }
   r.timing.compose_s = r.ortho.compose_time_s;
-  r.timing.map_peak_mb = PeakMb();
+  r.timing.map_peak_mb = mission::PeakMemoryMb();
   r.timing.cog_s = r.ortho.cog_time_s;
 
   BandOrder order = BandOrder::kRgb;

@@ -1,7 +1,5 @@
 #include "pipeline/run_stages.h"
 
-#include <sys/resource.h>
-
 #include <chrono>
 #include <functional>
 #include <fstream>
@@ -11,6 +9,7 @@
 #include "mission/error.h"
 #include "mission/output_files.h"
 #include "mission/output_root.h"
+#include "mission/process_memory.h"
 #include "mission/stopwatch.h"
 #include "pipeline/capture_stage.h"
 #include "pipeline/mosaic_stage.h"
@@ -55,10 +54,8 @@ nlohmann::json ReadEarlierSummary(const std::filesystem::path& out) {
 nlohmann::json TimeStage(const std::function<nlohmann::json()>& body) {
   const auto t0 = std::chrono::steady_clock::now();
   nlohmann::json steps = body();
-  struct rusage usage {};
-  getrusage(RUSAGE_SELF, &usage);
   nlohmann::json t = {{"time_s", reports::Round(SecondsSince(t0), 3)},
-                      {"peak_memory_mb", reports::Round(usage.ru_maxrss / 1024.0, 1)}};
+                      {"peak_memory_mb", reports::Round(mission::PeakMemoryMb(), 1)}};
   if (steps.is_object()) t.update(steps);
   return t;
 }

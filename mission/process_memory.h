@@ -1,7 +1,15 @@
 #pragma once
 #include <malloc.h>
+#include <sys/resource.h>
 
 namespace fleetmap::mission {
+
+/// The process's peak resident memory so far, MB.
+inline double PeakMemoryMb() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss / 1024.0;
+}
 
 /// Hands the heap's free pages back to the system (glibc's malloc_trim).
 /// After a large step frees much (the descriptors after matching, a bundle
