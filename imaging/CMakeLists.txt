@@ -25,6 +25,7 @@ add_library(fleetmap_imaging
   photo_intrinsics.cc
   photo_set.cc
   seam_shift.cc
+  seam_ties.cc
   truth_raster.cc
   vegetation_index.cc
   vignetting.cc

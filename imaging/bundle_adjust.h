@@ -56,6 +56,14 @@ struct BundleResult {
   int largest_group = -1;             ///< the largest group's entry in `component`
   int largest_component = 0;
   double reprojection_rms_px = 0.0;
+  /// The reprojection error per degree of freedom (the squared errors'
+  /// sum over twice the observations less the tie points' unknowns).
+  double reprojection_sigma_px = 0.0;
+  /// The tie points each at its own height (true) or on the plane, and
+  /// each model's error per degree of freedom (FreeTheHeights in
+  /// bundle_adjust.cc).
+  bool free_heights = false;
+  double plane_sigma_px = 0.0, free_heights_sigma_px = 0.0;
   double gps_residual_rms_m = 0.0;    ///< horizontal, adjusted centre - geotag
   double gps_vertical_rms_m = 0.0;
   /// How far the geotags' altitudes drift against the image scale over the

@@ -67,6 +67,9 @@ struct MosaicOptions {
   bool exposure_compensation = true;
   bool vignetting_correction = true;  ///< fit each camera's vignetting over the overlaps, remove it
   int block_px = 512;          ///< output block (and COG tile) size
+  /// Tie points measured along the map's seams, every so many metres
+  /// (seam_ties.h); 0: none.
+  double seam_tie_step_m = 1.5;
   double cache_mb = 1024;      ///< decoded photos kept in memory
   /// COG compression: ZSTD, DEFLATE, LZW or NONE. ZSTD by measurement: on
   /// Seneca's 20 736 x 21 648 px map the COG took 8.4 s against DEFLATE's

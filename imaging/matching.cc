@@ -43,13 +43,6 @@ cv::Ptr<cv::Feature2D> MakeDetector(const MosaicOptions& o, int fast_threshold =
   return cv::SIFT::create(o.max_features);
 }
 
-// The JPEG decoder's reduced-size flag for a width of at most `max_width`.
-int ReducedFlag(int width, int max_width) {
-  if (width <= max_width) return cv::IMREAD_GRAYSCALE;
-  if (width / 2 <= max_width) return cv::IMREAD_REDUCED_GRAYSCALE_2;
-  if (width / 4 <= max_width) return cv::IMREAD_REDUCED_GRAYSCALE_4;
-  return cv::IMREAD_REDUCED_GRAYSCALE_8;
-}
 
 // Hamming distance of two binary descriptors of `words` 64-bit words.
 inline int HammingWords(const std::uint64_t* qa, const std::uint64_t* qb, int words) {
@@ -299,6 +292,13 @@ void MatchTwoStage(const std::vector<PhotoFeatures>& features, const PointGrid& 
 
 }  // namespace
 
+int ReducedGrayFlag(int width, int max_width) {
+  if (width <= max_width) return cv::IMREAD_GRAYSCALE;
+  if (width / 2 <= max_width) return cv::IMREAD_REDUCED_GRAYSCALE_2;
+  if (width / 4 <= max_width) return cv::IMREAD_REDUCED_GRAYSCALE_4;
+  return cv::IMREAD_REDUCED_GRAYSCALE_8;
+}
+
 std::vector<PhotoFeatures> DetectFeatures(const PhotoSet& set, const MosaicOptions& options) {
   std::vector<PhotoFeatures> out(set.photos.size());
   cv::parallel_for_(
@@ -308,7 +308,7 @@ std::vector<PhotoFeatures> DetectFeatures(const PhotoSet& set, const MosaicOptio
         for (int i = r.start; i < r.end; ++i) {
           const Photo& p = set.photos[i];
           out[i].size = cv::Size2d(p.width_px, p.height_px);
-          const int flag = ReducedFlag(p.width_px, options.feature_width_px);
+          const int flag = ReducedGrayFlag(p.width_px, options.feature_width_px);
           const auto t0 = std::chrono::steady_clock::now();
           const cv::Mat gray = DecodeImage(p.path, flag);
           out[i].decode_time_s =

@@ -37,6 +37,10 @@ struct PhotoPair {
   std::vector<std::pair<int, int>> candidates;  ///< after the ratio test, before RANSAC
 };
 
+/// The JPEG decoder's flag for a grayscale decode reduced (by 1/2, 1/4 or
+/// 1/8) to a width of at most `max_width`.
+int ReducedGrayFlag(int width, int max_width);
+
 /// Detects features in every photo (decoded at a reduced size for speed:
 /// the JPEG decoder's 1/2, 1/4 or 1/8 scaling, so that the width is at most
 /// `options.feature_width_px`), in parallel.

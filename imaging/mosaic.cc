@@ -119,6 +119,14 @@ MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
 
   // The ground's shape from the tie points, written as map/dsm.tif.
   t = std::chrono::steady_clock::now();
+  // The surface over the features' tie points places the seams' views of
+  // the ground for the seam tie points; fitted again with them.
+  if (o.seam_tie_step_m > 0) {
+    const SurfaceFit first = FitGroundSurface(r.bundle, "surface");
+    r.seam_ties = AddSeamTiePoints(r.photos, first.surface.empty() ? nullptr : &first.surface, o,
+                                   &r.bundle);
+    r.timing.seam_ties_s = r.seam_ties.time_s;
+  }
   r.ground = FitGroundSurface(r.bundle, o.ground);
   if (!r.ground.surface.empty()) {
     WriteGroundSurface(r.ground.surface, r.photos.frame.epsg(), o.compress,

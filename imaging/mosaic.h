@@ -7,6 +7,7 @@
 #include "imaging/bundle_adjust.h"
 #include "imaging/mosaic_quality.h"
 #include "imaging/ortho.h"
+#include "imaging/seam_ties.h"
 #include "imaging/vegetation_index.h"
 #include "imaging/photo_set.h"
 
@@ -30,6 +31,7 @@ struct MosaicInputs {
 struct MosaicTiming {
   double load_s = 0, features_s = 0, matching_s = 0, bundle_s = 0, ground_s = 0, compose_s = 0,
          cog_s = 0, vegetation_s = 0, quality_s = 0, total_s = 0;
+  double seam_ties_s = 0;       ///< of ground_s: the seam tie points (seam_ties.h)
   double feature_decode_s = 0;  ///< decoding the reduced photos, summed over threads
   double photo_decode_s = 0;    ///< decoding the full photos for the map
   int photo_decodes = 0;
@@ -50,6 +52,7 @@ struct MosaicReport {
   PhotoSet photos;
   BundleResult bundle;
   SurfaceFit ground;       ///< map/dsm.tif beside the map, when fitted
+  SeamTies seam_ties;      ///< tie points measured along the seams, for the ground
   OrthoResult ortho;
   VegetationIndex vegetation;  ///< map/vegetation.tif beside the map
   MosaicQuality quality;

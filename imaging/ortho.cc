@@ -483,8 +483,9 @@ void ComposeBlock(const BlockContext& ctx, const PhotoSet& set, PhotoCache& cach
 
 }  // namespace
 
-PhotoCache::PhotoCache(const PhotoSet& set, double budget_mb)
+PhotoCache::PhotoCache(const PhotoSet& set, double budget_mb, int gray_width_px)
     : set_(set),
+      gray_width_px_(gray_width_px),
       budget_(static_cast<long long>(budget_mb * 1048576.0)),
       images_(set.photos.size()),
       last_use_(set.photos.size(), 0),
@@ -507,8 +508,10 @@ std::shared_ptr<const cv::Mat> PhotoCache::Get(int photo) {
   }
   // Decode outside the lock so that two threads decode two photos at once.
   const auto t0 = std::chrono::steady_clock::now();
-  auto image =
-      std::make_shared<const cv::Mat>(DecodeImage(set_.photos[photo].path, cv::IMREAD_COLOR));
+  const Photo& p = set_.photos[photo];
+  const int flags =
+      gray_width_px_ > 0 ? ReducedGrayFlag(p.width_px, gray_width_px_) : cv::IMREAD_COLOR;
+  auto image = std::make_shared<const cv::Mat>(DecodeImage(p.path, flags));
   const double took = SecondsSince(t0);
   std::lock_guard<std::mutex> lock(mutex_);
   if (images_[photo]) return images_[photo];  // another thread was faster

@@ -54,11 +54,13 @@ struct OrthoResult {
   double cog_time_s = 0.0;
 };
 
-/// Decoded full-size photos, kept up to a memory budget (least recently
-/// used first out). Thread-safe; a photo in use stays alive after eviction.
+/// Decoded photos, kept up to a memory budget (least recently used first
+/// out): full size in colour, or with `gray_width_px`, in grayscale reduced
+/// by the JPEG decoder to at most that width (ReducedGrayFlag).
+/// Thread-safe; a photo in use stays alive after eviction.
 class PhotoCache {
  public:
-  PhotoCache(const PhotoSet& set, double budget_mb);
+  PhotoCache(const PhotoSet& set, double budget_mb, int gray_width_px = 0);
   /// The photo, decoded on first use; an empty image when it cannot be
   /// decoded (the map then leaves its ground to the other photos).
   std::shared_ptr<const cv::Mat> Get(int photo);
@@ -78,6 +80,7 @@ class PhotoCache {
 
  private:
   const PhotoSet& set_;
+  int gray_width_px_;
   long long budget_, bytes_ = 0, peak_bytes_ = 0;
   std::vector<std::shared_ptr<const cv::Mat>> images_;
   std::vector<long long> last_use_;

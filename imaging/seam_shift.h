@@ -7,10 +7,17 @@ namespace fleetmap::imaging {
 /// a seam are compared over.
 constexpr int kSeamPatch = 48;
 
-/// The misalignment of two views of the same ground (CV_64F patches of
-/// kSeamPatch x kSeamPatch, weighted by `hann`): the length of their phase
-/// correlation shift in pixels, or -1 when they do not correlate (response
-/// under 0.1).
+/// The shift of view `b` against view `a` (CV_64F, the same size, weighted
+/// by `hann`): where b shows what a shows at p is p + shift. Each view
+/// without its mean, since the window's envelope, the same in both, would
+/// correlate at no shift (on bare soil it outweighed the texture); the
+/// inputs are left as they were. `response`: the correlation peak, 1 for
+/// views that differ only by the shift.
+cv::Point2d PhaseShift(const cv::Mat& a, const cv::Mat& b, const cv::Mat& hann, double* response);
+
+/// The misalignment of two views of the same ground (kSeamPatch x
+/// kSeamPatch, PhaseShift): the length of their shift in pixels, or -1 when
+/// they do not correlate (response under 0.1).
 double SeamShiftPx(const cv::Mat& a, const cv::Mat& b, const cv::Mat& hann);
 
 }  // namespace fleetmap::imaging

@@ -585,6 +585,7 @@ imaging::MosaicOptions ReadMosaic(YamlMap m, YamlContext* ctx) {
       m.Number("geotag_tolerance_sigma", o.geotag_tolerance_sigma, {0, 100, true});
   o.use_gcps = m.Bool("use_gcps", o.use_gcps);
   o.feather_m = m.Number("feather_m", o.feather_m, {0, 100});
+  o.seam_tie_step_m = m.Number("seam_tie_step_m", o.seam_tie_step_m, {0, 100});
   o.exposure_compensation = m.Bool("exposure_compensation", o.exposure_compensation);
   o.vignetting_correction = m.Bool("vignetting_correction", o.vignetting_correction);
   o.block_px = m.Integer("block_px", o.block_px, {64, 8192});

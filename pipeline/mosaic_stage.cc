@@ -72,6 +72,10 @@ MosaicOutcome RunMosaicStage(const imaging::MosaicInputs& inputs,
       << b.pairs_rejected_geotag << " rejected by the geotags), " << b.observations
       << " observations; reprojection " << Fixed(b.reprojection_rms_px, 2) << " px RMS, GPS residual "
       << Fixed(b.gps_residual_rms_m, 2) << " m\n";
+  log << "  tie points " << (b.free_heights ? "each at its own height" : "on the plane") << ": "
+      << Fixed(b.free_heights_sigma_px, 3) << " px per degree of freedom with their heights free, "
+      << Fixed(b.plane_sigma_px, 3) << " on the plane; " << r.seam_ties.added << " of "
+      << r.seam_ties.tried << " seam points tied\n";
   log << "  ground: the " << (r.ground.used ? "surface" : "plane") << ", " << r.ground.reason;
   if (!r.ground.surface.empty()) log << "; relief " << Fixed(r.ground.relief_m, 2) << " m";
   log << "\n";
@@ -86,7 +90,9 @@ MosaicOutcome RunMosaicStage(const imaging::MosaicInputs& inputs,
   }
   log << "\n  " << Fixed(r.timing.total_s, 2) << " s: features " << Fixed(r.timing.features_s, 2)
       << ", matching " << Fixed(r.timing.matching_s, 2) << ", bundle "
-      << Fixed(r.timing.bundle_s, 2) << ", ground " << Fixed(r.timing.ground_s, 2) << ", map " << Fixed(r.timing.compose_s, 2) << ", COG "
+      << Fixed(r.timing.bundle_s, 2) << ", ground " << Fixed(r.timing.ground_s, 2)
+      << " (seam tie points " << Fixed(r.timing.seam_ties_s, 2) << "), map "
+      << Fixed(r.timing.compose_s, 2) << ", COG "
       << Fixed(r.timing.cog_s, 2) << ", vegetation index " << Fixed(r.timing.vegetation_s, 2)
       << ", quality " << Fixed(r.timing.quality_s, 2) << "\n";
   log << "  peak memory after features " << Fixed(r.timing.features_peak_mb, 0) << " MB, matching "

@@ -358,6 +358,16 @@ void MapSection(const json& mosaic, bool mission, std::ostringstream& h) {
   row(mission ? "coverage of the field (%)" : "coverage of the map's rectangle (%)",
       Num(mosaic.value("coverage_pct", json()), 1));
   row("reprojection RMS (px)", Num(mosaic.value("reprojection_rms_px", json()), 2));
+  if (mosaic.contains("tie_point_heights")) {
+    const json& t = mosaic["tie_point_heights"];
+    const bool free = t.value("model", "plane") == "free";
+    row("tie points' heights",
+        std::string(free ? "each its own" : "on the plane") + " (" +
+            Num(t.value(free ? "free_sigma_px" : "plane_sigma_px", json()), 2) +
+            " px per degree of freedom, against " +
+            Num(t.value(free ? "plane_sigma_px" : "free_sigma_px", json()), 2) +
+            (free ? " on the plane)" : " with each its own)"));
+  }
   row("seam misalignment RMS (px)",
       Num(mosaic.value("/seam_misalignment_px/rms"_json_pointer, json()), 2));
   if (mosaic.contains("ground")) {

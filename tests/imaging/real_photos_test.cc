@@ -37,6 +37,16 @@ TEST(RealPhotos, SenecaMapsFromAFreshCloneInItsUtmZoneAtItsOwnResolution) {
   EXPECT_EQ(q["components"].get<int>(), 1);
   EXPECT_EQ(q["largest_component"].get<int>(), q["photos_registered"].get<int>());
   EXPECT_LT(q["reprojection_rms_px"].get<double>(), 1.5);
+  // The fields are not flat: with each tie point at its own height the
+  // block fits better per degree of freedom (0.82 px against 0.98 on the
+  // plane), and the map is on the surface fitted to them and to the seam
+  // tie points.
+  const nlohmann::json& heights = q["tie_point_heights"];
+  EXPECT_EQ(heights["model"], "free") << heights;
+  EXPECT_LT(heights["free_sigma_px"].get<double>(), 0.9 * heights["plane_sigma_px"].get<double>());
+  EXPECT_EQ(q["ground"]["model"], "surface") << q["ground"];
+  EXPECT_GT(q["ground"]["seam_tie_points"]["added"].get<int>(),
+            q["ground"]["seam_tie_points"]["tried"].get<int>() / 2);
   // The fixed wing banks: its pairs disagree with the geotags by more than
   // 2 m GPS and 10 % of the height allow. The allowance now widens to the
   // disagreements' own spread; with the fixed one, 2 of these 8 pairs
@@ -92,9 +102,12 @@ TEST(RealPhotos, SenecaMapsFromAFreshCloneInItsUtmZoneAtItsOwnResolution) {
   const fs::path html = out / "report" / "index.html";
   const std::string page = testing_util::ReadFile(html);
   EXPECT_NE(page.find("<title>fleetmap map: seneca</title>"), std::string::npos);
-  for (const char* part : {"Vegetation index: NDVI", "class=\"ramp\"", "seam misalignment",
-                           "orthorectified onto</td><td>the plane (surface in map/dsm.tif",
-                           "Photos not in the map", "\"vegetation\":{\"bounds\""}) {
+  const std::string ground = "orthorectified onto</td><td>the " +
+                             q["ground"]["model"].get<std::string>() + " (surface in map/dsm.tif";
+  for (const std::string& part :
+       {std::string("Vegetation index: NDVI"), std::string("class=\"ramp\""),
+        std::string("seam misalignment"), ground, std::string("tie points' heights"),
+        std::string("Photos not in the map"), std::string("\"vegetation\":{\"bounds\"")}) {
     EXPECT_NE(page.find(part), std::string::npos) << part;
   }
   for (const nlohmann::json& p : gone) {
@@ -112,17 +125,19 @@ TEST(RealPhotos, SenecaMapsFromAFreshCloneInItsUtmZoneAtItsOwnResolution) {
 // fixed wing's footprints are tilted, so their boxes meet many blocks that
 // a nearer photo covers. Decoding the photos for those too overflowed a
 // cache of six of these photos (180 MB; each is 27.8 MB decoded) and made
-// 10 decodes for the 7 photos in the map.
+// 10 decodes for the 7 photos in the map. Since the seam tie points the
+// map is on the fitted surface, and one batch of blocks needs seven of
+// them at once (194.7 MB): a cache of 200 MB.
 TEST(RealPhotos, EachSenecaPhotoIsDecodedOnceForTheMapInACacheOfSixPhotos) {
   const fs::path out = testing_util::FreshDir("seneca_cache_out");
   const auto r = testing_util::RunFleetmap({"mosaic", "--images",
                                             testing_util::SourcePath("tests/data/seneca/images"),
-                                            "-o", out.string(), "--cache-mb", "180"});
+                                            "-o", out.string(), "--cache-mb", "200"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::ifstream qin(out / "map" / "quality.json"), tin(out / "timing.json");
   const nlohmann::json q = nlohmann::json::parse(qin), t = nlohmann::json::parse(tin);
   EXPECT_EQ(t["mosaic"]["photo_decodes"].get<int>(), q["photos_in_map"].get<int>()) << t.dump(1);
-  EXPECT_LE(t["mosaic"]["peak_cache_mb"].get<double>(), 180.0);
+  EXPECT_LE(t["mosaic"]["peak_cache_mb"].get<double>(), 200.0);
 }
 
 }  // namespace
