@@ -43,7 +43,6 @@ cv::Ptr<cv::Feature2D> MakeDetector(const MosaicOptions& o, int fast_threshold =
   return cv::SIFT::create(o.max_features);
 }
 
-
 // Hamming distance of two binary descriptors of `words` 64-bit words.
 inline int HammingWords(const std::uint64_t* qa, const std::uint64_t* qb, int words) {
   int d = 0;

@@ -2,11 +2,11 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
-#include <cmath>
 #include <chrono>
-#include <tuple>
+#include <cmath>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
+#include <tuple>
 
 #include "imaging/ortho.h"
 #include "imaging/seam_shift.h"
@@ -32,7 +32,8 @@ double HeightAt(const GroundSurface* ground, const BundleResult& b, const Eigen:
 }
 
 // Photo c's full-size pixel of ground point xy on the ground; false when
-// it is behind the camera or within `margin` of the border.
+// it is behind the camera or within `margin` (full-size pixels) of the
+// border.
 bool PixelOf(const BundleResult& b, const GroundSurface* ground, int c, const Eigen::Vector2d& xy,
              double margin, Eigen::Vector2d* px) {
   double u, v;
@@ -46,14 +47,14 @@ bool PixelOf(const BundleResult& b, const GroundSurface* ground, int c, const Ei
 
 // The seams between the photos in `used`: for each pair whose nadirs are
 // near, points on their bisector every `step_m` where no other photo's
-// nadir is nearer and both photos see the ground with a patch's margin.
+// nadir is nearer and both photos see the ground `margin_px[c]` (full-size
+// pixels) inside their borders.
 std::vector<SeamPoint> SeamPoints(const BundleResult& b, const GroundSurface* ground,
-                                  const std::vector<int>& used, double step_m,
-                                  double reach_m, double margin_px) {
+                                  const std::vector<int>& used, double step_m, double reach_m,
+                                  const std::vector<double>& margin_px) {
   std::vector<SeamPoint> out;
   const auto centre = [&](int c) { return Eigen::Vector2d(b.cameras[c].center.head<2>()); };
-  for (size_t ia = 0; ia < used.size(); ++ia) {
-    const int a = used[ia];
+  for (int a : used) {
     std::vector<int> near;
     for (int c : used) {
       if (c != a && (centre(c) - centre(a)).norm() < 2 * reach_m) near.push_back(c);
@@ -74,8 +75,8 @@ std::vector<SeamPoint> SeamPoints(const BundleResult& b, const GroundSurface* gr
           }
         }
         Eigen::Vector2d pa, pb;
-        if (seam && PixelOf(b, ground, a, x, margin_px, &pa) &&
-            PixelOf(b, ground, bb, x, margin_px, &pb)) {
+        if (seam && PixelOf(b, ground, a, x, margin_px[a], &pa) &&
+            PixelOf(b, ground, bb, x, margin_px[bb], &pb)) {
           out.push_back({x, a, bb});
         }
       }
@@ -101,8 +102,8 @@ cv::Mat View(const cv::Mat& image, const Eigen::Vector2d& centre, const Eigen::M
 // and where photo s.b sees the same ground (`pb`), from their reduced
 // decodes `ga` and `gb`; false when the views do not agree.
 bool TieSeamPoint(const BundleResult& b, const GroundSurface* ground, const SeamPoint& s,
-               const cv::Mat& ga, const cv::Mat& gb, const cv::Mat& hann, Eigen::Vector2d* pa,
-               Eigen::Vector2d* pb) {
+                  const cv::Mat& ga, const cv::Mat& gb, const cv::Mat& hann, Eigen::Vector2d* pa,
+                  Eigen::Vector2d* pb) {
   constexpr double kStepM = 0.25;  // for the local map between the two photos
   Eigen::Vector2d a0, b0, ax, bx, ay, by;
   if (!PixelOf(b, ground, s.a, s.xy, 0, &a0) || !PixelOf(b, ground, s.b, s.xy, 0, &b0) ||
@@ -152,7 +153,9 @@ SeamTies AddSeamTiePoints(const PhotoSet& set, const GroundSurface* ground,
   if (!(options.seam_tie_step_m > 0)) return out;
   std::vector<int> used;
   for (size_t c = 0; c < b.cameras.size(); ++c) {
-    if (b.cameras[c].registered && b.component[c] == b.largest_group) used.push_back(static_cast<int>(c));
+    if (b.cameras[c].registered && c < b.component.size() && b.component[c] == b.largest_group) {
+      used.push_back(static_cast<int>(c));
+    }
   }
   if (used.size() < 2) return out;
   // How far a seam can reach: the photos' ground footprint, half its diagonal.
@@ -164,8 +167,12 @@ SeamTies AddSeamTiePoints(const PhotoSet& set, const GroundSurface* ground,
   }
   std::nth_element(reach.begin(), reach.begin() + reach.size() / 2, reach.end());
   const double reach_m = reach[reach.size() / 2];
-  const double margin_px = kEdgeMarginPx * std::max(1.0, static_cast<double>(set.photos[used[0]].width_px) /
-                                                             options.feature_width_px);
+  // A patch's width inside the border, in each photo's full-size pixels.
+  std::vector<double> margin_px(set.photos.size(), 0.0);
+  for (int c : used) {
+    margin_px[c] = kEdgeMarginPx * std::max(1.0, static_cast<double>(set.photos[c].width_px) /
+                                                     options.feature_width_px);
+  }
   std::vector<SeamPoint> points =
       SeamPoints(b, ground, used, options.seam_tie_step_m, reach_m, margin_px);
   out.tried = static_cast<int>(points.size());

@@ -20,9 +20,10 @@ struct SeamTies {
 /// (the ortho's Voronoi seams), every `options.seam_tie_step_m`. At each,
 /// the two photos' views (decoded at the features' reduced size, the
 /// second warped onto the first by the adjusted cameras over `ground`, or
-/// the plane when null) are phase-correlated, then again around the
-/// correction; kept when the second correction is under half a pixel with
-/// a clear peak. Appended to `b->tie_points`, for the ground surface: the
+/// the plane when null) are phase-correlated (PhaseShift), again around
+/// each correction up to 5 times; kept when the last correction is under
+/// 0.2 px with a peak of 0.3 or more. Photos of the largest group only.
+/// Appended to `b->tie_points`, for the ground surface: the
 /// ORB tie points are sparse on bare soil, and a height error of 5 cm
 /// moves two photos' views of a seam by a pixel.
 SeamTies AddSeamTiePoints(const PhotoSet& set, const GroundSurface* ground,
