@@ -896,20 +896,17 @@ void FreeTheHeights(const PhotoSet& set, const std::vector<PhotoFeatures>& featu
     std::copy_n((*tracks)[k].xyz, 3, plane_points[k].data());
   }
   Solve(set, features, o, true, tracks, intr, b);
-  b->free_heights_sigma_px = b->reprojection_sigma_px;
-  b->plane_sigma_px = plane.reprojection_sigma_px;
-  if (b->reprojection_sigma_px <= kFreeHeightsBetter * plane.reprojection_sigma_px) {
-    b->free_heights = true;
-    return;
-  }
   const double free_sigma = b->reprojection_sigma_px;
-  *b = plane;
-  *intr = plane_intr;
+  b->free_heights = free_sigma <= kFreeHeightsBetter * plane.reprojection_sigma_px;
+  if (!b->free_heights) {
+    *b = plane;
+    *intr = plane_intr;
+    for (size_t k = 0; k < tracks->size(); ++k) {
+      std::copy_n(plane_points[k].data(), 3, (*tracks)[k].xyz);
+    }
+  }
   b->free_heights_sigma_px = free_sigma;
   b->plane_sigma_px = plane.reprojection_sigma_px;
-  for (size_t k = 0; k < tracks->size(); ++k) {
-    std::copy_n(plane_points[k].data(), 3, (*tracks)[k].xyz);
-  }
 }
 
 // Step 5: adjust, then drop the pairs the adjusted block disagrees with
