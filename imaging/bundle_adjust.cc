@@ -998,6 +998,7 @@ void KeepTiePoints(const std::vector<PhotoFeatures>& features, const std::vector
   for (const Track& t : tracks) {
     TiePoint tp;
     tp.xy = Eigen::Vector2d(t.xyz[0], t.xyz[1]);
+    tp.z_m = b->ground_z_m + (b->free_heights ? t.xyz[2] : 0.0);
     for (auto [p, i] : t.obs) {
       if (!b->cameras[p].registered) continue;
       const cv::Point2f pt = features[p].points[i];
@@ -1030,6 +1031,47 @@ BundleResult AdjustBundle(const PhotoSet& set, const std::vector<PhotoFeatures>&
   KeepTiePoints(features, tracks, &b);
   CountComponents(set, pairs, &b);
   return b;
+}
+
+double AdjustOverTiePoints(const PhotoSet& set, const MosaicOptions& o, BundleResult* result) {
+  BundleResult& b = *result;
+  // Each tie point's views as features of their photos, where Solve reads
+  // the observations.
+  std::vector<PhotoFeatures> views(set.photos.size());
+  std::vector<Track> tracks(b.tie_points.size());
+  for (size_t k = 0; k < b.tie_points.size(); ++k) {
+    const TiePoint& tp = b.tie_points[k];
+    Track& t = tracks[k];
+    for (const auto& [p, px] : tp.seen) {
+      t.obs.emplace_back(p, static_cast<int>(views[p].points.size()));
+      views[p].points.emplace_back(static_cast<float>(px.x()), static_cast<float>(px.y()));
+    }
+    t.xyz[0] = tp.xy.x();
+    t.xyz[1] = tp.xy.y();
+    t.xyz[2] = b.free_heights ? tp.z_m - b.ground_z_m : 0.0;
+  }
+  std::vector<std::array<double, 3>> intr;
+  for (const Intrinsics& in : b.intrinsics) intr.push_back({in.f, in.k1, in.k2});
+  // What AdjustBundle reported is of the features' tracks: kept.
+  std::vector<int> observations;
+  for (const CameraEstimate& c : b.cameras) observations.push_back(c.observations);
+  const double rms = b.reprojection_rms_px, sigma = b.reprojection_sigma_px;
+  const int count = b.observations, gcps = b.gcp_observations, iterations = b.iterations;
+  Solve(set, views, o, b.free_heights, &tracks, &intr, &b);
+  const double adjusted_rms = b.reprojection_rms_px;
+  for (size_t k = 0; k < intr.size(); ++k) b.intrinsics[k].f = intr[k][0];
+  for (size_t k = 0; k < tracks.size(); ++k) {
+    TiePoint& tp = b.tie_points[k];
+    tp.xy = Eigen::Vector2d(tracks[k].xyz[0], tracks[k].xyz[1]);
+    tp.z_m = b.ground_z_m + (b.free_heights ? tracks[k].xyz[2] : 0.0);
+  }
+  for (size_t i = 0; i < b.cameras.size(); ++i) b.cameras[i].observations = observations[i];
+  b.reprojection_rms_px = rms;
+  b.reprojection_sigma_px = sigma;
+  b.observations = count;
+  b.gcp_observations = gcps;
+  b.iterations = iterations;
+  return adjusted_rms;
 }
 
 }  // namespace fleetmap::imaging

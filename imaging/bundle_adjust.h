@@ -30,10 +30,11 @@ struct Intrinsics {
   int width = 0, height = 0;
 };
 
-/// A tie point of the adjusted block: its ground point on the plane and
-/// where each registered photo that saw it sees it (full-size pixels).
+/// A tie point of the adjusted block: its ground point and where each
+/// registered photo that saw it sees it (full-size pixels).
 struct TiePoint {
   Eigen::Vector2d xy;
+  double z_m = 0.0;  ///< its altitude as adjusted: the plane's, or its own
   std::vector<std::pair<int, Eigen::Vector2d>> seen;  ///< (photo, pixel)
 };
 
@@ -95,6 +96,16 @@ struct BundleResult {
 BundleResult AdjustBundle(const PhotoSet& set, const std::vector<PhotoFeatures>& features,
                           std::vector<PhotoPair> pairs, const MosaicOptions& options,
                           bool survey_photos_only = false);
+
+/// The block adjusted once more over all of `b->tie_points`, which may hold
+/// points that no feature gave (the seam tie points, AddSeamTiePoints),
+/// from the poses as they are: each point at its own height when
+/// `b->free_heights`, else on the plane; the same priors and the same two
+/// passes as AdjustBundle's. The tie points' positions, the poses and the
+/// intrinsics are updated; which photos are registered, and the figures
+/// AdjustBundle reported, stay as they were. Returns the observations'
+/// reprojection RMS, px.
+double AdjustOverTiePoints(const PhotoSet& set, const MosaicOptions& options, BundleResult* b);
 
 /// Pixel (u, v) of camera `c` that sees ground point (x, y, ground_z);
 /// false behind the camera.

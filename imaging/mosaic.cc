@@ -34,6 +34,23 @@ double WidestScaleRatio(const BundleResult& b, const std::vector<std::pair<int, 
   return widest;
 }
 
+// The seam tie points, placed over the surface the features' tie points
+// give, and the block adjusted once more with them (AdjustOverTiePoints):
+// the features leave the seams' ground to the poses' and the lens model's
+// extrapolation, and a seam shows what they miss there (Seneca: seams
+// 3.36 px RMS without, 3.02 with; a second round of ties at the adjusted
+// poses, 3.03).
+SeamTies TieTheSeams(const PhotoSet& set, const MosaicOptions& o, BundleResult* b) {
+  const SurfaceFit first = FitGroundSurface(*b, "surface");
+  SeamTies ties = AddSeamTiePoints(set, first.surface.empty() ? nullptr : &first.surface, o, b);
+  if (ties.added > 0) {
+    const auto start = std::chrono::steady_clock::now();
+    ties.adjusted_rms_px = AdjustOverTiePoints(set, o, b);
+    ties.adjust_s = SecondsSince(start);
+  }
+  return ties;
+}
+
 MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
                          const std::filesystem::path& map_path, const ProgressFn& matching,
                          const ProgressFn& composing) {
@@ -119,13 +136,9 @@ MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
 
   // The ground's shape from the tie points, written as map/dsm.tif.
   t = std::chrono::steady_clock::now();
-  // The surface over the features' tie points places the seams' views of
-  // the ground for the seam tie points; fitted again with them.
   if (o.seam_tie_step_m > 0) {
-    const SurfaceFit first = FitGroundSurface(r.bundle, "surface");
-    r.seam_ties = AddSeamTiePoints(r.photos, first.surface.empty() ? nullptr : &first.surface, o,
-                                   &r.bundle);
-    r.timing.seam_ties_s = r.seam_ties.time_s;
+    r.seam_ties = TieTheSeams(r.photos, o, &r.bundle);
+    r.timing.seam_ties_s = r.seam_ties.time_s + r.seam_ties.adjust_s;
   }
   r.ground = FitGroundSurface(r.bundle, o.ground);
   if (!r.ground.surface.empty()) {

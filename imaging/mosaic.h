@@ -31,7 +31,7 @@ struct MosaicInputs {
 struct MosaicTiming {
   double load_s = 0, features_s = 0, matching_s = 0, bundle_s = 0, ground_s = 0, compose_s = 0,
          cog_s = 0, vegetation_s = 0, quality_s = 0, total_s = 0;
-  double seam_ties_s = 0;       ///< of ground_s: the seam tie points (seam_ties.h)
+  double seam_ties_s = 0;       ///< of ground_s: the seam tie points and the block adjusted with them
   double feature_decode_s = 0;  ///< decoding the reduced photos, summed over threads
   double photo_decode_s = 0;    ///< decoding the full photos for the map
   int photo_decodes = 0;

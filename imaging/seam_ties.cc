@@ -202,6 +202,7 @@ SeamTies AddSeamTiePoints(const PhotoSet& set, const GroundSurface* ground,
         if (!TieSeamPoint(b, ground, points[i], *ga, *gb, hann, &pa, &pb)) continue;
         TiePoint tp;
         tp.xy = points[i].xy;
+        tp.z_m = HeightAt(ground, b, points[i].xy);
         tp.seen = {{points[i].a, pa}, {points[i].b, pb}};
         found[k].push_back(std::move(tp));
       }

@@ -13,6 +13,10 @@ struct SeamTies {
   int tried = 0;   ///< seam points measured
   int added = 0;   ///< of them, tied: both views agreed
   double time_s = 0.0;
+  /// The block adjusted again with them (AdjustOverTiePoints): all tie
+  /// points' reprojection RMS, px, and its time.
+  double adjusted_rms_px = 0.0;
+  double adjust_s = 0.0;
 };
 
 /// Tie points where the map's seams will be: along the line halfway

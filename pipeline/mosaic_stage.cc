@@ -75,7 +75,12 @@ MosaicOutcome RunMosaicStage(const imaging::MosaicInputs& inputs,
   log << "  tie points " << (b.free_heights ? "each at its own height" : "on the plane") << ": "
       << Fixed(b.free_heights_sigma_px, 3) << " px per degree of freedom with their heights free, "
       << Fixed(b.plane_sigma_px, 3) << " on the plane; " << r.seam_ties.added << " of "
-      << r.seam_ties.tried << " seam points tied\n";
+      << r.seam_ties.tried << " seam points tied";
+  if (r.seam_ties.added > 0) {
+    log << ", the block adjusted with them to " << Fixed(r.seam_ties.adjusted_rms_px, 3)
+        << " px RMS";
+  }
+  log << "\n";
   log << "  ground: the " << (r.ground.used ? "surface" : "plane") << ", " << r.ground.reason;
   if (!r.ground.surface.empty()) log << "; relief " << Fixed(r.ground.relief_m, 2) << " m";
   log << "\n";
