@@ -127,6 +127,7 @@ MosaicQuality MeasureQuality(const std::filesystem::path& mosaic, const OrthoRes
     if (grouped && component[s.a] == component[s.b]) within.push_back(s.shift_px);
   }
   q.seams_px = Stats(shifts);
+  q.seam_samples = static_cast<int>(ortho.seams.size());
   q.seams_within_groups_px = Stats(within);
   return q;
 }

@@ -87,7 +87,7 @@ MosaicOutcome RunMosaicStage(const imaging::MosaicInputs& inputs,
   log << "  map " << r.ortho.width_px << " x " << r.ortho.height_px << " px at "
       << Fixed(r.ortho.gsd_m * 100, 2) << " cm, coverage " << Fixed(r.ortho.coverage_pct, 1)
       << " %, seams " << Fixed(r.quality.seams_px.rms, 2) << " px RMS ("
-      << r.quality.seams_px.count << " samples)";
+      << r.quality.seams_px.count << " of " << r.quality.seam_samples << " samples measured)";
   if (r.has_markers) {
     log << ", checkpoints " << Fixed(r.quality.checkpoints_m.rms, 3) << " m RMS ("
         << Fixed(r.quality.checkpoints_m.rms / r.ortho.gsd_m, 1) << " GSD, "

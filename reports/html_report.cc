@@ -368,8 +368,13 @@ void MapSection(const json& mosaic, bool mission, std::ostringstream& h) {
             Num(t.value(free ? "plane_sigma_px" : "free_sigma_px", json()), 2) +
             (free ? " on the plane)" : " with each its own)"));
   }
-  row("seam misalignment RMS (px)",
-      Num(mosaic.value("/seam_misalignment_px/rms"_json_pointer, json()), 2));
+  std::string seams = Num(mosaic.value("/seam_misalignment_px/rms"_json_pointer, json()), 2);
+  if (mosaic.contains("seam_samples")) {
+    seams += " (" + Num(mosaic.value("/seam_misalignment_px/count"_json_pointer, json()), 0) +
+             " of " + Num(mosaic["seam_samples"], 0) +
+             " samples measured; the others' two views do not correlate)";
+  }
+  row("seam misalignment RMS (px)", seams);
   if (mosaic.contains("ground")) {
     const json& g = mosaic["ground"];
     const bool dsm = g.contains("file") && g["file"].is_string();

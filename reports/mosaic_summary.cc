@@ -110,6 +110,7 @@ json MosaicSummary(const imaging::MosaicReport& r) {
       {"epsg", r.photos.frame.epsg()},
       {"coverage_pct", Round(o.coverage_pct, 2)},
       {"seam_misalignment_px", StatsJson(q.seams_px, 3)},
+      {"seam_samples", q.seam_samples},
       {"seam_misalignment_within_groups_px", StatsJson(q.seams_within_groups_px, 3)},
       {"warnings", r.warnings}};
   if (r.has_markers) {

@@ -35,6 +35,7 @@ add_executable(fleetmap_tests
   imaging/photo_set_test.cc
   imaging/flight_heights_test.cc
   imaging/ground_surface_test.cc
+  imaging/seam_shift_test.cc
   imaging/seam_ties_test.cc
   imaging/ortho_test.cc
   imaging/real_photos_test.cc
