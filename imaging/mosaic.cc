@@ -38,8 +38,8 @@ double WidestScaleRatio(const BundleResult& b, const std::vector<std::pair<int, 
 // give, and the block adjusted once more with them (AdjustOverTiePoints):
 // the features leave the seams' ground to the poses' and the lens model's
 // extrapolation, and a seam shows what they miss there (Seneca: seams
-// 3.36 px RMS without, 3.02 with; a second round of ties at the adjusted
-// poses, 3.03).
+// 1.12 px RMS without, 0.95 with; a second round of ties at the adjusted
+// poses changed nothing).
 SeamTies TieTheSeams(const PhotoSet& set, const MosaicOptions& o, BundleResult* b) {
   const SurfaceFit first = FitGroundSurface(*b, "surface");
   SeamTies ties = AddSeamTiePoints(set, first.surface.empty() ? nullptr : &first.surface, o, b);

@@ -37,13 +37,13 @@ struct MosaicQuality {
   ErrorStats checkpoints_m;   ///< absolute: checkpoint markers, metres
   ErrorStats control_m;       ///< the control markers, metres
   ErrorStats seams_px;        ///< relative: misalignment across seams, output pixels
+  /// ... across the seams between two photos of one group: what the bundle
+  /// adjustment achieved, without the groups placed by their geotags alone.
+  ErrorStats seams_within_groups_px;
   /// The seam samples taken, of which seams_px.count were measured: the
   /// others' two views do not correlate (plain ground, or a tree or a roof
   /// that the two photos see from two sides).
   int seam_samples = 0;
-  /// ... across the seams between two photos of one group: what the bundle
-  /// adjustment achieved, without the groups placed by their geotags alone.
-  ErrorStats seams_within_groups_px;
 };
 
 /// Finds each marker in the mosaic (template matching within `search_m`
