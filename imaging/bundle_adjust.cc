@@ -998,7 +998,7 @@ void KeepTiePoints(const std::vector<PhotoFeatures>& features, const std::vector
   for (const Track& t : tracks) {
     TiePoint tp;
     tp.xy = Eigen::Vector2d(t.xyz[0], t.xyz[1]);
-    tp.z_m = b->ground_z_m + (b->free_heights ? t.xyz[2] : 0.0);
+    tp.z_m = b->ground_z_m + t.xyz[2];  // 0 on the plane
     for (auto [p, i] : t.obs) {
       if (!b->cameras[p].registered) continue;
       const cv::Point2f pt = features[p].points[i];
@@ -1063,7 +1063,7 @@ double AdjustOverTiePoints(const PhotoSet& set, const MosaicOptions& o, BundleRe
   for (size_t k = 0; k < tracks.size(); ++k) {
     TiePoint& tp = b.tie_points[k];
     tp.xy = Eigen::Vector2d(tracks[k].xyz[0], tracks[k].xyz[1]);
-    tp.z_m = b.ground_z_m + (b.free_heights ? tracks[k].xyz[2] : 0.0);
+    tp.z_m = b.ground_z_m + tracks[k].xyz[2];
   }
   for (size_t i = 0; i < b.cameras.size(); ++i) b.cameras[i].observations = observations[i];
   b.reprojection_rms_px = rms;
