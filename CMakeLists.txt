@@ -52,8 +52,9 @@ find_package(nlohmann_json 3 REQUIRED)
 
 # The whole source tree is the include root: #include "mission/field.h".
 set(FLEETMAP_INCLUDE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
-configure_file(mission/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/mission/version.h)
+configure_file(core/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/core/version.h)
 
+add_subdirectory(core)
 add_subdirectory(mission)
 add_subdirectory(planning)
 add_subdirectory(control_sim)

@@ -12,7 +12,7 @@
 #include <string>
 
 #include "bench/bench_table.h"
-#include "mission/error.h"
+#include "core/error.h"
 #include "pipeline/config.h"
 
 namespace fs = std::filesystem;

@@ -7,7 +7,7 @@
 
 #include "control_sim/frenet_serret.h"
 #include "control_sim/quadrotor.h"
-#include "mission/error.h"
+#include "core/error.h"
 
 namespace fleetmap::control_sim {
 namespace {

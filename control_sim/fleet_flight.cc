@@ -3,9 +3,9 @@
 
 #include "control_sim/flight.h"
 #include "control_sim/vehicle_loop.h"
-#include "mission/error.h"
+#include "core/error.h"
 #include "mission/plane_geometry.h"
-#include "mission/text_format.h"
+#include "core/text_format.h"
 
 namespace fleetmap::control_sim {
 namespace {

@@ -5,8 +5,8 @@
 #include <deque>
 
 #include "control_sim/vehicle_loop.h"
-#include "mission/error.h"
-#include "mission/text_format.h"
+#include "core/error.h"
+#include "core/text_format.h"
 
 namespace fleetmap::control_sim {
 namespace {

@@ -5,7 +5,7 @@
 #include <numbers>
 
 #include "mission/flight_plan.h"
-#include "mission/text_format.h"
+#include "core/text_format.h"
 
 namespace fleetmap::control_sim {
 

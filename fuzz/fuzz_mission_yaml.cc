@@ -7,7 +7,7 @@
 #include <sstream>
 #include <string>
 
-#include "mission/error.h"
+#include "core/error.h"
 #include "pipeline/config.h"
 #include "pipeline/mission_summary.h"
 

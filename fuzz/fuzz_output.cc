@@ -14,10 +14,11 @@
 #include <string>
 
 #include "fuzz/fuzz_input.h"
-#include "mission/error.h"
-#include "mission/output_files.h"
-#include "mission/output_root.h"
-#include "mission/safe_name.h"
+#include "core/error.h"
+#include "core/output_files.h"
+#include "pipeline/output_root.h"
+#include "core/safe_name.h"
+#include "pipeline/staged_dir.h"
 
 namespace fs = std::filesystem;
 
@@ -95,12 +96,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
           break;
         }
         case 1:
-          fleetmap::ClaimOutputFolder(out, {sandbox / "mission.yaml"});
+          fleetmap::pipeline::ClaimOutputFolder(out, {sandbox / "mission.yaml"});
           break;
         case 2: {  // a stage commits files whose names come from the input
           const bool hostile = in.Byte() & 1;
           const std::string stage = hostile ? in.Text() : names[in.Byte() % 5];
-          fleetmap::StagedDir dir(out, stage, in.Text());
+          fleetmap::pipeline::StagedDir dir(out, stage, in.Text());
           for (int k = in.Byte() % 3; k >= 0; --k) {
             fleetmap::WriteFileAtomic(fleetmap::OutputPath(dir.path(), in.Text()), "fleetmap");
           }
@@ -108,13 +109,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
           break;
         }
         case 3:
-          fleetmap::WriteOwnedFile(out, in.Byte() & 1 ? in.Text() : names[5], "{}", in.Text());
+          fleetmap::pipeline::WriteOwnedFile(out, in.Byte() & 1 ? in.Text() : names[5], "{}", in.Text());
           break;
         case 4:
-          fleetmap::MarkStale(out, {names[in.Byte() % 6], in.Text()});
+          fleetmap::pipeline::MarkStale(out, {names[in.Byte() % 6], in.Text()});
           break;
         case 5:
-          fleetmap::RemoveWritten(out, in.Byte() & 1 ? in.Text() : names[in.Byte() % 6]);
+          fleetmap::pipeline::RemoveWritten(out, in.Byte() & 1 ? in.Text() : names[in.Byte() % 6]);
           break;
         case 6: {  // a vehicle id that passes the rule names a file inside
           const std::string id = in.Text();

@@ -17,10 +17,10 @@
 #include "imaging/homography.h"
 #include "imaging/median.h"
 #include "imaging/projection.h"
-#include "mission/process_memory.h"
-#include "mission/union_find.h"
-#include "mission/error.h"
-#include "mission/text_format.h"
+#include "core/process_memory.h"
+#include "core/union_find.h"
+#include "core/error.h"
+#include "core/text_format.h"
 
 namespace fleetmap::imaging {
 namespace {
@@ -450,7 +450,7 @@ void Solve(const PhotoSet& set, const std::vector<PhotoFeatures>& features,
   const int n = static_cast<int>(set.photos.size());
   std::vector<char> active;
   for (int pass = 0; pass < 2; ++pass) {
-    mission::ReleaseFreedMemory();  // the last pass's problem and solver
+    ReleaseFreedMemory();  // the last pass's problem and solver
     // One loss for every observation (it holds no state): a separate one
     // each was 4.7 million small allocations at 10 000 photos.
     ceres::HuberLoss huber(2.0);

@@ -13,9 +13,9 @@
 #include "imaging/exif_tags.h"
 #include "imaging/photo_effects.h"
 #include "imaging/photo_intrinsics.h"
-#include "mission/output_files.h"
-#include "mission/safe_name.h"
-#include "mission/text_format.h"
+#include "core/output_files.h"
+#include "core/safe_name.h"
+#include "core/text_format.h"
 
 namespace fleetmap::imaging {
 namespace {

@@ -12,7 +12,7 @@
 #include "imaging/imaging_options.h"
 #include "mission/camera.h"
 #include "mission/geo_frame.h"
-#include "mission/progress.h"
+#include "core/progress.h"
 
 namespace fleetmap::imaging {
 

@@ -2,7 +2,7 @@
 
 #include <sstream>
 
-#include "mission/text_format.h"
+#include "core/text_format.h"
 
 namespace fleetmap::imaging {
 

@@ -5,7 +5,7 @@
 #include <exiv2/exiv2.hpp>
 #include <mutex>
 
-#include "mission/error.h"
+#include "core/error.h"
 
 namespace fleetmap::imaging {
 namespace {

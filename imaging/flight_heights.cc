@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "imaging/median.h"
-#include "mission/text_format.h"
+#include "core/text_format.h"
 
 namespace fleetmap::imaging {
 namespace {

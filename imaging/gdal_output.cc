@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <gdal.h>
 
-#include "mission/error.h"
-#include "mission/output_files.h"
+#include "core/error.h"
+#include "core/output_files.h"
 
 namespace fleetmap::imaging {
 

@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "mission/geo_frame.h"
-#include "mission/text_format.h"
+#include "core/text_format.h"
 
 namespace fleetmap::imaging {
 namespace {

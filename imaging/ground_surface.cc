@@ -10,7 +10,7 @@
 
 #include "imaging/gdal_output.h"
 #include "imaging/median.h"
-#include "mission/text_format.h"
+#include "core/text_format.h"
 
 namespace fleetmap::imaging {
 namespace {

@@ -6,7 +6,7 @@
 
 #include "imaging/imaging_options.h"
 #include "imaging/photo_set.h"
-#include "mission/progress.h"
+#include "core/progress.h"
 
 namespace fleetmap::imaging {
 

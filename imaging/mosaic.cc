@@ -4,9 +4,9 @@
 #include <cmath>
 
 #include "imaging/matching.h"
-#include "mission/process_memory.h"
-#include "mission/stopwatch.h"
-#include "mission/text_format.h"
+#include "core/process_memory.h"
+#include "core/stopwatch.h"
+#include "core/text_format.h"
 
 namespace fleetmap::imaging {
 namespace {
@@ -77,22 +77,22 @@ MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
     k.features = DetectFeatures(r.photos, with);
     for (const PhotoFeatures& p : k.features) r.timing.feature_decode_s += p.decode_time_s;
     r.timing.features_s += SecondsSince(t);
-    r.timing.features_peak_mb = mission::PeakMemoryMb();
+    r.timing.features_peak_mb = PeakMemoryMb();
     t = std::chrono::steady_clock::now();
     k.pairs = MatchPairs(k.features, candidates, with, matching);
     r.timing.matching_s += SecondsSince(t);
-    r.timing.matching_peak_mb = mission::PeakMemoryMb();
+    r.timing.matching_peak_mb = PeakMemoryMb();
     // The descriptors serve only to match: freed before the adjustment
     // (6 000 features of 32 bytes a photo are 1.9 GB at 10 000 photos).
     for (PhotoFeatures& f : k.features) {
       f.descriptors.release();
       f.anchor_descriptors.release();
     }
-    mission::ReleaseFreedMemory();
+    ReleaseFreedMemory();
     t = std::chrono::steady_clock::now();
     k.bundle = AdjustBundle(r.photos, k.features, k.pairs, with, in.survey_photos_only);
     r.timing.bundle_s += SecondsSince(t);
-    r.timing.bundle_peak_mb = mission::PeakMemoryMb();
+    r.timing.bundle_peak_mb = PeakMemoryMb();
     return k;
   };
   Block block = adjust(o);
@@ -146,7 +146,7 @@ MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
                        map_path.parent_path() / "dsm.tif");
   }
   r.timing.ground_s = SecondsSince(t);
-  r.timing.ground_peak_mb = mission::PeakMemoryMb();
+  r.timing.ground_peak_mb = PeakMemoryMb();
 
   PhotoCache cache(r.photos, o.cache_mb);
   r.ortho = WriteOrthomosaic(r.photos, r.bundle, r.ground.used ? &r.ground.surface : nullptr,
@@ -167,7 +167,7 @@ MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
     r.warnings.push_back(r.photos.photos[i].name + ": " + why + "; the map has none of its pixels");
   }
   r.timing.compose_s = r.ortho.compose_time_s;
-  r.timing.map_peak_mb = mission::PeakMemoryMb();
+  r.timing.map_peak_mb = PeakMemoryMb();
   r.timing.cog_s = r.ortho.cog_time_s;
 
   BandOrder order = BandOrder::kRgb;

@@ -19,8 +19,8 @@
 #include "imaging/overviews.h"
 #include "imaging/projection.h"
 #include "imaging/seam_shift.h"
-#include "mission/error.h"
-#include "mission/stopwatch.h"
+#include "core/error.h"
+#include "core/stopwatch.h"
 
 namespace fleetmap::imaging {
 namespace {

@@ -12,7 +12,7 @@
 #include "imaging/imaging_options.h"
 #include "imaging/photo_set.h"
 #include "mission/polygon.h"
-#include "mission/progress.h"
+#include "core/progress.h"
 
 namespace fleetmap::imaging {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "imaging/camera_table.h"
-#include "mission/text_format.h"
+#include "core/text_format.h"
 
 namespace fleetmap::imaging {
 namespace {

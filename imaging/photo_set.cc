@@ -12,8 +12,8 @@
 #include "imaging/exif_tags.h"
 #include "imaging/geo_file.h"
 #include "imaging/photo_intrinsics.h"
-#include "mission/error.h"
-#include "mission/text_format.h"
+#include "core/error.h"
+#include "core/text_format.h"
 
 namespace fleetmap::imaging {
 namespace {

@@ -10,7 +10,7 @@
 
 #include "imaging/ortho.h"
 #include "imaging/seam_shift.h"
-#include "mission/stopwatch.h"
+#include "core/stopwatch.h"
 
 namespace fleetmap::imaging {
 namespace {

@@ -2,7 +2,7 @@
 #include <filesystem>
 
 #include "imaging/ground_truth.h"
-#include "mission/progress.h"
+#include "core/progress.h"
 
 namespace fleetmap::imaging {
 

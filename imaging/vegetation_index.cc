@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "imaging/gdal_output.h"
-#include "mission/stopwatch.h"
+#include "core/stopwatch.h"
 
 namespace fleetmap::imaging {
 namespace {

@@ -8,8 +8,8 @@
 #include <algorithm>
 #include <numeric>
 
-#include "mission/text_format.h"
-#include "mission/union_find.h"
+#include "core/text_format.h"
+#include "core/union_find.h"
 
 namespace fleetmap::mission {
 

@@ -3,7 +3,7 @@
 #include <Eigen/Core>
 #include <cmath>
 
-#include "mission/error.h"
+#include "core/error.h"
 
 namespace fleetmap::mission {
 

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "mission/error.h"
+#include "core/error.h"
 
 namespace fleetmap::mission {
 namespace {

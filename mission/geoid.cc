@@ -2,8 +2,8 @@
 
 #include <ogr_spatialref.h>
 
-#include "mission/error.h"
-#include "mission/text_format.h"
+#include "core/error.h"
+#include "core/text_format.h"
 
 namespace fleetmap::mission {
 namespace {

@@ -11,7 +11,7 @@
 #include <numbers>
 #include <sstream>
 
-#include "mission/error.h"
+#include "core/error.h"
 
 namespace fleetmap::mission {
 namespace {

@@ -1,3 +1,7 @@
+# xxHash (Debian's libxxhash-dev): the digests that tell a file touched by
+# a workflow from one changed (output_root.cc).
+find_path(XXHASH_INCLUDE_DIR xxhash.h REQUIRED)
+find_library(XXHASH_LIBRARY xxhash REQUIRED)
 add_library(fleetmap_pipeline
   capture_stage.cc
   cli.cc
@@ -6,18 +10,21 @@ add_library(fleetmap_pipeline
   field_file.cc
   mission_summary.cc
   mosaic_stage.cc
+  output_root.cc
   plan_stage.cc
   progress.cc
   report_stage.cc
   run_stages.cc
   simulate_stage.cc
+  staged_dir.cc
   yaml_reader.cc
 )
 target_link_libraries(fleetmap_pipeline
   PUBLIC fleetmap_mission fleetmap_planning fleetmap_control_sim
          fleetmap_imaging fleetmap_reports
   PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE yaml-cpp CLI11::CLI11)
+  PRIVATE yaml-cpp CLI11::CLI11 ${XXHASH_LIBRARY})
+target_include_directories(fleetmap_pipeline PRIVATE ${XXHASH_INCLUDE_DIR})
 
 add_executable(fleetmap main.cc)
 target_link_libraries(fleetmap PRIVATE fleetmap_pipeline)

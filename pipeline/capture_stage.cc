@@ -8,12 +8,13 @@
 #include "imaging/capture_files.h"
 #include "imaging/ground_truth.h"
 #include "imaging/truth_raster.h"
-#include "mission/output_files.h"
-#include "mission/output_root.h"
-#include "mission/stopwatch.h"
-#include "mission/text_format.h"
+#include "core/output_files.h"
+#include "pipeline/output_root.h"
+#include "core/stopwatch.h"
+#include "core/text_format.h"
 #include "pipeline/progress.h"
 #include "reports/rounding.h"
+#include "pipeline/staged_dir.h"
 
 namespace fleetmap::pipeline {
 namespace {

@@ -7,11 +7,11 @@
 #include <algorithm>
 #include <fstream>
 
-#include "mission/digest.h"
-#include "mission/error.h"
-#include "mission/output_root.h"
-#include "mission/text_format.h"
-#include "mission/version.h"
+#include "core/digest.h"
+#include "core/error.h"
+#include "pipeline/output_root.h"
+#include "core/text_format.h"
+#include "core/version.h"
 #include "pipeline/config.h"
 #include "pipeline/capture_stage.h"
 #include "pipeline/mission_summary.h"
@@ -20,7 +20,7 @@
 #include "pipeline/report_stage.h"
 #include "pipeline/run_stages.h"
 #include "pipeline/simulate_stage.h"
-#include "mission/output_files.h"
+#include "core/output_files.h"
 #include "reports/rounding.h"
 #include "reports/summary_json.h"
 

@@ -2,7 +2,7 @@
 #include <string>
 #include <vector>
 
-#include "mission/error.h"
+#include "core/error.h"
 
 namespace fleetmap::pipeline {
 

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <memory>
 
-#include "mission/error.h"
+#include "core/error.h"
 
 namespace fleetmap::pipeline {
 namespace {

@@ -3,11 +3,12 @@
 #include <iomanip>
 #include <sstream>
 
-#include "mission/json_text.h"
-#include "mission/output_files.h"
-#include "mission/text_format.h"
+#include "core/json_text.h"
+#include "core/output_files.h"
+#include "core/text_format.h"
 #include "pipeline/progress.h"
 #include "reports/mosaic_summary.h"
+#include "pipeline/staged_dir.h"
 
 namespace fleetmap::pipeline {
 namespace {

@@ -2,16 +2,17 @@
 
 #include <iomanip>
 
-#include "mission/error.h"
-#include "mission/output_files.h"
-#include "mission/safe_name.h"
-#include "mission/text_format.h"
+#include "core/error.h"
+#include "core/output_files.h"
+#include "core/safe_name.h"
+#include "core/text_format.h"
 #include "pipeline/diagnostics.h"
 #include "planning/fleet_plan.h"
 #include "planning/plan_export.h"
 #include "planning/sorties.h"
 #include "reports/rounding.h"
 #include "reports/summary_json.h"
+#include "pipeline/staged_dir.h"
 
 namespace fleetmap::pipeline {
 namespace {

@@ -4,7 +4,7 @@
 
 #include <iostream>
 
-#include "mission/text_format.h"
+#include "core/text_format.h"
 
 namespace fleetmap::pipeline {
 

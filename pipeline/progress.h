@@ -4,7 +4,7 @@
 #include <ostream>
 #include <string>
 
-#include "mission/progress.h"
+#include "core/progress.h"
 
 namespace fleetmap::pipeline {
 

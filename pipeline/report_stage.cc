@@ -12,15 +12,16 @@
 #include "control_sim/controller.h"
 #include "control_sim/flight.h"
 #include "control_sim/trajectories.h"
-#include "mission/error.h"
+#include "core/error.h"
 #include "mission/geo_frame.h"
-#include "mission/output_files.h"
-#include "mission/output_root.h"
+#include "core/output_files.h"
+#include "pipeline/output_root.h"
 #include "pipeline/run_stages.h"
 #include "planning/plan_export.h"
 #include "reports/colour_ramp.h"
 #include "reports/html_report.h"
 #include "reports/report_tables.h"
+#include "pipeline/staged_dir.h"
 
 namespace fleetmap::pipeline {
 namespace {

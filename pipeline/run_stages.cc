@@ -5,12 +5,12 @@
 #include <fstream>
 #include <sstream>
 
-#include "mission/json_text.h"
-#include "mission/error.h"
-#include "mission/output_files.h"
-#include "mission/output_root.h"
-#include "mission/process_memory.h"
-#include "mission/stopwatch.h"
+#include "core/json_text.h"
+#include "core/error.h"
+#include "core/output_files.h"
+#include "pipeline/output_root.h"
+#include "core/process_memory.h"
+#include "core/stopwatch.h"
 #include "pipeline/capture_stage.h"
 #include "pipeline/mosaic_stage.h"
 #include "pipeline/plan_stage.h"
@@ -55,7 +55,7 @@ nlohmann::json TimeStage(const std::function<nlohmann::json()>& body) {
   const auto t0 = std::chrono::steady_clock::now();
   nlohmann::json steps = body();
   nlohmann::json t = {{"time_s", reports::Round(SecondsSince(t0), 3)},
-                      {"peak_memory_mb", reports::Round(mission::PeakMemoryMb(), 1)}};
+                      {"peak_memory_mb", reports::Round(PeakMemoryMb(), 1)}};
   if (steps.is_object()) t.update(steps);
   return t;
 }

@@ -4,12 +4,13 @@
 #include <cmath>
 #include <iomanip>
 
-#include "mission/output_files.h"
-#include "mission/safe_name.h"
+#include "core/output_files.h"
+#include "core/safe_name.h"
 #include "planning/detour.h"
 #include "planning/flown_coverage.h"
 #include "reports/rounding.h"
 #include "reports/flight_tables.h"
+#include "pipeline/staged_dir.h"
 
 namespace fleetmap::pipeline {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "mission/json_text.h"
+#include "core/json_text.h"
 #include "planning/plan_export.h"
 
 namespace fleetmap::planning {

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "mission/error.h"
+#include "core/error.h"
 #include "mission/plane_geometry.h"
 #include "planning/slab_geometry.h"
 

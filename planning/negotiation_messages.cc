@@ -2,7 +2,7 @@
 
 #include <cstring>
 
-#include "mission/error.h"
+#include "core/error.h"
 
 namespace fleetmap::planning {
 namespace {

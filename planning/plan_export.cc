@@ -6,8 +6,8 @@
 #include <sstream>
 #include <nlohmann/json.hpp>
 
-#include "mission/json_text.h"
-#include "mission/text_format.h"
+#include "core/json_text.h"
+#include "core/text_format.h"
 
 namespace fleetmap::planning {
 namespace {

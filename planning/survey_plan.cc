@@ -9,9 +9,9 @@
 #include <numbers>
 #include <sstream>
 
-#include "mission/error.h"
+#include "core/error.h"
 #include "mission/plane_geometry.h"
-#include "mission/text_format.h"
+#include "core/text_format.h"
 #include "planning/decomposition.h"
 #include "planning/detour.h"
 #include "planning/slab_geometry.h"

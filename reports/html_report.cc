@@ -3,8 +3,8 @@
 #include <cmath>
 #include <sstream>
 
-#include "mission/json_text.h"
-#include "mission/text_format.h"
+#include "core/json_text.h"
+#include "core/text_format.h"
 #include "reports/colour_ramp.h"
 
 namespace fleetmap::reports {

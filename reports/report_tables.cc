@@ -1,6 +1,6 @@
 #include "reports/report_tables.h"
 
-#include "mission/json_text.h"
+#include "core/json_text.h"
 
 #include <sstream>
 

@@ -4,7 +4,7 @@
 
 #include "reports/rounding.h"
 
-#include "mission/version.h"
+#include "core/version.h"
 
 namespace fleetmap::reports {
 namespace {

@@ -6,14 +6,15 @@ add_library(fleetmap_testsupport support/generated_fields.cc)
 target_link_libraries(fleetmap_testsupport PUBLIC fleetmap_mission)
 
 add_executable(fleetmap_tests
+  core/safe_name_test.cc
   mission/geo_frame_test.cc
   mission/field_test.cc
   mission/camera_test.cc
-  mission/output_root_test.cc
   pipeline/config_test.cc
   pipeline/cli_test.cc
   pipeline/bad_input_test.cc
   pipeline/output_folder_test.cc
+  pipeline/output_root_test.cc
   pipeline/progress_test.cc
   pipeline/safe_flights_test.cc
   pipeline/output_formats_test.cc

@@ -12,7 +12,7 @@
 #include "control_sim/trajectories.h"
 #include "control_sim/vehicle_loop.h"
 #include "control_sim/wind.h"
-#include "mission/error.h"
+#include "core/error.h"
 #include "pipeline/config.h"
 #include "mission/plane_geometry.h"
 #include "planning/detour.h"

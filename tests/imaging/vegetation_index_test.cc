@@ -7,7 +7,7 @@
 #include <cmath>
 #include <memory>
 
-#include "mission/error.h"
+#include "core/error.h"
 #include "tests/test_util.h"
 
 namespace fleetmap::imaging {

@@ -4,7 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 
-#include "mission/version.h"
+#include "core/version.h"
 #include "tests/test_util.h"
 
 namespace fleetmap::pipeline {

@@ -6,7 +6,7 @@
 
 #include "pipeline/config.h"
 #include "planning/negotiation_messages.h"
-#include "mission/error.h"
+#include "core/error.h"
 #include "planning/slab_geometry.h"
 #include "tests/support/generated_fields.h"
 #include "tests/test_util.h"

@@ -6,7 +6,7 @@
 #include <numbers>
 #include <sstream>
 
-#include "mission/error.h"
+#include "core/error.h"
 #include "pipeline/config.h"
 #include "planning/detour.h"
 #include "planning/geofence.h"

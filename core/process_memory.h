@@ -2,7 +2,7 @@
 #include <malloc.h>
 #include <sys/resource.h>
 
-namespace fleetmap::mission {
+namespace fleetmap {
 
 /// The process's peak resident memory so far, MB.
 inline double PeakMemoryMb() {
@@ -18,4 +18,4 @@ inline double PeakMemoryMb() {
 /// second pass grew it by 280 MB more than its first.
 inline void ReleaseFreedMemory() { malloc_trim(0); }
 
-}  // namespace fleetmap::mission
+}  // namespace fleetmap

@@ -1,4 +1,4 @@
-#include "mission/output_root.h"
+#include "pipeline/output_root.h"
 
 #include <sys/stat.h>
 #include <xxhash.h>
@@ -11,12 +11,12 @@
 #include <vector>
 #include <nlohmann/json.hpp>
 
-#include "mission/json_text.h"
-#include "mission/error.h"
-#include "mission/output_files.h"
-#include "mission/safe_name.h"
+#include "core/json_text.h"
+#include "core/error.h"
+#include "core/output_files.h"
+#include "core/safe_name.h"
 
-namespace fleetmap {
+namespace fleetmap::pipeline {
 namespace {
 
 namespace fs = std::filesystem;
@@ -339,4 +339,4 @@ void WriteOwnedFile(const fs::path& out, const std::string& name, const std::str
   RecordWritten(out, name, digest);
 }
 
-}  // namespace fleetmap
+}  // namespace fleetmap::pipeline

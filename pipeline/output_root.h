@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-namespace fleetmap {
+namespace fleetmap::pipeline {
 
 /// The file in OUT that records what fleetmap wrote there: for each entry
 /// (a stage folder such as `plan`, or a top-level file such as
@@ -71,4 +71,4 @@ void RemoveWritten(const std::filesystem::path& out, const std::string& name);
 void WriteOwnedFile(const std::filesystem::path& out, const std::string& name,
                     const std::string& content, const std::string& digest);
 
-}  // namespace fleetmap
+}  // namespace fleetmap::pipeline

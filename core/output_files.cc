@@ -1,55 +1,50 @@
-#include "mission/output_files.h"
+#include "core/output_files.h"
 
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 
-#include "mission/error.h"
-#include "mission/output_root.h"
-#include "mission/safe_name.h"
+#include "core/error.h"
+#include "core/safe_name.h"
 
 namespace fleetmap {
-namespace {
 
-[[noreturn]] void IoError(const std::filesystem::path& path,
-                          const std::string& what) {
+void ThrowWriteError(const std::filesystem::path& path, const std::string& what) {
   throw Error("io", "cannot write " + path.string() + ": " + what, 3);
 }
-
-}  // namespace
 
 void WriteFileAtomic(const std::filesystem::path& path,
                      const std::string& content) {
   std::error_code ec;
   if (path.has_parent_path()) {
     std::filesystem::create_directories(path.parent_path(), ec);
-    if (ec) IoError(path, ec.message());
+    if (ec) ThrowWriteError(path, ec.message());
   }
   const std::filesystem::path tmp = path.string() + ".partial";
   FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) IoError(path, std::strerror(errno));
+  if (!f) ThrowWriteError(path, std::strerror(errno));
   const size_t written = std::fwrite(content.data(), 1, content.size(), f);
   const int err = written == content.size() ? 0 : errno;
   if (std::fflush(f) != 0 || err != 0 || std::fclose(f) != 0) {
     const std::string why = std::strerror(err ? err : errno);
     std::filesystem::remove(tmp, ec);
-    IoError(path, why);
+    ThrowWriteError(path, why);
   }
   std::filesystem::rename(tmp, path, ec);
   if (ec) {
     std::filesystem::remove(tmp, ec);
-    IoError(path, ec.message());
+    ThrowWriteError(path, ec.message());
   }
 }
 
 void CheckWritableDir(const std::filesystem::path& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  if (ec) IoError(dir, ec.message());
+  if (ec) ThrowWriteError(dir, ec.message());
   const std::filesystem::path probe = dir / ".fleetmap-write-check";
   FILE* f = std::fopen(probe.c_str(), "wb");
-  if (!f) IoError(dir, std::string("the output folder is not writable: ") + std::strerror(errno));
+  if (!f) ThrowWriteError(dir, std::string("the output folder is not writable: ") + std::strerror(errno));
   std::fclose(f);
   std::filesystem::remove(probe, ec);
 }
@@ -62,36 +57,6 @@ std::string DiskFullHint(const std::filesystem::path& path) {
   const std::filesystem::space_info space = std::filesystem::space(p, ec);
   if (ec || space.available > (1u << 20)) return "";
   return "; the disk is full (" + std::to_string(space.available / 1024) + " KiB free)";
-}
-
-StagedDir::StagedDir(const std::filesystem::path& out_root, const std::string& name,
-                     const std::string& digest)
-    : root_(out_root),
-      name_(name),
-      digest_(digest),
-      final_(OutputPath(out_root, name)),
-      partial_(OutputPath(out_root, "." + name + ".partial")) {
-  std::error_code ec;
-  std::filesystem::remove_all(partial_, ec);
-  std::filesystem::create_directories(partial_, ec);
-  if (ec) IoError(partial_, ec.message());
-}
-
-StagedDir::~StagedDir() {
-  if (committed_) return;
-  std::error_code ec;
-  std::filesystem::remove_all(partial_, ec);
-}
-
-void StagedDir::Commit() {
-  CheckReplaceable(root_, name_);
-  std::error_code ec;
-  std::filesystem::remove_all(final_, ec);
-  if (ec) IoError(final_, ec.message());
-  std::filesystem::rename(partial_, final_, ec);
-  if (ec) IoError(final_, ec.message());
-  committed_ = true;
-  RecordWritten(root_, name_, digest_);
 }
 
 }  // namespace fleetmap

@@ -1,11 +1,11 @@
-#include "mission/safe_name.h"
+#include "core/safe_name.h"
 
 #include <algorithm>
 #include <array>
 #include <cstdio>
 
-#include "mission/error.h"
-#include "mission/text_format.h"
+#include "core/error.h"
+#include "core/text_format.h"
 
 namespace fleetmap {
 namespace {
