@@ -8,11 +8,11 @@
 #include <string>
 
 #include "bench/bench_table.h"
-#include "imaging/capture.h"
+#include "imaging/capture/capture.h"
 #include "imaging/exif_tags.h"
-#include "imaging/photo_effects.h"
-#include "imaging/truth_raster.h"
-#include "pipeline/config.h"
+#include "imaging/capture/photo_effects.h"
+#include "imaging/capture/truth_raster.h"
+#include "pipeline/config/config.h"
 
 using namespace fleetmap;
 using Clock = std::chrono::steady_clock;

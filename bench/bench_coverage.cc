@@ -7,10 +7,10 @@
 #include <string>
 
 #include "bench/bench_table.h"
-#include "pipeline/config.h"
-#include "planning/coverage.h"
-#include "planning/negotiation.h"
-#include "planning/survey_plan.h"
+#include "pipeline/config/config.h"
+#include "planning/coverage/coverage.h"
+#include "planning/negotiation/negotiation.h"
+#include "planning/survey/survey_plan.h"
 
 using namespace fleetmap;
 using planning::CellState;

@@ -12,9 +12,9 @@
 #include "control_sim/controller.h"
 #include "control_sim/flight.h"
 #include "control_sim/trajectories.h"
-#include "pipeline/config.h"
-#include "planning/negotiation.h"
-#include "planning/survey_plan.h"
+#include "pipeline/config/config.h"
+#include "planning/negotiation/negotiation.h"
+#include "planning/survey/survey_plan.h"
 
 using namespace fleetmap;
 

@@ -27,9 +27,9 @@
 #include <sstream>
 
 #include "bench/bench_table.h"
-#include "imaging/mosaic.h"
+#include "imaging/mosaic/mosaic.h"
 #include "pipeline/capture_stage.h"
-#include "pipeline/config.h"
+#include "pipeline/config/config.h"
 #include "pipeline/mosaic_stage.h"
 #include "pipeline/plan_stage.h"
 #include "pipeline/simulate_stage.h"

@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "bench/bench_table.h"
-#include "pipeline/config.h"
-#include "planning/negotiation.h"
+#include "pipeline/config/config.h"
+#include "planning/negotiation/negotiation.h"
 #include "tests/support/generated_fields.h"
 
 using fleetmap::planning::Negotiate;

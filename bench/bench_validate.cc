@@ -13,7 +13,7 @@
 
 #include "bench/bench_table.h"
 #include "core/error.h"
-#include "pipeline/config.h"
+#include "pipeline/config/config.h"
 
 namespace fs = std::filesystem;
 

@@ -7,7 +7,7 @@
 
 #include "fuzz/fuzz_input.h"
 #include "core/error.h"
-#include "pipeline/field_file.h"
+#include "pipeline/config/field_file.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   // The first byte picks the format, the rest is the file.

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "core/error.h"
-#include "pipeline/config.h"
+#include "pipeline/config/config.h"
 #include "pipeline/mission_summary.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

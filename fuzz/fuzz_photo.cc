@@ -9,7 +9,7 @@
 #include <string>
 
 #include "fuzz/fuzz_input.h"
-#include "imaging/photo_set.h"
+#include "imaging/mosaic/photo_set.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   // The first byte picks the extension, the rest is the file.

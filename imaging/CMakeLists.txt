@@ -3,32 +3,32 @@ find_package(exiv2 REQUIRED CONFIG)
 find_package(Ceres REQUIRED)
 
 add_library(fleetmap_imaging
-  block_order.cc
-  bundle_adjust.cc
   camera_model.cc
-  capture.cc
-  capture_files.cc
-  exif_tags.cc
-  flight_heights.cc
-  gdal_output.cc
-  homography.cc
-  ground_surface.cc
-  geo_file.cc
-  ground_truth.cc
-  matching.cc
-  mosaic.cc
-  mosaic_quality.cc
-  ortho.cc
-  overviews.cc
-  photo_effects.cc
   camera_table.cc
+  exif_tags.cc
+  gdal_output.cc
   photo_intrinsics.cc
-  photo_set.cc
-  seam_shift.cc
-  seam_ties.cc
-  truth_raster.cc
-  vegetation_index.cc
-  vignetting.cc
+  capture/capture.cc
+  capture/capture_files.cc
+  capture/ground_truth.cc
+  capture/photo_effects.cc
+  capture/truth_raster.cc
+  mosaic/geo_file.cc
+  mosaic/mosaic.cc
+  mosaic/photo_set.cc
+  mosaic/features/homography.cc
+  mosaic/features/matching.cc
+  mosaic/bundle/bundle_adjust.cc
+  mosaic/bundle/flight_heights.cc
+  mosaic/bundle/ground_surface.cc
+  mosaic/compose/block_order.cc
+  mosaic/compose/ortho.cc
+  mosaic/compose/seam_shift.cc
+  mosaic/compose/seam_ties.cc
+  mosaic/compose/vignetting.cc
+  mosaic/outputs/mosaic_quality.cc
+  mosaic/outputs/overviews.cc
+  mosaic/outputs/vegetation_index.cc
 )
 target_link_libraries(fleetmap_imaging
   PUBLIC fleetmap_mission ${OpenCV_LIBS} Ceres::ceres

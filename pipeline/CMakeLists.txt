@@ -3,11 +3,12 @@
 find_path(XXHASH_INCLUDE_DIR xxhash.h REQUIRED)
 find_library(XXHASH_LIBRARY xxhash REQUIRED)
 add_library(fleetmap_pipeline
+  config/config_loader.cc
+  config/diagnostics.cc
+  config/field_file.cc
+  config/yaml_reader.cc
   capture_stage.cc
   cli.cc
-  config_loader.cc
-  diagnostics.cc
-  field_file.cc
   mission_summary.cc
   mosaic_stage.cc
   output_root.cc
@@ -17,7 +18,6 @@ add_library(fleetmap_pipeline
   run_stages.cc
   simulate_stage.cc
   staged_dir.cc
-  yaml_reader.cc
 )
 target_link_libraries(fleetmap_pipeline
   PUBLIC fleetmap_mission fleetmap_planning fleetmap_control_sim

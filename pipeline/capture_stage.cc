@@ -5,9 +5,9 @@
 #include <iomanip>
 #include <sstream>
 
-#include "imaging/capture_files.h"
-#include "imaging/ground_truth.h"
-#include "imaging/truth_raster.h"
+#include "imaging/capture/capture_files.h"
+#include "imaging/capture/ground_truth.h"
+#include "imaging/capture/truth_raster.h"
 #include "core/output_files.h"
 #include "pipeline/output_root.h"
 #include "core/stopwatch.h"

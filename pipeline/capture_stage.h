@@ -4,8 +4,8 @@
 #include <ostream>
 #include <vector>
 
-#include "imaging/capture.h"
-#include "pipeline/config.h"
+#include "imaging/capture/capture.h"
+#include "pipeline/config/config.h"
 #include "pipeline/plan_stage.h"
 #include "pipeline/simulate_stage.h"
 

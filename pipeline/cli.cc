@@ -12,7 +12,7 @@
 #include "pipeline/output_root.h"
 #include "core/text_format.h"
 #include "core/version.h"
-#include "pipeline/config.h"
+#include "pipeline/config/config.h"
 #include "pipeline/capture_stage.h"
 #include "pipeline/mission_summary.h"
 #include "pipeline/mosaic_stage.h"

@@ -1,7 +1,7 @@
 #pragma once
 #include <ostream>
 
-#include "pipeline/config.h"
+#include "pipeline/config/config.h"
 
 namespace fleetmap::pipeline {
 

@@ -4,8 +4,8 @@
 #include <optional>
 #include <ostream>
 
-#include "imaging/mosaic.h"
-#include "pipeline/config.h"
+#include "imaging/mosaic/mosaic.h"
+#include "pipeline/config/config.h"
 
 namespace fleetmap::pipeline {
 

@@ -2,11 +2,11 @@
 #include <filesystem>
 #include <ostream>
 
-#include "pipeline/config.h"
+#include "pipeline/config/config.h"
 #include <nlohmann/json.hpp>
 
-#include "planning/negotiation.h"
-#include "planning/survey_plan.h"
+#include "planning/negotiation/negotiation.h"
+#include "planning/survey/survey_plan.h"
 
 namespace fleetmap::pipeline {
 

@@ -17,7 +17,7 @@
 #include "core/output_files.h"
 #include "pipeline/output_root.h"
 #include "pipeline/run_stages.h"
-#include "planning/plan_export.h"
+#include "planning/survey/plan_export.h"
 #include "reports/colour_ramp.h"
 #include "reports/html_report.h"
 #include "reports/report_tables.h"

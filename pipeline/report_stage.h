@@ -2,7 +2,7 @@
 #include <filesystem>
 #include <ostream>
 
-#include "pipeline/config.h"
+#include "pipeline/config/config.h"
 
 namespace fleetmap::pipeline {
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "pipeline/config.h"
+#include "pipeline/config/config.h"
 
 namespace fleetmap::pipeline {
 

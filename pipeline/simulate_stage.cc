@@ -6,8 +6,8 @@
 
 #include "core/output_files.h"
 #include "core/safe_name.h"
-#include "planning/detour.h"
-#include "planning/flown_coverage.h"
+#include "planning/survey/detour.h"
+#include "planning/survey/flown_coverage.h"
 #include "reports/rounding.h"
 #include "reports/flight_tables.h"
 #include "pipeline/staged_dir.h"

@@ -4,7 +4,7 @@
 #include <ostream>
 
 #include "control_sim/flight.h"
-#include "pipeline/config.h"
+#include "pipeline/config/config.h"
 #include "pipeline/plan_stage.h"
 
 namespace fleetmap::pipeline {

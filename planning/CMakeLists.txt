@@ -1,23 +1,24 @@
 add_library(fleetmap_planning
-  cell_decomposition.cc
-  cell_graph.cc
-  coverage.cc
-  decomposition.cc
-  detour.cc
-  fleet_plan.cc
-  flown_coverage.cc
-  geofence.cc
-  grid.cc
-  message_bus.cc
-  negotiation.cc
-  negotiation_agent.cc
-  negotiation_messages.cc
-  options.cc
-  plan_export.cc
-  plan_timing.cc
-  route_order.cc
-  sorties.cc
   slab_geometry.cc
-  survey_plan.cc
+  negotiation/message_bus.cc
+  negotiation/negotiation.cc
+  negotiation/negotiation_agent.cc
+  negotiation/negotiation_messages.cc
+  negotiation/negotiation_options.cc
+  coverage/cell_decomposition.cc
+  coverage/cell_graph.cc
+  coverage/coverage.cc
+  coverage/decomposition.cc
+  coverage/grid.cc
+  coverage/grid_options.cc
+  coverage/route_order.cc
+  survey/detour.cc
+  survey/fleet_plan.cc
+  survey/flown_coverage.cc
+  survey/geofence.cc
+  survey/plan_export.cc
+  survey/plan_timing.cc
+  survey/sorties.cc
+  survey/survey_plan.cc
 )
 target_link_libraries(fleetmap_planning PUBLIC fleetmap_mission PRIVATE nlohmann_json::nlohmann_json)

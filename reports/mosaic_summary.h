@@ -1,7 +1,7 @@
 #pragma once
 #include <nlohmann/json.hpp>
 
-#include "imaging/mosaic.h"
+#include "imaging/mosaic/mosaic.h"
 
 namespace fleetmap::reports {
 

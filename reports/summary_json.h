@@ -2,8 +2,8 @@
 #include <nlohmann/json.hpp>
 
 #include "mission/mission.h"
-#include "planning/negotiation.h"
-#include "planning/survey_plan.h"
+#include "planning/negotiation/negotiation.h"
+#include "planning/survey/survey_plan.h"
 
 namespace fleetmap::reports {
 

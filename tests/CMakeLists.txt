@@ -18,29 +18,29 @@ add_executable(fleetmap_tests
   pipeline/progress_test.cc
   pipeline/safe_flights_test.cc
   pipeline/output_formats_test.cc
-  planning/negotiation_test.cc
-  planning/coverage_test.cc
-  planning/route_order_test.cc
-  planning/detour_test.cc
-  planning/flown_coverage_test.cc
-  planning/fleet_plan_test.cc
-  planning/survey_plan_test.cc
+  planning/negotiation/negotiation_test.cc
+  planning/coverage/coverage_test.cc
+  planning/coverage/route_order_test.cc
+  planning/survey/detour_test.cc
+  planning/survey/flown_coverage_test.cc
+  planning/survey/fleet_plan_test.cc
+  planning/survey/survey_plan_test.cc
   control_sim/flight_test.cc
   control_sim/frenet_serret_test.cc
   reports/html_report_test.cc
-  imaging/capture_test.cc
-  imaging/block_order_test.cc
-  imaging/matching_test.cc
-  imaging/homography_test.cc
-  imaging/mosaic_test.cc
-  imaging/photo_set_test.cc
-  imaging/flight_heights_test.cc
-  imaging/ground_surface_test.cc
-  imaging/seam_shift_test.cc
-  imaging/seam_ties_test.cc
-  imaging/ortho_test.cc
-  imaging/real_photos_test.cc
-  imaging/vegetation_index_test.cc
+  imaging/capture/capture_test.cc
+  imaging/mosaic/compose/block_order_test.cc
+  imaging/mosaic/features/matching_test.cc
+  imaging/mosaic/features/homography_test.cc
+  imaging/mosaic/mosaic_test.cc
+  imaging/mosaic/photo_set_test.cc
+  imaging/mosaic/bundle/flight_heights_test.cc
+  imaging/mosaic/bundle/ground_surface_test.cc
+  imaging/mosaic/compose/seam_shift_test.cc
+  imaging/mosaic/compose/seam_ties_test.cc
+  imaging/mosaic/compose/ortho_test.cc
+  imaging/mosaic/real_photos_test.cc
+  imaging/mosaic/outputs/vegetation_index_test.cc
 )
 target_link_libraries(fleetmap_tests PRIVATE fleetmap_pipeline fleetmap_testsupport nlohmann_json::nlohmann_json
   GTest::gtest_main GTest::gmock)

@@ -13,11 +13,11 @@
 #include "control_sim/vehicle_loop.h"
 #include "control_sim/wind.h"
 #include "core/error.h"
-#include "pipeline/config.h"
+#include "pipeline/config/config.h"
 #include "mission/plane_geometry.h"
-#include "planning/detour.h"
-#include "planning/negotiation.h"
-#include "planning/survey_plan.h"
+#include "planning/survey/detour.h"
+#include "planning/negotiation/negotiation.h"
+#include "planning/survey/survey_plan.h"
 #include "tests/test_util.h"
 
 namespace fleetmap::control_sim {

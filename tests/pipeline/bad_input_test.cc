@@ -1,7 +1,7 @@
 // The catalogue of bad inputs (issue 9): each one, given to `fleetmap run`,
 // must give one clear error naming the file and the value, a non-zero exit
 // code, no crash, and no output that looks complete. The disk that fills up
-// while the mosaic is written is in tests/imaging/mosaic_test.cc (it needs
+// while the mosaic is written is in tests/imaging/mosaic/mosaic_test.cc (it needs
 // photos); corrupt photos too.
 #include <gtest/gtest.h>
 #include <sys/mount.h>

@@ -6,8 +6,8 @@
 
 #include "control_sim/battery.h"
 #include "control_sim/controller.h"
-#include "pipeline/config.h"
-#include "pipeline/diagnostics.h"
+#include "pipeline/config/config.h"
+#include "pipeline/config/diagnostics.h"
 #include "tests/support/square_mission.h"
 #include "tests/test_util.h"
 

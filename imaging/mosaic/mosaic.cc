@@ -1,0 +1,193 @@
+#include "imaging/mosaic/mosaic.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "imaging/mosaic/features/matching.h"
+#include "core/process_memory.h"
+#include "core/stopwatch.h"
+#include "core/text_format.h"
+
+namespace fleetmap::imaging {
+namespace {
+
+constexpr int kFullPyramidLevels = 8;  // ORB's default: 1 to 3.6
+
+}  // namespace
+
+// The largest ratio of heights above the ground between the two photos of
+// a candidate pair that the block left in different groups: how far apart
+// in scale are the groups that more pyramid levels might tie together.
+// Only registered photos have a height the images measured; a lone photo's
+// is its geotag's guess (Seneca's IMG_0579 started at 51 m among
+// neighbours at 64 to 70 m).
+double WidestScaleRatio(const BundleResult& b, const std::vector<std::pair<int, int>>& candidates) {
+  double widest = 1.0;
+  for (const auto& [i, j] : candidates) {
+    const CameraEstimate& a = b.cameras[i];
+    const CameraEstimate& c = b.cameras[j];
+    if (!a.registered || !c.registered || b.component[i] == b.component[j]) continue;
+    const double ha = a.center.z() - b.ground_z_m, hc = c.center.z() - b.ground_z_m;
+    if (!(ha > 0 && hc > 0)) continue;
+    widest = std::max(widest, std::max(ha, hc) / std::min(ha, hc));
+  }
+  return widest;
+}
+
+// The seam tie points, placed over the surface the features' tie points
+// give, and the block adjusted once more with them (AdjustOverTiePoints):
+// the features leave the seams' ground to the poses' and the lens model's
+// extrapolation, and a seam shows what they miss there (Seneca: seams
+// 1.12 px RMS without, 0.95 with; a second round of ties at the adjusted
+// poses changed nothing).
+SeamTies TieTheSeams(const PhotoSet& set, const MosaicOptions& o, BundleResult* b) {
+  const SurfaceFit first = FitGroundSurface(*b, "surface");
+  SeamTies ties = AddSeamTiePoints(set, first.surface.empty() ? nullptr : &first.surface, o, b);
+  if (ties.added > 0) {
+    const auto start = std::chrono::steady_clock::now();
+    ties.adjusted_rms_px = AdjustOverTiePoints(set, o, b);
+    ties.adjust_s = SecondsSince(start);
+  }
+  return ties;
+}
+
+MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
+                         const std::filesystem::path& map_path, const ProgressFn& matching,
+                         const ProgressFn& composing) {
+  MosaicReport r;
+  r.features = o.features;
+  const auto start = std::chrono::steady_clock::now();
+  auto t = start;
+  r.photos = LoadPhotoSet(in.images, in.camera, o.sensor_width_mm, in.gcp_file, in.geo_file);
+  r.warnings = r.photos.warnings;
+  r.photos_input = static_cast<int>(r.photos.photos.size() + r.photos.skipped.size());
+  r.timing.load_s = SecondsSince(t);
+
+  const auto candidates = CandidatePairs(r.photos, o);
+  r.pairs_candidate = static_cast<int>(candidates.size());
+  // Features, pairs and the bundle adjustment with the given options.
+  struct Block {
+    std::vector<PhotoFeatures> features;
+    std::vector<PhotoPair> pairs;
+    BundleResult bundle;
+  };
+  auto adjust = [&](const MosaicOptions& with) {
+    Block k;
+    t = std::chrono::steady_clock::now();
+    k.features = DetectFeatures(r.photos, with);
+    for (const PhotoFeatures& p : k.features) r.timing.feature_decode_s += p.decode_time_s;
+    r.timing.features_s += SecondsSince(t);
+    r.timing.features_peak_mb = PeakMemoryMb();
+    t = std::chrono::steady_clock::now();
+    k.pairs = MatchPairs(k.features, candidates, with, matching);
+    r.timing.matching_s += SecondsSince(t);
+    r.timing.matching_peak_mb = PeakMemoryMb();
+    // The descriptors serve only to match: freed before the adjustment
+    // (6 000 features of 32 bytes a photo are 1.9 GB at 10 000 photos).
+    for (PhotoFeatures& f : k.features) {
+      f.descriptors.release();
+      f.anchor_descriptors.release();
+    }
+    ReleaseFreedMemory();
+    t = std::chrono::steady_clock::now();
+    k.bundle = AdjustBundle(r.photos, k.features, k.pairs, with, in.survey_photos_only);
+    r.timing.bundle_s += SecondsSince(t);
+    r.timing.bundle_peak_mb = PeakMemoryMb();
+    return k;
+  };
+  Block block = adjust(o);
+  r.pyramid_levels = o.pyramid_levels;
+  // Photos from different heights (a fleet in altitude layers) can differ
+  // in scale by more than the short pyramid spans: when the block comes out
+  // in pieces (more than one photo outside the largest: a lone photo over
+  // water is no reason) and its pairs' photos differ in scale by more than
+  // those levels span, again on the full pyramid, kept if that ties more
+  // together.
+  const int outside =
+      static_cast<int>(r.photos.photos.size()) - block.bundle.largest_component;
+  const double widest = WidestScaleRatio(block.bundle, candidates);
+  const std::string levels = std::to_string(o.pyramid_levels) + " levels";
+  if (o.features != "orb" || o.pyramid_levels >= kFullPyramidLevels) {
+    r.pyramid_reason = "as set";
+  } else if (outside <= 1) {
+    r.pyramid_reason = "the block held together on " + levels;
+  } else if (widest <= kShortPyramidSpan) {
+    r.pyramid_reason = "the photos of the groups' unmatched pairs differ in scale by at most " +
+                       Fixed(widest, 2) + " x, which " + levels + " span: more would tie no more";
+  } else {
+    MosaicOptions full = o;
+    full.pyramid_levels = kFullPyramidLevels;
+    Block wide = adjust(full);
+    const bool better = wide.bundle.components < block.bundle.components ||
+                        (wide.bundle.components == block.bundle.components &&
+                         wide.bundle.largest_component > block.bundle.largest_component);
+    r.pyramid_reason = "the block came apart on " + levels + ", the photos of the groups' " +
+                       "unmatched pairs up to " + Fixed(widest, 2) + " x apart in scale; " +
+                       std::to_string(kFullPyramidLevels) + " levels " +
+                       (better ? "tied more together" : "tied no more, so not kept");
+    if (better) {
+      block = std::move(wide);
+      r.pyramid_levels = kFullPyramidLevels;
+    }
+  }
+  r.bundle = std::move(block.bundle);
+  for (const std::string& w : r.bundle.warnings) r.warnings.push_back(w);
+  const std::vector<PhotoPair>& pairs = block.pairs;
+
+  // The ground's shape from the tie points, written as map/dsm.tif.
+  t = std::chrono::steady_clock::now();
+  if (o.seam_tie_step_m > 0) {
+    r.seam_ties = TieTheSeams(r.photos, o, &r.bundle);
+    r.timing.seam_ties_s = r.seam_ties.time_s + r.seam_ties.adjust_s;
+  }
+  r.ground = FitGroundSurface(r.bundle, o.ground);
+  if (!r.ground.surface.empty()) {
+    WriteGroundSurface(r.ground.surface, r.photos.frame.epsg(), o.compress,
+                       map_path.parent_path() / "dsm.tif");
+  }
+  r.timing.ground_s = SecondsSince(t);
+  r.timing.ground_peak_mb = PeakMemoryMb();
+
+  PhotoCache cache(r.photos, o.cache_mb);
+  r.ortho = WriteOrthomosaic(r.photos, r.bundle, r.ground.used ? &r.ground.surface : nullptr,
+                             pairs, o, cache, in.clip, in.area, r.photos.frame.epsg(), map_path,
+                             composing);
+  r.not_in_map = r.photos.skipped;
+  r.not_in_map.insert(r.not_in_map.end(), r.bundle.not_mapped.begin(), r.bundle.not_mapped.end());
+  for (int i : r.ortho.photos_hidden) {
+    const bool apart = r.bundle.component[i] != r.bundle.largest_group;
+    r.not_in_map.push_back({r.photos.photos[i].name,
+                            apart ? "matches none of the main block, whose photos see all of its "
+                                    "ground"
+                                  : "nearer photos see all of its ground"});
+  }
+  for (int i : cache.undecodable()) {
+    const std::string why = "cannot be decoded at full size";
+    r.not_in_map.push_back({r.photos.photos[i].name, why});
+    r.warnings.push_back(r.photos.photos[i].name + ": " + why + "; the map has none of its pixels");
+  }
+  r.timing.compose_s = r.ortho.compose_time_s;
+  r.timing.map_peak_mb = PeakMemoryMb();
+  r.timing.cog_s = r.ortho.cog_time_s;
+
+  BandOrder order = BandOrder::kRgb;
+  ParseBandOrder(o.band_order, &order);  // checked where the options are read
+  r.vegetation = WriteVegetationIndex(map_path, order, o.vegetation_gsd_m, o.compress, o.block_px,
+                                      map_path.parent_path() / "vegetation.tif");
+  r.timing.vegetation_s = r.vegetation.time_s;
+
+  t = std::chrono::steady_clock::now();
+  const std::vector<KnownMarker> markers = ReadMarkers(in.markers_file);
+  r.has_markers = !markers.empty();
+  const double search = 3.0 * o.gps_sigma_m + 2.0;
+  r.quality = MeasureQuality(map_path, r.ortho, r.bundle.component, markers, search);
+  r.expected_gps_only_m = o.gps_sigma_m / std::sqrt(std::max<size_t>(1, r.photos.photos.size()));
+  r.timing.quality_s = SecondsSince(t);
+  r.timing.photo_decode_s = cache.decode_time_s();
+  r.timing.photo_decodes = cache.decodes();
+  r.timing.peak_cache_bytes = cache.peak_bytes();
+  r.timing.total_s = SecondsSince(start);
+  return r;
+}
+
+}  // namespace fleetmap::imaging

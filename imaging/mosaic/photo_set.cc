@@ -1,0 +1,360 @@
+#include "imaging/mosaic/photo_set.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+
+#include "imaging/exif_tags.h"
+#include "imaging/mosaic/geo_file.h"
+#include "imaging/photo_intrinsics.h"
+#include "core/error.h"
+#include "core/text_format.h"
+
+namespace fleetmap::imaging {
+namespace {
+
+bool IsImage(const std::filesystem::path& p) {
+  std::string e = p.extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return std::tolower(c); });
+  return e == ".jpg" || e == ".jpeg" || e == ".tif" || e == ".tiff" || e == ".png";
+}
+
+// A JPEG ends with the end-of-image marker FF D9 (trailing padding aside);
+// a truncated file does not, though decoders still return a picture.
+bool JpegIsComplete(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  const std::streamoff size = in.tellg();
+  if (size < 4) return false;
+  const std::streamoff tail = std::min<std::streamoff>(size, 64);
+  std::string bytes(static_cast<size_t>(tail), '\0');
+  in.seekg(size - tail);
+  in.read(bytes.data(), tail);
+  size_t end = bytes.size();
+  while (end > 0 && (bytes[end - 1] == '\0' || bytes[end - 1] == '\n')) --end;
+  return end >= 2 && static_cast<unsigned char>(bytes[end - 2]) == 0xFF &&
+         static_cast<unsigned char>(bytes[end - 1]) == 0xD9;
+}
+
+// Whether the file's first bytes are a JPEG, PNG or TIFF signature. OpenCV
+// picks its decoder by content, not by name, and some of its decoders
+// (GDCM for DICOM, found by fuzz/fuzz_photo.cc) abort the process on a bad
+// file: only these three formats reach it.
+constexpr double kMaxPhotoPixels = 250e6;
+
+enum class PhotoFormat { kNone, kJpeg, kPng, kTiff };
+
+// What a file is by its first bytes, whatever its name says (a PNG renamed
+// .jpg is a PNG).
+PhotoFormat FormatOf(const std::filesystem::path& path) {
+  unsigned char head[8] = {};
+  std::ifstream in(path, std::ios::binary);
+  in.read(reinterpret_cast<char*>(head), sizeof head);
+  if (in.gcount() < 8) return PhotoFormat::kNone;
+  const bool jpeg = head[0] == 0xFF && head[1] == 0xD8 && head[2] == 0xFF;
+  static constexpr unsigned char kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+  const bool png = std::equal(head, head + 8, kPng);
+  const bool tiff = (head[0] == 'I' && head[1] == 'I' && (head[2] == 42 || head[2] == 43) &&
+                     head[3] == 0) ||
+                    (head[0] == 'M' && head[1] == 'M' && head[2] == 0 &&
+                     (head[3] == 42 || head[3] == 43));
+  return jpeg ? PhotoFormat::kJpeg : png ? PhotoFormat::kPng : tiff ? PhotoFormat::kTiff
+                                                                : PhotoFormat::kNone;
+}
+
+// A file of the photo folder that is not used: a warning naming it, and
+// its name and reason for the report.
+void Skip(const std::filesystem::path& file, const std::string& why, PhotoSet* set) {
+  const std::string name = Printable(file.filename().string());
+  set->skipped.push_back({name, why});
+  set->warnings.push_back(name + ": skipped, " + why);
+}
+
+}  // namespace
+
+cv::Mat DecodeImage(const std::filesystem::path& path, int flags) {
+  try {
+    return cv::imread(path.string(), flags);
+  } catch (const cv::Exception&) {
+    return cv::Mat();
+  }
+}
+
+std::optional<Photo> ReadPhoto(const std::filesystem::path& path,
+                               const std::optional<Geotag>& sidecar,
+                               const std::optional<mission::Camera>& fallback_camera,
+                               double sensor_width_mm, Geotag* geotag, std::string* why) {
+  const std::string name = path.filename().string();
+  const PhotoFormat format = FormatOf(path);
+  if (format == PhotoFormat::kNone) {
+    *why = "not a JPEG, PNG or TIFF file (by its first bytes)";
+    return std::nullopt;
+  }
+  std::string exif_why;
+  const std::optional<PhotoTags> tags = ReadPhotoTags(path, &exif_why);
+  if (!tags) {
+    *why = "not a readable image (" + exif_why + ")";
+    return std::nullopt;
+  }
+  // The decoders allocate what the header says: refuse absurd sizes
+  // before decoding (the largest aerial cameras are about 150 MP).
+  if (tags->data_width_px <= 0 || tags->data_height_px <= 0 ||
+      static_cast<double>(tags->data_width_px) * tags->data_height_px > kMaxPhotoPixels) {
+    *why = "its image size (" + std::to_string(tags->data_width_px) + " x " +
+           std::to_string(tags->data_height_px) + " px) is unknown or too large to decode";
+    return std::nullopt;
+  }
+  // A header can be fine while the data is truncated: decode a reduced
+  // copy to be sure (cheap: the JPEG decoder scales by 8).
+  if (format == PhotoFormat::kJpeg && !JpegIsComplete(path)) {
+    *why = "the JPEG is truncated (no end-of-image marker)";
+    return std::nullopt;
+  }
+  const cv::Mat probe = DecodeImage(path, cv::IMREAD_REDUCED_COLOR_8);
+  if (probe.empty()) {
+    *why = "the image data cannot be decoded";
+    return std::nullopt;
+  }
+  // The size the decoders give: the data's, turned by the Orientation
+  // tag (5 to 8 swap the sides). EXIF's pixel dimensions are the camera's
+  // and often outlive a resize.
+  const bool turned = tags->orientation >= 5;
+  Photo p;
+  p.path = path;
+  p.name = name;
+  p.width_px = turned ? tags->data_height_px : tags->data_width_px;
+  p.height_px = turned ? tags->data_width_px : tags->data_height_px;
+  if (p.width_px < 16 || p.height_px < 16 || p.width_px > 100000 || p.height_px > 100000 ||
+      std::abs(probe.cols * 8 - p.width_px) > 8 || std::abs(probe.rows * 8 - p.height_px) > 8) {
+    *why = "its image data (" + std::to_string(probe.cols) + " x " + std::to_string(probe.rows) +
+           " px at 1/8) disagrees with its header (" + std::to_string(p.width_px) + " x " +
+           std::to_string(p.height_px) + " px) or is out of range";
+    return std::nullopt;
+  }
+  if (probe.cols > kPreviewWidthPx) {
+    const int h = std::max(1, probe.rows * kPreviewWidthPx / probe.cols);
+    cv::resize(probe, p.preview, cv::Size(kPreviewWidthPx, h), 0, 0, cv::INTER_AREA);
+  } else {
+    p.preview = probe;
+  }
+  Geotag tag;
+  if (sidecar) {
+    tag = *sidecar;
+    if (!tag.has_altitude && tags->has_gps && tags->has_altitude) {
+      tag.alt_m = tags->alt_m;  // geo.txt without z: the altitude from EXIF
+      tag.has_altitude = true;
+    }
+  } else if (tags->has_gps) {
+    tag = {tags->lat_deg, tags->lon_deg, tags->alt_m, tags->has_heading, tags->heading_deg,
+           tags->has_altitude};
+  } else {
+    *why = "no GPS geotag in EXIF or geo.txt";
+    return std::nullopt;
+  }
+  if (!std::isfinite(tag.lat_deg) || !std::isfinite(tag.lon_deg) || !std::isfinite(tag.alt_m) ||
+      std::abs(tag.lat_deg) > 84 || std::abs(tag.lon_deg) > 180 || std::abs(tag.alt_m) > 20000 ||
+      !std::isfinite(tag.heading_deg)) {
+    std::ostringstream s;
+    s << "its geotag is out of range (lat " << tag.lat_deg << ", lon " << tag.lon_deg << ", alt "
+      << tag.alt_m << " m; UTM needs |lat| <= 84)";
+    *why = s.str();
+    return std::nullopt;
+  }
+  p.gps.z() = tag.alt_m;
+  p.has_altitude = tag.has_altitude;
+  p.has_heading = tag.has_heading;
+  p.heading_deg = tag.heading_deg;
+  // The camera's heading: GPSImgDirection, else the gimbal's yaw, else the
+  // aircraft's (a fixed camera looks where the drone does).
+  if (!p.has_heading && (tags->has_gimbal || tags->has_flight_yaw)) {
+    p.has_heading = true;
+    p.heading_deg = tags->has_gimbal ? tags->gimbal_yaw_deg : tags->flight_yaw_deg;
+  }
+  p.has_attitude = tags->has_gimbal;
+  p.pitch_deg = tags->gimbal_pitch_deg;
+  p.roll_deg = tags->gimbal_roll_deg;
+  p.has_relative_altitude = tags->has_relative_altitude;
+  p.relative_altitude_m = tags->relative_altitude_m;
+  p.capture_time = tags->date_time;
+  // Intrinsics for the stored pixels, then turned with them.
+  const std::optional<FocalEstimate> focal =
+      EstimateFocal(*tags, tags->data_width_px, tags->data_height_px, sensor_width_mm,
+                    fallback_camera, why);
+  if (!focal) return std::nullopt;
+  p.focal_px = turned ? focal->focal_px * focal->aspect : focal->focal_px;
+  p.aspect = turned ? 1.0 / focal->aspect : focal->aspect;
+  p.focal_source = focal->source;
+  // A focal length from 1/20 to 20 times the diagonal: anything else is a
+  // broken tag, not a lens.
+  const double diag_px = std::hypot(p.width_px, p.height_px);
+  if (!std::isfinite(p.focal_px) || p.focal_px < diag_px / 20 || p.focal_px > diag_px * 20 ||
+      !std::isfinite(p.aspect) || p.aspect < 0.5 || p.aspect > 2) {
+    std::ostringstream s;
+    s << "its focal length (" << p.focal_px << " px for a " << p.width_px << " px wide image) is "
+      << "out of range";
+    *why = s.str();
+    return std::nullopt;
+  }
+  std::ostringstream key;
+  key << tags->make << "/" << tags->model << "/" << p.width_px << "x" << p.height_px << "/"
+      << std::lround(p.focal_px);
+  p.camera_key = key.str();
+  if (geotag) *geotag = tag;
+  return p;
+}
+
+PhotoSet LoadPhotoSet(const std::filesystem::path& dir,
+                      const std::optional<mission::Camera>& fallback_camera,
+                      double sensor_width_mm, const std::filesystem::path& gcp_file,
+                      const std::filesystem::path& geo_file) {
+  PhotoSet set;
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) {
+    throw Error("mosaic", dir.string() + ": not a folder of photos");
+  }
+  // A folder is whatever a user copied there: unreadable entries, links
+  // that loop or lead nowhere. Each is a warning naming it, never the end.
+  std::vector<std::filesystem::path> files;
+  std::filesystem::directory_iterator listing(dir, ec);
+  if (ec) {
+    throw Error("mosaic", Printable(dir.string(), 400) + ": cannot read the photo folder (" +
+                              ec.message() + ")");
+  }
+  for (const std::filesystem::directory_iterator end; listing != end; listing.increment(ec)) {
+    const std::filesystem::directory_entry& e = *listing;
+    if (!IsImage(e.path()) || e.path().filename() == "truth.tif") continue;
+    std::error_code entry_ec;
+    const bool regular = e.is_regular_file(entry_ec);
+    if (entry_ec) {
+      Skip(e.path(), entry_ec.message(), &set);
+      continue;
+    }
+    if (regular) {
+      files.push_back(e.path());
+    } else {
+      Skip(e.path(), "not a file (a folder, or a link that leads nowhere)", &set);
+    }
+  }
+  if (ec) {
+    throw Error("mosaic", Printable(dir.string(), 400) + ": the photo folder cannot be read to "
+                              "its end (" + ec.message() + ")");
+  }
+  std::sort(files.begin(), files.end());
+  const std::map<std::string, Geotag> sidecar = ReadGeoFile(geo_file, &set.warnings);
+  struct Geo {
+    Photo photo;
+    Geotag tag;
+  };
+  // Read in parallel (the checks decode a reduced copy), kept in name order.
+  struct Read {
+    std::optional<Photo> photo;
+    Geotag tag;
+    std::string why;
+  };
+  std::vector<Read> read(files.size());
+  cv::parallel_for_(cv::Range(0, static_cast<int>(files.size())), [&](const cv::Range& r) {
+    for (int k = r.start; k < r.end; ++k) {
+      const auto side = sidecar.find(files[k].filename().string());
+      read[k].photo = ReadPhoto(
+          files[k], side == sidecar.end() ? std::nullopt : std::optional<Geotag>(side->second),
+          fallback_camera, sensor_width_mm, &read[k].tag, &read[k].why);
+    }
+  });
+  std::vector<Geo> found;
+  for (size_t k = 0; k < files.size(); ++k) {
+    if (!read[k].photo) {
+      Skip(files[k], read[k].why, &set);
+      continue;
+    }
+    found.push_back({std::move(*read[k].photo), read[k].tag});
+  }
+  if (found.size() < 2) {
+    std::string msg = dir.string() + ": " + std::to_string(found.size()) +
+                      " usable photo(s) of " + std::to_string(files.size()) +
+                      " image file(s); a mosaic needs at least 2";
+    for (const std::string& w : set.warnings) msg += "\n  " + w;
+    throw Error("mosaic", msg);
+  }
+  double lat = 0, lon = 0;
+  for (const Geo& g : found) {
+    lat += g.tag.lat_deg / found.size();
+    lon += g.tag.lon_deg / found.size();
+  }
+  set.frame = mission::GeoFrame::ForCentroid({lat, lon});
+  std::map<std::string, int> index;
+  for (Geo& g : found) {
+    const mission::Utm u = set.frame.ToUtm({g.tag.lat_deg, g.tag.lon_deg});
+    g.photo.gps.x() = u.x();
+    g.photo.gps.y() = u.y();
+    index[g.photo.name] = static_cast<int>(set.photos.size());
+    set.photos.push_back(g.photo);
+  }
+  // The map's scale and place come from the spread of the geotags: photos
+  // all tagged at one spot (a camera that kept its first fix) give none.
+  Eigen::Vector2d lo = set.photos.front().gps.head<2>(), hi = lo;
+  for (const Photo& p : set.photos) {
+    lo = lo.cwiseMin(p.gps.head<2>());
+    hi = hi.cwiseMax(p.gps.head<2>());
+  }
+  if ((hi - lo).norm() < 1.0) {
+    throw Error("mosaic", Printable(dir.string(), 400) + ": the geotags of all " +
+                              std::to_string(set.photos.size()) + " photos lie within " +
+                              Fixed((hi - lo).norm(), 2) +
+                              " m of each other, so they give no baseline to scale and place "
+                              "the map by (did the camera keep one GPS fix?)");
+  }
+
+  // Ground control, OpenDroneMap's format: a CRS line, then
+  // geo_x geo_y geo_z im_x im_y image [name].
+  std::ifstream gcp(gcp_file);
+  if (!gcp_file.empty() && gcp) {
+    std::string line;
+    std::getline(gcp, line);
+    int epsg = 0;
+    if (line.rfind("EPSG:", 0) == 0) epsg = std::atoi(line.c_str() + 5);
+    if (epsg != set.frame.epsg()) {
+      set.warnings.push_back(gcp_file.filename().string() + ": CRS '" + line +
+                             "' is not the photos' EPSG:" + std::to_string(set.frame.epsg()) +
+                             "; ground control ignored");
+    } else {
+      int n = 1;
+      while (std::getline(gcp, line)) {
+        ++n;
+        std::istringstream s(line);
+        GcpObservation o;
+        std::string image;
+        if (!(s >> o.world.x() >> o.world.y() >> o.world.z() >> o.u_px >> o.v_px >> image)) {
+          if (!line.empty()) {
+            set.warnings.push_back(gcp_file.filename().string() + ":" + std::to_string(n) +
+                                   ": not 'geo_x geo_y geo_z im_x im_y image'; line ignored");
+          }
+          continue;
+        }
+        s >> o.name;
+        // A UTM easting and northing, a height on Earth, a pixel: anything
+        // else is a typo that would wreck the bundle adjustment.
+        const bool plausible = std::abs(o.world.x()) < 1e7 && std::abs(o.world.y()) < 2e7 &&
+                               std::abs(o.world.z()) < 1e4 && std::isfinite(o.u_px) &&
+                               std::isfinite(o.v_px) && o.u_px >= 0 && o.v_px >= 0 &&
+                               o.u_px < 1e5 && o.v_px < 1e5;
+        if (!plausible) {
+          set.warnings.push_back(gcp_file.filename().string() + ":" + std::to_string(n) +
+                                 ": the values are not a UTM point (|x| < 1e7 m, |y| < 2e7 m, "
+                                 "|z| < 1e4 m) and a pixel; line ignored");
+          continue;
+        }
+        const auto it = index.find(image);
+        if (it == index.end()) continue;
+        o.photo = it->second;
+        set.gcps.push_back(o);
+      }
+    }
+  }
+  return set;
+}
+
+}  // namespace fleetmap::imaging

@@ -1,0 +1,129 @@
+#include "planning/survey/detour.h"
+
+#include <algorithm>
+#include <limits>
+#include <memory>
+#include <ogr_geometry.h>
+
+#include "mission/plane_geometry.h"
+
+namespace fleetmap::planning {
+namespace {
+
+using mission::Utm;
+
+// With round joins of 4 segments a quarter circle, a chord between two
+// neighbouring corners of a ring grown by r stays r cos(22.5 deg) = 0.92 r
+// from the obstacle: growing by 1.25 x the clearance (and 1 m) keeps every
+// edge along the grown ring clear.
+constexpr int kQuarterSegments = 2;
+constexpr double kGrowth = 1.25;
+constexpr double kGrowthM = 1.0;
+
+}  // namespace
+
+std::optional<std::vector<Utm>> Detour(const Utm& a, const Utm& b,
+                                       const std::vector<Obstacle>& obstacles, double margin_m,
+                                       std::string* blocking) {
+  const size_t z = obstacles.size();
+  std::vector<double> clearance(z);
+  std::vector<mission::Box> bounds(z);
+  for (size_t k = 0; k < z; ++k) {
+    const mission::Ring& ring = obstacles[k].ring;
+    clearance[k] = std::min(margin_m, kEndClearanceShare * std::min(mission::PointRingDistanceM(a, ring),
+                                                                    mission::PointRingDistanceM(b, ring)));
+    bounds[k] = mission::BoundsOf(obstacles[k].ring);
+  }
+  // A leg is clear when it keeps each obstacle's clearance, and never
+  // touches one (a clearance of 0 means an end is inside it).
+  auto clear = [&](const Utm& u, const Utm& v) {
+    for (size_t k = 0; k < z; ++k) {
+      const double c = clearance[k];
+      if (std::max(u.x(), v.x()) < bounds[k].min.x() - c ||
+          std::min(u.x(), v.x()) > bounds[k].max.x() + c ||
+          std::max(u.y(), v.y()) < bounds[k].min.y() - c ||
+          std::min(u.y(), v.y()) > bounds[k].max.y() + c) {
+        continue;
+      }
+      const double d = mission::SegmentRingDistanceM(u, v, obstacles[k].ring);
+      if (d <= 0.0 || d < c - 1e-9) return false;
+    }
+    return true;
+  };
+  if (clear(a, b)) return std::vector<Utm>{};
+
+  // Nodes: the two ends, then the corners of every grown obstacle that are
+  // themselves clear of all the obstacles.
+  std::vector<Utm> node = {a, b};
+  for (size_t k = 0; k < z; ++k) {
+    const std::unique_ptr<OGRGeometry> shape = mission::ToOgr(mission::Polygon{obstacles[k].ring, {}});
+    const std::unique_ptr<OGRGeometry> grown(
+        shape->Buffer(kGrowth * clearance[k] + kGrowthM, kQuarterSegments));
+    if (!grown) continue;
+    for (const mission::Polygon& p : mission::PolygonsOf(*grown)) {
+      for (const Utm& c : p.outer) {
+        bool ok = true;
+        for (size_t j = 0; j < z && ok; ++j) {
+          ok = mission::PointRingDistanceM(c, obstacles[j].ring) >= std::max(clearance[j], 1e-6);
+        }
+        if (ok) node.push_back(c);
+      }
+    }
+  }
+  // Dijkstra on the visibility graph, edges tested as they are relaxed.
+  const size_t n = node.size();
+  std::vector<double> dist(n, std::numeric_limits<double>::infinity());
+  std::vector<int> prev(n, -1);
+  std::vector<char> done(n, 0);
+  dist[0] = 0.0;
+  for (;;) {
+    int u = -1;
+    for (size_t i = 0; i < n; ++i) {
+      if (!done[i] && dist[i] < std::numeric_limits<double>::infinity() &&
+          (u < 0 || dist[i] < dist[u])) {
+        u = static_cast<int>(i);
+      }
+    }
+    if (u < 0 || u == 1) break;
+    done[u] = 1;
+    for (size_t v = 1; v < n; ++v) {
+      if (done[v]) continue;
+      const double d = dist[u] + (node[v] - node[u]).norm();
+      if (d < dist[v] && clear(node[u], node[v])) {
+        dist[v] = d;
+        prev[v] = u;
+      }
+    }
+  }
+  if (prev[1] < 0) {
+    double nearest = std::numeric_limits<double>::infinity();
+    for (size_t k = 0; k < z; ++k) {
+      const double d = mission::SegmentRingDistanceM(a, b, obstacles[k].ring);
+      if (d < nearest) {
+        nearest = d;
+        if (blocking) *blocking = obstacles[k].name;
+      }
+    }
+    return std::nullopt;
+  }
+  std::vector<Utm> via;
+  for (int v = prev[1]; v > 0; v = prev[v]) via.push_back(node[v]);
+  std::reverse(via.begin(), via.end());
+  return via;
+}
+
+std::vector<Obstacle> ObstaclesOf(const mission::Field& field) {
+  std::vector<Obstacle> out;
+  for (const mission::NoFlyZone& z : field.no_fly) out.push_back({z.name, z.ring});
+  return out;
+}
+
+std::function<std::vector<mission::Utm>(const mission::Utm&, const mission::Utm&)> DetourRoute(
+    std::vector<Obstacle> obstacles, double margin_m) {
+  return [obstacles = std::move(obstacles), margin_m](const mission::Utm& a, const mission::Utm& b) {
+    std::string blocking;
+    return Detour(a, b, obstacles, margin_m, &blocking).value_or(std::vector<mission::Utm>{});
+  };
+}
+
+}  // namespace fleetmap::planning

@@ -1,0 +1,153 @@
+// The orthorectification on a block made by hand: flat-coloured photos,
+// nadir cameras, so that which photo composes each ground pixel shows in
+// the map's colour.
+#include "imaging/mosaic/compose/ortho.h"
+
+#include <gdal_priv.h>
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "tests/test_util.h"
+
+namespace fleetmap::imaging {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Three 400 x 300 px photos 100 m above flat ground, f = 400 px (footprints
+// 100 x 75 m), centred at x = -30, 0 and 30 m. The first two are one group,
+// red; the third matched neither and is a group of its own, blue.
+struct HandBlock {
+  PhotoSet set;
+  BundleResult b;
+};
+
+HandBlock RedBlockAndABlueStray(const fs::path& dir) {
+  HandBlock h;
+  Intrinsics in;
+  in.f = 400;
+  in.cx = 200;
+  in.cy = 150;
+  in.width = 400;
+  in.height = 300;
+  h.b.intrinsics.push_back(in);
+  const double xs[3] = {-30, 0, 30};
+  const cv::Scalar bgr[3] = {{0, 0, 255}, {0, 0, 255}, {255, 0, 0}};
+  for (int k = 0; k < 3; ++k) {
+    Photo p;
+    p.name = "p" + std::to_string(k) + ".png";
+    p.path = dir / p.name;
+    p.width_px = 400;
+    p.height_px = 300;
+    cv::imwrite(p.path.string(), cv::Mat(300, 400, CV_8UC3, bgr[k]));
+    h.set.photos.push_back(p);
+    CameraEstimate c;
+    c.angle_axis = Eigen::Vector3d(M_PI, 0, 0);  // looking straight down
+    c.center = Eigen::Vector3d(xs[k], 0, 100);
+    c.registered = true;
+    h.b.cameras.push_back(c);
+  }
+  h.b.component = {0, 0, 2};
+  h.b.largest_group = 0;
+  return h;
+}
+
+// The hand block's map at 0.5 m, without exposure or vignetting corrections,
+// so that each ground pixel keeps the colour of the photo that composed it.
+OrthoResult MapAtHalfAMetre(const HandBlock& h, PhotoCache& cache, const fs::path& map) {
+  MosaicOptions o;
+  o.gsd_m = 0.5;
+  o.exposure_compensation = false;
+  o.vignetting_correction = false;
+  GDALAllRegister();
+  return WriteOrthomosaic(h.set, h.b, nullptr, {}, o, cache, std::nullopt, {}, 32630, map);
+}
+
+// The map's colour (R, G, B) at ground point (x, y).
+cv::Vec3b ColourAt(const fs::path& map, double x, double y) {
+  GDALDataset* ds = static_cast<GDALDataset*>(GDALOpen(map.c_str(), GA_ReadOnly));
+  EXPECT_NE(ds, nullptr);
+  if (!ds) return {};
+  double gt[6];
+  ds->GetGeoTransform(gt);
+  unsigned char rgb[3] = {0, 0, 0};
+  int bands[3] = {1, 2, 3};
+  const int px = static_cast<int>((x - gt[0]) / gt[1]), py = static_cast<int>((y - gt[3]) / gt[5]);
+  EXPECT_EQ(ds->RasterIO(GF_Read, px, py, 1, 1, rgb, 1, 1, GDT_Byte, 3, bands, 3, 3, 1, nullptr),
+            CE_None);
+  GDALClose(ds);
+  return {rgb[0], rgb[1], rgb[2]};
+}
+
+// A group outside the block is placed by its geotags alone, which can be
+// metres off: it composes only the ground that no photo of the block sees.
+// Before, the stray's nadir being nearest put it over the block's photos
+// (Seneca: a bare-soil photo over the grass beside the road).
+TEST(Ortho, APhotoOutsideTheBlockOnlyFillsWhatTheBlockDoesNotSee) {
+  const fs::path dir = testing_util::FreshDir("ortho_stray");
+  HandBlock h = RedBlockAndABlueStray(dir);
+  PhotoCache cache(h.set, 64);
+  const OrthoResult r = MapAtHalfAMetre(h, cache, dir / "map.tif");
+  EXPECT_EQ(r.photos_used, 3);
+  // At the stray's nadir the block's second photo sees the ground: red.
+  EXPECT_EQ(ColourAt(dir / "map.tif", 30, 0), cv::Vec3b(255, 0, 0));
+  // Beyond the block's footprints only the stray sees it: blue.
+  EXPECT_EQ(ColourAt(dir / "map.tif", 70, 0), cv::Vec3b(0, 0, 255));
+  // Between the block's photos, the nearer as ever.
+  EXPECT_EQ(ColourAt(dir / "map.tif", -10, 0), cv::Vec3b(255, 0, 0));
+}
+
+// A stray whose ground a photo of the block sees all of composes none of the
+// map, and says so: it is not counted among the photos in the map.
+TEST(Ortho, AStrayThatTheBlockCoversIsNotCountedInTheMap) {
+  const fs::path dir = testing_util::FreshDir("ortho_hidden");
+  HandBlock h = RedBlockAndABlueStray(dir);
+  h.b.cameras[2].center = Eigen::Vector3d(-15, 0, 60);  // well inside the first photo's footprint
+  PhotoCache cache(h.set, 64);
+  const OrthoResult r = MapAtHalfAMetre(h, cache, dir / "map.tif");
+  EXPECT_EQ(r.photos_used, 2);
+  EXPECT_EQ(r.photos_hidden, std::vector<int>{2});
+  EXPECT_EQ(cache.decodes(), 2);
+}
+
+// Two photos 50 m apart over flat ground: the first uniform (100 DN), the
+// second brighter to its right by 20 % of its mean across its width (the
+// sun's angle). A level per photo cannot make them agree at both ends of
+// the overlap (5 DN off at each end); the tilt does.
+TEST(Ortho, ExposureGainsTakeOutABrightnessTiltAcrossAPhoto) {
+  const fs::path dir = testing_util::FreshDir("ortho_tilt");
+  HandBlock h = RedBlockAndABlueStray(dir);
+  h.set.photos.resize(2);
+  h.b.cameras.resize(2);
+  h.b.cameras[0].center = Eigen::Vector3d(0, 0, 100);
+  h.b.cameras[1].center = Eigen::Vector3d(50, 0, 100);
+  const int w = 160, ht = 120;  // previews of the 400 x 300 photos
+  h.set.photos[0].preview = cv::Mat(ht, w, CV_8UC3, cv::Scalar(100, 100, 100));
+  h.set.photos[1].preview = cv::Mat(ht, w, CV_8UC3);
+  for (int x = 0; x < w; ++x) {
+    const double u = (x + 0.5) * 400.0 / w;
+    const uchar v = cv::saturate_cast<uchar>(100.0 * (1 + 0.2 * (u - 200) / 400));
+    h.set.photos[1].preview.col(x).setTo(cv::Scalar(v, v, v));
+  }
+  PhotoPair pr;
+  pr.a = 0;
+  pr.b = 1;
+  const std::vector<PhotoGain> g =
+      ExposureGains(h.set, h.b, {pr}, std::vector<Vignetting>(1));
+  // The corrected brightness of each photo where both see ground x.
+  auto corrected = [&](int c, double x) {
+    double u, v;
+    EXPECT_TRUE(ProjectGround(h.b, c, x, 0, &u, &v));
+    const double raw = c == 0 ? 100.0 : 100.0 * (1 + 0.2 * (u - 200) / 400);
+    return raw * (g[c].level[1] + g[c].across[1] * (u - 200) / 400 + g[c].down[1] * (v - 150) / 300);
+  };
+  for (double x : {5.0, 25.0, 45.0}) {
+    EXPECT_NEAR(corrected(0, x), corrected(1, x), 1.5) << "at x = " << x << " m";
+  }
+  // The same in every channel: no colour drifts.
+  EXPECT_DOUBLE_EQ(g[1].across[0] / g[1].level[0], g[1].across[2] / g[1].level[2]);
+}
+
+}  // namespace
+}  // namespace fleetmap::imaging

@@ -1,0 +1,115 @@
+#include "planning/survey/fleet_plan.h"
+
+#include <gtest/gtest.h>
+
+#include "planning/survey/sorties.h"
+#include "tests/support/generated_fields.h"
+
+namespace fleetmap::planning {
+namespace {
+
+using mission::Utm;
+using mission::WaypointAction;
+using testing_support::kCentre;
+using testing_support::MakeMission;
+using testing_support::MakeVehicle;
+using testing_support::Rect;
+
+/// Two hummingbirds on one pack each, from the two ends of a 400 x 250 m
+/// field (10 ha, of the 11 ha they can fly: a fair split fits).
+mission::Mission TwoOnOnePack() {
+  mission::Mission m = MakeMission(Rect(400, 250));
+  m.fleet.push_back(MakeVehicle("a", "hummingbird", kCentre + Utm(-200, 0), m.frame));
+  m.fleet.push_back(MakeVehicle("b", "hummingbird", kCentre + Utm(200, 0), m.frame));
+  for (mission::Vehicle& v : m.fleet) v.batteries = 1;
+  return m;
+}
+
+TEST(FleetPlan, AnAgentThatOverratesItselfIsCorrectedUntilEveryPlanFits) {
+  const mission::Mission m = TwoOnOnePack();
+  NegotiationOptions overrated;
+  overrated.capacity_scale["a"] = 1.6;  // a thinks it can do 60 % more than it can
+  // Without a second bargain a cannot fly its share on its pack.
+  const FleetPlan once = PlanFleet(m, GridOptions{}, CoverageOptions{}, overrated, {}, 1);
+  ASSERT_TRUE(once.negotiation.ok()) << once.negotiation.message;
+  EXPECT_TRUE(once.short_of_batteries);
+  EXPECT_GT(once.survey.vehicles[0].photos_dropped, 0);
+
+  const FleetPlan fp = PlanFleet(m, GridOptions{}, CoverageOptions{}, overrated, {});
+  ASSERT_TRUE(fp.negotiation.ok()) << fp.negotiation.message;
+  EXPECT_GE(fp.bargains, 2);
+  EXPECT_FALSE(fp.short_of_batteries) << fp.shortfall;
+  ASSERT_FALSE(fp.events.empty());
+  EXPECT_NE(fp.events[0].find("a's plan takes"), std::string::npos) << fp.events[0];
+  // a's correction takes back most of its overrating; b's share grew.
+  EXPECT_LT(fp.capacity_scale.at("a"), 1.6 * 0.8);
+  EXPECT_GT(fp.negotiation.shares[1].area_m2, once.negotiation.shares[1].area_m2);
+  for (const VehiclePlan& v : fp.survey.vehicles) {
+    EXPECT_EQ(v.photos_dropped, 0) << v.id;
+    EXPECT_EQ(v.sorties, 1) << v.id;
+    EXPECT_LE(v.flight_time_s, v.endurance_s) << v.id;
+  }
+  // Every cell but the security strips between the two.
+  EXPECT_EQ(fp.survey.sampled_cells, fp.survey.target_cells - fp.survey.security_cells);
+}
+
+TEST(FleetPlan, AFleetShortOfBatteriesSaysByHowMuch) {
+  mission::Mission m = MakeMission(Rect(500, 300));  // 15 ha for two packs
+  m.fleet.push_back(MakeVehicle("a", "hummingbird", kCentre + Utm(-300, 0), m.frame));
+  m.fleet.push_back(MakeVehicle("b", "hummingbird", kCentre + Utm(300, 0), m.frame));
+  for (mission::Vehicle& v : m.fleet) v.batteries = 1;
+  SurveyLimits partial;
+  partial.allow_partial = true;
+  const FleetPlan fp = PlanFleet(m, GridOptions{}, CoverageOptions{}, NegotiationOptions{}, partial);
+  ASSERT_FALSE(fp.survey.vehicles.empty()) << fp.negotiation.message;
+  EXPECT_TRUE(fp.short_of_batteries) << fp.negotiation.message;
+  EXPECT_GT(fp.area_short_m2, 2e4);
+  EXPECT_GT(fp.time_short_s, 300.0);
+  EXPECT_NE(fp.shortfall.find(" min for "), std::string::npos) << fp.shortfall;
+  EXPECT_LT(fp.survey.qos, 0.9);
+  EXPECT_GT(fp.survey.qos, 0.3);
+  // What is planned still fits the packs and ends at home.
+  for (const VehiclePlan& v : fp.survey.vehicles) {
+    EXPECT_EQ(v.sorties, 1);
+    EXPECT_LE(v.flight_time_s, v.endurance_s + 1e-6) << v.id;
+    EXPECT_EQ(v.flight.waypoints.back().action, WaypointAction::kLand);
+  }
+}
+
+TEST(Sorties, EverySortieKeepsTheReserveAndThePhotosStayInOrder) {
+  mission::Mission m = MakeMission(Rect(340, 200));
+  m.fleet.push_back(MakeVehicle("a", "hummingbird", kCentre + Utm(-200, 0), m.frame));
+  m.fleet[0].batteries = 3;
+  SurveyLimits limits;
+  limits.battery_swap_s = 90.0;
+  const FleetPlan one = PlanFleet(m, GridOptions{}, CoverageOptions{}, NegotiationOptions{}, limits);
+  ASSERT_EQ(one.survey.vehicles.size(), 1u) << one.negotiation.message;
+  const VehiclePlan& v = one.survey.vehicles[0];
+  EXPECT_FALSE(one.short_of_batteries);
+  ASSERT_GE(v.sorties, 2);
+  EXPECT_LE(v.sorties, 3);
+  ASSERT_EQ(static_cast<int>(v.sortie_time_s.size()), v.sorties);
+  for (double t : v.sortie_time_s) EXPECT_LE(t, v.endurance_s);
+  const std::vector<mission::FlightPlan> sorties = SortiesOf(v.flight);
+  ASSERT_EQ(static_cast<int>(sorties.size()), v.sorties);
+  int photos = 0;
+  for (size_t k = 0; k < sorties.size(); ++k) {
+    const auto& w = sorties[k].waypoints;
+    EXPECT_EQ(w.front().action, WaypointAction::kTakeoff) << "sortie " << k + 1;
+    EXPECT_EQ(w.back().action, WaypointAction::kLand) << "sortie " << k + 1;
+    EXPECT_LT((w.back().utm - m.fleet[0].landing.utm).norm(), 1e-6);
+    EXPECT_NEAR(PlannedDurationS(sorties[k]), v.sortie_time_s[k], 1e-6) << "sortie " << k + 1;
+    photos += sorties[k].PhotoCount();
+  }
+  EXPECT_EQ(photos, v.cells);
+  // The swap holds the vehicle on the ground between sorties.
+  double swaps_s = 0.0;
+  for (const mission::Waypoint& w : v.flight.waypoints) {
+    if (w.action == WaypointAction::kLand) swaps_s += w.hold_s;
+  }
+  EXPECT_NEAR(swaps_s, 90.0 * (v.sorties - 1), 1e-9);
+  EXPECT_NEAR(PlannedDurationS(v.flight), v.flight_time_s + swaps_s, 1e-6);
+}
+
+}  // namespace
+}  // namespace fleetmap::planning
