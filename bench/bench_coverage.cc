@@ -84,22 +84,27 @@ void CompareRow(const std::string& name, int cells, const std::string& planner, 
                                 static_cast<double>(turns) / sweep_turns, t / t_sweep));
 }
 
+/// The objective named `name` (flight_time or turns).
+planning::CoverageObjective ObjectiveNamed(const std::string& name) {
+  return name == "turns" ? planning::CoverageObjective::kTurns
+                         : planning::CoverageObjective::kFlightTime;
+}
+
 /// A shipped mission planned with `auto` (under `objective`) and with the
 /// sweep alone.
 void CompareSurvey(const std::string& name, const std::string& file,
                    const std::string& objective) {
   auto c = pipeline::LoadConfig(file);
-  c.coverage.objective = objective;
+  c.coverage.objective = ObjectiveNamed(objective);
   const auto neg = planning::Negotiate(c.mission, c.grid, c.negotiation);
   auto sweep_options = c.coverage;
-  sweep_options.planner = "sweep";
+  sweep_options.planner = planning::PlannerChoice::kSweep;
   planning::SurveyPlan a, b;
   const double t = BestTime(3, [&] {
     a = planning::PlanSurvey(c.mission, neg, c.grid, c.coverage, c.negotiation.reserve_fraction);
   });
   // The boustrophedon on the very grid auto chose.
   auto same_grid = c.grid;
-  same_grid.optimise_angle = false;
   same_grid.angle_deg = a.grid.angle_rad * 180.0 / std::numbers::pi;
   const double t_sweep = BestTime(3, [&] {
     b = planning::PlanSurvey(c.mission, neg, same_grid, sweep_options,
@@ -135,7 +140,7 @@ int main(int argc, char** argv) {
     const planning::Grid g = LShapeWithHoles(n);
     const planning::CoverageProblem p = WholeGrid(g);
     planning::CoverageOptions o;
-    o.objective = objective;
+    o.objective = ObjectiveNamed(objective);
     planning::CellPath best, sweep;
     std::string why;
     const int reps = n >= 100000 ? 5 : n >= 10000 ? 20 : 100;
@@ -197,7 +202,7 @@ int main(int argc, char** argv) {
                 v.revisits, v.planner.c_str());
   }
   auto fewest = c;
-  fewest.coverage.objective = "turns";
+  fewest.coverage.objective = planning::CoverageObjective::kTurns;
   const planning::SurveyPlan t = planning::PlanSurvey(fewest.mission, neg, fewest.grid,
                                                       fewest.coverage,
                                                       fewest.negotiation.reserve_fraction);

@@ -11,6 +11,7 @@
 #include "bench/bench_table.h"
 #include "control_sim/controller.h"
 #include "control_sim/flight.h"
+#include "control_sim/table_a1.h"
 #include "control_sim/trajectories.h"
 #include "pipeline/config/config.h"
 #include "planning/negotiation/negotiation.h"
@@ -19,19 +20,17 @@
 using namespace fleetmap;
 
 namespace {
-constexpr double kRadius = 25.0, kAltitude = 20.0;
+constexpr control_sim::TableA1Flight kTableA1{};
+constexpr double kRadius = kTableA1.radius_m, kAltitude = kTableA1.altitude_m;
 }  // namespace
 
 int main(int argc, char** argv) {
   const std::string source = argc > 1 ? argv[1] : ".";
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   const auto hb = mission::BuiltinPlatforms().at("hummingbird").physics;
-  control_sim::SimulationOptions o;
-  o.wind.speed_mps = 10.0;
-  o.wind.direction_deg = 270.0;
-  o.sensors.ideal = true;
-  std::printf("Table A.1: circle r = %.0f m at %.0f m, wind 10 m/s (Dryden), ideal sensors;\n"
-              "PE = mean horizontal tracking error / altitude\n", kRadius, kAltitude);
+  std::printf("Table A.1: circle r = %.0f m at %.0f m, wind %.0f m/s (Dryden), ideal sensors;\n"
+              "PE = mean horizontal tracking error / altitude\n",
+              kRadius, kAltitude, kTableA1.wind_mps);
   std::printf("%-18s %8s %8s %10s %10s %8s %8s %10s\n", "controller", "v_ref", "v_mps", "PE_pct",
               "paper_pct", "rmse_m", "max_m", "HE_pct");
   // The ablation: pid, pid_ff, backstepping, backstepping_fst; the paper
@@ -40,21 +39,21 @@ int main(int argc, char** argv) {
   const double paper[4][3] = {{2.5, 8, 23}, {NAN, NAN, NAN}, {NAN, NAN, NAN}, {1.2, 3.8, 6.7}};
   double pe[4][3] = {};
   for (size_t c = 0; c < names.size(); ++c) {
-    o.controller = names[c];
     int k = 0;
-    for (double v : {2.0, 5.0, 10.0}) {
-      control_sim::TrackingResult r;
+    for (double v : control_sim::TableA1SpeedsMps()) {
+      control_sim::TableA1Row row;
       try {
-        r = control_sim::FlyReference(hb, o, control_sim::CircleReference(kRadius, kAltitude, v), 120.0, 20.0, 42);
+        row = control_sim::FlyTableA1(hb, names[c], v);
       } catch (const std::exception& e) {
         std::printf("%-18s %8.1f diverged: %s\n", names[c].c_str(), v, e.what());
         ++k;
         continue;
       }
-      pe[c][k] = 100 * r.mean_error_m / kAltitude;
+      const control_sim::TrackingResult& r = row.tracking;
+      pe[c][k] = row.pe_pct;
       std::printf("%-18s %8.1f %8.2f %10.2f %10.1f %8.3f %8.3f %10.2f\n", names[c].c_str(), v,
-                  r.mean_speed_mps, 100 * r.mean_error_m / kAltitude, paper[c][k++], r.rmse_m,
-                  r.max_error_m, r.altitude_error_pct);
+                  r.mean_speed_mps, row.pe_pct, paper[c][k++], r.rmse_m, r.max_error_m,
+                  r.altitude_error_pct);
     }
   }
   for (int k = 0; k < 3; ++k) {
@@ -66,6 +65,10 @@ int main(int argc, char** argv) {
                                   "PID %.1f %%)", pe[0][k], pe[1][k], paper[3][k], paper[0][k]),
                     bench::Format("%.2f x PID with feed-forward's error", pe[3][k] / pe[1][k]));
   }
+  control_sim::SimulationOptions o;  // Table A.1's conditions
+  o.wind.speed_mps = kTableA1.wind_mps;
+  o.wind.direction_deg = kTableA1.wind_from_deg;
+  o.sensors.ideal = true;
   // The seed runs backstepping+FST at 30 Hz on the HL processor: the
   // attitude law's update rate, the torque held in between.
   std::printf("\nAttitude law's update rate (simulation.attitude_rate_hz), 10 m/s circle:\n");

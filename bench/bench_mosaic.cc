@@ -145,7 +145,7 @@ int ChildFleetmap(const std::string& source, const fs::path& images, const fs::p
 int ChildImages(const fs::path& images, const fs::path& out) {
   const imaging::MosaicInputs in = pipeline::ImagesMosaicInputs(images);
   imaging::MosaicOptions o;
-  o.band_order = "NGB";
+  o.band_order = imaging::BandOrder::kNgb;
   std::ostringstream log;
   const nlohmann::json q = pipeline::RunMosaicStage(in, o, out, "bench", log).summary;
   std::printf("%d/%d placed, largest block %d of %d, seams %s px, EPSG %d\n",

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/constants.h"
+
 namespace fleetmap::control_sim {
 
 double PowerW(const mission::PlatformPhysics& p, double thrust_n, double airspeed_mps,
@@ -22,14 +24,14 @@ double PowerW(const mission::PlatformPhysics& p, double thrust_n, double airspee
 }
 
 double HoverEnduranceMin(const mission::PlatformPhysics& p) {
-  return p.battery_wh * 60.0 / PowerW(p, p.mass_kg * 9.81, 0.0, 0.0);
+  return p.battery_wh * 60.0 / PowerW(p, p.mass_kg * kGravityMps2, 0.0, 0.0);
 }
 
 double EfficiencyForHoverMin(const mission::PlatformPhysics& p, double minutes) {
   mission::PlatformPhysics ideal = p;
   ideal.power_efficiency = 1.0;
   ideal.avionics_w = 0.0;
-  const double induced_w = PowerW(ideal, p.mass_kg * 9.81, 0.0, 0.0);
+  const double induced_w = PowerW(ideal, p.mass_kg * kGravityMps2, 0.0, 0.0);
   const double budget_w = p.battery_wh * 60.0 / minutes - p.avionics_w;
   if (!(budget_w > 0) || induced_w > budget_w) return 0.0;
   return induced_w / budget_w;

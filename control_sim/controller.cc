@@ -5,6 +5,7 @@
 #include <numbers>
 #include <Eigen/Geometry>
 
+#include "core/constants.h"
 #include "control_sim/frenet_serret.h"
 #include "control_sim/quadrotor.h"
 #include "core/error.h"
@@ -12,7 +13,6 @@
 namespace fleetmap::control_sim {
 namespace {
 
-constexpr double kGravity = 9.81;
 constexpr double kMaxTiltRad = 35.0 * std::numbers::pi / 180.0;
 constexpr double kZeta = 0.9;
 constexpr double kMaxRateRadps = 3.0;     // attitude rate limit
@@ -42,8 +42,8 @@ Eigen::Vector3d AttitudeError(const Eigen::Vector3d& rpy_d, const Eigen::Vector3
 /// Thrust and attitude that produce acceleration `a` (world) with yaw.
 void AttitudeFor(const Eigen::Vector3d& a, double yaw, double mass, double* thrust,
                  Eigen::Vector3d* rpy) {
-  Eigen::Vector3d f = mass * (a + Eigen::Vector3d(0, 0, kGravity));
-  f.z() = std::max(f.z(), 0.2 * mass * kGravity);
+  Eigen::Vector3d f = mass * (a + Eigen::Vector3d(0, 0, kGravityMps2));
+  f.z() = std::max(f.z(), 0.2 * mass * kGravityMps2);
   // Limit the tilt.
   const double horiz = f.head<2>().norm(), limit = f.z() * std::tan(kMaxTiltRad);
   if (horiz > limit) f.head<2>() *= limit / horiz;
@@ -92,23 +92,42 @@ class OuterLoop {
   Eigen::Vector3d integral_ = Eigen::Vector3d::Zero();
 };
 
+/// What both attitude laws share: the outer (position) loop, which tilts
+/// the thrust towards the acceleration it asks for, and the vehicle's
+/// inertia and angular acceleration limit.
+class TiltingController : public Controller {
+ protected:
+  TiltingController(const mission::PlatformPhysics& p, const GainOptions& g)
+      : outer_(p.mass_kg, g), J_(p.inertia_kgm2),
+        max_alpha_(Quadrotor(p).MaxAngularAcceleration()) {}
+  /// The thrust and the attitude set point for the reference at `t`.
+  void Tilt(double t, const Estimate& est, const ReferenceFn& ref, double dt, bool feedforward) {
+    const Reference r = ref(t);
+    TiltFor(outer_.Acceleration(est, r, dt, feedforward), est, r.yaw, outer_.mass(), &thrust_,
+            &rpy_d_);
+  }
+
+  OuterLoop outer_;
+  Eigen::Vector3d J_;
+  Eigen::Vector3d max_alpha_;
+  double thrust_ = 0.0;
+  Eigen::Vector3d rpy_d_ = Eigen::Vector3d::Zero();
+};
+
 /// Cascade PID; `feedforward` adds the reference's acceleration to its
 /// position loop, as the backstepping controllers have ("pid_ff"), so that
 /// Table A.1 can compare the attitude laws alone.
-class PidController : public Controller {
+class PidController : public TiltingController {
  public:
   PidController(const mission::PlatformPhysics& p, const GainOptions& g, bool feedforward)
-      : outer_(p.mass_kg, g), J_(p.inertia_kgm2),
-        max_alpha_(Quadrotor(p).MaxAngularAcceleration()), feedforward_(feedforward) {
+      : TiltingController(p, g), feedforward_(feedforward) {
     k_att_ = 2 * std::numbers::pi * g.attitude_hz;
     k_rate_ = kRateLoop * k_att_;
     ki_ = g.integral * k_rate_ * k_att_;
   }
   std::string name() const override { return feedforward_ ? "pid_ff" : "pid"; }
   void Outer(double t, const Estimate& est, const ReferenceFn& ref, double dt) override {
-    const Reference r = ref(t);
-    TiltFor(outer_.Acceleration(est, r, dt, feedforward_), est, r.yaw, outer_.mass(), &thrust_,
-            &rpy_d_);
+    Tilt(t, est, ref, dt, feedforward_);
   }
   Command Inner(const Estimate& est, double dt) override {
     // Cascade: attitude error -> rate set-point -> rate PI -> torque.
@@ -129,13 +148,8 @@ class PidController : public Controller {
   }
 
  private:
-  OuterLoop outer_;
-  Eigen::Vector3d J_;
-  Eigen::Vector3d max_alpha_;
   bool feedforward_;
   double k_att_, k_rate_, ki_;
-  double thrust_ = 0.0;
-  Eigen::Vector3d rpy_d_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d integral_ = Eigen::Vector3d::Zero();
 };
 
@@ -149,19 +163,17 @@ class PidController : public Controller {
 /// (frenet_serret.h): the rates from the path's jerk at t, their rate from
 /// those at t - h and t + h. Without `fst` ("backstepping"), angle_d' and
 /// angle_d'' are zero: the law alone.
-class BacksteppingFstController : public Controller {
+class BacksteppingFstController : public TiltingController {
  public:
   BacksteppingFstController(const mission::PlatformPhysics& p, const GainOptions& g, bool fst)
-      : outer_(p.mass_kg, g), J_(p.inertia_kgm2),
-        max_alpha_(Quadrotor(p).MaxAngularAcceleration()), fst_(fst) {
+      : TiltingController(p, g), fst_(fst) {
     c1_ = 2 * std::numbers::pi * g.attitude_hz;
     c2_ = kRateLoop * c1_;
     lambda_ = g.integral * c1_ * c1_;
   }
   std::string name() const override { return fst_ ? "backstepping_fst" : "backstepping"; }
   void Outer(double t, const Estimate& est, const ReferenceFn& ref, double dt) override {
-    const Reference r = ref(t);
-    TiltFor(outer_.Acceleration(est, r, dt, true), est, r.yaw, outer_.mass(), &thrust_, &rpy_d_);
+    Tilt(t, est, ref, dt, true);
     if (!fst_) return;  // rate_d_ and accel_d_ stay zero
     const auto path_rates = [&](double at) {
       const Reference rk = ref(at);
@@ -202,13 +214,8 @@ class BacksteppingFstController : public Controller {
   }
 
  private:
-  OuterLoop outer_;
-  Eigen::Vector3d J_;
-  Eigen::Vector3d max_alpha_;
   bool fst_;
   double c1_, c2_, lambda_;
-  double thrust_ = 0.0;
-  Eigen::Vector3d rpy_d_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d rate_d_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d accel_d_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d chi_ = Eigen::Vector3d::Zero();
@@ -225,7 +232,7 @@ std::unique_ptr<Controller> MakeController(const std::string& name,
   if (name == "backstepping" || name == "backstepping_fst") {
     return std::make_unique<BacksteppingFstController>(physics, gains, name == "backstepping_fst");
   }
-  throw Error("control_sim", "unknown controller '" + name +
+  throw Error(ErrorSource::kSimulate, "unknown controller '" + name +
                                  "' (expected pid, pid_ff, backstepping or backstepping_fst)");
 }
 

@@ -28,7 +28,7 @@ struct Command {
   Eigen::Vector3d torque = Eigen::Vector3d::Zero();
 };
 
-/// A flight controller (DESIGN §5: one strategy interface). The outer loop
+/// A flight controller (one strategy interface, docs/architecture.md). The outer loop
 /// (position -> thrust and desired attitude) runs at control_rate_hz; the
 /// inner loop (attitude -> torques) at the physics rate, as on the AscTec
 /// low-level processor.

@@ -48,7 +48,6 @@ void MeasureSeparation(double min_m, FleetFlight* fleet) {
       }
     }
   }
-  if (!std::isfinite(fleet->min_separation_m)) fleet->min_separation_m = 0.0;
   for (const std::string& b : fleet->separation_breaches) fleet->warnings.push_back(b);
 }
 
@@ -82,10 +81,11 @@ void MeasureNoFlyClearance(const mission::Mission& mission, FleetFlight* fleet) 
 FleetFlight FlyFleet(const mission::Mission& mission, const std::vector<mission::FlightPlan>& plans,
                      const SimulationOptions& options, double reserve_fraction,
                      const RouteFn& route, double min_separation_m) {
+  RequireValid(options, ErrorSource::kSimulate);
   FleetFlight fleet;
   for (size_t i = 0; i < plans.size(); ++i) {
     const mission::Vehicle* v = mission.FindVehicle(plans[i].vehicle_id);
-    if (!v) throw Error("control_sim", "no vehicle '" + plans[i].vehicle_id + "' in the mission");
+    if (!v) throw Error(ErrorSource::kSimulate, "no vehicle '" + plans[i].vehicle_id + "' in the mission");
     const unsigned seed = static_cast<unsigned>(mission.seed * 1000003u + i * 7u + 1u);
     fleet.vehicles.push_back(FlyPlan(plans[i], *v, options, reserve_fraction, seed, route));
     for (const std::string& w : fleet.vehicles.back().warnings) fleet.warnings.push_back(w);
@@ -110,8 +110,8 @@ TrackingResult FlyReference(const mission::PlatformPhysics& physics,
     const Reference r = ref(t);
     const std::string why = loop.Diverged(r.position);
     if (!why.empty()) {
-      throw Error("control_sim", "the " + o.controller + " controller diverged at t = " +
-                                     Fixed(t, 2) + " s (" + why + ")", 4);
+      throw Error(ErrorSource::kSimulate, "the " + o.controller + " controller diverged at t = " +
+                                     Fixed(t, 2) + " s (" + why + ")", ExitCode::kStageFailed);
     }
     if (t < settle_s) continue;
     const QuadState& q = loop.state();

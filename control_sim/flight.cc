@@ -392,10 +392,10 @@ void PlanFlight::Measure(double t) {
   const Reference r = seg_.At(t);
   const std::string why = loop_.Diverged(r.position);
   if (!why.empty()) {
-    throw Error("control_sim", "vehicle " + v_.id + ": the " + o_.controller +
+    throw Error(ErrorSource::kSimulate, "vehicle " + v_.id + ": the " + o_.controller +
                                    " controller diverged at t = " + Fixed(t, 2) + " s during " +
                                    PhaseName(phase_) + " to waypoint " + std::to_string(next_wp_) +
-                                   " (" + why + "); check simulation.gains", 4);
+                                   " (" + why + "); check simulation.gains", ExitCode::kStageFailed);
   }
   VehicleMetrics& m = log_.metrics;
   m.path_length_m += (s.position - last_pos_).norm();
@@ -510,7 +510,7 @@ FlightLog FlyPlan(const mission::FlightPlan& plan, const mission::Vehicle& vehic
                   const SimulationOptions& o, double reserve_fraction, unsigned seed,
                   const RouteFn& route) {
   if (plan.waypoints.size() < 2) {
-    throw Error("control_sim", "vehicle " + vehicle.id + ": the flight plan has no waypoints");
+    throw Error(ErrorSource::kSimulate, "vehicle " + vehicle.id + ": the flight plan has no waypoints");
   }
   return PlanFlight(plan, vehicle, o, reserve_fraction, seed, route).Run();
 }

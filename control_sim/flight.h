@@ -2,6 +2,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -92,7 +93,9 @@ struct FlightLog {
 /// The fleet's flights.
 struct FleetFlight {
   std::vector<FlightLog> vehicles;
-  double min_separation_m = 0.0;  ///< closest approach of two airborne vehicles
+  /// Closest approach of two airborne vehicles; infinity when no two were
+  /// in the air together (a fleet of one).
+  double min_separation_m = std::numeric_limits<double>::infinity();
   std::string min_separation_where;
   /// Closest horizontal approach of an airborne vehicle to a no-fly zone, m
   /// (0: one flew into it; infinity when the field has none).

@@ -1,5 +1,6 @@
 #include "control_sim/frenet_serret.h"
 
+#include "core/constants.h"
 #include "control_sim/quadrotor.h"
 
 #include <algorithm>
@@ -9,7 +10,6 @@
 namespace fleetmap::control_sim {
 namespace {
 
-constexpr double kGravityMps2 = 9.81;
 constexpr double kTiny = 1e-9;
 
 /// Any unit vector perpendicular to the unit vector `t`.

@@ -2,11 +2,9 @@
 
 #include <cmath>
 
-namespace fleetmap::control_sim {
+#include "core/constants.h"
 
-namespace {
-constexpr double kGravity = 9.81;
-}
+namespace fleetmap::control_sim {
 
 Quadrotor::Quadrotor(const mission::PlatformPhysics& physics) : p_(physics) {
   const double kf = p_.thrust_coeff, l = p_.arm_m, km = p_.moment_coeff * kf;
@@ -68,19 +66,19 @@ void Quadrotor::Forces(const Eigen::Vector4d& w, double* thrust_n, Eigen::Vector
 }
 
 double Quadrotor::HoverRotorSpeed() const {
-  return std::sqrt(p_.mass_kg * kGravity / (4.0 * p_.thrust_coeff));
+  return std::sqrt(p_.mass_kg * kGravityMps2 / (4.0 * p_.thrust_coeff));
 }
 
 Eigen::Vector3d Quadrotor::Acceleration(const QuadState& s, const Eigen::Vector3d& wind) const {
   double thrust = 0;
   Eigen::Vector3d torque;
   Forces(s.rotor_speed, &thrust, &torque);
-  if (s.position.z() <= 0.0 && thrust < p_.mass_kg * kGravity) {
+  if (s.position.z() <= 0.0 && thrust < p_.mass_kg * kGravityMps2) {
     return Eigen::Vector3d::Zero();  // held by the ground
   }
   const Eigen::Vector3d f = s.attitude * Eigen::Vector3d(0, 0, thrust) -
                             p_.drag_coeff_nspm * (s.velocity - wind);
-  return f / p_.mass_kg + Eigen::Vector3d(0, 0, -kGravity);
+  return f / p_.mass_kg + Eigen::Vector3d(0, 0, -kGravityMps2);
 }
 
 Quadrotor::Derivative Quadrotor::Evaluate(const QuadState& s, const Eigen::Vector4d& command,
@@ -92,7 +90,7 @@ Quadrotor::Derivative Quadrotor::Evaluate(const QuadState& s, const Eigen::Vecto
   d.dp = s.velocity;
   const Eigen::Vector3d f = s.attitude * Eigen::Vector3d(0, 0, thrust) -
                             p_.drag_coeff_nspm * (s.velocity - wind);
-  d.dv = f / p_.mass_kg + Eigen::Vector3d(0, 0, -kGravity);
+  d.dv = f / p_.mass_kg + Eigen::Vector3d(0, 0, -kGravityMps2);
   const Eigen::Quaterniond omega(0, s.rates.x(), s.rates.y(), s.rates.z());
   const Eigen::Quaterniond qdot = s.attitude * omega;
   d.dq = 0.5 * Eigen::Vector4d(qdot.w(), qdot.x(), qdot.y(), qdot.z());
@@ -139,7 +137,7 @@ void Quadrotor::Step(QuadState* state, const Eigen::Vector4d& command,
     double thrust = 0;
     Eigen::Vector3d torque;
     Forces(state->rotor_speed, &thrust, &torque);
-    if (thrust < p_.mass_kg * kGravity || state->velocity.z() < 0) {
+    if (thrust < p_.mass_kg * kGravityMps2 || state->velocity.z() < 0) {
       state->velocity.setZero();
       state->rates.setZero();
       const double yaw = EulerOf(state->attitude).z();

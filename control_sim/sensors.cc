@@ -3,11 +3,9 @@
 #include <cmath>
 #include <numbers>
 
-namespace fleetmap::control_sim {
-namespace {
-constexpr double kGravityMps2 = 9.81;
-}
+#include "core/constants.h"
 
+namespace fleetmap::control_sim {
 SensorSuite::SensorSuite(const SimulationOptions& options, unsigned seed)
     : o_(options), rng_(seed) {}
 

@@ -1,8 +1,9 @@
 #pragma once
-#include <algorithm>
 #include <map>
 #include <string>
 #include <vector>
+
+#include "core/option_schema.h"
 
 namespace fleetmap::control_sim {
 
@@ -80,35 +81,12 @@ struct SimulationOptions {
   SensorOptions sensors;
   GainOptions gains;
 
-  bool IsValid(std::string* why) const {
-    auto fail = [&](const char* m) {
-      if (why) *why = m;
-      return false;
-    };
-    const auto& names = ControllerNames();
-    if (std::find(names.begin(), names.end(), controller) == names.end()) {
-      return fail("controller must be pid, pid_ff, backstepping or backstepping_fst");
-    }
-    if (!(physics_rate_hz >= 400)) return fail("physics_rate_hz must be >= 400");
-    if (!(control_rate_hz > 0 && control_rate_hz <= physics_rate_hz)) {
-      return fail("control_rate_hz must be in (0, physics_rate_hz]");
-    }
-    if (!(attitude_rate_hz >= 0 && attitude_rate_hz <= physics_rate_hz)) {
-      return fail("attitude_rate_hz must be in [0, physics_rate_hz] (0: the physics rate)");
-    }
-    if (!(imu_rate_hz > 0 && imu_rate_hz <= physics_rate_hz)) {
-      return fail("imu_rate_hz must be in (0, physics_rate_hz]");
-    }
-    if (!(gps_rate_hz > 0 && gps_rate_hz <= imu_rate_hz)) {
-      return fail("gps_rate_hz must be in (0, imu_rate_hz]");
-    }
-    if (!(wind.speed_mps >= 0)) return fail("wind speed_mps must be >= 0");
-    if (!(battery_swap_s >= 0)) return fail("battery_swap_s must be >= 0");
-    if (!(gains.position_hz > 0 && gains.attitude_hz > 0 && gains.integral >= 0)) {
-      return fail("gains must be positive");
-    }
-    return true;
-  }
+  /// The options' table: keys (wind.*, sensors.*, gains.* in their own
+  /// mappings), ranges, defaults, meanings; abort_at_s is read apart.
+  static const OptionSchema<SimulationOptions>& Schema();
+  /// Every option in its range (Schema), the rates in order; the reason in
+  /// `*why` otherwise.
+  bool IsValid(std::string* why) const;
 };
 
 }  // namespace fleetmap::control_sim

@@ -7,7 +7,7 @@
 
 namespace fleetmap::control_sim {
 
-/// Air velocity around a vehicle (DESIGN §5: a strategy chosen by config).
+/// Air velocity around a vehicle (a strategy chosen by the mission file).
 class WindModel {
  public:
   virtual ~WindModel() = default;

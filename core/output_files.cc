@@ -11,7 +11,7 @@
 namespace fleetmap {
 
 void ThrowWriteError(const std::filesystem::path& path, const std::string& what) {
-  throw Error("io", "cannot write " + path.string() + ": " + what, 3);
+  throw Error(ErrorSource::kIo, "cannot write " + path.string() + ": " + what, ExitCode::kIo);
 }
 
 void WriteFileAtomic(const std::filesystem::path& path,

@@ -58,8 +58,8 @@ std::filesystem::path OutputPath(const std::filesystem::path& dir, const std::st
   const bool plain = !name.empty() && name != "." && name != ".." &&
                      name.find('/') == std::string::npos && name.find('\0') == std::string::npos;
   if (!plain) {
-    throw Error("io", "refusing to write '" + Printable(name) + "' in " + dir.string() +
-                          ": not a plain file name inside the output folder", 3);
+    throw Error(ErrorSource::kIo, "refusing to write '" + Printable(name) + "' in " + dir.string() +
+                          ": not a plain file name inside the output folder", ExitCode::kIo);
   }
   return dir / name;
 }

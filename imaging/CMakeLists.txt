@@ -7,6 +7,8 @@ add_library(fleetmap_imaging
   camera_table.cc
   exif_tags.cc
   gdal_output.cc
+  imaging_options.cc
+  opencv_threads.cc
   photo_intrinsics.cc
   capture/capture.cc
   capture/capture_files.cc
@@ -19,15 +21,24 @@ add_library(fleetmap_imaging
   mosaic/features/homography.cc
   mosaic/features/matching.cc
   mosaic/bundle/bundle_adjust.cc
+  mosaic/bundle/initial_poses.cc
+  mosaic/bundle/pair_checks.cc
+  mosaic/bundle/solver.cc
+  mosaic/bundle/tracks.cc
   mosaic/bundle/flight_heights.cc
   mosaic/bundle/ground_surface.cc
   mosaic/compose/block_order.cc
+  mosaic/compose/compose_block.cc
+  mosaic/compose/exposure.cc
+  mosaic/compose/lattice.cc
   mosaic/compose/ortho.cc
+  mosaic/compose/photo_cache.cc
   mosaic/compose/seam_shift.cc
   mosaic/compose/seam_ties.cc
   mosaic/compose/vignetting.cc
   mosaic/outputs/mosaic_quality.cc
   mosaic/outputs/overviews.cc
+  mosaic/outputs/tiled_map_writer.cc
   mosaic/outputs/vegetation_index.cc
 )
 target_link_libraries(fleetmap_imaging

@@ -1,6 +1,7 @@
 #include "imaging/camera_model.h"
 
 #include <cmath>
+#include <numbers>
 #include <limits>
 
 namespace fleetmap::imaging {
@@ -24,14 +25,14 @@ CameraPose NadirCameraPose(const Eigen::Vector3d& position, const Eigen::Vector3
 }
 
 Eigen::Vector3d AircraftAnglesDeg(const Eigen::Vector3d& rpy) {
-  constexpr double kDeg = 180.0 / 3.14159265358979323846;
+  constexpr double kDeg = 180.0 / std::numbers::pi;
   double heading = 90.0 - rpy.z() * kDeg;
   heading = std::fmod(std::fmod(heading, 360.0) + 360.0, 360.0);
   return {heading, -rpy.y() * kDeg, rpy.x() * kDeg};
 }
 
 Eigen::Vector3d RpyFromAircraftDeg(const Eigen::Vector3d& hpr) {
-  constexpr double kRad = 3.14159265358979323846 / 180.0;
+  constexpr double kRad = std::numbers::pi / 180.0;
   return {hpr.z() * kRad, -hpr.y() * kRad, (90.0 - hpr.x()) * kRad};
 }
 

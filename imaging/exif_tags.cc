@@ -202,7 +202,7 @@ std::vector<unsigned char> WithExif(const std::vector<unsigned char>& jpeg,
     io.read(out.data(), static_cast<long>(out.size()));
     return out;
   } catch (const Exiv2::Error& e) {
-    throw Error("imaging", std::string("cannot write EXIF tags: ") + e.what(), 4);
+    throw Error(ErrorSource::kIo, std::string("cannot write EXIF tags: ") + e.what(), ExitCode::kStageFailed);
   }
 }
 

@@ -10,10 +10,19 @@ namespace fleetmap::imaging {
 
 void FailRaster(const std::filesystem::path& path, const std::string& what) {
   const char* gdal = CPLGetLastErrorMsg();
-  throw Error("imaging",
+  throw Error(ErrorSource::kIo,
               path.string() + ": " + what + (gdal && *gdal ? ": " + std::string(gdal) : "") +
                   DiskFullHint(path),
-              3);
+              ExitCode::kIo);
+}
+
+CPLStringList TiledOptions(int block_px) {
+  CPLStringList options;
+  options.SetNameValue("TILED", "YES");
+  options.SetNameValue("BLOCKXSIZE", std::to_string(block_px).c_str());
+  options.SetNameValue("BLOCKYSIZE", std::to_string(block_px).c_str());
+  options.SetNameValue("BIGTIFF", "IF_SAFER");
+  return options;
 }
 
 CPLStringList CogOptions(const std::string& compress, int block_px, bool floating_point) {

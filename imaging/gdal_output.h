@@ -18,6 +18,10 @@ namespace fleetmap::imaging {
 /// when needed, all cores.
 CPLStringList CogOptions(const std::string& compress, int block_px, bool floating_point);
 
+/// The creation options of a tiled GeoTIFF (`block_px` tiles, BigTIFF when
+/// needed), for a caller to add its own to.
+CPLStringList TiledOptions(int block_px);
+
 /// Copies `staged` (a temporary GeoTIFF at `staged_path`) into the Cloud
 /// Optimized GeoTIFF `path` with `options`, then closes and removes the
 /// staged file. On failure throws as FailRaster with `what`, the staged

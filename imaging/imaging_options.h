@@ -1,14 +1,19 @@
 #pragma once
+#include <optional>
 #include <string>
+#include <vector>
+
+#include "core/option_schema.h"
 
 namespace fleetmap::imaging {
 
-/// Options of the synthetic photos (YAML section `imaging`).
+/// Options of the synthetic photos (YAML section `imaging`); the ranges and
+/// meanings are in Schema().
 struct CaptureOptions {
   // Ground truth.
-  /// Ground-truth raster resolution, m; 0 (`auto`): half the finest GSD
-  /// the fleet's photos have, which is all the raster can show of them.
-  double truth_gsd_m = 0.0;
+  /// Ground-truth raster resolution, m; nullopt (`auto`): half the finest
+  /// GSD the fleet's photos have, which is all the raster can show of them.
+  std::optional<double> truth_gsd_m;
   bool write_truth = true;       ///< write OUT/truth/truth.tif
   double row_spacing_m = 2.5;    ///< vine row spacing
   double row_angle_deg = 0.0;    ///< row direction, clockwise from north
@@ -27,30 +32,61 @@ struct CaptureOptions {
   int jpeg_quality = 90;
   int threads = 0;               ///< 0 = every core
 
-  bool IsValid(std::string* why) const {
-    auto fail = [&](const char* m) {
-      if (why) *why = m;
-      return false;
-    };
-    if (!(truth_gsd_m >= 0)) return fail("truth_gsd_m must be > 0 or auto");
-    if (!(row_spacing_m > 0)) return fail("row_spacing_m must be > 0");
-    if (jpeg_quality < 1 || jpeg_quality > 100) {
-      return fail("jpeg_quality must be in 1..100");
-    }
-    if (!(vignetting >= 0 && vignetting < 1)) return fail("vignetting must be in [0, 1)");
-    return true;
-  }
+  /// The options' table: keys, ranges, defaults, meanings.
+  static const OptionSchema<CaptureOptions>& Schema();
+  /// Every option in its range (Schema); the reason in `*why` otherwise.
+  bool IsValid(std::string* why) const;
 };
 
-/// Options of the orthomosaic (YAML section `mosaic`).
+/// The feature detectors the mosaic can match with.
+enum class FeatureDetector { kOrb, kSift, kAkaze };
+inline const std::vector<std::string>& FeatureDetectorNames() {
+  static const std::vector<std::string> names = {"orb", "sift", "akaze"};
+  return names;
+}
+
+/// What the map is orthorectified onto: "auto" (the surface fitted to the
+/// tie points when it reprojects them better than the plane), "plane" (the
+/// bundle's) or "surface".
+enum class GroundChoice { kAuto, kPlane, kSurface };
+inline const std::vector<std::string>& GroundChoiceNames() {
+  static const std::vector<std::string> names = {"auto", "plane", "surface"};
+  return names;
+}
+
+/// The maps' lossless compression.
+enum class Compression { kZstd, kDeflate, kLzw, kNone };
+inline const std::vector<std::string>& CompressionNames() {
+  static const std::vector<std::string> names = {"ZSTD", "DEFLATE", "LZW", "NONE"};
+  return names;
+}
+
+/// Which band of the photos is which, as stored in the map's first three
+/// bands: RGB, a consumer camera; NGB, a camera converted to near-infrared
+/// in its red channel behind a blue filter (green and blue kept); RGN,
+/// near-infrared in the third band; NRG, colour-infrared (near-infrared,
+/// red, green).
+enum class BandOrder { kRgb, kNgb, kRgn, kNrg };
+inline const std::vector<std::string>& BandOrderNames() {
+  static const std::vector<std::string> names = {"RGB", "NGB", "RGN", "NRG"};
+  return names;
+}
+
+/// A choice's name, as the options' schema spells it.
+template <class E>
+const std::string& NameOf(E value, const std::vector<std::string>& names) {
+  return names.at(static_cast<size_t>(value));
+}
+
+/// The narrowest sensor of any camera, mm (phone cameras are about 4 mm).
+inline constexpr double kMinSensorWidthMm = 0.5;
+
+/// Options of the orthomosaic (YAML section `mosaic`); the ranges and
+/// meanings are in Schema().
 struct MosaicOptions {
-  double gsd_m = 0.0;          ///< output resolution; 0 = the photos' median GSD
+  std::optional<double> gsd_m;  ///< output resolution; nullopt (`auto`): the photos' median GSD
   int neighbours = 8;          ///< k nearest geotags to match each photo with
-  std::string features = "orb";  ///< orb, sift or akaze
-  /// Features detected per photo. The strongest `guided_features` of each
-  /// are matched first; the rest only in pairs with fewer than 100 inliers
-  /// among those: on Seneca's bare soil 2 000 a photo left the block in 12
-  /// groups (152 of 167 photos in the largest), 6 000 in 5 (161).
+  FeatureDetector features = FeatureDetector::kOrb;
   int max_features = 6000;
   int guided_features = 2000;  ///< per photo, matched in every pair
   int anchor_features = 800;   ///< per photo, for the coarse stage of matching
@@ -64,44 +100,28 @@ struct MosaicOptions {
   double geotag_tolerance_sigma = 3.0;  ///< pairs that disagree more are rejected
   bool use_gcps = true;        ///< use gcp_list.txt when there is one
   double feather_m = 1.0;      ///< width of the blend across a seam, m
-  bool exposure_compensation = true;
-  bool vignetting_correction = true;  ///< fit each camera's vignetting over the overlaps, remove it
-  int block_px = 512;          ///< output block (and COG tile) size
   /// Tie points measured along the map's seams, every so many metres
   /// (seam_ties.h); 0: none.
   double seam_tie_step_m = 1.5;
+  bool exposure_compensation = true;
+  bool vignetting_correction = true;  ///< fit each camera's vignetting over the overlaps, remove it
+  int block_px = 512;          ///< output block (and COG tile) size
   double cache_mb = 1024;      ///< decoded photos kept in memory
-  /// COG compression: ZSTD, DEFLATE, LZW or NONE. ZSTD by measurement: on
-  /// Seneca's 20 736 x 21 648 px map the COG took 8.4 s against DEFLATE's
-  /// 11.1 s, for 2 % more bytes (both at level 1 with the predictor).
-  std::string compress = "ZSTD";
-  /// Which band is which (vegetation_index.h): RGB, NGB, RGN or NRG.
-  std::string band_order = "RGB";
-  /// The vegetation index's resolution, m (0 = the map's): an index of
-  /// every 2.5 cm pixel is 1.7 times the map's bytes and as slow to write.
-  double vegetation_gsd_m = 0.1;
+  GroundChoice ground = GroundChoice::kAuto;
+  Compression compress = Compression::kZstd;
+  int max_iterations = 50;     ///< bundle adjustment
   /// Sensor width for photos whose EXIF has a focal length in mm but no
   /// sensor size, of a camera not in the built-in table; 0 = none.
   double sensor_width_mm = 0.0;
-  int max_iterations = 50;     ///< bundle adjustment
-  /// What the map is orthorectified onto: "auto" (the surface fitted to the
-  /// tie points when it reprojects them better than the plane), "plane"
-  /// (the bundle's) or "surface".
-  std::string ground = "auto";
+  BandOrder band_order = BandOrder::kRgb;
+  /// The vegetation index's resolution, m (0 = the map's).
+  double vegetation_gsd_m = 0.1;
 
-  bool IsValid(std::string* why) const {
-    auto fail = [&](const char* m) {
-      if (why) *why = m;
-      return false;
-    };
-    if (!(gsd_m >= 0)) return fail("gsd_m must be >= 0");
-    if (neighbours < 1) return fail("neighbours must be >= 1");
-    if (anchor_features < 50) return fail("anchor_features must be >= 50");
-    if (pyramid_levels < 1 || pyramid_levels > 16) return fail("pyramid_levels must be in 1..16");
-    if (!(ratio > 0 && ratio < 1)) return fail("ratio must be in (0, 1)");
-    if (block_px < 64 || block_px % 16 != 0) return fail("block_px must be a multiple of 16, >= 64");
-    return true;
-  }
+  /// The options' table: keys, ranges, defaults, meanings.
+  static const OptionSchema<MosaicOptions>& Schema();
+  /// Every option in its range (Schema), and the options agree with each
+  /// other; the reason in `*why` otherwise.
+  bool IsValid(std::string* why) const;
 };
 
 }  // namespace fleetmap::imaging

@@ -3,6 +3,19 @@
 
 namespace fleetmap::mission {
 
+/// What a survey camera can be: beyond these a camera in a mission file is
+/// a mistake, not a camera (a pinhole model of a lens wider than
+/// kMaxFovDeg is a fisheye's, whose ground size runs to infinity at 180).
+inline constexpr double kMinFocalLengthMm = 0.5;
+inline constexpr double kMaxFocalLengthMm = 1000.0;
+inline constexpr double kMinSensorMm = 0.5;
+inline constexpr double kMaxSensorMm = 100.0;
+inline constexpr double kMaxFovDeg = 150.0;
+/// The ground sampling distances surveys fly, m per pixel: from close-up
+/// plant phenotyping to a coarse overview.
+inline constexpr double kMinSurveyGsdM = 0.0005;
+inline constexpr double kMaxSurveyGsdM = 1.0;
+
 /// Ground size of one photo, m.
 struct Footprint {
   double width_m = 0.0;   ///< across the image x axis

@@ -3,8 +3,6 @@
 #include <Eigen/Core>
 #include <cmath>
 
-#include "core/error.h"
-
 namespace fleetmap::mission {
 
 std::string ToString(WaypointAction action) {
@@ -15,15 +13,6 @@ std::string ToString(WaypointAction action) {
     case WaypointAction::kLand: return "land";
   }
   return "fly";
-}
-
-WaypointAction WaypointActionFromString(const std::string& text) {
-  for (auto a : {WaypointAction::kTakeoff, WaypointAction::kFly,
-                 WaypointAction::kPhoto, WaypointAction::kLand}) {
-    if (ToString(a) == text) return a;
-  }
-  throw Error("mission", "unknown waypoint action '" + text +
-                             "' (expected takeoff, fly, photo or land)");
 }
 
 double TrapezoidTimeS(double d, double vmax, double amax) {

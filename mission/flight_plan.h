@@ -20,8 +20,6 @@ double TrapezoidTimeS(double distance_m, double vmax_mps, double amax_mps2);
 enum class WaypointAction { kTakeoff, kFly, kPhoto, kLand };
 
 std::string ToString(WaypointAction action);
-/// Parses "takeoff", "fly", "photo", "land"; throws fleetmap::Error otherwise.
-WaypointAction WaypointActionFromString(const std::string& text);
 
 /// One waypoint of a flight plan.
 struct Waypoint {

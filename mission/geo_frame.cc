@@ -12,7 +12,7 @@ namespace {
 OGRSpatialReference MakeSrs(int epsg) {
   OGRSpatialReference srs;
   if (srs.importFromEPSG(epsg) != OGRERR_NONE) {
-    throw Error("mission", "PROJ does not know EPSG:" + std::to_string(epsg) +
+    throw Error(ErrorSource::kGeodesy, "PROJ does not know EPSG:" + std::to_string(epsg) +
                                " (is proj-data installed?)");
   }
   // Always (lon, lat) / (easting, northing) order, whatever the CRS says.
@@ -27,7 +27,7 @@ std::shared_ptr<OGRCoordinateTransformation> MakeTransform(
       [](OGRCoordinateTransformation* p) {
         OGRCoordinateTransformation::DestroyCT(p);
       });
-  if (!t) throw Error("mission", "cannot create a WGS84 <-> UTM transformation");
+  if (!t) throw Error(ErrorSource::kGeodesy, "cannot create a WGS84 <-> UTM transformation");
   return t;
 }
 
@@ -43,7 +43,7 @@ int UtmZoneOf(double lon_deg) {
 GeoFrame GeoFrame::ForCentroid(const LatLon& centroid) {
   if (!std::isfinite(centroid.lat_deg) || !std::isfinite(centroid.lon_deg) ||
       std::abs(centroid.lat_deg) > 84.0) {
-    throw Error("mission", "field centroid latitude " +
+    throw Error(ErrorSource::kGeodesy, "field centroid latitude " +
                                std::to_string(centroid.lat_deg) +
                                " deg is outside UTM's range [-84, 84]");
   }
@@ -52,7 +52,7 @@ GeoFrame GeoFrame::ForCentroid(const LatLon& centroid) {
 
 GeoFrame GeoFrame::ForZone(int zone, bool north) {
   if (zone < 1 || zone > 60) {
-    throw Error("mission", "UTM zone " + std::to_string(zone) +
+    throw Error(ErrorSource::kGeodesy, "UTM zone " + std::to_string(zone) +
                                " is outside 1..60");
   }
   return GeoFrame(zone, north);
@@ -81,7 +81,7 @@ std::string GeoFrame::Wkt() const {
 Utm GeoFrame::ToUtm(const LatLon& p) const {
   double x = p.lon_deg, y = p.lat_deg;
   if (!forward_->Transform(1, &x, &y)) {
-    throw Error("mission", "cannot project lat " + std::to_string(p.lat_deg) +
+    throw Error(ErrorSource::kGeodesy, "cannot project lat " + std::to_string(p.lat_deg) +
                                ", lon " + std::to_string(p.lon_deg) +
                                " to UTM " + ZoneName());
   }
@@ -91,7 +91,7 @@ Utm GeoFrame::ToUtm(const LatLon& p) const {
 LatLon GeoFrame::ToLatLon(const Utm& p) const {
   double x = p.x(), y = p.y();
   if (!inverse_->Transform(1, &x, &y)) {
-    throw Error("mission", "cannot unproject UTM " + ZoneName() + " point (" +
+    throw Error(ErrorSource::kGeodesy, "cannot unproject UTM " + ZoneName() + " point (" +
                                std::to_string(p.x()) + ", " +
                                std::to_string(p.y()) + ")");
   }

@@ -13,7 +13,7 @@ constexpr const char* kGrid = "the EGM96 geoid grid (egm96_15.gtx, Debian's proj
 OGRSpatialReference Srs(const char* definition) {
   OGRSpatialReference srs;
   if (srs.SetFromUserInput(definition) != OGRERR_NONE) {
-    throw Error("mission", std::string("PROJ does not know ") + definition + " (is proj-data installed?)", 3);
+    throw Error(ErrorSource::kGeodesy, std::string("PROJ does not know ") + definition + " (is proj-data installed?)", ExitCode::kIo);
   }
   srs.SetAxisMappingStrategy(OAMS_TRADITIONAL_GIS_ORDER);  // lon, lat
   return srs;
@@ -29,7 +29,7 @@ Geoid::Geoid() {
   options.SetBallparkAllowed(false);
   to_ellipsoid_.reset(OGRCreateCoordinateTransformation(&from, &to, options),
                       [](OGRCoordinateTransformation* p) { OGRCoordinateTransformation::DestroyCT(p); });
-  if (!to_ellipsoid_) throw Error("mission", std::string("PROJ cannot use ") + kGrid, 3);
+  if (!to_ellipsoid_) throw Error(ErrorSource::kGeodesy, std::string("PROJ cannot use ") + kGrid, ExitCode::kIo);
 }
 
 std::vector<double> Geoid::UndulationsM(const std::vector<LatLon>& at) const {
@@ -43,8 +43,8 @@ std::vector<double> Geoid::UndulationsM(const std::vector<LatLon>& at) const {
                                                           y.data(), z.data(), ok.data());
   for (size_t i = 0; i < at.size(); ++i) {
     if (!all || !ok[i]) {
-      throw Error("mission", "PROJ cannot apply " + std::string(kGrid) + " at " +
-                                 Fixed(at[i].lat_deg, 6) + ", " + Fixed(at[i].lon_deg, 6), 3);
+      throw Error(ErrorSource::kGeodesy, "PROJ cannot apply " + std::string(kGrid) + " at " +
+                                 Fixed(at[i].lat_deg, 6) + ", " + Fixed(at[i].lon_deg, 6), ExitCode::kIo);
     }
   }
   return z;

@@ -58,8 +58,8 @@ std::vector<Polygon> Boolean(const std::vector<Polygon>& a,
   auto gb = ToOgr(b);
   std::unique_ptr<OGRGeometry> r(op(*ga, *gb));
   if (!r) {
-    throw Error("mission", std::string("polygon ") + name +
-                               " failed (is GDAL built with GEOS?)", 4);
+    throw Error(ErrorSource::kGeodesy, std::string("polygon ") + name +
+                               " failed (is GDAL built with GEOS?)", ExitCode::kStageFailed);
   }
   return PolygonsOf(*r);
 }
@@ -298,7 +298,7 @@ std::vector<Polygon> UnionAll(const std::vector<Polygon>& polygons) {
   if (polygons.empty()) return {};
   auto all = ToOgr(polygons);  // a multipolygon, possibly touching parts
   std::unique_ptr<OGRGeometry> u(all->UnionCascaded());
-  if (!u) throw Error("mission", "polygon union failed (is GDAL built with GEOS?)", 4);
+  if (!u) throw Error(ErrorSource::kGeodesy, "polygon union failed (is GDAL built with GEOS?)", ExitCode::kStageFailed);
   return PolygonsOf(*u);
 }
 

@@ -18,6 +18,7 @@ add_library(fleetmap_pipeline
   run_stages.cc
   simulate_stage.cc
   staged_dir.cc
+  stage_table.cc
 )
 target_link_libraries(fleetmap_pipeline
   PUBLIC fleetmap_mission fleetmap_planning fleetmap_control_sim

@@ -8,6 +8,7 @@
 #include "imaging/capture/capture_files.h"
 #include "imaging/capture/ground_truth.h"
 #include "imaging/capture/truth_raster.h"
+#include "imaging/opencv_threads.h"
 #include "core/output_files.h"
 #include "pipeline/output_root.h"
 #include "core/stopwatch.h"
@@ -25,7 +26,7 @@ constexpr double kTruthMarginM = 5.0;
 // imaging.truth_gsd_m, or half the finest GSD of the fleet's photos (as
 // flown: altitude layers may raise a vehicle), at least 1 mm.
 double TruthGsdM(const Config& config, const PlanOutcome& plan) {
-  if (config.imaging.truth_gsd_m > 0) return config.imaging.truth_gsd_m;
+  if (config.imaging.truth_gsd_m) return *config.imaging.truth_gsd_m;
   double finest = 0.02;  // no vehicle flies: 1 cm, the former default
   bool any = false;
   for (const planning::VehiclePlan& vp : plan.survey.vehicles) {
@@ -56,13 +57,13 @@ std::vector<std::string> CaptureWarnings(const Config& config, const PlanOutcome
                   Fixed(grid.cell_h_m, 1) + " m: the photos leave gaps between them");
     }
     const double gsd = v->camera.GsdAt(vp.altitude_m);
-    if (config.mosaic.gsd_m > 0 && gsd > config.mosaic.gsd_m * 1.0001) {
+    if (config.mosaic.gsd_m && gsd > *config.mosaic.gsd_m * 1.0001) {
       w.push_back(vp.id + ": the GSD at " + Fixed(vp.altitude_m, 0) + " m is " +
                   Fixed(gsd * 100, 2) + " cm/px, coarser than mosaic.gsd_m = " +
-                  Fixed(config.mosaic.gsd_m * 100, 2) + " cm");
+                  Fixed(*config.mosaic.gsd_m * 100, 2) + " cm");
     }
-    if (config.imaging.truth_gsd_m > 0 && config.imaging.truth_gsd_m > gsd) {
-      w.push_back(vp.id + ": imaging.truth_gsd_m = " + Fixed(config.imaging.truth_gsd_m * 100, 2) +
+    if (config.imaging.truth_gsd_m && *config.imaging.truth_gsd_m > gsd) {
+      w.push_back(vp.id + ": imaging.truth_gsd_m = " + Fixed(*config.imaging.truth_gsd_m * 100, 2) +
                   " cm is coarser than the photos' " + Fixed(gsd * 100, 2) +
                   " cm/px: the photos will look blurred");
     }
@@ -127,7 +128,7 @@ CaptureOutcome RunCaptureStage(const Config& config, const PlanOutcome& plan,
   result.shots = ShotsOf(config, flight);
   std::vector<std::string> warnings = CaptureWarnings(config, plan);
   for (const std::string& w : warnings) log << "warning: " << w << "\n";
-  if (config.imaging.threads > 0) cv::setNumThreads(config.imaging.threads);
+  const imaging::ScopedOpenCvThreads threads(config.imaging.threads);
 
   // The truth reaches beyond the field as far as a photo can see.
   double margin = 10.0;

@@ -35,7 +35,7 @@ struct FileState {
 using Listing = std::map<std::string, FileState>;
 
 [[noreturn]] void Refuse(const fs::path& out, const std::string& why) {
-  throw Error("output", out.string() + ": " + why, 2);
+  throw Error(ErrorSource::kOutput, out.string() + ": " + why, ExitCode::kBadInput);
 }
 
 // A relative path as a JSON key that survives any bytes: every byte that is
@@ -325,7 +325,7 @@ void RemoveWritten(const fs::path& out, const std::string& name) {
   CheckReplaceable(out, name);
   std::error_code ec;
   fs::remove_all(OutputPath(out, name), ec);
-  if (ec) throw Error("io", "cannot remove " + OutputPath(out, name).string() + ": " + ec.message(), 3);
+  if (ec) throw Error(ErrorSource::kIo, "cannot remove " + OutputPath(out, name).string() + ": " + ec.message(), ExitCode::kIo);
   json marker = ReadMarker(out);
   if (marker.is_null() || !marker["entries"].contains(name)) return;
   marker["entries"].erase(name);

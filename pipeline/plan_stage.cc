@@ -62,25 +62,22 @@ planning::FleetPlan PlanOrExplain(const Config& config, std::ostream& log) {
   limits.battery_swap_s = config.simulation.battery_swap_s;
   limits.accel_mps2 = config.simulation.max_accel_mps2;
   limits.allow_partial = config.allow_partial;
-  planning::NegotiationOptions bargaining = config.negotiation;
-  bargaining.survey_accel_mps2 = config.simulation.max_accel_mps2;
-  bargaining.photo_stop_s = config.coverage.photo_hold_s + planning::kPhotoSettleS;
   planning::FleetPlan fleet;
   try {
-    fleet = planning::PlanFleet(m, config.grid, config.coverage, bargaining, limits);
+    fleet = planning::PlanFleet(m, config.grid, config.coverage, config.negotiation, limits);
   } catch (const Error& e) {
     // Name the mission file the user has to change.
-    throw Error(e.module(), m.source.string() + ": " + e.message(), e.exit_code());
+    throw Error(e.source(), m.source.string() + ": " + e.message(), e.code());
   }
   const planning::NegotiationResult& neg = fleet.negotiation;
   for (const std::string& e : neg.events) log << "negotiation: " << e << "\n";
   for (const std::string& e : fleet.events) log << "negotiation: " << e << "\n";
   if (fleet.survey.vehicles.empty() && !neg.ok()) {
-    throw Error("planning", m.source.string() + ": " + neg.message,
-                neg.status == planning::NegotiationStatus::kFailed ? 4 : 2);
+    throw Error(ErrorSource::kPlan, m.source.string() + ": " + neg.message,
+                neg.status == planning::NegotiationStatus::kFailed ? ExitCode::kStageFailed : ExitCode::kBadInput);
   }
   if (fleet.short_of_batteries && !config.allow_partial) {
-    throw Error("planning",
+    throw Error(ErrorSource::kPlan,
                 m.source.string() + ": the fleet cannot cover the field with the batteries it has: " +
                     Fixed(fleet.area_short_m2 / 1e4, 2) + " ha and " +
                     Fixed(fleet.time_short_s / 60, 1) + " min of flight short after " +
@@ -88,7 +85,7 @@ planning::FleetPlan PlanOrExplain(const Config& config, std::ostream& log) {
                     (fleet.bargains == 1 ? " negotiation (" : " negotiations (") + fleet.shortfall +
                     "); give vehicles more batteries (fleet[].batteries), add vehicles, or set "
                     "allow_partial: true to fly what the packs allow",
-                2);
+                ExitCode::kBadInput);
   }
   return fleet;
 }

@@ -4,21 +4,21 @@
 #include <ogr_spatialref.h>
 
 #include <cmath>
+#include <numbers>
 #include <fstream>
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
-#include "control_sim/controller.h"
-#include "control_sim/flight.h"
-#include "control_sim/trajectories.h"
 #include "core/error.h"
 #include "mission/geo_frame.h"
 #include "core/output_files.h"
 #include "pipeline/output_root.h"
 #include "pipeline/run_stages.h"
+#include "pipeline/stage_table.h"
 #include "planning/survey/plan_export.h"
 #include "reports/colour_ramp.h"
+#include "reports/flight_tables.h"
 #include "reports/html_report.h"
 #include "reports/report_tables.h"
 #include "pipeline/staged_dir.h"
@@ -35,7 +35,7 @@ std::string ReadText(const fs::path& p, bool required) {
   std::ifstream in(p, std::ios::binary);
   if (!in) {
     if (required) {
-      throw Error("report", p.string() + ": cannot open (run the earlier stages first, or "
+      throw Error(ErrorSource::kReport, p.string() + ": cannot open (run the earlier stages first, or "
                                          "install the package that provides it)");
     }
     return "";
@@ -49,7 +49,7 @@ json ReadJson(const fs::path& p) {
   try {
     return json::parse(text);
   } catch (const json::exception& e) {
-    throw Error("report", p.string() + ": not valid JSON: " + e.what());
+    throw Error(ErrorSource::kReport, p.string() + ": not valid JSON: " + e.what());
   }
 }
 
@@ -141,7 +141,7 @@ json Footprints(const Config& config, const fs::path& csv) {
     const mission::Vehicle* v = config.mission.FindVehicle(f[cv]);
     if (!v) continue;
     const mission::Footprint fp = v->camera.FootprintAt(std::atof(f[ch].c_str()));
-    const double heading = std::atof(f[cy].c_str()) * M_PI / 180.0;
+    const double heading = std::atof(f[cy].c_str()) * std::numbers::pi / 180.0;
     const Eigen::Vector2d fwd(std::sin(heading), std::cos(heading));  // east, north
     const Eigen::Vector2d right(fwd.y(), -fwd.x());
     const Eigen::Vector2d c(std::atof(f[ce].c_str()), std::atof(f[cn].c_str()));
@@ -224,28 +224,6 @@ void Overlays(const fs::path& map_dir, const json& summary, reports::ReportInput
   });
 }
 
-// Table A.1 for this build: the four controllers of the ablation on the
-// paper's circle.
-json TableA1() {
-  json rows = json::array();
-  const auto hb = mission::BuiltinPlatforms().at("hummingbird").physics;
-  control_sim::SimulationOptions o;
-  o.wind.speed_mps = 10.0;
-  o.wind.direction_deg = 270.0;
-  o.sensors.ideal = true;
-  for (const std::string& c : control_sim::ControllerNames()) {
-    o.controller = c;
-    for (double v : {2.0, 5.0, 10.0}) {
-      const auto r = control_sim::FlyReference(hb, o, control_sim::CircleReference(25.0, 20.0, v),
-                                               120.0, 20.0, 42);
-      rows.push_back({{"controller", c},
-                      {"speed_mps", v},
-                      {"pe_pct", std::round(100 * r.mean_error_m / 20.0 * 1000) / 1000}});
-    }
-  }
-  return rows;
-}
-
 // The geofences of every vehicle's .plan as GeoJSON: each inclusion
 // polygon, and the exclusions (the no-fly zones, the same in every plan)
 // once. Vehicles without a .plan are left out.
@@ -298,7 +276,7 @@ void Libraries(reports::ReportInputs* in) {
 void ReadSummary(const fs::path& out, reports::ReportInputs* in) {
   in->summary = ReadJson(out / "summary.json");
   if (in->summary.empty()) {
-    throw Error("report", (out / "summary.json").string() +
+    throw Error(ErrorSource::kReport, (out / "summary.json").string() +
                               ": missing; run fleetmap run (or plan, simulate, capture, mosaic) "
                               "into this folder first");
   }
@@ -322,8 +300,8 @@ void RunReportStage(const Config& config, const fs::path& out, std::ostream& log
   const std::string rerun = "run fleetmap run " + config.mission.source.string() + " -o " +
                             out.string() + " to make them again";
   RequireCurrentOrAbsent(out, "summary.json", config.digest, rerun);
-  for (const std::vector<std::string>& outputs : StageOutputs()) {
-    for (const std::string& entry : outputs) {
+  for (const StageSpec& stage : Stages()) {
+    for (const std::string& entry : stage.outputs) {
       if (entry != "report") RequireCurrentOrAbsent(out, entry, config.digest, rerun);
     }
   }
@@ -337,7 +315,7 @@ void RunReportStage(const Config& config, const fs::path& out, std::ostream& log
   in.missed_cells = ReadJson(out / "flight" / "missed_cells.geojson");
   in.series = ReadSeries(config, out / "flight");
   Overlays(out / "map", in.summary, &in);
-  in.table_a1 = TableA1();
+  in.table_a1 = reports::TableA1FromCsv(ReadText(out / "flight" / "table_a1.csv", false));
   Libraries(&in);
   StagedDir report(out, "report", config.digest);
   WritePage(in, report.path());

@@ -11,32 +11,11 @@
 #include "pipeline/output_root.h"
 #include "core/process_memory.h"
 #include "core/stopwatch.h"
-#include "pipeline/capture_stage.h"
-#include "pipeline/mosaic_stage.h"
-#include "pipeline/plan_stage.h"
-#include "pipeline/report_stage.h"
-#include "pipeline/simulate_stage.h"
+#include "pipeline/stage_table.h"
 #include "reports/rounding.h"
 #include "reports/summary_json.h"
 
 namespace fleetmap::pipeline {
-
-const std::vector<std::string>& StageNames() {
-  static const std::vector<std::string> names = {"plan", "simulate", "capture", "mosaic", "report"};
-  return names;
-}
-
-const std::vector<std::vector<std::string>>& StageOutputs() {
-  static const std::vector<std::vector<std::string>> outputs = {
-      {"plan"}, {"flight"}, {"images", "truth", "gcp_list.txt", "geo.txt"}, {"map"}, {"report"}};
-  return outputs;
-}
-
-int StageIndex(const std::string& name) {
-  const auto& n = StageNames();
-  const auto it = std::find(n.begin(), n.end(), name);
-  return it == n.end() ? -1 : static_cast<int>(it - n.begin());
-}
 
 nlohmann::json ReadEarlierJson(const std::filesystem::path& file) {
   try {
@@ -67,19 +46,21 @@ void WriteSummaryAndTiming(const std::filesystem::path& out, const nlohmann::jso
   WriteOwnedFile(out, "summary.json", JsonText(summary, 2) + "\n", digest);
 }
 
-void MarkReplaced(const std::filesystem::path& out, int first, int last,
+void MarkReplaced(const std::filesystem::path& out, Stage first, Stage last,
                   const std::string& digest) {
   // Refused before any work, not when the stage commits: each folder the
   // run will replace must be fleetmap's.
-  for (int s = first; s <= last; ++s) {
-    for (const std::string& entry : StageOutputs()[s]) CheckReplaceable(out, entry);
+  for (const StageSpec& s : Stages()) {
+    if (s.stage < first || s.stage > last) continue;
+    for (const std::string& entry : s.outputs) CheckReplaceable(out, entry);
   }
   CheckReplaceable(out, "summary.json");
   CheckReplaceable(out, "timing.json");
   std::vector<std::string> replaced = {"timing.json"};
-  for (int s = first; s < static_cast<int>(StageOutputs().size()); ++s) {
-    for (const std::string& entry : StageOutputs()[s]) {
-      if (s <= last || StateOf(out, entry, digest) != EntryState::kCurrent) {
+  for (const StageSpec& s : Stages()) {
+    if (s.stage < first) continue;
+    for (const std::string& entry : s.outputs) {
+      if (s.stage <= last || StateOf(out, entry, digest) != EntryState::kCurrent) {
         replaced.push_back(entry);
       }
     }
@@ -88,87 +69,62 @@ void MarkReplaced(const std::filesystem::path& out, int first, int last,
   RemoveWritten(out, "summary.json");
 }
 
-nlohmann::json RunStages(const Config& config, int first, int last,
-                         const std::filesystem::path& out, std::ostream& log) {
-  enum { kPlan, kSimulate, kCapture, kMosaic, kReport };
+namespace {
+
+// A rerun from a later stage keeps what the earlier stages left, which must
+// be this mission's, or it would mix two: their summary and timing.
+void ResumeFrom(const Config& config, Stage first, const std::filesystem::path& out,
+                nlohmann::json* summary, nlohmann::json* timing) {
   const std::string& digest = config.digest;
-  nlohmann::json summary = {{"mission", reports::MissionSummary(config.mission)}};
+  const std::string rerun = "run every stage (without --from or --only) into " + out.string();
+  const nlohmann::json earlier = ReadEarlierSummary(out);
+  if (!earlier.is_object() || StateOf(out, "summary.json", digest) != EntryState::kCurrent) {
+    throw Error(ErrorSource::kOutput, (out / "summary.json").string() +
+                                ": missing, or made from another mission file; " + rerun);
+  }
+  for (const StageSpec& s : Stages()) {
+    if (s.stage >= first) break;
+    for (const std::string& entry : s.outputs) RequireCurrentOrAbsent(out, entry, digest, rerun);
+  }
+  *summary = earlier;
+  const nlohmann::json earlier_timing = ReadEarlierJson(out / "timing.json");
+  if (earlier_timing.is_object()) *timing = earlier_timing;
+}
+
+// Whether a stage that does not run must still compute its values: a
+// stage that runs takes them in memory, directly or through another.
+bool NeededInMemory(Stage stage, Stage first, Stage last) {
+  for (const StageSpec& s : Stages()) {
+    if (s.stage < first || s.stage > last) continue;
+    for (Stage n = s.stage; SpecOf(n).needs != n;) {
+      n = SpecOf(n).needs;
+      if (n == stage) return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+nlohmann::json RunStages(const Config& config, Stage first, Stage last,
+                         const std::filesystem::path& out, std::ostream& log) {
+  const std::string& digest = config.digest;
+  RunState state{config, out, log, {{"mission", reports::MissionSummary(config.mission)}}, {}, {}};
   nlohmann::json timing = nlohmann::json::object();
-  if (first > kPlan) {
-    // What a rerun keeps must be this mission's, or it would mix two.
-    const std::string rerun =
-        "run every stage (without --from or --only) into " + out.string();
-    const nlohmann::json earlier = ReadEarlierSummary(out);
-    if (!earlier.is_object() || StateOf(out, "summary.json", digest) != EntryState::kCurrent) {
-      throw Error("pipeline", (out / "summary.json").string() +
-                                  ": missing, or made from another mission file; " + rerun);
-    }
-    for (int s = kPlan; s < first; ++s) {
-      for (const std::string& entry : StageOutputs()[s]) {
-        RequireCurrentOrAbsent(out, entry, digest, rerun);
-      }
-    }
-    summary = earlier;
-    const nlohmann::json earlier_timing = ReadEarlierJson(out / "timing.json");
-    if (earlier_timing.is_object()) timing = earlier_timing;
-  }
+  if (first > Stage::kPlan) ResumeFrom(config, first, out, &state.summary, &timing);
   MarkReplaced(out, first, last, digest);
-  summary["mission_digest"] = digest;
-  auto runs = [&](int stage) { return first <= stage && stage <= last; };
-  // Each stage's wall time, its steps' times and the process's peak memory
-  // after it, into timing.json.
-  auto timed = [&](int stage, const std::function<nlohmann::json()>& body) {
-    timing[StageNames()[stage]] = TimeStage(body);
-  };
-  auto save = [&] { WriteSummaryAndTiming(out, summary, timing, digest); };
-  std::ostringstream quiet;  // the log of stages recomputed in memory
-  const bool need_flight = runs(kCapture);
-  const bool need_plan = runs(kSimulate) || need_flight;
-  PlanOutcome plan;
-  FlightOutcome flight;
-  if (runs(kPlan)) {
-    timed(kPlan, [&] {
-      plan = RunPlanStage(config, out, log);
-      return plan.timing;
-    });
-    summary["planning"] = plan.summary;
-  } else if (need_plan) {
-    plan = RunPlanStage(config, out, quiet, false);
+  state.summary["mission_digest"] = digest;
+  for (const StageSpec& s : Stages()) {
+    // The report reads the summary from OUT: it is written before it.
+    if (s.stage == Stage::kReport) WriteSummaryAndTiming(out, state.summary, timing, digest);
+    if (first <= s.stage && s.stage <= last) {
+      timing[s.name] = TimeStage([&] { return s.run(state); });
+    } else if (s.recompute && NeededInMemory(s.stage, first, last)) {
+      s.recompute(state);
+    }
   }
-  if (runs(kSimulate)) {
-    timed(kSimulate, [&] {
-      flight = RunSimulateStage(config, plan, out, log);
-      return nlohmann::json();
-    });
-    summary["flight"] = flight.summary;
-  } else if (need_flight) {
-    flight = RunSimulateStage(config, plan, out, quiet, false);
-  }
-  if (runs(kCapture)) {
-    timed(kCapture, [&] {
-      CaptureOutcome capture = RunCaptureStage(config, plan, flight, out, log);
-      summary["imaging"] = capture.summary;
-      summary["imaging"]["mission_digest"] = digest;
-      return capture.timing;
-    });
-  }
-  if (runs(kMosaic)) {
-    timed(kMosaic, [&] {
-      MosaicOutcome mosaic = RunMosaicStage(MissionMosaicInputs(config, out), config.mosaic, out,
-                                            config.digest, log);
-      summary["mosaic"] = mosaic.summary;
-      return mosaic.timing;
-    });
-  }
-  save();
-  if (runs(kReport)) {
-    timed(kReport, [&] {
-      RunReportStage(config, out, log);
-      return nlohmann::json();
-    });
-    save();
-  }
-  return summary;
+  if (last == Stage::kReport) WriteSummaryAndTiming(out, state.summary, timing, digest);
+  return state.summary;
 }
 
 }  // namespace fleetmap::pipeline

@@ -7,18 +7,9 @@
 #include <vector>
 
 #include "pipeline/config/config.h"
+#include "pipeline/stage_table.h"
 
 namespace fleetmap::pipeline {
-
-/// The stages in order: plan, simulate, capture, mosaic, report.
-const std::vector<std::string>& StageNames();
-/// Index of a stage in StageNames(), or -1.
-int StageIndex(const std::string& name);
-/// What each stage writes in OUT, in the same order: its folder first
-/// (plan, flight, images, map, report), then its other entries. The capture
-/// makes OUT an OpenDroneMap project: images/ holds only the photos, with
-/// gcp_list.txt and geo.txt beside it, and the ground truth in truth/.
-const std::vector<std::vector<std::string>>& StageOutputs();
 
 /// A JSON file as an earlier run left it; null when there is none or it is
 /// not valid JSON.
@@ -43,10 +34,10 @@ void WriteSummaryAndTiming(const std::filesystem::path& out, const nlohmann::jso
 /// `first` on that it runs, the later ones that are not of `digest`, and
 /// timing.json) as stale, and removes summary.json, so that a run that fails
 /// leaves no summary and says which folders no longer match.
-void MarkReplaced(const std::filesystem::path& out, int first, int last,
+void MarkReplaced(const std::filesystem::path& out, Stage first, Stage last,
                   const std::string& digest);
 
-/// Runs stages `first`..`last` (indices into StageNames()) into `out`, a
+/// Runs stages `first`..`last` (Stages()) into `out`, a
 /// claimed output folder (ClaimOutputFolder), and returns the new
 /// summary.json (also written). Stages before `first` that a running stage
 /// needs in memory (the plan and the flights for capture) are recomputed
@@ -54,7 +45,7 @@ void MarkReplaced(const std::filesystem::path& out, int first, int last,
 /// With `first` > 0, OUT/summary.json and the stage folders before `first`
 /// must come from this mission file (Config::digest), or it is an Error
 /// naming the folder.
-nlohmann::json RunStages(const Config& config, int first, int last,
+nlohmann::json RunStages(const Config& config, Stage first, Stage last,
                          const std::filesystem::path& out, std::ostream& log);
 
 }  // namespace fleetmap::pipeline

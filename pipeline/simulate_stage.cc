@@ -49,8 +49,12 @@ FlightOutcome RunSimulateStage(const Config& config, const PlanOutcome& plan,
         << m.battery_used_pct << " %  photos " << m.photos << "/" << m.photos_planned
         << (m.returned_home ? "  RETURNED HOME" : "") << "\n";
   }
-  log << "  closest approach " << std::setprecision(1) << result.fleet.min_separation_m << " m ("
-      << result.fleet.min_separation_where << ")\n";
+  if (std::isfinite(result.fleet.min_separation_m)) {
+    log << "  closest approach " << std::setprecision(1) << result.fleet.min_separation_m << " m ("
+        << result.fleet.min_separation_where << ")\n";
+  } else {
+    log << "  closest approach: none, no two vehicles were in the air together\n";
+  }
   if (std::isfinite(result.fleet.no_fly_clearance_m)) {
     log << "  closest to a no-fly zone " << result.fleet.no_fly_clearance_m << " m ("
         << result.fleet.no_fly_clearance_where << ")\n";
@@ -70,6 +74,10 @@ FlightOutcome RunSimulateStage(const Config& config, const PlanOutcome& plan,
                     reports::FlightCsv(v, config.mission.frame));
   }
   WriteFileAtomic(flight.path() / "metrics.csv", reports::MetricsCsv(result.fleet));
+  // Table A.1 for this build: the controllers of the ablation on the paper's circle.
+  WriteFileAtomic(flight.path() / "table_a1.csv",
+                  reports::TableA1Csv(control_sim::TableA1(
+                      mission::BuiltinPlatforms().at("hummingbird").physics)));
   WriteFileAtomic(flight.path() / "missed_cells.geojson",
                   planning::MissedCellsGeoJson(plan.survey.grid, flown.missed, config.mission.frame));
   flight.Commit();

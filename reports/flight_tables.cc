@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "core/text_format.h"
 #include "reports/rounding.h"
 #include <iomanip>
 #include <numbers>
@@ -94,13 +95,36 @@ json FlightSummary(const control_sim::FleetFlight& fleet) {
     vehicles.push_back(j);
   }
   return {{"vehicles", vehicles},
-          {"min_separation_m", Round(fleet.min_separation_m, 2)},
-          {"no_fly_clearance_m", std::isfinite(fleet.no_fly_clearance_m)
-                                     ? json(Round(fleet.no_fly_clearance_m, 2))
-                                     : json()},
+          {"min_separation_m", RoundOrNull(fleet.min_separation_m, 2)},
+          {"no_fly_clearance_m", RoundOrNull(fleet.no_fly_clearance_m, 2)},
           {"separation_breaches", fleet.separation_breaches},
           {"errors", fleet.errors},
           {"warnings", fleet.warnings}};
+}
+
+std::string TableA1Csv(const std::vector<control_sim::TableA1Row>& rows) {
+  std::ostringstream csv;
+  csv << "controller,speed_mps,pe_pct\n";
+  for (const control_sim::TableA1Row& r : rows) {
+    csv << r.controller << "," << Fixed(r.speed_mps, 1) << "," << Fixed(Round(r.pe_pct, 3), 3)
+        << "\n";
+  }
+  return csv.str();
+}
+
+json TableA1FromCsv(const std::string& csv) {
+  json rows = json::array();
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);  // the header
+  while (std::getline(in, line)) {
+    const size_t a = line.find(','), b = line.rfind(',');
+    if (a == std::string::npos || a == b) continue;
+    rows.push_back({{"controller", line.substr(0, a)},
+                    {"speed_mps", std::stod(line.substr(a + 1, b - a - 1))},
+                    {"pe_pct", std::stod(line.substr(b + 1))}});
+  }
+  return rows;
 }
 
 }  // namespace fleetmap::reports

@@ -3,6 +3,7 @@
 #include <string>
 
 #include "control_sim/flight.h"
+#include "control_sim/table_a1.h"
 #include "mission/geo_frame.h"
 
 namespace fleetmap::reports {
@@ -13,6 +14,13 @@ std::string FlightCsv(const control_sim::FlightLog& log, const mission::GeoFrame
 /// OUT/flight/metrics.csv: one row per vehicle, the seed's Tables VII and
 /// VIII with units in the column names.
 std::string MetricsCsv(const control_sim::FleetFlight& fleet);
+
+/// OUT/flight/table_a1.csv: `controller,speed_mps,pe_pct`, PE to three
+/// decimals (seed Table A.1, as fleetmap flies it).
+std::string TableA1Csv(const std::vector<control_sim::TableA1Row>& rows);
+/// The rows of TableA1Csv's text as the report takes them:
+/// [{controller, speed_mps, pe_pct}]; empty for no text.
+nlohmann::json TableA1FromCsv(const std::string& csv);
 
 /// summary.json `flight`: `vehicles[]` (id plus every metric) and
 /// `min_separation_m`, `warnings`.

@@ -270,8 +270,13 @@ void FlightSection(const json& flight, bool paper, std::ostringstream& h) {
     if (paper && k < 3) PaperFlightRow(k, h);
     ++k;
   }
-  h << "</table>\n<p>Closest approach of two vehicles: "
-    << Num(flight.value("min_separation_m", json()), 1) << " m.";
+  const json closest = flight.value("min_separation_m", json());
+  h << "</table>\n<p>";
+  if (closest.is_number()) {
+    h << "Closest approach of two vehicles: " << Num(closest, 1) << " m.";
+  } else {
+    h << "No two vehicles were in the air together.";
+  }
   if (flight.contains("no_fly_clearance_m") && !flight["no_fly_clearance_m"].is_null()) {
     h << " Closest approach to a no-fly zone: " << Num(flight["no_fly_clearance_m"], 1) << " m.";
   }

@@ -31,13 +31,8 @@ json StatsJson(const imaging::ErrorStats& s, int decimals) {
           {"max", Round(s.max, decimals)}};
 }
 
-}  // namespace
-
-json MosaicSummary(const imaging::MosaicReport& r) {
-  const imaging::BundleResult& b = r.bundle;
-  const imaging::OrthoResult& o = r.ortho;
-  const imaging::MosaicQuality& q = r.quality;
-  const double gsd = o.gsd_m > 0 ? o.gsd_m : 1.0;
+// Each marker found in the map, and how far from where it was surveyed.
+json MarkersJson(const imaging::MosaicQuality& q) {
   json markers = json::array();
   for (const imaging::MarkerCheck& m : q.markers) {
     json j = {{"name", m.marker.name},
@@ -51,6 +46,45 @@ json MosaicSummary(const imaging::MosaicReport& r) {
     }
     markers.push_back(j);
   }
+  return markers;
+}
+
+// The ground the map is orthorectified onto, and the seams' tie points.
+json GroundJson(const imaging::MosaicReport& r) {
+  return {{"model", r.ground.used ? "surface" : "plane"},
+          {"reason", r.ground.reason},
+          {"file", r.ground.surface.empty() ? json(nullptr) : json("dsm.tif")},
+          {"tie_points", r.ground.points},
+          {"spacing_m", Round(r.ground.surface.spacing_m, 2)},
+          {"relief_m", Round(r.ground.relief_m, 3)},
+          {"plane_rms_px", Round(r.ground.plane_rms_px, 3)},
+          {"surface_rms_px", Round(r.ground.surface_rms_px, 3)},
+          {"seam_tie_points",
+           {{"tried", r.seam_ties.tried},
+            {"added", r.seam_ties.added},
+            {"adjusted_rms_px", Round(r.seam_ties.adjusted_rms_px, 3)}}}};
+}
+
+// The accuracy against the markers, when there are any.
+void AddMarkers(const imaging::MosaicReport& r, json* j) {
+  if (!r.has_markers) return;
+  const imaging::MosaicQuality& q = r.quality;
+  const double gsd = r.ortho.gsd_m > 0 ? r.ortho.gsd_m : 1.0;
+  json& o = *j;
+  o["checkpoints"] = StatsJson(q.checkpoints_m, 4);
+  o["checkpoints"]["rms_gsd"] = Round(q.checkpoints_m.rms / gsd, 2);
+  o["control"] = StatsJson(q.control_m, 4);
+  o["control"]["rms_gsd"] = Round(q.control_m.rms / gsd, 2);
+  o["expected_gps_only_rms_m"] = Round(r.expected_gps_only_m, 3);
+  o["markers"] = MarkersJson(q);
+}
+
+}  // namespace
+
+json MosaicSummary(const imaging::MosaicReport& r) {
+  const imaging::BundleResult& b = r.bundle;
+  const imaging::OrthoResult& o = r.ortho;
+  const imaging::MosaicQuality& q = r.quality;
   json j = {
       {"photos_input", r.photos_input},
       {"photos_usable", static_cast<int>(r.photos.photos.size())},
@@ -90,20 +124,8 @@ json MosaicSummary(const imaging::MosaicReport& r) {
       {"gcp_observations", b.gcp_observations},
       {"gcp_rms_px", Round(b.gcp_rms_px, 3)},
       {"ground_altitude_m", Round(b.ground_z_m, 3)},
-      {"ground",
-       {{"model", r.ground.used ? "surface" : "plane"},
-        {"reason", r.ground.reason},
-        {"file", r.ground.surface.empty() ? json(nullptr) : json("dsm.tif")},
-        {"tie_points", r.ground.points},
-        {"spacing_m", Round(r.ground.surface.spacing_m, 2)},
-        {"relief_m", Round(r.ground.relief_m, 3)},
-        {"plane_rms_px", Round(r.ground.plane_rms_px, 3)},
-        {"surface_rms_px", Round(r.ground.surface_rms_px, 3)},
-        {"seam_tie_points",
-         {{"tried", r.seam_ties.tried},
-          {"added", r.seam_ties.added},
-          {"adjusted_rms_px", Round(r.seam_ties.adjusted_rms_px, 3)}}}}},
       {"bundle_iterations", b.iterations},
+      {"ground", GroundJson(r)},
       {"gsd_m", Round(o.gsd_m, 5)},
       {"width_px", o.width_px},
       {"height_px", o.height_px},
@@ -113,14 +135,7 @@ json MosaicSummary(const imaging::MosaicReport& r) {
       {"seam_samples", q.seam_samples},
       {"seam_misalignment_within_groups_px", StatsJson(q.seams_within_groups_px, 3)},
       {"warnings", r.warnings}};
-  if (r.has_markers) {
-    j["checkpoints"] = StatsJson(q.checkpoints_m, 4);
-    j["checkpoints"]["rms_gsd"] = Round(q.checkpoints_m.rms / gsd, 2);
-    j["control"] = StatsJson(q.control_m, 4);
-    j["control"]["rms_gsd"] = Round(q.control_m.rms / gsd, 2);
-    j["expected_gps_only_rms_m"] = Round(r.expected_gps_only_m, 3);
-    j["markers"] = markers;
-  }
+  AddMarkers(r, &j);
   return j;
 }
 

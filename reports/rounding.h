@@ -1,5 +1,6 @@
 #pragma once
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 namespace fleetmap::reports {
 
@@ -7,6 +8,12 @@ namespace fleetmap::reports {
 inline double Round(double v, int decimals) {
   const double s = std::pow(10.0, decimals);
   return std::round(v * s) / s;
+}
+
+/// Round(v, decimals), or null for a figure there is none of (infinite:
+/// the closest approach of a fleet of one).
+inline nlohmann::json RoundOrNull(double v, int decimals) {
+  return std::isfinite(v) ? nlohmann::json(Round(v, decimals)) : nlohmann::json();
 }
 
 }  // namespace fleetmap::reports

@@ -1,6 +1,7 @@
 #include "reports/summary_json.h"
 
 #include <cmath>
+#include <numbers>
 
 #include "reports/rounding.h"
 
@@ -63,15 +64,15 @@ void AddSurveySummary(const planning::SurveyPlan& plan, json* planning) {
                {"cols", g.cols},
                {"cell_w_m", Round(g.cell_w_m, 3)},
                {"cell_h_m", Round(g.cell_h_m, 3)},
-               {"angle_deg", Round(g.angle_rad * 180.0 / 3.14159265358979323846, 3)},
+               {"angle_deg", Round(g.angle_rad * 180.0 / std::numbers::pi, 3)},
                {"target_cells", plan.target_cells},
                {"sampled_cells", plan.sampled_cells},
                {"security_cells", plan.security_cells},
                {"no_fly_cells", plan.no_fly_cells}};
   p["total_turns"] = plan.total_turns;
   p["boustrophedon_turns"] = plan.total_boustrophedon_turns;
-  p["min_separation_m"] = Round(plan.min_separation_m, 2);
-  p["min_separation_with_margin_m"] = Round(plan.min_separation_with_margin_m, 2);
+  p["min_separation_m"] = RoundOrNull(plan.min_separation_m, 2);
+  p["min_separation_with_margin_m"] = RoundOrNull(plan.min_separation_with_margin_m, 2);
   p["warnings"] = plan.warnings;
   for (json& v : p["vehicles"]) {
     for (const planning::VehiclePlan& vp : plan.vehicles) {

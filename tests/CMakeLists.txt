@@ -6,6 +6,7 @@ add_library(fleetmap_testsupport support/generated_fields.cc)
 target_link_libraries(fleetmap_testsupport PUBLIC fleetmap_mission)
 
 add_executable(fleetmap_tests
+  core/option_schema_test.cc
   core/safe_name_test.cc
   mission/geo_frame_test.cc
   mission/field_test.cc
@@ -18,6 +19,8 @@ add_executable(fleetmap_tests
   pipeline/progress_test.cc
   pipeline/safe_flights_test.cc
   pipeline/output_formats_test.cc
+  pipeline/option_docs_test.cc
+  pipeline/stage_table_test.cc
   planning/negotiation/negotiation_test.cc
   planning/coverage/coverage_test.cc
   planning/coverage/route_order_test.cc
@@ -65,5 +68,8 @@ add_test(NAME workflow.batch_through_slurm
   COMMAND bash ${CMAKE_SOURCE_DIR}/tests/workflow/batch_test.sh $<TARGET_FILE:fleetmap>)
 # Started first: it is the longest (3 to 4 min), and ctest has no timings on a fresh clone.
 set_tests_properties(workflow.batch_through_slurm PROPERTIES TIMEOUT 1200 COST 10000)
+# The workflow's stages and outputs against the binary's stage table.
+add_test(NAME workflow.stages_match_fleetmap
+  COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/workflow/stages_test.py $<TARGET_FILE:fleetmap>)
 add_test(NAME e2e.validate.belmonte_paper_grid
   COMMAND fleetmap validate ${CMAKE_SOURCE_DIR}/datasets/belmonte/paper_grid.yaml)

@@ -6,6 +6,7 @@ Used by workflow/Snakefile; plain Python, so that tests can call it too.
 import os
 import re
 import struct
+import subprocess
 
 import yaml
 
@@ -32,13 +33,17 @@ MOSAIC_MB_PER_MEGAPIXEL = 0.62
 MOSAIC_S_PER_MEGAPIXEL = 0.037
 
 
+# The mission's stages, one rule each, in the order fleetmap runs them.
+MISSION_STAGES = ["plan", "simulate", "capture", "mosaic", "report"]
+
 # The files each stage writes that the next reads or a user opens, in the
 # results folder of its job (the per-vehicle files, named by the mission's
-# ids, are not listed: the folder is replaced as a whole).
+# ids, are not listed: the folder is replaced as a whole). `report_images`
+# is the report of a photo folder (`fleetmap mosaic --images`).
 STAGE_OUTPUTS = {
     "plan": ["plan/waypoints.csv", "plan/mission.kml", "plan/partition.geojson",
              "plan/paths.geojson"],
-    "simulate": ["flight/metrics.csv", "flight/missed_cells.geojson"],
+    "simulate": ["flight/metrics.csv", "flight/missed_cells.geojson", "flight/table_a1.csv"],
     "capture": ["geo.txt", "gcp_list.txt", "truth/cameras.csv", "truth/markers.csv"],
     "mosaic": ["map/mosaic.tif", "map/quality.json"],
     "report": ["report/index.html", "report/flight_metrics.csv", "report/timing.csv"],
@@ -48,6 +53,37 @@ STAGE_OUTPUTS = {
 
 class JobsError(Exception):
     """A jobs folder that cannot be run: the message names the file."""
+
+
+def check_stage_listing(listing, source="fleetmap --list-stages"):
+    """Raises JobsError unless MISSION_STAGES and STAGE_OUTPUTS agree with
+    fleetmap's own stage table (`listing`, what --list-stages prints: a
+    line a stage, its name and its outputs in OUT, tab-separated)."""
+    table = [line.split("\t") for line in listing.splitlines() if line.strip()]
+    names = [row[0] for row in table]
+    if names != MISSION_STAGES:
+        raise JobsError(f"{source} gives the stages {names}, the workflow's rules are "
+                        f"{MISSION_STAGES}: workflow/fleetmap_jobs.py is out of date")
+    entries = {row[0]: row[1:] for row in table}
+    entries["report_images"] = entries["report"]
+    for stage, files in STAGE_OUTPUTS.items():
+        if stage not in entries:
+            raise JobsError(f"workflow/fleetmap_jobs.py: STAGE_OUTPUTS['{stage}'] names no stage "
+                            f"of {source} ({', '.join(names)})")
+        for f in files:
+            if f.split("/")[0] not in entries[stage]:
+                raise JobsError(f"workflow/fleetmap_jobs.py: {f} is not among what stage "
+                                f"{stage} writes ({', '.join(entries[stage])}, by {source})")
+
+
+def check_stages(fleetmap):
+    """check_stage_listing on what the binary `fleetmap` prints."""
+    try:
+        done = subprocess.run([fleetmap, "--list-stages"], capture_output=True, text=True,
+                              timeout=60, check=True)
+    except (OSError, subprocess.SubprocessError) as e:
+        raise JobsError(f"{fleetmap} --list-stages: {e}") from e
+    check_stage_listing(done.stdout, f"{fleetmap} --list-stages")
 
 
 class Job:

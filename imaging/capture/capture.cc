@@ -88,6 +88,7 @@ CaptureReport WritePhotos(const GroundTruth& truth, const std::vector<Shot>& sho
                           const CaptureOptions& options, const mission::GeoFrame& frame,
                           double ground_elevation_m, std::uint64_t seed,
                           const std::filesystem::path& dir, const ProgressFn& progress) {
+  RequireValid(options, ErrorSource::kCapture);
   std::atomic<long long> rendered{0};
   CaptureReport report;
   const auto t0 = std::chrono::steady_clock::now();

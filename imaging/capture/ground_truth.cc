@@ -90,6 +90,17 @@ inline float SoftSign(float d, float soft) { return std::clamp(d / soft, -1.0f, 
 GroundTruth::GroundTruth(const mission::Field& field, const CaptureOptions& options,
                          std::uint64_t seed, double margin_m)
     : options_(options) {
+  const cv::Size size = DrawLayout(field, margin_m);
+  cv::RNG rng(seed * 0x9E3779B97F4A7C15ull + 17);
+  DrawVigour(size, &rng);
+  MakeTextures(&rng);
+  const double a = options.row_angle_deg * std::numbers::pi / 180.0;
+  row_cos_ = static_cast<float>(std::cos(a));
+  row_sin_ = static_cast<float>(std::sin(a));
+  PlaceMarkers(field.Bounds(), size);
+}
+
+cv::Size GroundTruth::DrawLayout(const mission::Field& field, double margin_m) {
   const mission::Box b = field.Bounds();
   origin_ = mission::Utm(std::floor(b.min.x() - margin_m), std::floor(b.min.y() - margin_m));
   width_m_ = std::ceil(b.max.x() + margin_m) - origin_.x();
@@ -113,7 +124,7 @@ GroundTruth::GroundTruth(const mission::Field& field, const CaptureOptions& opti
           water = field_mask.clone(), track = field_mask.clone();
   cv::fillPoly(field_mask, std::vector<std::vector<cv::Point>>{to_px(field.boundary)},
                cv::Scalar(255), cv::LINE_AA, kShift);
-  const int track_px = std::max(1, static_cast<int>(2 * options.track_width_m / layout_res_m_));
+  const int track_px = std::max(1, static_cast<int>(2 * options_.track_width_m / layout_res_m_));
   cv::polylines(track, std::vector<std::vector<cv::Point>>{to_px(field.boundary)}, true,
                 cv::Scalar(255), track_px, cv::LINE_AA, kShift);
   for (const mission::NoFlyZone& z : field.no_fly) {
@@ -123,30 +134,35 @@ GroundTruth::GroundTruth(const mission::Field& field, const CaptureOptions& opti
   }
   cv::min(track, field_mask, track);
   cv::merge(std::vector<cv::Mat>{field_mask, roof, water, track}, layout_);
+  return size;
+}
 
-  cv::RNG rng(seed * 0x9E3779B97F4A7C15ull + 17);
-  const cv::Mat vig = Patches(size, layout_res_m_, {60.0, 25.0, 10.0}, &rng);
-  const cv::Mat moist = Patches(size, layout_res_m_, {40.0, 12.0}, &rng);
+void GroundTruth::DrawVigour(const cv::Size& size, cv::RNG* rng) {
+  const cv::Mat vig = Patches(size, layout_res_m_, {60.0, 25.0, 10.0}, rng);
+  const cv::Mat moist = Patches(size, layout_res_m_, {40.0, 12.0}, rng);
   cv::Mat vig8, moist8;
   vig.convertTo(vig8, CV_8U, 255.0);
   moist.convertTo(moist8, CV_8U, 255.0);
   cv::merge(std::vector<cv::Mat>{vig8, moist8}, vigour_);
+}
 
-  auto textured = [&](int n, double slope, double peak) {
-    Texture t;
-    t.texel_m = kTexelM;
-    t.mips.push_back(PeriodicNoise(n, slope, peak, &rng));
-    while (t.mips.back().cols > 4) {
-      cv::Mat half;
-      cv::resize(t.mips.back(), half, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
-      t.mips.push_back(half);
-    }
-    return t;
-  };
-  const Texture soil = textured(1024, 1.3, 0.0);
-  leaf_ = textured(512, 0.5, 512 / 8.0);  // leaves about 8 cm across
-  grass_ = textured(512, 0.9, 0.0);
-  const Texture detail = textured(1024, 0.0, 1024 / 14.0);  // blobs about 14 cm across
+GroundTruth::Texture GroundTruth::Textured(int n, double slope, double peak, cv::RNG* rng) {
+  Texture t;
+  t.texel_m = kTexelM;
+  t.mips.push_back(PeriodicNoise(n, slope, peak, rng));
+  while (t.mips.back().cols > 4) {
+    cv::Mat half;
+    cv::resize(t.mips.back(), half, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
+    t.mips.push_back(half);
+  }
+  return t;
+}
+
+void GroundTruth::MakeTextures(cv::RNG* rng) {
+  const Texture soil = Textured(1024, 1.3, 0.0, rng);
+  leaf_ = Textured(512, 0.5, 512 / 8.0, rng);  // leaves about 8 cm across
+  grass_ = Textured(512, 0.9, 0.0, rng);
+  const Texture detail = Textured(1024, 0.0, 1024 / 14.0, rng);  // blobs about 14 cm across
   // Soil and clods share one two-channel texture: one lookup serves both.
   soil_detail_.texel_m = kTexelM;
   for (size_t l = 0; l < soil.mips.size(); ++l) {
@@ -154,11 +170,9 @@ GroundTruth::GroundTruth(const mission::Field& field, const CaptureOptions& opti
     cv::merge(std::vector<cv::Mat>{soil.mips[l], detail.mips[l]}, both);
     soil_detail_.mips.push_back(both);
   }
+}
 
-  const double a = options.row_angle_deg * std::numbers::pi / 180.0;
-  row_cos_ = static_cast<float>(std::cos(a));
-  row_sin_ = static_cast<float>(std::sin(a));
-
+void GroundTruth::PlaceMarkers(const mission::Box& b, const cv::Size& size) {
   // Markers on a regular grid over the field, where the ground is flyable
   // field at least 4 m from any edge; control points and checkpoints
   // alternate.
@@ -169,7 +183,7 @@ GroundTruth::GroundTruth(const mission::Field& field, const CaptureOptions& opti
     const cv::Vec4b v = layout_.at<cv::Vec4b>(r, c);
     return v[0] == 255 && v[1] == 0 && v[2] == 0 && v[3] == 0;
   };
-  const int want = options.markers;
+  const int want = options_.markers;
   for (int grid = 2; static_cast<int>(markers_.size()) < want && grid <= 12; ++grid) {
     markers_.clear();
     for (int i = 0; i < grid && static_cast<int>(markers_.size()) < want; ++i) {
@@ -183,7 +197,7 @@ GroundTruth::GroundTruth(const mission::Field& field, const CaptureOptions& opti
         if (!ok) continue;
         Marker m;
         m.utm = mission::Utm(x, y);
-        m.size_m = options.marker_size_m;
+        m.size_m = options_.marker_size_m;
         m.control = markers_.size() % 2 == 0;
         markers_.push_back(m);
       }
@@ -225,16 +239,8 @@ T GroundTruth::Aperiodic(const Texture& t, float x, float y, int level) const {
          0.4f * Lookup<T>(t, 1.37f * (kCos * x - kSin * y), 1.37f * (kSin * x + kCos * y), level);
 }
 
-void GroundTruth::SampleRow(const cv::Vec2f* world, int n, double footprint_m,
-                            cv::Vec3b* out) const {
-  const int ls = LevelFor(soil_detail_, footprint_m);
-  const int ll = LevelFor(leaf_, footprint_m);
-  const int lg = LevelFor(grass_, footprint_m);
-  const float soft = static_cast<float>(std::max(footprint_m, 0.02));
-  const float spacing = static_cast<float>(options_.row_spacing_m);
-  const float inv_res = static_cast<float>(1.0 / layout_res_m_);
-  const int lw = layout_.cols, lh = layout_.rows;
-  // The markers this row can see.
+std::vector<const Marker*> GroundTruth::MarkersNear(const cv::Vec2f* world, int n,
+                                                    double footprint_m) const {
   float xmin = 1e30f, xmax = -1e30f, ymin = 1e30f, ymax = -1e30f;
   for (int i = 0; i < n; ++i) {
     xmin = std::min(xmin, world[i][0]);
@@ -249,108 +255,135 @@ void GroundTruth::SampleRow(const cv::Vec2f* world, int n, double footprint_m,
     const float h = static_cast<float>(m.size_m / 2 + footprint_m);
     if (mx + h >= xmin && mx - h <= xmax && my + h >= ymin && my - h <= ymax) seen.push_back(&m);
   }
-  for (int i = 0; i < n; ++i) {
-    const float x = world[i][0], y = world[i][1];
-    if (!std::isfinite(x) || !std::isfinite(y)) {  // sky: this pixel sees no ground
-      out[i] = cv::Vec3b(235, 206, 170);
-      continue;
-    }
-    // Layout lattice, bilinear.
-    const float fx = std::clamp(x * inv_res - 0.5f, 0.0f, static_cast<float>(lw) - 1.001f);
-    const float fy = std::clamp(y * inv_res - 0.5f, 0.0f, static_cast<float>(lh) - 1.001f);
-    const int cx = static_cast<int>(fx), cy = static_cast<int>(fy);
-    const float ax = fx - cx, ay = fy - cy;
-    float lay[4], vg[2];
-    {
-      const cv::Vec4b* r0 = layout_.ptr<cv::Vec4b>(cy) + cx;
-      const cv::Vec4b* r1 = layout_.ptr<cv::Vec4b>(cy + 1) + cx;
-      for (int k = 0; k < 4; ++k) {
-        lay[k] = ((r0[0][k] * (1 - ax) + r0[1][k] * ax) * (1 - ay) +
-                  (r1[0][k] * (1 - ax) + r1[1][k] * ax) * ay) *
-                 (1.0f / 255.0f);
-      }
-      const cv::Vec2b* q0 = vigour_.ptr<cv::Vec2b>(cy) + cx;
-      const cv::Vec2b* q1 = vigour_.ptr<cv::Vec2b>(cy + 1) + cx;
-      for (int k = 0; k < 2; ++k) {
-        vg[k] = ((q0[0][k] * (1 - ax) + q0[1][k] * ax) * (1 - ay) +
-                 (q1[0][k] * (1 - ax) + q1[1][k] * ax) * ay) *
-                (1.0f / 255.0f);
-      }
-    }
-    const float field = lay[0], roof = lay[1], water = lay[2], track = lay[3];
-    const float vigour = vg[0], moisture = vg[1];
-    // Soil: two rotated, rescaled copies of one periodic texture, so that
-    // no period shows.
-    const cv::Vec2f sd = Aperiodic<cv::Vec2f>(soil_detail_, x, y, ls);
-    const float soil_t = sd[0];
-    // Clods and stones: a band-limited blob texture, squashed so that
-    // blobs have edges.
-    const float detail = Squash(2.0f * sd[1]);
-    const float dark = (1.0f - 0.25f * moisture) * (1 + 0.28f * detail);
-    float r = 0.56f * dark * (1 + 0.12f * soil_t);
-    float g = 0.44f * dark * (1 + 0.12f * soil_t);
-    float b = 0.32f * dark * (1 + 0.13f * soil_t);
-    // Vine rows: distance across the rows to the nearest row centre.
-    const float across = x * row_cos_ - y * row_sin_;
-    const float dist =
-        std::fabs(across - spacing * static_cast<float>(FastFloor(across / spacing + 0.5f)));
-    const float half_max = (0.18f + 0.36f * vigour) * 1.3f;
-    if (field > 0 && (dist < half_max + soft || soft > spacing / 4)) {
-      const float leaf = Lookup<float>(leaf_, x, y, ll);
-      const float half = (0.18f + 0.36f * vigour) * (1 + 0.3f * Squash(leaf));
-      float cover = Clamp01((half - dist) / soft + 0.5f);
-      const float coarse = Clamp01((soft - spacing / 4) / (spacing / 4));
-      cover = cover * (1 - coarse) + Clamp01(2 * half / spacing) * coarse;
-      cover *= field;
-      const float shade = 1 + 0.3f * Squash(1.5f * Lookup<float>(leaf_, 0.71f * y, 0.71f * x, ll));
-      const float cr = (0.52f - 0.34f * vigour) * shade;
-      const float cg = (0.52f - 0.10f * vigour) * shade;
-      const float cb = (0.22f - 0.10f * vigour) * shade;
-      r = r * (1 - cover) + cr * cover;
-      g = g * (1 - cover) + cg * cover;
-      b = b * (1 - cover) + cb * cover;
-    }
-    // Grass outside the field; headland track, roofs, water.
-    const float outside = 1 - field;
-    float grass = 1.0f;
-    if (outside > 0 || roof > 0) {
-      grass = (1 + 0.18f * Aperiodic<float>(grass_, x, y, lg)) * (1 + 0.3f * detail);
-      r = r * field + 0.40f * grass * outside;
-      g = g * field + 0.46f * grass * outside;
-      b = b * field + 0.24f * grass * outside;
-    }
-    if (track > 0) {
-      const float t = (1 + 0.05f * soil_t) * (1 + 0.15f * detail);
-      r = r * (1 - track) + 0.74f * t * track;
-      g = g * (1 - track) + 0.68f * t * track;
-      b = b * (1 - track) + 0.58f * t * track;
-    }
-    if (roof > 0) {
-      const float roof_t = 1 + 0.04f * grass;
-      r = r * (1 - roof) + 0.62f * roof_t * roof;
-      g = g * (1 - roof) + 0.30f * roof_t * roof;
-      b = b * (1 - roof) + 0.24f * roof_t * roof;
-    }
-    if (water > 0) {
-      r = r * (1 - water) + 0.10f * water;
-      g = g * (1 - water) + 0.20f * water;
-      b = b * (1 - water) + 0.30f * water;
-    }
-    for (const Marker* m : seen) {
-      const float dx = x - static_cast<float>(m->utm.x() - origin_.x());
-      const float dy = y - static_cast<float>(m->utm.y() - origin_.y());
-      const float h = static_cast<float>(m->size_m / 2);
-      const float inside = Clamp01((h - std::fabs(dx)) / soft + 0.5f) *
-                           Clamp01((h - std::fabs(dy)) / soft + 0.5f);
-      if (inside <= 0) continue;
-      const float v = 0.5f + 0.45f * SoftSign(dx, soft) * SoftSign(dy, soft);
-      r = r * (1 - inside) + v * inside;
-      g = g * (1 - inside) + v * inside;
-      b = b * (1 - inside) + v * inside;
-    }
-    out[i] = cv::Vec3b(cv::saturate_cast<uchar>(b * 255.0f), cv::saturate_cast<uchar>(g * 255.0f),
-                       cv::saturate_cast<uchar>(r * 255.0f));
+  return seen;
+}
+
+GroundTruth::Layout GroundTruth::LayoutAt(float x, float y) const {
+  const float inv_res = static_cast<float>(1.0 / layout_res_m_);
+  const int lw = layout_.cols, lh = layout_.rows;
+  const float fx = std::clamp(x * inv_res - 0.5f, 0.0f, static_cast<float>(lw) - 1.001f);
+  const float fy = std::clamp(y * inv_res - 0.5f, 0.0f, static_cast<float>(lh) - 1.001f);
+  const int cx = static_cast<int>(fx), cy = static_cast<int>(fy);
+  const float ax = fx - cx, ay = fy - cy;
+  float lay[4], vg[2];
+  const cv::Vec4b* r0 = layout_.ptr<cv::Vec4b>(cy) + cx;
+  const cv::Vec4b* r1 = layout_.ptr<cv::Vec4b>(cy + 1) + cx;
+  for (int k = 0; k < 4; ++k) {
+    lay[k] = ((r0[0][k] * (1 - ax) + r0[1][k] * ax) * (1 - ay) +
+              (r1[0][k] * (1 - ax) + r1[1][k] * ax) * ay) *
+             (1.0f / 255.0f);
   }
+  const cv::Vec2b* q0 = vigour_.ptr<cv::Vec2b>(cy) + cx;
+  const cv::Vec2b* q1 = vigour_.ptr<cv::Vec2b>(cy + 1) + cx;
+  for (int k = 0; k < 2; ++k) {
+    vg[k] = ((q0[0][k] * (1 - ax) + q0[1][k] * ax) * (1 - ay) +
+             (q1[0][k] * (1 - ax) + q1[1][k] * ax) * ay) *
+            (1.0f / 255.0f);
+  }
+  return {lay[0], lay[1], lay[2], lay[3], vg[0], vg[1]};
+}
+
+void GroundTruth::AddVines(float x, float y, const Layout& l, const Shading& sh, Rgb* c) const {
+  const float spacing = static_cast<float>(options_.row_spacing_m);
+  const float soft = sh.soft;
+  // Distance across the rows to the nearest row centre.
+  const float across = x * row_cos_ - y * row_sin_;
+  const float dist =
+      std::fabs(across - spacing * static_cast<float>(FastFloor(across / spacing + 0.5f)));
+  const float half_max = (0.18f + 0.36f * l.vigour) * 1.3f;
+  if (!(l.field > 0 && (dist < half_max + soft || soft > spacing / 4))) return;
+  const float leaf = Lookup<float>(leaf_, x, y, sh.leaf_level);
+  const float half = (0.18f + 0.36f * l.vigour) * (1 + 0.3f * Squash(leaf));
+  float cover = Clamp01((half - dist) / soft + 0.5f);
+  const float coarse = Clamp01((soft - spacing / 4) / (spacing / 4));
+  cover = cover * (1 - coarse) + Clamp01(2 * half / spacing) * coarse;
+  cover *= l.field;
+  const float shade =
+      1 + 0.3f * Squash(1.5f * Lookup<float>(leaf_, 0.71f * y, 0.71f * x, sh.leaf_level));
+  const float cr = (0.52f - 0.34f * l.vigour) * shade;
+  const float cg = (0.52f - 0.10f * l.vigour) * shade;
+  const float cb = (0.22f - 0.10f * l.vigour) * shade;
+  c->r = c->r * (1 - cover) + cr * cover;
+  c->g = c->g * (1 - cover) + cg * cover;
+  c->b = c->b * (1 - cover) + cb * cover;
+}
+
+void GroundTruth::AddSurfaces(float x, float y, const Layout& l, const Shading& sh, float soil_t,
+                              float detail, Rgb* c) const {
+  // Grass outside the field; headland track, roofs, water.
+  const float outside = 1 - l.field;
+  float grass = 1.0f;
+  if (outside > 0 || l.roof > 0) {
+    grass = (1 + 0.18f * Aperiodic<float>(grass_, x, y, sh.grass_level)) * (1 + 0.3f * detail);
+    c->r = c->r * l.field + 0.40f * grass * outside;
+    c->g = c->g * l.field + 0.46f * grass * outside;
+    c->b = c->b * l.field + 0.24f * grass * outside;
+  }
+  if (l.track > 0) {
+    const float t = (1 + 0.05f * soil_t) * (1 + 0.15f * detail);
+    c->r = c->r * (1 - l.track) + 0.74f * t * l.track;
+    c->g = c->g * (1 - l.track) + 0.68f * t * l.track;
+    c->b = c->b * (1 - l.track) + 0.58f * t * l.track;
+  }
+  if (l.roof > 0) {
+    const float roof_t = 1 + 0.04f * grass;
+    c->r = c->r * (1 - l.roof) + 0.62f * roof_t * l.roof;
+    c->g = c->g * (1 - l.roof) + 0.30f * roof_t * l.roof;
+    c->b = c->b * (1 - l.roof) + 0.24f * roof_t * l.roof;
+  }
+  if (l.water > 0) {
+    c->r = c->r * (1 - l.water) + 0.10f * l.water;
+    c->g = c->g * (1 - l.water) + 0.20f * l.water;
+    c->b = c->b * (1 - l.water) + 0.30f * l.water;
+  }
+}
+
+void GroundTruth::AddMarkers(float x, float y, float soft, const std::vector<const Marker*>& seen,
+                             Rgb* c) const {
+  for (const Marker* m : seen) {
+    const float dx = x - static_cast<float>(m->utm.x() - origin_.x());
+    const float dy = y - static_cast<float>(m->utm.y() - origin_.y());
+    const float h = static_cast<float>(m->size_m / 2);
+    const float inside = Clamp01((h - std::fabs(dx)) / soft + 0.5f) *
+                         Clamp01((h - std::fabs(dy)) / soft + 0.5f);
+    if (inside <= 0) continue;
+    const float v = 0.5f + 0.45f * SoftSign(dx, soft) * SoftSign(dy, soft);
+    c->r = c->r * (1 - inside) + v * inside;
+    c->g = c->g * (1 - inside) + v * inside;
+    c->b = c->b * (1 - inside) + v * inside;
+  }
+}
+
+cv::Vec3b GroundTruth::ColourAt(float x, float y, const Shading& sh,
+                                const std::vector<const Marker*>& seen) const {
+  if (!std::isfinite(x) || !std::isfinite(y)) {  // sky: this pixel sees no ground
+    return cv::Vec3b(235, 206, 170);
+  }
+  const Layout l = LayoutAt(x, y);
+  // Soil: two rotated, rescaled copies of one periodic texture, so that
+  // no period shows.
+  const cv::Vec2f sd = Aperiodic<cv::Vec2f>(soil_detail_, x, y, sh.soil_level);
+  const float soil_t = sd[0];
+  // Clods and stones: a band-limited blob texture, squashed so that blobs
+  // have edges.
+  const float detail = Squash(2.0f * sd[1]);
+  const float dark = (1.0f - 0.25f * l.moisture) * (1 + 0.28f * detail);
+  Rgb c{0.56f * dark * (1 + 0.12f * soil_t), 0.44f * dark * (1 + 0.12f * soil_t),
+        0.32f * dark * (1 + 0.13f * soil_t)};
+  AddVines(x, y, l, sh, &c);
+  AddSurfaces(x, y, l, sh, soil_t, detail, &c);
+  AddMarkers(x, y, sh.soft, seen, &c);
+  return cv::Vec3b(cv::saturate_cast<uchar>(c.b * 255.0f), cv::saturate_cast<uchar>(c.g * 255.0f),
+                   cv::saturate_cast<uchar>(c.r * 255.0f));
+}
+
+void GroundTruth::SampleRow(const cv::Vec2f* world, int n, double footprint_m,
+                            cv::Vec3b* out) const {
+  const Shading sh{LevelFor(soil_detail_, footprint_m), LevelFor(leaf_, footprint_m),
+                   LevelFor(grass_, footprint_m),
+                   static_cast<float>(std::max(footprint_m, 0.02))};
+  const std::vector<const Marker*> seen = MarkersNear(world, n, footprint_m);
+  for (int i = 0; i < n; ++i) out[i] = ColourAt(world[i][0], world[i][1], sh, seen);
 }
 
 void GroundTruth::Sample(const cv::Mat& world, double footprint_m, cv::Mat* bgr) const {

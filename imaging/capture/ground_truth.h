@@ -58,7 +58,44 @@ class GroundTruth {
   template <typename T>
   T Aperiodic(const Texture& t, float x_m, float y_m, int level) const;
   int LevelFor(const Texture& t, double footprint_m) const;
+  /// The origin, the size and the layout masks (field, roofs, water, the
+  /// headland track) over the field and `margin_m` round it.
+  cv::Size DrawLayout(const mission::Field& field, double margin_m);
+  /// Vigour and soil moisture, smooth patches at a few scales.
+  void DrawVigour(const cv::Size& size, cv::RNG* rng);
+  /// A periodic noise texture of `n` texels and its mip levels.
+  static Texture Textured(int n, double slope, double peak, cv::RNG* rng);
+  /// The soil, clods, leaves and grass.
+  void MakeTextures(cv::RNG* rng);
+  /// The ground markers, on the coarsest grid that places them all.
+  void PlaceMarkers(const mission::Box& b, const cv::Size& size);
   void SampleRow(const cv::Vec2f* world, int n, double footprint_m, cv::Vec3b* out) const;
+  /// The markers a row of ground points can see.
+  std::vector<const Marker*> MarkersNear(const cv::Vec2f* world, int n, double footprint_m) const;
+  /// The layout lattice at a ground point, bilinear, each in [0, 1].
+  struct Layout {
+    float field, roof, water, track, vigour, moisture;
+  };
+  Layout LayoutAt(float x, float y) const;
+  /// What a footprint asks of the textures: their mip levels, and the
+  /// softness of edges (the footprint, at least 2 cm).
+  struct Shading {
+    int soil_level, leaf_level, grass_level;
+    float soft;
+  };
+  /// A colour being composed, linear in [0, 1].
+  struct Rgb {
+    float r, g, b;
+  };
+  /// The colour (BGR) of ground point (x, y): soil, vine rows over it, then
+  /// grass, track, roofs and water, then the markers.
+  cv::Vec3b ColourAt(float x, float y, const Shading& sh,
+                     const std::vector<const Marker*>& seen) const;
+  void AddVines(float x, float y, const Layout& l, const Shading& sh, Rgb* c) const;
+  void AddSurfaces(float x, float y, const Layout& l, const Shading& sh, float soil_t,
+                   float detail, Rgb* c) const;
+  void AddMarkers(float x, float y, float soft, const std::vector<const Marker*>& seen,
+                  Rgb* c) const;
 
   CaptureOptions options_;
   mission::Utm origin_{0, 0};

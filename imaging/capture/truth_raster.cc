@@ -24,15 +24,11 @@ void WriteTruthGeoTiff(const GroundTruth& truth, const mission::Box& extent, dou
   const int height = static_cast<int>(std::ceil((std::ceil(extent.max.y()) - y0) / gsd_m));
   GDALDriver* driver = GetGDALDriverManager()->GetDriverByName("GTiff");
   if (!driver) FailRaster(path, "GDAL has no GTiff driver");
-  CPLStringList options;
-  options.SetNameValue("TILED", "YES");
-  options.SetNameValue("BLOCKXSIZE", std::to_string(kTile).c_str());
-  options.SetNameValue("BLOCKYSIZE", std::to_string(kTile).c_str());
+  CPLStringList options = TiledOptions(kTile);
   options.SetNameValue("COMPRESS", "JPEG");
   options.SetNameValue("JPEG_QUALITY", "92");
   options.SetNameValue("PHOTOMETRIC", "YCBCR");
   options.SetNameValue("NUM_THREADS", "ALL_CPUS");
-  options.SetNameValue("BIGTIFF", "IF_SAFER");
   // Rows of tiles are written once and in order: a small block cache
   // bounds memory by a few rows of tiles, whatever the raster's size.
   const ScopedGdalCacheLimit cache_limit(256ll << 20);

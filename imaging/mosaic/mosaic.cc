@@ -41,7 +41,7 @@ double WidestScaleRatio(const BundleResult& b, const std::vector<std::pair<int, 
 // 1.12 px RMS without, 0.95 with; a second round of ties at the adjusted
 // poses changed nothing).
 SeamTies TieTheSeams(const PhotoSet& set, const MosaicOptions& o, BundleResult* b) {
-  const SurfaceFit first = FitGroundSurface(*b, "surface");
+  const SurfaceFit first = FitGroundSurface(*b, GroundChoice::kSurface);
   SeamTies ties = AddSeamTiePoints(set, first.surface.empty() ? nullptr : &first.surface, o, b);
   if (ties.added > 0) {
     const auto start = std::chrono::steady_clock::now();
@@ -51,138 +51,169 @@ SeamTies TieTheSeams(const PhotoSet& set, const MosaicOptions& o, BundleResult* 
   return ties;
 }
 
-MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
-                         const std::filesystem::path& map_path, const ProgressFn& matching,
-                         const ProgressFn& composing) {
-  MosaicReport r;
-  r.features = o.features;
-  const auto start = std::chrono::steady_clock::now();
-  auto t = start;
-  r.photos = LoadPhotoSet(in.images, in.camera, o.sensor_width_mm, in.gcp_file, in.geo_file);
-  r.warnings = r.photos.warnings;
-  r.photos_input = static_cast<int>(r.photos.photos.size() + r.photos.skipped.size());
-  r.timing.load_s = SecondsSince(t);
+namespace {
 
-  const auto candidates = CandidatePairs(r.photos, o);
-  r.pairs_candidate = static_cast<int>(candidates.size());
-  // Features, pairs and the bundle adjustment with the given options.
-  struct Block {
-    std::vector<PhotoFeatures> features;
-    std::vector<PhotoPair> pairs;
-    BundleResult bundle;
-  };
-  auto adjust = [&](const MosaicOptions& with) {
-    Block k;
-    t = std::chrono::steady_clock::now();
-    k.features = DetectFeatures(r.photos, with);
-    for (const PhotoFeatures& p : k.features) r.timing.feature_decode_s += p.decode_time_s;
-    r.timing.features_s += SecondsSince(t);
-    r.timing.features_peak_mb = PeakMemoryMb();
-    t = std::chrono::steady_clock::now();
-    k.pairs = MatchPairs(k.features, candidates, with, matching);
-    r.timing.matching_s += SecondsSince(t);
-    r.timing.matching_peak_mb = PeakMemoryMb();
-    // The descriptors serve only to match: freed before the adjustment
-    // (6 000 features of 32 bytes a photo are 1.9 GB at 10 000 photos).
-    for (PhotoFeatures& f : k.features) {
-      f.descriptors.release();
-      f.anchor_descriptors.release();
-    }
-    ReleaseFreedMemory();
-    t = std::chrono::steady_clock::now();
-    k.bundle = AdjustBundle(r.photos, k.features, k.pairs, with, in.survey_photos_only);
-    r.timing.bundle_s += SecondsSince(t);
-    r.timing.bundle_peak_mb = PeakMemoryMb();
-    return k;
-  };
-  Block block = adjust(o);
-  r.pyramid_levels = o.pyramid_levels;
-  // Photos from different heights (a fleet in altitude layers) can differ
-  // in scale by more than the short pyramid spans: when the block comes out
-  // in pieces (more than one photo outside the largest: a lone photo over
-  // water is no reason) and its pairs' photos differ in scale by more than
-  // those levels span, again on the full pyramid, kept if that ties more
-  // together.
-  const int outside =
-      static_cast<int>(r.photos.photos.size()) - block.bundle.largest_component;
+// The photos' features, their pairs and the bundle adjustment of one try.
+struct Block {
+  std::vector<PhotoFeatures> features;
+  std::vector<PhotoPair> pairs;
+  BundleResult bundle;
+};
+
+// Features, pairs and the bundle adjustment with the options `with`.
+Block Adjust(const MosaicInputs& in, const std::vector<std::pair<int, int>>& candidates,
+             const MosaicOptions& with, const ProgressFn& matching, MosaicReport* r) {
+  Block k;
+  auto t = std::chrono::steady_clock::now();
+  k.features = DetectFeatures(r->photos, with);
+  for (const PhotoFeatures& p : k.features) r->timing.feature_decode_s += p.decode_time_s;
+  r->timing.features_s += SecondsSince(t);
+  r->timing.features_peak_mb = PeakMemoryMb();
+  t = std::chrono::steady_clock::now();
+  k.pairs = MatchPairs(k.features, candidates, with, matching);
+  r->timing.matching_s += SecondsSince(t);
+  r->timing.matching_peak_mb = PeakMemoryMb();
+  // The descriptors serve only to match: freed before the adjustment
+  // (6 000 features of 32 bytes a photo are 1.9 GB at 10 000 photos).
+  for (PhotoFeatures& f : k.features) {
+    f.descriptors.release();
+    f.anchor_descriptors.release();
+  }
+  ReleaseFreedMemory();
+  t = std::chrono::steady_clock::now();
+  k.bundle = AdjustBundle(r->photos, k.features, k.pairs, with, in.survey_photos_only);
+  r->timing.bundle_s += SecondsSince(t);
+  r->timing.bundle_peak_mb = PeakMemoryMb();
+  return k;
+}
+
+// Photos from different heights (a fleet in altitude layers) can differ
+// in scale by more than the short pyramid spans: when the block comes out
+// in pieces (more than one photo outside the largest: a lone photo over
+// water is no reason) and its pairs' photos differ in scale by more than
+// those levels span, again on the full pyramid, kept if that ties more
+// together.
+Block AdjustOnTheFullPyramidIfNeeded(const MosaicInputs& in,
+                                     const std::vector<std::pair<int, int>>& candidates,
+                                     const MosaicOptions& o, const ProgressFn& matching,
+                                     Block block, MosaicReport* r) {
+  r->pyramid_levels = o.pyramid_levels;
+  const int outside = static_cast<int>(r->photos.photos.size()) - block.bundle.largest_component;
   const double widest = WidestScaleRatio(block.bundle, candidates);
   const std::string levels = std::to_string(o.pyramid_levels) + " levels";
-  if (o.features != "orb" || o.pyramid_levels >= kFullPyramidLevels) {
-    r.pyramid_reason = "as set";
+  if (o.features != FeatureDetector::kOrb || o.pyramid_levels >= kFullPyramidLevels) {
+    r->pyramid_reason = "as set";
   } else if (outside <= 1) {
-    r.pyramid_reason = "the block held together on " + levels;
+    r->pyramid_reason = "the block held together on " + levels;
   } else if (widest <= kShortPyramidSpan) {
-    r.pyramid_reason = "the photos of the groups' unmatched pairs differ in scale by at most " +
-                       Fixed(widest, 2) + " x, which " + levels + " span: more would tie no more";
+    r->pyramid_reason = "the photos of the groups' unmatched pairs differ in scale by at most " +
+                        Fixed(widest, 2) + " x, which " + levels + " span: more would tie no more";
   } else {
     MosaicOptions full = o;
     full.pyramid_levels = kFullPyramidLevels;
-    Block wide = adjust(full);
+    Block wide = Adjust(in, candidates, full, matching, r);
     const bool better = wide.bundle.components < block.bundle.components ||
                         (wide.bundle.components == block.bundle.components &&
                          wide.bundle.largest_component > block.bundle.largest_component);
-    r.pyramid_reason = "the block came apart on " + levels + ", the photos of the groups' " +
-                       "unmatched pairs up to " + Fixed(widest, 2) + " x apart in scale; " +
-                       std::to_string(kFullPyramidLevels) + " levels " +
-                       (better ? "tied more together" : "tied no more, so not kept");
+    r->pyramid_reason = "the block came apart on " + levels + ", the photos of the groups' " +
+                        "unmatched pairs up to " + Fixed(widest, 2) + " x apart in scale; " +
+                        std::to_string(kFullPyramidLevels) + " levels " +
+                        (better ? "tied more together" : "tied no more, so not kept");
     if (better) {
-      block = std::move(wide);
-      r.pyramid_levels = kFullPyramidLevels;
+      r->pyramid_levels = kFullPyramidLevels;
+      return wide;
     }
   }
-  r.bundle = std::move(block.bundle);
-  for (const std::string& w : r.bundle.warnings) r.warnings.push_back(w);
-  const std::vector<PhotoPair>& pairs = block.pairs;
+  return block;
+}
 
-  // The ground's shape from the tie points, written as map/dsm.tif.
-  t = std::chrono::steady_clock::now();
+// The ground's shape from the tie points (with the seams' when asked),
+// written as map/dsm.tif.
+void FitTheGround(const MosaicOptions& o, const std::filesystem::path& map_path,
+                  MosaicReport* r) {
+  const auto t = std::chrono::steady_clock::now();
   if (o.seam_tie_step_m > 0) {
-    r.seam_ties = TieTheSeams(r.photos, o, &r.bundle);
-    r.timing.seam_ties_s = r.seam_ties.time_s + r.seam_ties.adjust_s;
+    r->seam_ties = TieTheSeams(r->photos, o, &r->bundle);
+    r->timing.seam_ties_s = r->seam_ties.time_s + r->seam_ties.adjust_s;
   }
-  r.ground = FitGroundSurface(r.bundle, o.ground);
-  if (!r.ground.surface.empty()) {
-    WriteGroundSurface(r.ground.surface, r.photos.frame.epsg(), o.compress,
-                       map_path.parent_path() / "dsm.tif");
+  r->ground = FitGroundSurface(r->bundle, o.ground);
+  if (!r->ground.surface.empty()) {
+    WriteGroundSurface(r->ground.surface, r->photos.frame.epsg(),
+                       NameOf(o.compress, CompressionNames()), map_path.parent_path() / "dsm.tif");
   }
-  r.timing.ground_s = SecondsSince(t);
-  r.timing.ground_peak_mb = PeakMemoryMb();
+  r->timing.ground_s = SecondsSince(t);
+  r->timing.ground_peak_mb = PeakMemoryMb();
+}
 
-  PhotoCache cache(r.photos, o.cache_mb);
-  r.ortho = WriteOrthomosaic(r.photos, r.bundle, r.ground.used ? &r.ground.surface : nullptr,
-                             pairs, o, cache, in.clip, in.area, r.photos.frame.epsg(), map_path,
-                             composing);
-  r.not_in_map = r.photos.skipped;
-  r.not_in_map.insert(r.not_in_map.end(), r.bundle.not_mapped.begin(), r.bundle.not_mapped.end());
-  for (int i : r.ortho.photos_hidden) {
-    const bool apart = r.bundle.component[i] != r.bundle.largest_group;
-    r.not_in_map.push_back({r.photos.photos[i].name,
-                            apart ? "matches none of the main block, whose photos see all of its "
-                                    "ground"
-                                  : "nearer photos see all of its ground"});
+// Every photo that is not in the map, and why: skipped when read, left out
+// of the block, hidden by nearer photos, or undecodable at full size.
+void ListPhotosNotInMap(const PhotoCache& cache, MosaicReport* r) {
+  r->not_in_map = r->photos.skipped;
+  r->not_in_map.insert(r->not_in_map.end(), r->bundle.not_mapped.begin(),
+                       r->bundle.not_mapped.end());
+  for (int i : r->ortho.photos_hidden) {
+    const bool apart = r->bundle.component[i] != r->bundle.largest_group;
+    r->not_in_map.push_back({r->photos.photos[i].name,
+                             apart ? "matches none of the main block, whose photos see all of its "
+                                     "ground"
+                                   : "nearer photos see all of its ground"});
   }
   for (int i : cache.undecodable()) {
     const std::string why = "cannot be decoded at full size";
-    r.not_in_map.push_back({r.photos.photos[i].name, why});
-    r.warnings.push_back(r.photos.photos[i].name + ": " + why + "; the map has none of its pixels");
+    r->not_in_map.push_back({r->photos.photos[i].name, why});
+    r->warnings.push_back(r->photos.photos[i].name + ": " + why +
+                          "; the map has none of its pixels");
   }
+}
+
+// The map's accuracy against the markers and across the seams.
+void MeasureTheMap(const MosaicInputs& in, const MosaicOptions& o,
+                   const std::filesystem::path& map_path, MosaicReport* r) {
+  const auto t = std::chrono::steady_clock::now();
+  const std::vector<KnownMarker> markers = ReadMarkers(in.markers_file);
+  r->has_markers = !markers.empty();
+  const double search = 3.0 * o.gps_sigma_m + 2.0;
+  r->quality = MeasureQuality(map_path, r->ortho, r->bundle.component, markers, search);
+  r->expected_gps_only_m =
+      o.gps_sigma_m / std::sqrt(std::max<size_t>(1, r->photos.photos.size()));
+  r->timing.quality_s = SecondsSince(t);
+}
+
+}  // namespace
+
+MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
+                         const std::filesystem::path& map_path, const ProgressFn& matching,
+                         const ProgressFn& composing) {
+  RequireValid(o, ErrorSource::kMosaic);
+  MosaicReport r;
+  r.features = NameOf(o.features, FeatureDetectorNames());
+  const auto start = std::chrono::steady_clock::now();
+  r.photos = LoadPhotoSet(in.images, in.camera, o.sensor_width_mm, in.gcp_file, in.geo_file);
+  r.warnings = r.photos.warnings;
+  r.photos_input = static_cast<int>(r.photos.photos.size() + r.photos.skipped.size());
+  r.timing.load_s = SecondsSince(start);
+
+  const auto candidates = CandidatePairs(r.photos, o);
+  r.pairs_candidate = static_cast<int>(candidates.size());
+  Block block = AdjustOnTheFullPyramidIfNeeded(in, candidates, o, matching,
+                                               Adjust(in, candidates, o, matching, &r), &r);
+  r.bundle = std::move(block.bundle);
+  for (const std::string& w : r.bundle.warnings) r.warnings.push_back(w);
+  FitTheGround(o, map_path, &r);
+
+  PhotoCache cache(r.photos, o.cache_mb);
+  r.ortho = WriteOrthomosaic(r.photos, r.bundle, r.ground.used ? &r.ground.surface : nullptr,
+                             block.pairs, o, cache, in.clip, in.area, r.photos.frame.epsg(),
+                             map_path, composing);
+  ListPhotosNotInMap(cache, &r);
   r.timing.compose_s = r.ortho.compose_time_s;
   r.timing.map_peak_mb = PeakMemoryMb();
   r.timing.cog_s = r.ortho.cog_time_s;
-
-  BandOrder order = BandOrder::kRgb;
-  ParseBandOrder(o.band_order, &order);  // checked where the options are read
-  r.vegetation = WriteVegetationIndex(map_path, order, o.vegetation_gsd_m, o.compress, o.block_px,
+  r.vegetation = WriteVegetationIndex(map_path, o.band_order, o.vegetation_gsd_m,
+                                      NameOf(o.compress, CompressionNames()), o.block_px,
                                       map_path.parent_path() / "vegetation.tif");
   r.timing.vegetation_s = r.vegetation.time_s;
-
-  t = std::chrono::steady_clock::now();
-  const std::vector<KnownMarker> markers = ReadMarkers(in.markers_file);
-  r.has_markers = !markers.empty();
-  const double search = 3.0 * o.gps_sigma_m + 2.0;
-  r.quality = MeasureQuality(map_path, r.ortho, r.bundle.component, markers, search);
-  r.expected_gps_only_m = o.gps_sigma_m / std::sqrt(std::max<size_t>(1, r.photos.photos.size()));
-  r.timing.quality_s = SecondsSince(t);
+  MeasureTheMap(in, o, map_path, &r);
   r.timing.photo_decode_s = cache.decode_time_s();
   r.timing.photo_decodes = cache.decodes();
   r.timing.peak_cache_bytes = cache.peak_bytes();

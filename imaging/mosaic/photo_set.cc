@@ -84,144 +84,173 @@ cv::Mat DecodeImage(const std::filesystem::path& path, int flags) {
   }
 }
 
-std::optional<Photo> ReadPhoto(const std::filesystem::path& path,
-                               const std::optional<Geotag>& sidecar,
-                               const std::optional<mission::Camera>& fallback_camera,
-                               double sensor_width_mm, Geotag* geotag, std::string* why) {
-  const std::string name = path.filename().string();
+namespace {
+
+// Why a photo's bytes cannot be used ("" when they can): its format, its
+// tags, an image size no decoder should allocate, a truncated JPEG, data
+// that does not decode. `probe` is the data decoded at 1/8.
+std::string BytesProblem(const std::filesystem::path& path, std::optional<PhotoTags>* tags,
+                         cv::Mat* probe) {
   const PhotoFormat format = FormatOf(path);
-  if (format == PhotoFormat::kNone) {
-    *why = "not a JPEG, PNG or TIFF file (by its first bytes)";
-    return std::nullopt;
-  }
+  if (format == PhotoFormat::kNone) return "not a JPEG, PNG or TIFF file (by its first bytes)";
   std::string exif_why;
-  const std::optional<PhotoTags> tags = ReadPhotoTags(path, &exif_why);
-  if (!tags) {
-    *why = "not a readable image (" + exif_why + ")";
-    return std::nullopt;
-  }
+  *tags = ReadPhotoTags(path, &exif_why);
+  if (!*tags) return "not a readable image (" + exif_why + ")";
   // The decoders allocate what the header says: refuse absurd sizes
   // before decoding (the largest aerial cameras are about 150 MP).
-  if (tags->data_width_px <= 0 || tags->data_height_px <= 0 ||
-      static_cast<double>(tags->data_width_px) * tags->data_height_px > kMaxPhotoPixels) {
-    *why = "its image size (" + std::to_string(tags->data_width_px) + " x " +
-           std::to_string(tags->data_height_px) + " px) is unknown or too large to decode";
-    return std::nullopt;
+  const PhotoTags& t = **tags;
+  if (t.data_width_px <= 0 || t.data_height_px <= 0 ||
+      static_cast<double>(t.data_width_px) * t.data_height_px > kMaxPhotoPixels) {
+    return "its image size (" + std::to_string(t.data_width_px) + " x " +
+           std::to_string(t.data_height_px) + " px) is unknown or too large to decode";
   }
   // A header can be fine while the data is truncated: decode a reduced
   // copy to be sure (cheap: the JPEG decoder scales by 8).
   if (format == PhotoFormat::kJpeg && !JpegIsComplete(path)) {
-    *why = "the JPEG is truncated (no end-of-image marker)";
-    return std::nullopt;
+    return "the JPEG is truncated (no end-of-image marker)";
   }
-  const cv::Mat probe = DecodeImage(path, cv::IMREAD_REDUCED_COLOR_8);
-  if (probe.empty()) {
-    *why = "the image data cannot be decoded";
-    return std::nullopt;
-  }
-  // The size the decoders give: the data's, turned by the Orientation
-  // tag (5 to 8 swap the sides). EXIF's pixel dimensions are the camera's
-  // and often outlive a resize.
-  const bool turned = tags->orientation >= 5;
-  Photo p;
-  p.path = path;
-  p.name = name;
-  p.width_px = turned ? tags->data_height_px : tags->data_width_px;
-  p.height_px = turned ? tags->data_width_px : tags->data_height_px;
-  if (p.width_px < 16 || p.height_px < 16 || p.width_px > 100000 || p.height_px > 100000 ||
-      std::abs(probe.cols * 8 - p.width_px) > 8 || std::abs(probe.rows * 8 - p.height_px) > 8) {
-    *why = "its image data (" + std::to_string(probe.cols) + " x " + std::to_string(probe.rows) +
-           " px at 1/8) disagrees with its header (" + std::to_string(p.width_px) + " x " +
-           std::to_string(p.height_px) + " px) or is out of range";
-    return std::nullopt;
+  *probe = DecodeImage(path, cv::IMREAD_REDUCED_COLOR_8);
+  if (probe->empty()) return "the image data cannot be decoded";
+  return "";
+}
+
+// The photo's size as the decoders give it: the data's, turned by the
+// Orientation tag (5 to 8 swap the sides; EXIF's pixel dimensions are the
+// camera's and often outlive a resize), checked against the 1/8 decode;
+// its preview.
+std::string SizeProblem(const PhotoTags& tags, const cv::Mat& probe, Photo* p) {
+  const bool turned = tags.orientation >= 5;
+  p->width_px = turned ? tags.data_height_px : tags.data_width_px;
+  p->height_px = turned ? tags.data_width_px : tags.data_height_px;
+  if (p->width_px < 16 || p->height_px < 16 || p->width_px > 100000 || p->height_px > 100000 ||
+      std::abs(probe.cols * 8 - p->width_px) > 8 || std::abs(probe.rows * 8 - p->height_px) > 8) {
+    return "its image data (" + std::to_string(probe.cols) + " x " + std::to_string(probe.rows) +
+           " px at 1/8) disagrees with its header (" + std::to_string(p->width_px) + " x " +
+           std::to_string(p->height_px) + " px) or is out of range";
   }
   if (probe.cols > kPreviewWidthPx) {
     const int h = std::max(1, probe.rows * kPreviewWidthPx / probe.cols);
-    cv::resize(probe, p.preview, cv::Size(kPreviewWidthPx, h), 0, 0, cv::INTER_AREA);
+    cv::resize(probe, p->preview, cv::Size(kPreviewWidthPx, h), 0, 0, cv::INTER_AREA);
   } else {
-    p.preview = probe;
+    p->preview = probe;
   }
-  Geotag tag;
+  return "";
+}
+
+// The geotag: geo.txt's (with EXIF's altitude when it has none), else
+// EXIF's; "" or why there is none usable.
+std::string GeotagProblem(const PhotoTags& tags, const std::optional<Geotag>& sidecar,
+                          Geotag* tag) {
   if (sidecar) {
-    tag = *sidecar;
-    if (!tag.has_altitude && tags->has_gps && tags->has_altitude) {
-      tag.alt_m = tags->alt_m;  // geo.txt without z: the altitude from EXIF
-      tag.has_altitude = true;
+    *tag = *sidecar;
+    if (!tag->has_altitude && tags.has_gps && tags.has_altitude) {
+      tag->alt_m = tags.alt_m;  // geo.txt without z: the altitude from EXIF
+      tag->has_altitude = true;
     }
-  } else if (tags->has_gps) {
-    tag = {tags->lat_deg, tags->lon_deg, tags->alt_m, tags->has_heading, tags->heading_deg,
-           tags->has_altitude};
+  } else if (tags.has_gps) {
+    *tag = {tags.lat_deg, tags.lon_deg, tags.alt_m, tags.has_heading, tags.heading_deg,
+            tags.has_altitude};
   } else {
-    *why = "no GPS geotag in EXIF or geo.txt";
-    return std::nullopt;
+    return "no GPS geotag in EXIF or geo.txt";
   }
-  if (!std::isfinite(tag.lat_deg) || !std::isfinite(tag.lon_deg) || !std::isfinite(tag.alt_m) ||
-      std::abs(tag.lat_deg) > 84 || std::abs(tag.lon_deg) > 180 || std::abs(tag.alt_m) > 20000 ||
-      !std::isfinite(tag.heading_deg)) {
+  if (!std::isfinite(tag->lat_deg) || !std::isfinite(tag->lon_deg) ||
+      !std::isfinite(tag->alt_m) || std::abs(tag->lat_deg) > 84 || std::abs(tag->lon_deg) > 180 ||
+      std::abs(tag->alt_m) > 20000 || !std::isfinite(tag->heading_deg)) {
     std::ostringstream s;
-    s << "its geotag is out of range (lat " << tag.lat_deg << ", lon " << tag.lon_deg << ", alt "
-      << tag.alt_m << " m; UTM needs |lat| <= 84)";
-    *why = s.str();
-    return std::nullopt;
+    s << "its geotag is out of range (lat " << tag->lat_deg << ", lon " << tag->lon_deg
+      << ", alt " << tag->alt_m << " m; UTM needs |lat| <= 84)";
+    return s.str();
   }
-  p.gps.z() = tag.alt_m;
-  p.has_altitude = tag.has_altitude;
-  p.has_heading = tag.has_heading;
-  p.heading_deg = tag.heading_deg;
-  // The camera's heading: GPSImgDirection, else the gimbal's yaw, else the
-  // aircraft's (a fixed camera looks where the drone does).
-  if (!p.has_heading && (tags->has_gimbal || tags->has_flight_yaw)) {
-    p.has_heading = true;
-    p.heading_deg = tags->has_gimbal ? tags->gimbal_yaw_deg : tags->flight_yaw_deg;
+  return "";
+}
+
+// Where the camera looked: the geotag's altitude and heading, else the
+// gimbal's yaw, else the aircraft's (a fixed camera looks where the drone
+// does); the gimbal's attitude; the time.
+void TakeAttitude(const PhotoTags& tags, const Geotag& tag, Photo* p) {
+  p->gps.z() = tag.alt_m;
+  p->has_altitude = tag.has_altitude;
+  p->has_heading = tag.has_heading;
+  p->heading_deg = tag.heading_deg;
+  if (!p->has_heading && (tags.has_gimbal || tags.has_flight_yaw)) {
+    p->has_heading = true;
+    p->heading_deg = tags.has_gimbal ? tags.gimbal_yaw_deg : tags.flight_yaw_deg;
   }
-  p.has_attitude = tags->has_gimbal;
-  p.pitch_deg = tags->gimbal_pitch_deg;
-  p.roll_deg = tags->gimbal_roll_deg;
-  p.has_relative_altitude = tags->has_relative_altitude;
-  p.relative_altitude_m = tags->relative_altitude_m;
-  p.capture_time = tags->date_time;
-  // Intrinsics for the stored pixels, then turned with them.
-  const std::optional<FocalEstimate> focal =
-      EstimateFocal(*tags, tags->data_width_px, tags->data_height_px, sensor_width_mm,
-                    fallback_camera, why);
-  if (!focal) return std::nullopt;
-  p.focal_px = turned ? focal->focal_px * focal->aspect : focal->focal_px;
-  p.aspect = turned ? 1.0 / focal->aspect : focal->aspect;
-  p.focal_source = focal->source;
-  // A focal length from 1/20 to 20 times the diagonal: anything else is a
-  // broken tag, not a lens.
-  const double diag_px = std::hypot(p.width_px, p.height_px);
-  if (!std::isfinite(p.focal_px) || p.focal_px < diag_px / 20 || p.focal_px > diag_px * 20 ||
-      !std::isfinite(p.aspect) || p.aspect < 0.5 || p.aspect > 2) {
+  p->has_attitude = tags.has_gimbal;
+  p->pitch_deg = tags.gimbal_pitch_deg;
+  p->roll_deg = tags.gimbal_roll_deg;
+  p->has_relative_altitude = tags.has_relative_altitude;
+  p->relative_altitude_m = tags.relative_altitude_m;
+  p->capture_time = tags.date_time;
+}
+
+// Intrinsics for the stored pixels, then turned with them; a focal length
+// from 1/20 to 20 times the diagonal, anything else being a broken tag,
+// not a lens. "" or why not.
+std::string IntrinsicsProblem(const PhotoTags& tags,
+                              const std::optional<mission::Camera>& fallback_camera,
+                              double sensor_width_mm, Photo* p) {
+  std::string why;
+  const std::optional<FocalEstimate> focal = EstimateFocal(
+      tags, tags.data_width_px, tags.data_height_px, sensor_width_mm, fallback_camera, &why);
+  if (!focal) return why;
+  const bool turned = tags.orientation >= 5;
+  p->focal_px = turned ? focal->focal_px * focal->aspect : focal->focal_px;
+  p->aspect = turned ? 1.0 / focal->aspect : focal->aspect;
+  p->focal_source = focal->source;
+  const double diag_px = std::hypot(p->width_px, p->height_px);
+  if (!std::isfinite(p->focal_px) || p->focal_px < diag_px / 20 || p->focal_px > diag_px * 20 ||
+      !std::isfinite(p->aspect) || p->aspect < 0.5 || p->aspect > 2) {
     std::ostringstream s;
-    s << "its focal length (" << p.focal_px << " px for a " << p.width_px << " px wide image) is "
-      << "out of range";
-    *why = s.str();
-    return std::nullopt;
+    s << "its focal length (" << p->focal_px << " px for a " << p->width_px
+      << " px wide image) is out of range";
+    return s.str();
   }
   std::ostringstream key;
-  key << tags->make << "/" << tags->model << "/" << p.width_px << "x" << p.height_px << "/"
-      << std::lround(p.focal_px);
-  p.camera_key = key.str();
+  key << tags.make << "/" << tags.model << "/" << p->width_px << "x" << p->height_px << "/"
+      << std::lround(p->focal_px);
+  p->camera_key = key.str();
+  return "";
+}
+
+}  // namespace
+
+std::optional<Photo> ReadPhoto(const std::filesystem::path& path,
+                               const std::optional<Geotag>& sidecar,
+                               const std::optional<mission::Camera>& fallback_camera,
+                               double sensor_width_mm, Geotag* geotag, std::string* why) {
+  std::optional<PhotoTags> tags;
+  cv::Mat probe;
+  Photo p;
+  p.path = path;
+  p.name = path.filename().string();
+  Geotag tag;
+  *why = BytesProblem(path, &tags, &probe);
+  if (why->empty()) *why = SizeProblem(*tags, probe, &p);
+  if (why->empty()) *why = GeotagProblem(*tags, sidecar, &tag);
+  if (!why->empty()) return std::nullopt;
+  TakeAttitude(*tags, tag, &p);
+  *why = IntrinsicsProblem(*tags, fallback_camera, sensor_width_mm, &p);
+  if (!why->empty()) return std::nullopt;
   if (geotag) *geotag = tag;
   return p;
 }
 
-PhotoSet LoadPhotoSet(const std::filesystem::path& dir,
-                      const std::optional<mission::Camera>& fallback_camera,
-                      double sensor_width_mm, const std::filesystem::path& gcp_file,
-                      const std::filesystem::path& geo_file) {
-  PhotoSet set;
+namespace {
+
+// The folder's image files, sorted; each entry that is not a readable
+// regular file skipped with a warning naming it.
+std::vector<std::filesystem::path> ImageFiles(const std::filesystem::path& dir, PhotoSet* set) {
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) {
-    throw Error("mosaic", dir.string() + ": not a folder of photos");
+    throw Error(ErrorSource::kMosaic, dir.string() + ": not a folder of photos");
   }
   // A folder is whatever a user copied there: unreadable entries, links
   // that loop or lead nowhere. Each is a warning naming it, never the end.
   std::vector<std::filesystem::path> files;
   std::filesystem::directory_iterator listing(dir, ec);
   if (ec) {
-    throw Error("mosaic", Printable(dir.string(), 400) + ": cannot read the photo folder (" +
+    throw Error(ErrorSource::kMosaic, Printable(dir.string(), 400) + ": cannot read the photo folder (" +
                               ec.message() + ")");
   }
   for (const std::filesystem::directory_iterator end; listing != end; listing.increment(ec)) {
@@ -230,26 +259,35 @@ PhotoSet LoadPhotoSet(const std::filesystem::path& dir,
     std::error_code entry_ec;
     const bool regular = e.is_regular_file(entry_ec);
     if (entry_ec) {
-      Skip(e.path(), entry_ec.message(), &set);
+      Skip(e.path(), entry_ec.message(), set);
       continue;
     }
     if (regular) {
       files.push_back(e.path());
     } else {
-      Skip(e.path(), "not a file (a folder, or a link that leads nowhere)", &set);
+      Skip(e.path(), "not a file (a folder, or a link that leads nowhere)", set);
     }
   }
   if (ec) {
-    throw Error("mosaic", Printable(dir.string(), 400) + ": the photo folder cannot be read to "
+    throw Error(ErrorSource::kMosaic, Printable(dir.string(), 400) + ": the photo folder cannot be read to "
                               "its end (" + ec.message() + ")");
   }
   std::sort(files.begin(), files.end());
-  const std::map<std::string, Geotag> sidecar = ReadGeoFile(geo_file, &set.warnings);
-  struct Geo {
-    Photo photo;
-    Geotag tag;
-  };
-  // Read in parallel (the checks decode a reduced copy), kept in name order.
+  return files;
+}
+
+// A photo that could be used, with its geotag.
+struct Geo {
+  Photo photo;
+  Geotag tag;
+};
+
+// Every file read (in parallel: the checks decode a reduced copy), in name
+// order; those that cannot be used skipped with the reason.
+std::vector<Geo> ReadPhotos(const std::vector<std::filesystem::path>& files,
+                            const std::map<std::string, Geotag>& sidecar,
+                            const std::optional<mission::Camera>& fallback_camera,
+                            double sensor_width_mm, PhotoSet* set) {
   struct Read {
     std::optional<Photo> photo;
     Geotag tag;
@@ -267,93 +305,120 @@ PhotoSet LoadPhotoSet(const std::filesystem::path& dir,
   std::vector<Geo> found;
   for (size_t k = 0; k < files.size(); ++k) {
     if (!read[k].photo) {
-      Skip(files[k], read[k].why, &set);
+      Skip(files[k], read[k].why, set);
       continue;
     }
     found.push_back({std::move(*read[k].photo), read[k].tag});
   }
-  if (found.size() < 2) {
-    std::string msg = dir.string() + ": " + std::to_string(found.size()) +
-                      " usable photo(s) of " + std::to_string(files.size()) +
-                      " image file(s); a mosaic needs at least 2";
-    for (const std::string& w : set.warnings) msg += "\n  " + w;
-    throw Error("mosaic", msg);
-  }
+  return found;
+}
+
+// The photos in the UTM zone of their geotags' centroid; an error when
+// their geotags give no baseline to scale and place the map by.
+void PlacePhotos(const std::filesystem::path& dir, std::vector<Geo> found, PhotoSet* set) {
   double lat = 0, lon = 0;
   for (const Geo& g : found) {
     lat += g.tag.lat_deg / found.size();
     lon += g.tag.lon_deg / found.size();
   }
-  set.frame = mission::GeoFrame::ForCentroid({lat, lon});
-  std::map<std::string, int> index;
+  set->frame = mission::GeoFrame::ForCentroid({lat, lon});
   for (Geo& g : found) {
-    const mission::Utm u = set.frame.ToUtm({g.tag.lat_deg, g.tag.lon_deg});
+    const mission::Utm u = set->frame.ToUtm({g.tag.lat_deg, g.tag.lon_deg});
     g.photo.gps.x() = u.x();
     g.photo.gps.y() = u.y();
-    index[g.photo.name] = static_cast<int>(set.photos.size());
-    set.photos.push_back(g.photo);
+    set->photos.push_back(g.photo);
   }
-  // The map's scale and place come from the spread of the geotags: photos
-  // all tagged at one spot (a camera that kept its first fix) give none.
-  Eigen::Vector2d lo = set.photos.front().gps.head<2>(), hi = lo;
-  for (const Photo& p : set.photos) {
+  // Photos all tagged at one spot (a camera that kept its first fix) give
+  // no spread.
+  Eigen::Vector2d lo = set->photos.front().gps.head<2>(), hi = lo;
+  for (const Photo& p : set->photos) {
     lo = lo.cwiseMin(p.gps.head<2>());
     hi = hi.cwiseMax(p.gps.head<2>());
   }
   if ((hi - lo).norm() < 1.0) {
-    throw Error("mosaic", Printable(dir.string(), 400) + ": the geotags of all " +
-                              std::to_string(set.photos.size()) + " photos lie within " +
+    throw Error(ErrorSource::kMosaic, Printable(dir.string(), 400) + ": the geotags of all " +
+                              std::to_string(set->photos.size()) + " photos lie within " +
                               Fixed((hi - lo).norm(), 2) +
                               " m of each other, so they give no baseline to scale and place "
                               "the map by (did the camera keep one GPS fix?)");
   }
+}
 
-  // Ground control, OpenDroneMap's format: a CRS line, then
-  // geo_x geo_y geo_z im_x im_y image [name].
-  std::ifstream gcp(gcp_file);
-  if (!gcp_file.empty() && gcp) {
-    std::string line;
-    std::getline(gcp, line);
-    int epsg = 0;
-    if (line.rfind("EPSG:", 0) == 0) epsg = std::atoi(line.c_str() + 5);
-    if (epsg != set.frame.epsg()) {
-      set.warnings.push_back(gcp_file.filename().string() + ": CRS '" + line +
-                             "' is not the photos' EPSG:" + std::to_string(set.frame.epsg()) +
-                             "; ground control ignored");
-    } else {
-      int n = 1;
-      while (std::getline(gcp, line)) {
-        ++n;
-        std::istringstream s(line);
-        GcpObservation o;
-        std::string image;
-        if (!(s >> o.world.x() >> o.world.y() >> o.world.z() >> o.u_px >> o.v_px >> image)) {
-          if (!line.empty()) {
-            set.warnings.push_back(gcp_file.filename().string() + ":" + std::to_string(n) +
-                                   ": not 'geo_x geo_y geo_z im_x im_y image'; line ignored");
-          }
-          continue;
-        }
-        s >> o.name;
-        // A UTM easting and northing, a height on Earth, a pixel: anything
-        // else is a typo that would wreck the bundle adjustment.
-        const bool plausible = std::abs(o.world.x()) < 1e7 && std::abs(o.world.y()) < 2e7 &&
-                               std::abs(o.world.z()) < 1e4 && std::isfinite(o.u_px) &&
-                               std::isfinite(o.v_px) && o.u_px >= 0 && o.v_px >= 0 &&
-                               o.u_px < 1e5 && o.v_px < 1e5;
-        if (!plausible) {
-          set.warnings.push_back(gcp_file.filename().string() + ":" + std::to_string(n) +
-                                 ": the values are not a UTM point (|x| < 1e7 m, |y| < 2e7 m, "
-                                 "|z| < 1e4 m) and a pixel; line ignored");
-          continue;
-        }
-        const auto it = index.find(image);
-        if (it == index.end()) continue;
-        o.photo = it->second;
-        set.gcps.push_back(o);
-      }
+// One line of OpenDroneMap's gcp_list.txt (geo_x geo_y geo_z im_x im_y
+// image [name]) as a ground control point of a photo of the set; a
+// warning for a line that is not one.
+void ReadGcpLine(const std::string& file, int n, const std::string& line,
+                 const std::map<std::string, int>& index, PhotoSet* set) {
+  std::istringstream s(line);
+  GcpObservation o;
+  std::string image;
+  if (!(s >> o.world.x() >> o.world.y() >> o.world.z() >> o.u_px >> o.v_px >> image)) {
+    if (!line.empty()) {
+      set->warnings.push_back(file + ":" + std::to_string(n) +
+                              ": not 'geo_x geo_y geo_z im_x im_y image'; line ignored");
     }
+    return;
   }
+  s >> o.name;
+  // A UTM easting and northing, a height on Earth, a pixel: anything
+  // else is a typo that would wreck the bundle adjustment.
+  const bool plausible = std::abs(o.world.x()) < 1e7 && std::abs(o.world.y()) < 2e7 &&
+                         std::abs(o.world.z()) < 1e4 && std::isfinite(o.u_px) &&
+                         std::isfinite(o.v_px) && o.u_px >= 0 && o.v_px >= 0 && o.u_px < 1e5 &&
+                         o.v_px < 1e5;
+  if (!plausible) {
+    set->warnings.push_back(file + ":" + std::to_string(n) +
+                            ": the values are not a UTM point (|x| < 1e7 m, |y| < 2e7 m, "
+                            "|z| < 1e4 m) and a pixel; line ignored");
+    return;
+  }
+  const auto it = index.find(image);
+  if (it == index.end()) return;
+  o.photo = it->second;
+  set->gcps.push_back(o);
+}
+
+// Ground control, OpenDroneMap's format: a CRS line, then a point a line;
+// ignored, with a warning, in another CRS than the photos'.
+void ReadGcps(const std::filesystem::path& gcp_file, PhotoSet* set) {
+  std::ifstream gcp(gcp_file);
+  if (gcp_file.empty() || !gcp) return;
+  std::string line;
+  std::getline(gcp, line);
+  int epsg = 0;
+  if (line.rfind("EPSG:", 0) == 0) epsg = std::atoi(line.c_str() + 5);
+  const std::string name = gcp_file.filename().string();
+  if (epsg != set->frame.epsg()) {
+    set->warnings.push_back(name + ": CRS '" + line + "' is not the photos' EPSG:" +
+                            std::to_string(set->frame.epsg()) + "; ground control ignored");
+    return;
+  }
+  std::map<std::string, int> index;
+  for (size_t i = 0; i < set->photos.size(); ++i) {
+    index[set->photos[i].name] = static_cast<int>(i);
+  }
+  for (int n = 2; std::getline(gcp, line); ++n) ReadGcpLine(name, n, line, index, set);
+}
+
+}  // namespace
+
+PhotoSet LoadPhotoSet(const std::filesystem::path& dir,
+                      const std::optional<mission::Camera>& fallback_camera,
+                      double sensor_width_mm, const std::filesystem::path& gcp_file,
+                      const std::filesystem::path& geo_file) {
+  PhotoSet set;
+  const std::vector<std::filesystem::path> files = ImageFiles(dir, &set);
+  const std::map<std::string, Geotag> sidecar = ReadGeoFile(geo_file, &set.warnings);
+  std::vector<Geo> found = ReadPhotos(files, sidecar, fallback_camera, sensor_width_mm, &set);
+  if (found.size() < 2) {
+    std::string msg = dir.string() + ": " + std::to_string(found.size()) +
+                      " usable photo(s) of " + std::to_string(files.size()) +
+                      " image file(s); a mosaic needs at least 2";
+    for (const std::string& w : set.warnings) msg += "\n  " + w;
+    throw Error(ErrorSource::kMosaic, msg);
+  }
+  PlacePhotos(dir, std::move(found), &set);
+  ReadGcps(gcp_file, &set);
   return set;
 }
 

@@ -5,6 +5,7 @@
 #include <numbers>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <optional>
 #include <sstream>
@@ -21,6 +22,7 @@
 #include "core/version.h"
 #include "pipeline/config/config.h"
 #include "pipeline/config/field_file.h"
+#include "pipeline/config/option_yaml.h"
 #include "pipeline/config/yaml_reader.h"
 #include "planning/survey/survey_plan.h"
 
@@ -82,6 +84,55 @@ LatLonRing ReadRing(const YAML::Node& n, const std::string& path,
   return ring;
 }
 
+/// Each mapping of the list under `key` (of `what`), read by `read` with its
+/// index, its map and its node, then finished (its unknown keys reported).
+void ReadList(YamlMap& parent, const std::string& key, const std::string& what,
+              YamlContext* ctx,
+              const std::function<void(size_t, YamlMap&, const YAML::Node&)>& read) {
+  const YAML::Node list = parent.Raw(key);
+  if (!list.IsDefined()) return;
+  if (!list.IsSequence()) {
+    ctx->Add(list, parent.PathOf(key), "expected a list of " + what);
+    return;
+  }
+  for (size_t i = 0; i < list.size(); ++i) {
+    YamlMap item(list[i], parent.PathOf(key + "[" + std::to_string(i) + "]"), ctx);
+    read(i, item, list[i]);
+    item.Finish();
+  }
+}
+
+/// field.no_fly: each zone's name and boundary.
+void ReadNoFlyZones(YamlMap& field, YamlContext* ctx, FieldInput* in) {
+  ReadList(field, "no_fly", "zones", ctx, [&](size_t i, YamlMap& z, const YAML::Node& node) {
+    RingInput r;
+    r.name = z.String("name", "zone " + std::to_string(i + 1));
+    r.path = z.PathOf("boundary");
+    r.node = z.Raw("boundary");
+    if (!r.node.IsDefined()) {
+      if (z.valid()) ctx->Add(node, r.path, "required key is missing");
+    } else {
+      r.ring = ReadRing(r.node, r.path, ctx);
+    }
+    in->no_fly.push_back(std::move(r));
+  });
+}
+
+/// field.sites: each site's name and position.
+void ReadSites(YamlMap& field, YamlContext* ctx, FieldInput* in) {
+  ReadList(field, "sites", "sites", ctx, [&](size_t, YamlMap& s, const YAML::Node& node) {
+    SiteInput site;
+    site.name = s.RequiredString("name");
+    const YAML::Node pos = s.Raw("position");
+    if (!pos.IsDefined()) {
+      if (s.valid()) ctx->Add(node, s.PathOf("position"), "required key is missing ([lat, lon])");
+    } else if (auto p = ReadLatLon(pos, s.PathOf("position"), ctx)) {
+      site.position = *p;
+    }
+    in->sites.push_back(site);
+  });
+}
+
 FieldInput ReadField(YamlMap field, const std::filesystem::path& base_dir,
                      YamlContext* ctx) {
   FieldInput in;
@@ -123,49 +174,8 @@ FieldInput ReadField(YamlMap field, const std::filesystem::path& base_dir,
              "required: the field as 'boundary' ([lat, lon] vertices) or "
              "'file' (GeoJSON, KML or GeoPackage)");
   }
-  YAML::Node zones = field.Raw("no_fly");
-  if (zones.IsDefined()) {
-    if (!zones.IsSequence()) {
-      ctx->Add(zones, field.PathOf("no_fly"), "expected a list of zones");
-    } else {
-      for (size_t i = 0; i < zones.size(); ++i) {
-        const std::string path = field.PathOf("no_fly[" + std::to_string(i) + "]");
-        YamlMap z(zones[i], path, ctx);
-        RingInput r;
-        r.name = z.String("name", "zone " + std::to_string(i + 1));
-        r.path = z.PathOf("boundary");
-        r.node = z.Raw("boundary");
-        if (!r.node.IsDefined()) {
-          if (z.valid()) ctx->Add(zones[i], r.path, "required key is missing");
-        } else {
-          r.ring = ReadRing(r.node, r.path, ctx);
-        }
-        z.Finish();
-        in.no_fly.push_back(std::move(r));
-      }
-    }
-  }
-  YAML::Node sites = field.Raw("sites");
-  if (sites.IsDefined()) {
-    if (!sites.IsSequence()) {
-      ctx->Add(sites, field.PathOf("sites"), "expected a list of sites");
-    } else {
-      for (size_t i = 0; i < sites.size(); ++i) {
-        const std::string path = field.PathOf("sites[" + std::to_string(i) + "]");
-        YamlMap s(sites[i], path, ctx);
-        SiteInput site;
-        site.name = s.RequiredString("name");
-        YAML::Node pos = s.Raw("position");
-        if (!pos.IsDefined()) {
-          if (s.valid()) ctx->Add(sites[i], s.PathOf("position"), "required key is missing ([lat, lon])");
-        } else if (auto p = ReadLatLon(pos, s.PathOf("position"), ctx)) {
-          site.position = *p;
-        }
-        s.Finish();
-        in.sites.push_back(site);
-      }
-    }
-  }
+  ReadNoFlyZones(field, ctx, &in);
+  ReadSites(field, ctx, &in);
   field.Finish();
   return in;
 }
@@ -203,11 +213,7 @@ void ReadPhysics(YamlMap m, mission::PlatformPhysics* p, YamlContext* ctx) {
 std::map<std::string, mission::Platform> ReadPlatforms(YamlMap m, YamlContext* ctx) {
   auto platforms = mission::BuiltinPlatforms();
   if (!m.valid() || !m.node().IsMap()) return platforms;
-  std::vector<std::string> names;
-  for (auto it = m.node().begin(); it != m.node().end(); ++it) {
-    names.push_back(it->first.Scalar());
-  }
-  for (const std::string& name : names) {
+  for (const std::string& name : m.Keys()) {
     YamlMap p = m.Map(name);
     std::string base = p.String("base", platforms.count(name) ? name : "");
     mission::Platform plat;
@@ -271,11 +277,7 @@ void ReadPair(YamlMap& m, const std::string& key, double* a, double* b,
 std::map<std::string, mission::Camera> ReadCameras(YamlMap m, YamlContext* ctx) {
   std::map<std::string, mission::Camera> cameras{{"default", mission::Camera{}}};
   if (!m.valid() || !m.node().IsMap()) return cameras;
-  std::vector<std::string> names;
-  for (auto it = m.node().begin(); it != m.node().end(); ++it) {
-    names.push_back(it->first.Scalar());
-  }
-  for (const std::string& name : names) {
+  for (const std::string& name : m.Keys()) {
     YamlMap c = m.Map(name);
     mission::Camera cam;
     cam.name = name;
@@ -285,10 +287,11 @@ std::map<std::string, mission::Camera> ReadCameras(YamlMap m, YamlContext* ctx) 
     ReadPair(c, "resolution_px", &w, &h, {16, 20000}, ctx, true);
     cam.width_px = static_cast<int>(w);
     cam.height_px = static_cast<int>(h);
-    cam.focal_length_mm = c.Number("focal_length_mm", cam.focal_length_mm, {0, 1000, true});
+    cam.focal_length_mm = c.Number("focal_length_mm", cam.focal_length_mm,
+                                   {mission::kMinFocalLengthMm, mission::kMaxFocalLengthMm});
     ReadPair(c, "sensor_size_mm", &cam.sensor_width_mm, &cam.sensor_height_mm,
-             {0, 100, true}, ctx);
-    if (auto hfov = c.OptionalNumber("hfov_deg", {0, 180, true, true})) {
+             {mission::kMinSensorMm, mission::kMaxSensorMm}, ctx);
+    if (auto hfov = c.OptionalNumber("hfov_deg", {0, mission::kMaxFovDeg, true})) {
       if (c.Has("sensor_size_mm")) {
         ctx->Add(c.Raw("hfov_deg"), c.PathOf("hfov_deg"),
                  "give either hfov_deg or sensor_size_mm, not both");
@@ -322,6 +325,22 @@ void ReadSiteRef(YamlMap& v, const std::string& key, std::string* site,
   } else {
     *pos = ReadLatLon(n, v.PathOf(key), ctx);
   }
+}
+
+/// A camera that is fine on its own can still, at the vehicle's altitude,
+/// take photos that no survey flies (a pixel of 3 m, or of 0.1 mm).
+void CheckSurveyGsd(YamlMap& v, const mission::Vehicle& veh, YamlContext* ctx) {
+  if (!veh.camera.Problem().empty()) return;  // said under cameras
+  const double gsd = veh.camera.GsdAt(veh.altitude_m);
+  if (gsd >= mission::kMinSurveyGsdM && gsd <= mission::kMaxSurveyGsdM) return;
+  const mission::Footprint f = veh.FootprintM();
+  ctx->Add(v.Raw("altitude_m"), v.PathOf("altitude_m"),
+           "at " + Fixed(veh.altitude_m, 1) + " m camera '" + Printable(veh.camera.name) +
+               "' takes photos of " + Fixed(f.width_m, 1) + " x " + Fixed(f.height_m, 1) +
+               " m at " + Fixed(gsd * 100, 3) + " cm a pixel, outside the " +
+               Fixed(mission::kMinSurveyGsdM * 100, 2) + " to " +
+               Fixed(mission::kMaxSurveyGsdM * 100, 0) +
+               " cm a pixel that surveys fly; check the altitude and the camera");
 }
 
 std::vector<VehicleInput> ReadFleet(const YAML::Node& fleet,
@@ -374,6 +393,7 @@ std::vector<VehicleInput> ReadFleet(const YAML::Node& fleet,
     veh.altitude_m = v.Number("altitude_m", veh.altitude_m, {0, mission::kMaxAltitudeM, true, false});
     veh.speed_mps = v.Number("speed_mps", veh.speed_mps, {0, 100, true, false});
     veh.batteries = static_cast<int>(v.Integer("batteries", veh.batteries, {1, 100}));
+    CheckSurveyGsd(v, veh, ctx);
     if (veh.speed_mps > veh.platform.max_speed_mps + 1e-9) {
       ctx->Add(v.Raw("speed_mps"), v.PathOf("speed_mps"),
                "speed " + std::to_string(veh.speed_mps) +
@@ -393,13 +413,14 @@ std::vector<VehicleInput> ReadFleet(const YAML::Node& fleet,
   return out;
 }
 
-/// `auto` navigation margins: twice the 2-sigma sensor error plus the
-/// tracking error (1 m across, 0.5 m up) of each of two vehicles.
+/// `auto` navigation margins, from the sensors (none when they are ideal).
 void ResolveMargins(const control_sim::SensorOptions& sensors, planning::GridOptions* grid) {
   const double gps_m = sensors.ideal ? 0.0 : sensors.gps_sigma_m;
   const double baro_m = sensors.ideal ? 0.0 : sensors.baro_sigma_m;
-  if (grid->separation_margin_m < 0) grid->separation_margin_m = 2.0 * (2.0 * gps_m + 1.0);
-  if (grid->vertical_margin_m < 0) grid->vertical_margin_m = 2.0 * (2.0 * baro_m + 0.5);
+  if (!grid->separation_margin_m) {
+    grid->separation_margin_m = planning::AutoSeparationMarginM(gps_m);
+  }
+  if (!grid->vertical_margin_m) grid->vertical_margin_m = planning::AutoVerticalMarginM(baro_m);
 }
 
 /// Each simulation.abort_at_s key names a vehicle of the fleet; the lines
@@ -423,183 +444,29 @@ void CheckAbortTimes(const YAML::Node simulation, const std::vector<VehicleInput
   }
 }
 
-planning::GridOptions ReadGrid(YamlMap g, YamlContext* ctx) {
-  planning::GridOptions o;
-  o.mode = g.Choice("mode", "footprint", {"footprint", "fixed"}) == "fixed"
-               ? planning::GridMode::kFixed
-               : planning::GridMode::kFootprint;
-  o.rows = g.Integer("rows", o.rows, {1, 100000});
-  o.cols = g.Integer("cols", o.cols, {1, 100000});
-  o.front_overlap = g.Number("front_overlap", o.front_overlap, Range::Fraction());
-  o.side_overlap = g.Number("side_overlap", o.side_overlap, Range::Fraction());
-  if (auto a = g.NumberOrAuto("angle_deg", {-360, 360})) {
-    o.optimise_angle = false;
-    o.angle_deg = *a;
-  }
-  o.separation = g.Choice("separation", "strips", {"strips", "altitude"}) == "altitude"
-                     ? planning::Separation::kAltitude
-                     : planning::Separation::kStrips;
-  o.min_separation_m = g.Number("min_separation_m", o.min_separation_m, Range::NonNegative());
-  o.layer_spacing_m = g.Number("layer_spacing_m", o.layer_spacing_m, Range::Positive());
-  // -1: `auto`, from the sensors (ResolveMargins).
-  o.separation_margin_m = g.NumberOrAuto("separation_margin_m", {0, 1000}).value_or(-1.0);
-  o.vertical_margin_m = g.NumberOrAuto("vertical_margin_m", {0, 1000}).value_or(-1.0);
-  o.no_fly_margin_m = g.Number("no_fly_margin_m", o.no_fly_margin_m, Range::NonNegative());
-  o.fence_margin_m = g.Number("fence_margin_m", o.fence_margin_m, Range::Positive());
-  o.max_cells = g.Integer("max_cells", o.max_cells, {1, 5e7});
-  g.Finish();
+/// A stage's options from its section `section`: the schema's keys (and
+/// `extra`'s, read between the plain and the nested ones), then the options'
+/// own checks across keys.
+template <class O>
+O ReadSection(YamlMap m, const std::string& section, YamlContext* ctx,
+              const std::function<void(YamlMap&, O*)>& extra = {}) {
+  O o;
+  std::function<void()> between;
+  if (extra) between = [&] { extra(m, &o); };
+  ReadOptions(m, O::Schema(), &o, between);
   std::string why;
-  if (!o.IsValid(&why)) ctx->Add(g.node(), "grid", why);
+  if (!o.IsValid(&why)) ctx->Add(m.node(), section, why);
   return o;
 }
 
-planning::CoverageOptions ReadCoverage(YamlMap c, YamlContext* ctx) {
-  planning::CoverageOptions o;
-  o.planner = c.Choice("planner", o.planner, {"auto", "decomposition", "wavefront", "sweep"});
-  o.objective = c.Choice("objective", o.objective, {"flight_time", "turns"});
-  o.node_budget = c.Integer("node_budget", o.node_budget, {1, 1e9});
-  o.turn_time_s = c.Number("turn_time_s", o.turn_time_s, Range::NonNegative());
-  o.photo_hold_s = c.Number("photo_hold_s", o.photo_hold_s, Range::NonNegative());
-  c.Finish();
-  std::string why;
-  if (!o.IsValid(&why)) ctx->Add(c.node(), "coverage", why);
-  return o;
-}
-
-planning::NegotiationOptions ReadNegotiation(YamlMap n, YamlContext* ctx) {
-  planning::NegotiationOptions o;
-  o.alpha = n.Number("alpha", o.alpha, Range::Positive());
-  o.beta = n.Number("beta", o.beta, Range::NonNegative());
-  o.gamma = n.Number("gamma", o.gamma, Range::NonNegative());
-  o.phi = n.Number("phi", o.phi, Range::NonNegative());
-  o.discount = n.Number("discount", o.discount, {0, 1, true, true});
-  o.reserve_fraction = n.Number("reserve_fraction", o.reserve_fraction, Range::Fraction());
-  o.max_rounds = n.Integer("max_rounds", o.max_rounds, {1, 100000});
-  o.max_restarts = n.Integer("max_restarts", o.max_restarts, {0, 100});
-  o.timeout_s = n.Number("timeout_s", o.timeout_s, Range::Positive());
-  n.Finish();
-  std::string why;
-  if (!o.IsValid(&why)) ctx->Add(n.node(), "negotiation", why);
-  return o;
-}
-
-control_sim::SimulationOptions ReadSimulation(YamlMap s, YamlContext* ctx) {
-  control_sim::SimulationOptions o;
-  o.controller = s.Choice("controller", o.controller, control_sim::ControllerNames());
-  o.physics_rate_hz = s.Number("physics_rate_hz", o.physics_rate_hz, {400, 100000});
-  o.control_rate_hz = s.Number("control_rate_hz", o.control_rate_hz, {0, 10000, true});
-  o.attitude_rate_hz = s.Number("attitude_rate_hz", o.attitude_rate_hz, {0, 100000});
-  o.imu_rate_hz = s.Number("imu_rate_hz", o.imu_rate_hz, {0, 10000, true});
-  o.gps_rate_hz = s.Number("gps_rate_hz", o.gps_rate_hz, {0, 100, true});
-  o.baro_rate_hz = s.Number("baro_rate_hz", o.baro_rate_hz, {0, 1000, true});
-  o.log_rate_hz = s.Number("log_rate_hz", o.log_rate_hz, {1, 1000});
-  o.setup_time_s = s.Number("setup_time_s", o.setup_time_s, Range::NonNegative());
-  o.max_accel_mps2 = s.Number("max_accel_mps2", o.max_accel_mps2, {0, 20, true});
-  o.waypoint_radius_m = s.Number("waypoint_radius_m", o.waypoint_radius_m, {0, 100, true});
-  o.settle_speed_mps = s.Number("settle_speed_mps", o.settle_speed_mps, {0, 10, true});
-  o.max_time_s = s.Number("max_time_s", o.max_time_s, {1, 1e6});
-  o.battery_swap_s = s.Number("battery_swap_s", o.battery_swap_s, {0, 86400});
+/// simulation.abort_at_s: vehicle id -> seconds (the ids are checked
+/// against the fleet by CheckAbortTimes).
+void ReadAbortTimes(YamlMap& s, control_sim::SimulationOptions* o) {
   YamlMap aborts = s.Map("abort_at_s");
-  if (aborts.valid() && aborts.node().IsMap()) {
-    std::vector<std::string> ids;
-    for (auto it = aborts.node().begin(); it != aborts.node().end(); ++it) {
-      ids.push_back(it->first.Scalar());
-    }
-    for (const std::string& id : ids) o.abort_at_s[id] = aborts.Number(id, 0.0, {0, 1e6});
+  for (const std::string& id : aborts.Keys()) {
+    o->abort_at_s[id] = aborts.Number(id, 0.0, {0, 1e6});
   }
   aborts.Finish();
-  YamlMap w = s.Map("wind");
-  o.wind.speed_mps = w.Number("speed_mps", o.wind.speed_mps, {0, 60});
-  o.wind.direction_deg = w.Number("direction_deg", o.wind.direction_deg, {-360, 360});
-  o.wind.turbulence = w.Bool("turbulence", o.wind.turbulence);
-  o.wind.gust_mps = w.Number("gust_mps", o.wind.gust_mps, {0, 60});
-  o.wind.gust_period_s = w.Number("gust_period_s", o.wind.gust_period_s, {1, 1e5});
-  o.wind.slope_stream_mps = w.Number("slope_stream_mps", o.wind.slope_stream_mps, {-20, 20});
-  o.wind.slope_length_m = w.Number("slope_length_m", o.wind.slope_length_m, {1, 1e5});
-  w.Finish();
-  YamlMap n = s.Map("sensors");
-  o.sensors.gps_sigma_m = n.Number("gps_sigma_m", o.sensors.gps_sigma_m, {0, 100});
-  o.sensors.gps_vertical_sigma_m =
-      n.Number("gps_vertical_sigma_m", o.sensors.gps_vertical_sigma_m, {0, 100});
-  o.sensors.gps_correlation_s =
-      n.Number("gps_correlation_s", o.sensors.gps_correlation_s, {0, 1e5, true});
-  o.sensors.baro_sigma_m = n.Number("baro_sigma_m", o.sensors.baro_sigma_m, {0, 100});
-  o.sensors.attitude_sigma_deg =
-      n.Number("attitude_sigma_deg", o.sensors.attitude_sigma_deg, {0, 30});
-  o.sensors.gyro_sigma_dps = n.Number("gyro_sigma_dps", o.sensors.gyro_sigma_dps, {0, 100});
-  o.sensors.accel_sigma_mps2 = n.Number("accel_sigma_mps2", o.sensors.accel_sigma_mps2, {0, 10});
-  o.sensors.ideal = n.Bool("ideal", o.sensors.ideal);
-  n.Finish();
-  YamlMap g = s.Map("gains");
-  o.gains.position_hz = g.Number("position_hz", o.gains.position_hz, {0, 1000, true});
-  o.gains.attitude_hz = g.Number("attitude_hz", o.gains.attitude_hz, {0, 10000, true});
-  o.gains.integral = g.Number("integral", o.gains.integral, {0, 100});
-  g.Finish();
-  s.Finish();
-  std::string why;
-  if (!o.IsValid(&why)) ctx->Add(s.node(), "simulation", why);
-  return o;
-}
-
-imaging::CaptureOptions ReadImaging(YamlMap m, YamlContext* ctx) {
-  imaging::CaptureOptions o;
-  if (auto g = m.NumberOrAuto("truth_gsd_m", {0.001, 1})) o.truth_gsd_m = *g;
-  o.write_truth = m.Bool("write_truth", o.write_truth);
-  o.row_spacing_m = m.Number("row_spacing_m", o.row_spacing_m, {0.5, 20});
-  o.row_angle_deg = m.Number("row_angle_deg", o.row_angle_deg, {-360, 360});
-  o.track_width_m = m.Number("track_width_m", o.track_width_m, {0, 50});
-  o.markers = m.Integer("markers", o.markers, {0, 100});
-  o.marker_size_m = m.Number("marker_size_m", o.marker_size_m, {0.1, 10});
-  o.distortion_k1 = m.Number("distortion_k1", o.distortion_k1, {-0.5, 0.5});
-  o.distortion_k2 = m.Number("distortion_k2", o.distortion_k2, {-0.5, 0.5});
-  o.vignetting = m.Number("vignetting", o.vignetting, Range::Fraction());
-  o.exposure_sigma = m.Number("exposure_sigma", o.exposure_sigma, {0, 1});
-  o.white_balance_sigma = m.Number("white_balance_sigma", o.white_balance_sigma, {0, 1});
-  o.noise_sigma_dn = m.Number("noise_sigma_dn", o.noise_sigma_dn, {0, 50});
-  o.shot_noise = m.Number("shot_noise", o.shot_noise, {0, 10});
-  o.exposure_time_s = m.Number("exposure_time_s", o.exposure_time_s, {0, 1});
-  o.jpeg_quality = m.Integer("jpeg_quality", o.jpeg_quality, {1, 100});
-  o.threads = m.Integer("threads", o.threads, {0, 256});
-  m.Finish();
-  std::string why;
-  if (!o.IsValid(&why)) ctx->Add(m.node(), "imaging", why);
-  return o;
-}
-
-imaging::MosaicOptions ReadMosaic(YamlMap m, YamlContext* ctx) {
-  imaging::MosaicOptions o;
-  o.gsd_m = m.Number("gsd_m", o.gsd_m, {0, 10});
-  o.neighbours = m.Integer("neighbours", o.neighbours, {1, 100});
-  o.features = m.Choice("features", o.features, {"sift", "orb", "akaze"});
-  o.max_features = m.Integer("max_features", o.max_features, {100, 100000});
-  o.guided_features = m.Integer("guided_features", o.guided_features, {100, 100000});
-  o.anchor_features = m.Integer("anchor_features", o.anchor_features, {50, 100000});
-  o.pyramid_levels = m.Integer("pyramid_levels", o.pyramid_levels, {1, 16});
-  o.feature_width_px = m.Integer("feature_width_px", o.feature_width_px, {200, 20000});
-  o.ratio = m.Number("ratio", o.ratio, {0, 1, true, true});
-  o.ransac_px = m.Number("ransac_px", o.ransac_px, {0, 100, true});
-  o.min_inliers = m.Integer("min_inliers", o.min_inliers, {8, 100000});
-  o.gps_sigma_m = m.Number("gps_sigma_m", o.gps_sigma_m, {0, 1000, true});
-  o.gps_vertical_sigma_m = m.Number("gps_vertical_sigma_m", o.gps_vertical_sigma_m, {0, 1000, true});
-  o.geotag_tolerance_sigma =
-      m.Number("geotag_tolerance_sigma", o.geotag_tolerance_sigma, {0, 100, true});
-  o.use_gcps = m.Bool("use_gcps", o.use_gcps);
-  o.feather_m = m.Number("feather_m", o.feather_m, {0, 100});
-  o.seam_tie_step_m = m.Number("seam_tie_step_m", o.seam_tie_step_m, {0, 100});
-  o.exposure_compensation = m.Bool("exposure_compensation", o.exposure_compensation);
-  o.vignetting_correction = m.Bool("vignetting_correction", o.vignetting_correction);
-  o.block_px = m.Integer("block_px", o.block_px, {64, 8192});
-  o.cache_mb = m.Number("cache_mb", o.cache_mb, {16, 1e6});
-  o.ground = m.Choice("ground", o.ground, {"auto", "plane", "surface"});
-  o.compress = m.Choice("compress", o.compress, {"ZSTD", "DEFLATE", "LZW", "NONE"});
-  o.max_iterations = m.Integer("max_iterations", o.max_iterations, {1, 1000});
-  o.sensor_width_mm = m.Number("sensor_width_mm", o.sensor_width_mm, {0, 100});
-  o.band_order = m.Choice("band_order", o.band_order, {"RGB", "NGB", "RGN", "NRG"});
-  o.vegetation_gsd_m = m.Number("vegetation_gsd_m", o.vegetation_gsd_m, {0, 100});
-  m.Finish();
-  std::string why;
-  if (!o.IsValid(&why)) ctx->Add(m.node(), "mosaic", why);
-  return o;
 }
 
 /// Limits of the negotiation's encoding and of altitude layers, checked
@@ -645,17 +512,15 @@ mission::Site MakeSite(const std::string& name, const LatLon& p,
   return {name, p, f.ToUtm(p)};
 }
 
-/// Geometry checks that need the projection: field validity and sites.
-void BuildGeometry(const FieldInput& in, std::vector<VehicleInput>& vehicles,
-                   Config* cfg, YamlContext* ctx) {
-  if (in.boundary.ring.empty()) return;
+/// The UTM frame of the field's centroid; none (and a diagnostic) for a
+/// field across the antimeridian or beyond UTM's latitudes.
+std::optional<mission::GeoFrame> FrameOf(const FieldInput& in, YamlContext* ctx) {
   double lat = 0, lon = 0;
   for (const LatLon& p : in.boundary.ring) {
     lat += p.lat_deg;
     lon += p.lon_deg;
   }
   const double n = static_cast<double>(in.boundary.ring.size());
-  mission::Mission& m = cfg->mission;
   double lon_min = 180, lon_max = -180;
   for (const LatLon& p : in.boundary.ring) {
     lon_min = std::min(lon_min, p.lon_deg);
@@ -666,16 +531,22 @@ void BuildGeometry(const FieldInput& in, std::vector<VehicleInput>& vehicles,
              "the field spans longitudes " + Fixed(lon_min, 4) + " to " + Fixed(lon_max, 4) +
                  ": it crosses the antimeridian (180 deg), which fleetmap does not support; "
                  "split the field at 180 deg and survey each part as its own mission");
-    return;
+    return std::nullopt;
   }
   try {
-    m.frame = mission::GeoFrame::ForCentroid({lat / n, lon / n});
+    return mission::GeoFrame::ForCentroid({lat / n, lon / n});
   } catch (const Error& e) {
     ctx->Add(in.boundary.node, in.boundary.path,
              e.message() + "; fleetmap plans in UTM, which covers 84 deg S to 84 deg N" +
                  (in.file.empty() ? "" : " (is " + in.file.string() + " in another CRS?)"));
-    return;
+    return std::nullopt;
   }
+}
+
+/// The field in UTM: its boundary, no-fly zones (overlapping ones merged)
+/// and sites, each checked; false when the boundary itself is unusable.
+bool BuildField(const FieldInput& in, Config* cfg, YamlContext* ctx) {
+  mission::Mission& m = cfg->mission;
   mission::Field& field = m.field;
   field.name = in.name;
   field.elevation_m = in.elevation_m;
@@ -683,7 +554,7 @@ void BuildGeometry(const FieldInput& in, std::vector<VehicleInput>& vehicles,
   const std::string why = mission::RingProblem(field.boundary);
   if (!why.empty()) {
     ctx->Add(in.boundary.node, in.boundary.path, "the field boundary " + why);
-    return;
+    return false;
   }
   for (const RingInput& z : in.no_fly) {
     mission::NoFlyZone zone{z.name, ToUtmRing(z.ring, m.frame)};
@@ -707,12 +578,19 @@ void BuildGeometry(const FieldInput& in, std::vector<VehicleInput>& vehicles,
     }
     field.sites.push_back(MakeSite(s.name, s.position, m.frame));
   }
+  return true;
+}
+
+/// Each vehicle's take-off and landing: a site of the field by name, or a
+/// position; landing where it took off when not given.
+void ResolveSites(std::vector<VehicleInput>& vehicles, Config* cfg, YamlContext* ctx) {
+  mission::Mission& m = cfg->mission;
+  const mission::Field& field = m.field;
   std::vector<std::string> site_names;
   for (const auto& s : field.sites) site_names.push_back(s.name);
   for (VehicleInput& v : vehicles) {
     auto resolve = [&](const std::string& key, const std::string& site,
-                       const std::optional<LatLon>& pos,
-                       mission::Site* out) -> bool {
+                       const std::optional<LatLon>& pos, mission::Site* out) -> bool {
       if (pos) {
         *out = MakeSite(v.vehicle.id + "_" + key, *pos, m.frame);
         return true;
@@ -734,6 +612,17 @@ void BuildGeometry(const FieldInput& in, std::vector<VehicleInput>& vehicles,
     }
     m.fleet.push_back(v.vehicle);
   }
+}
+
+/// Geometry checks that need the projection: field validity and sites.
+void BuildGeometry(const FieldInput& in, std::vector<VehicleInput>& vehicles,
+                   Config* cfg, YamlContext* ctx) {
+  if (in.boundary.ring.empty()) return;
+  const std::optional<mission::GeoFrame> frame = FrameOf(in, ctx);
+  if (!frame) return;
+  cfg->mission.frame = *frame;
+  if (!BuildField(in, cfg, ctx)) return;
+  ResolveSites(vehicles, cfg, ctx);
 }
 
 /// Counts documents and remembers where the second starts.
@@ -832,10 +721,12 @@ Config LoadConfigFromString(const std::string& yaml, const std::string& file_nam
   auto platforms = ReadPlatforms(top.Map("platforms"), &ctx);
   auto cameras = ReadCameras(top.Map("cameras"), &ctx);
   auto vehicles = ReadFleet(top.Raw("fleet"), platforms, cameras, &ctx);
-  cfg.grid = ReadGrid(top.Map("grid"), &ctx);
-  cfg.coverage = ReadCoverage(top.Map("coverage"), &ctx);
-  cfg.negotiation = ReadNegotiation(top.Map("negotiation"), &ctx);
-  cfg.simulation = ReadSimulation(top.Map("simulation"), &ctx);
+  cfg.grid = ReadSection<planning::GridOptions>(top.Map("grid"), "grid", &ctx);
+  cfg.coverage = ReadSection<planning::CoverageOptions>(top.Map("coverage"), "coverage", &ctx);
+  cfg.negotiation =
+      ReadSection<planning::NegotiationOptions>(top.Map("negotiation"), "negotiation", &ctx);
+  cfg.simulation = ReadSection<control_sim::SimulationOptions>(top.Map("simulation"),
+                                                               "simulation", &ctx, ReadAbortTimes);
   ResolveMargins(cfg.simulation.sensors, &cfg.grid);
   CheckFleetLimits(root["fleet"], vehicles, cfg.grid, root["grid"], &ctx);
   CheckAbortTimes(top.Raw("simulation"), vehicles, &cfg, &ctx);
@@ -843,8 +734,8 @@ Config LoadConfigFromString(const std::string& yaml, const std::string& file_nam
   if (top.Choice("paper_reference", "none", {"none", "belmonte"}) == "belmonte") {
     cfg.mission.paper_reference = "belmonte";
   }
-  cfg.imaging = ReadImaging(top.Map("imaging"), &ctx);
-  cfg.mosaic = ReadMosaic(top.Map("mosaic"), &ctx);
+  cfg.imaging = ReadSection<imaging::CaptureOptions>(top.Map("imaging"), "imaging", &ctx);
+  cfg.mosaic = ReadSection<imaging::MosaicOptions>(top.Map("mosaic"), "mosaic", &ctx);
   top.Finish();
   if (!top.Has("field") && ctx.diagnostics.empty()) {
     ctx.diagnostics.push_back({file_name, 0, "field", "required key is missing"});
@@ -866,11 +757,11 @@ Config LoadConfigFromString(const std::string& yaml, const std::string& file_nam
 Config LoadConfig(const std::filesystem::path& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
-    throw Error("config", path.string() + ": is a folder; give the mission file in it (a .yaml)");
+    throw Error(ErrorSource::kConfig, path.string() + ": is a folder; give the mission file in it (a .yaml)");
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
-    throw Error("config", path.string() + ": cannot open the mission file (" +
+    throw Error(ErrorSource::kConfig, path.string() + ": cannot open the mission file (" +
                               std::strerror(errno) + ")");
   }
   std::stringstream text;

@@ -42,7 +42,7 @@ std::string Diagnostic::ToString() const {
 }
 
 ConfigError::ConfigError(std::vector<Diagnostic> diagnostics)
-    : Error("config", Join(diagnostics), 2),
+    : Error(ErrorSource::kConfig, Join(diagnostics), ExitCode::kBadInput),
       diagnostics_(std::move(diagnostics)) {}
 
 std::string DidYouMean(const std::string& word,

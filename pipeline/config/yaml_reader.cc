@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <map>
-#include <sstream>
 
 #include "core/text_format.h"
 
@@ -16,12 +15,6 @@ std::string Describe(const YAML::Node& n) {
   return "nothing";
 }
 
-std::string FormatNumber(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
 }  // namespace
 
 void YamlContext::Add(const YAML::Node& at, const std::string& key,
@@ -33,23 +26,6 @@ void YamlContext::Add(const YAML::Node& at, const std::string& key,
 
 void YamlContext::ThrowIfAny() const {
   if (!diagnostics.empty()) throw ConfigError(diagnostics);
-}
-
-bool Range::Contains(double v) const {
-  if (min_open ? !(v > min) : !(v >= min)) return false;
-  if (max_open ? !(v < max) : !(v <= max)) return false;
-  return true;
-}
-
-std::string Range::ToString() const {
-  const bool has_min = min > -1e299, has_max = max < 1e299;
-  if (has_min && has_max) {
-    return std::string(min_open ? "(" : "[") + FormatNumber(min) + ", " +
-           FormatNumber(max) + (max_open ? ")" : "]");
-  }
-  if (has_min) return std::string(min_open ? "> " : ">= ") + FormatNumber(min);
-  if (has_max) return std::string(max_open ? "< " : "<= ") + FormatNumber(max);
-  return "any finite number";
 }
 
 YamlMap::YamlMap(const YAML::Node& node, std::string path,
@@ -253,6 +229,13 @@ std::string YamlMap::Choice(const std::string& key, const std::string& fallback,
   return fallback;
 }
 
+std::vector<std::string> YamlMap::Keys() const {
+  std::vector<std::string> keys;
+  if (!valid_ || !node_.IsMap()) return keys;
+  for (auto it = node_.begin(); it != node_.end(); ++it) keys.push_back(it->first.Scalar());
+  return keys;
+}
+
 YamlMap YamlMap::Map(const std::string& key) {
   return YamlMap(Lookup(key), PathOf(key), context_);
 }
@@ -279,6 +262,10 @@ std::optional<double> YamlMap::NumberOrAuto(const std::string& key, Range range)
   context_->Add(n, PathOf(key),
                 "expected a number " + range.ToString() + " or auto, got " + Describe(n));
   return std::nullopt;
+}
+
+bool YamlMap::IsAuto(const std::string& key) const {
+  return Has(key) && node_[key].IsScalar() && node_[key].Scalar() == "auto";
 }
 
 void YamlMap::Finish() {

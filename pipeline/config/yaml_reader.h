@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/option_schema.h"
 #include "pipeline/config/diagnostics.h"
 
 namespace fleetmap::pipeline {
@@ -19,20 +20,6 @@ struct YamlContext {
            const std::string& message);
   /// Throws ConfigError when anything was added.
   void ThrowIfAny() const;
-};
-
-/// An allowed range for a number; bounds are inclusive unless marked open.
-struct Range {
-  double min = -1e300;
-  double max = 1e300;
-  bool min_open = false;
-  bool max_open = false;
-
-  static Range Positive() { return {0, 1e300, true, false}; }
-  static Range NonNegative() { return {0, 1e300, false, false}; }
-  static Range Fraction() { return {0, 1, false, true}; }  ///< [0, 1)
-  bool Contains(double v) const;
-  std::string ToString() const;
 };
 
 /// Applies YAML merge keys (`<<: *anchor`, or a list of anchors) in place,
@@ -61,6 +48,8 @@ class YamlMap {
   /// A number in `range` or the word `auto`: nullopt when the key is absent,
   /// `auto`, or bad (a diagnostic then says both are allowed).
   std::optional<double> NumberOrAuto(const std::string& key, Range range = {});
+  /// Whether the key holds the word `auto`.
+  bool IsAuto(const std::string& key) const;
   long Integer(const std::string& key, long fallback, Range range = {});
   bool Bool(const std::string& key, bool fallback);
   std::string String(const std::string& key, const std::string& fallback);
@@ -68,6 +57,8 @@ class YamlMap {
   /// One of `choices`; a diagnostic lists them otherwise.
   std::string Choice(const std::string& key, const std::string& fallback,
                      const std::vector<std::string>& choices);
+  /// The mapping's keys, in the file's order (none when it is no mapping).
+  std::vector<std::string> Keys() const;
   /// A child mapping (an empty, valid one when the key is absent).
   YamlMap Map(const std::string& key);
   /// The raw child node, marking the key as known (undefined when absent).

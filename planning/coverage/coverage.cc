@@ -326,23 +326,25 @@ class SweepPlanner : public CoveragePlanner {
 
 }  // namespace
 
-bool CoverageOptions::IsValid(std::string* why) const {
-  auto fail = [&](const char* m) {
-    if (why) *why = m;
-    return false;
-  };
-  if (planner != "auto" && planner != "decomposition" && planner != "wavefront" &&
-      planner != "sweep") {
-    return fail("planner must be auto, decomposition, wavefront or sweep");
-  }
-  if (objective != "flight_time" && objective != "turns") {
-    return fail("objective must be flight_time or turns");
-  }
-  if (node_budget < 1) return fail("node_budget must be >= 1");
-  if (!(turn_time_s >= 0)) return fail("turn_time_s must be >= 0");
-  if (!(photo_hold_s >= 0)) return fail("photo_hold_s must be >= 0");
-  return true;
+const OptionSchema<CoverageOptions>& CoverageOptions::Schema() {
+  using O = CoverageOptions;
+  static const OptionSchema<O> schema = OptionSchema<O>()
+        .Choice("planner", &O::planner, PlannerChoiceNames(),
+                 "which planners run ([coverage planning](planning.md#coverage-planning-grid-paths-"
+                 "flight-plans)): auto the decomposition, and the wavefront's exact search on parts "
+                 "of at most 40 cells, keeping the faster plan; or only the one named")
+        .Choice("objective", &O::objective, CoverageObjectiveNames(),
+                "what the planners minimise: the flight time (a turn costing `turn_time_s`), or "
+                "the turns first and then the time")
+        .Integer("node_budget", &O::node_budget, {1, 1e9}, "min-turn search nodes per part")
+        .Number("turn_time_s", &O::turn_time_s, Range::NonNegative(),
+                "time a turn costs (stop, yaw, accelerate), s")
+        .Number("photo_hold_s", &O::photo_hold_s, Range::NonNegative(),
+                "hover at each photo waypoint, s");
+  return schema;
 }
+
+bool CoverageOptions::IsValid(std::string* why) const { return Schema().Check(*this, why); }
 
 std::vector<int> StartCells(const CoverageProblem& p, int k) {
   std::vector<std::pair<double, int>> d;
@@ -382,11 +384,11 @@ int CountTurns(const Grid& grid, const std::vector<int>& cells) {
 }
 
 double TurnCostS(const CoverageOptions& o) {
-  return o.turn_time_s + (o.objective == "turns" ? kTurnWeightS : 0.0);
+  return o.turn_time_s + (o.objective == CoverageObjective::kTurns ? kTurnWeightS : 0.0);
 }
 
 double PlanCostS(const CellPath& path, const CoverageOptions& o) {
-  return path.time_s + (o.objective == "turns" ? kTurnWeightS * path.turns : 0.0);
+  return path.time_s + (o.objective == CoverageObjective::kTurns ? kTurnWeightS * path.turns : 0.0);
 }
 
 void Score(const CoverageProblem& p, const CoverageOptions& o, CellPath* path) {
@@ -419,13 +421,16 @@ std::unique_ptr<CoveragePlanner> MakeSweepPlanner() {
 
 CellPath PlanCoverage(const CoverageProblem& problem,
                       const CoverageOptions& options, std::string* why) {
-  const std::string& asked = options.planner;
+  const PlannerChoice asked = options.planner;
   const int cells = static_cast<int>(problem.cells.size());
-  const bool search = asked == "wavefront" || (asked == "auto" && cells <= kExactSearchCells);
+  const bool search = asked == PlannerChoice::kWavefront ||
+                      (asked == PlannerChoice::kAuto && cells <= kExactSearchCells);
   std::vector<std::unique_ptr<CoveragePlanner>> planners;
-  if (asked == "auto" || asked == "decomposition") planners.push_back(MakeDecompositionPlanner());
+  if (asked == PlannerChoice::kAuto || asked == PlannerChoice::kDecomposition) {
+    planners.push_back(MakeDecompositionPlanner());
+  }
   if (search) planners.push_back(MakeWavefrontPlanner());
-  if (asked == "sweep") planners.push_back(MakeSweepPlanner());
+  if (asked == PlannerChoice::kSweep) planners.push_back(MakeSweepPlanner());
   std::vector<CellPath> paths;
   for (const auto& planner : planners) paths.push_back(planner->Plan(problem, options));
   size_t best = 0;
@@ -455,13 +460,13 @@ CellPath PlanCoverage(const CoverageProblem& problem,
       s << " beat ";
       describe(paths[i]);
     }
-    if (asked != "auto") {
+    if (asked != PlannerChoice::kAuto) {
       s << " (the only planner asked for)";
     } else if (!search) {
       s << "; the wavefront's exact search not run: " << cells << " cells, above the "
         << kExactSearchCells << " it finishes within";
     }
-    if (options.objective == "turns") s << "; objective: the fewest turns";
+    if (options.objective == CoverageObjective::kTurns) s << "; objective: the fewest turns";
     *why = s.str();
   }
   return paths[best];

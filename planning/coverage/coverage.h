@@ -3,20 +3,39 @@
 #include <string>
 #include <vector>
 
+#include "core/option_schema.h"
 #include "planning/coverage/grid.h"
 
 namespace fleetmap::planning {
 
-/// Options of the coverage planners (YAML section `coverage`).
+/// Which coverage planners run: kAuto the decomposition, and the
+/// wavefront's exact search on parts of at most kExactSearchCells; or one.
+enum class PlannerChoice { kAuto, kDecomposition, kWavefront, kSweep };
+inline const std::vector<std::string>& PlannerChoiceNames() {
+  static const std::vector<std::string> names = {"auto", "decomposition", "wavefront", "sweep"};
+  return names;
+}
+
+/// What the planners minimise: the flight time, or the fewest turns (then
+/// the soonest done; each turn costs kTurnWeightS more).
+enum class CoverageObjective { kFlightTime, kTurns };
+inline const std::vector<std::string>& CoverageObjectiveNames() {
+  static const std::vector<std::string> names = {"flight_time", "turns"};
+  return names;
+}
+
+/// Options of the coverage planners (YAML section `coverage`); the ranges
+/// and meanings are in Schema().
 struct CoverageOptions {
-  std::string planner = "auto";  ///< auto, decomposition, wavefront or sweep
-  /// What the planners minimise: "flight_time", or "turns" (the fewest
-  /// turns, then the soonest done; each turn costs kTurnWeightS more).
-  std::string objective = "flight_time";
+  PlannerChoice planner = PlannerChoice::kAuto;
+  CoverageObjective objective = CoverageObjective::kFlightTime;
   long node_budget = 2'000'000;  ///< min-turn search nodes per sub-area
   double turn_time_s = 3.0;      ///< stop, yaw and accelerate at a turn
   double photo_hold_s = 1.0;     ///< hover at a photo waypoint
 
+  /// The options' table: keys, ranges, defaults, meanings.
+  static const OptionSchema<CoverageOptions>& Schema();
+  /// Every option in its range (Schema); the reason in `*why` otherwise.
   bool IsValid(std::string* why) const;
 };
 
@@ -45,7 +64,7 @@ struct CellPath {
   double time_s = 0.0;    ///< estimate: length / speed + turns + photos
 };
 
-/// One coverage strategy (DESIGN §5: chosen by name).
+/// One coverage strategy (a strategy chosen by name, docs/architecture.md).
 class CoveragePlanner {
  public:
   virtual ~CoveragePlanner() = default;

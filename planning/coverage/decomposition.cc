@@ -307,7 +307,7 @@ class DecompositionPlanner : public CoveragePlanner {
     if (PlanCostS(sweep, o) < PlanCostS(best, o) - 1e-9 ||
         (PlanCostS(sweep, o) <= PlanCostS(best, o) + 1e-9 && sweep.turns < best.turns)) {
       sweep.detail = std::string("the plain boustrophedon, ") +
-                     (o.objective == "turns" ? "fewer turns (or as few, sooner) than"
+                     (o.objective == CoverageObjective::kTurns ? "fewer turns (or as few, sooner) than"
                                              : "faster than") +
                      " the decomposition's " +
                      std::to_string(best.turns) + " turns and " + std::to_string(best.revisits) +

@@ -138,7 +138,7 @@ Extent ExtentOf(const GridInputs& in) {
       vmax = std::max(vmax, q.dot(v));
     }
   }
-  if (umax <= umin || vmax <= vmin) throw Error("planning", "the field is empty");
+  if (umax <= umin || vmax <= vmin) throw Error(ErrorSource::kPlan, "the field is empty");
   Extent e;
   e.umin = umin;
   e.vmin = vmin;
@@ -156,7 +156,7 @@ Extent ExtentOf(const GridInputs& in) {
     e.rows = std::ceil(e.height / e.cell_h);
   }
   if (e.rows * e.cols > static_cast<double>(in.max_cells)) {
-    throw Error("planning",
+    throw Error(ErrorSource::kPlan,
                 "a grid of " + std::to_string(static_cast<long>(e.rows)) + " x " +
                     std::to_string(static_cast<long>(e.cols)) + " cells (" +
                     std::to_string(e.cell_w) + " x " + std::to_string(e.cell_h) +

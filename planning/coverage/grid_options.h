@@ -1,5 +1,9 @@
 #pragma once
+#include <optional>
 #include <string>
+#include <vector>
+
+#include "core/option_schema.h"
 
 namespace fleetmap::planning {
 
@@ -14,28 +18,54 @@ enum class Separation {
   kAltitude,  ///< no strips; each vehicle flies its own altitude layer
 };
 
+inline const std::vector<std::string>& GridModeNames() {
+  static const std::vector<std::string> names = {"footprint", "fixed"};
+  return names;
+}
+inline const std::vector<std::string>& SeparationNames() {
+  static const std::vector<std::string> names = {"strips", "altitude"};
+  return names;
+}
 std::string ToString(GridMode mode);
 std::string ToString(Separation separation);
 
-/// Options for discretising the field (YAML section `grid`).
+/// The navigation margins `auto` gives (grid.separation_margin_m,
+/// vertical_margin_m): twice the 2-sigma sensor error plus the tracking
+/// error (1 m across, 0.5 m up) of each of two vehicles.
+double AutoSeparationMarginM(double gps_sigma_m);
+double AutoVerticalMarginM(double baro_sigma_m);
+/// The default sensors' (simulation.sensors), for margins left `auto` where
+/// no mission resolves them.
+inline constexpr double kDefaultGpsSigmaM = 1.5;
+inline constexpr double kDefaultBaroSigmaM = 0.3;
+
+/// Options for discretising the field (YAML section `grid`); the ranges and
+/// meanings are in Schema().
 struct GridOptions {
   GridMode mode = GridMode::kFootprint;
   int rows = 10;                 ///< kFixed only
   int cols = 10;                 ///< kFixed only
   double front_overlap = 0.6;    ///< along-track photo overlap, [0, 1)
   double side_overlap = 0.4;     ///< cross-track photo overlap, [0, 1)
-  bool optimise_angle = true;    ///< choose the grid angle (`angle_deg: auto`)
-  double angle_deg = 0.0;        ///< grid rotation from east, when fixed
+  /// Grid rotation from east, degrees; nullopt (`auto`): chosen.
+  std::optional<double> angle_deg;
   Separation separation = Separation::kStrips;
   double min_separation_m = 10.0;  ///< kAltitude: closest allowed approach
   double layer_spacing_m = 5.0;    ///< kAltitude: altitude step between layers
   /// Navigation error the planned separation covers, m: planned flights
   /// keep min_separation_m after each pair's horizontal distance is reduced
   /// by the horizontal margin and its height difference by the vertical.
-  /// Defaults (`auto`): 2 x (GPS 2 sigma + 1 m of tracking) across, 2 x
-  /// (barometer 2 sigma + 0.5 m) up (the mission loader fills them in).
-  double separation_margin_m = 8.0;
-  double vertical_margin_m = 2.2;
+  /// nullopt (`auto`): from the sensors (AutoSeparationMarginM,
+  /// AutoVerticalMarginM; the mission loader fills them in).
+  std::optional<double> separation_margin_m;
+  std::optional<double> vertical_margin_m;
+  /// The margins as planned: as given or resolved, else the default sensors'.
+  double SeparationMarginM() const {
+    return separation_margin_m.value_or(AutoSeparationMarginM(kDefaultGpsSigmaM));
+  }
+  double VerticalMarginM() const {
+    return vertical_margin_m.value_or(AutoVerticalMarginM(kDefaultBaroSigmaM));
+  }
   /// Closest a planned leg comes to a no-fly zone, m (less only where the
   /// leg's own end is closer: then no closer than that end). 10 m: GPS
   /// error (1.5 m, 1 sigma, slowly varying) and tracking took a Mendoza
@@ -46,6 +76,9 @@ struct GridOptions {
   double fence_margin_m = 20.0;
   long max_cells = 5'000'000;      ///< refuse grids larger than this
 
+  /// The options' table: keys, ranges, defaults, meanings.
+  static const OptionSchema<GridOptions>& Schema();
+  /// Every option in its range (Schema); the reason in `*why` otherwise.
   bool IsValid(std::string* why) const;
 };
 

@@ -144,10 +144,96 @@ std::string ToString(NegotiationStatus status) {
   return "failed";
 }
 
+namespace {
+
+// Each vehicle's share as the ground station heard it: the cuts it agreed
+// to, its utility, or why it declined or was not heard.
+VehicleShare ShareOf(const mission::Mission& mission, size_t i, const NegotiationAgent& agent,
+                     const GroundStation& gcs, const SlabGeometry& field,
+                     NegotiationResult* result) {
+  VehicleShare s;
+  s.id = mission.fleet[i].id;
+  s.capacity_m2 = agent.self().capacity_m2;
+  const auto id = static_cast<std::uint8_t>(i);
+  if (auto it = gcs.declines().find(id); it != gcs.declines().end()) {
+    s.note = it->second;
+    result->events.push_back(s.id + " declined: " + it->second);
+  }
+  if (auto it = gcs.reports().find(id); it != gcs.reports().end()) {
+    const Message& r = it->second;
+    s.participated = true;
+    // The cuts, not the float polygons, define the share exactly.
+    s.area = field.Slab(r.values.at(0), r.values.at(1));
+    s.area_m2 = mission::AreaM2(s.area);
+    s.share = result->field_area_m2 > 0 ? s.area_m2 / result->field_area_m2 : 0;
+    s.utility = r.values.size() > 4 ? r.values[4] : 0.0;
+    if (r.flag) s.note = r.text;
+  } else if (s.note.empty() && gcs.agreed()) {
+    s.note = "did not answer the call for participation; the negotiation "
+             "went on without it";
+    result->events.push_back(s.id + " " + s.note);
+  }
+  return s;
+}
+
+// No agreement: why, and whether the field is beyond the fleet's reach
+// (then bad input, not a protocol fault).
+void ExplainFailure(const GroundStation& gcs, NegotiationResult* result) {
+  result->status = gcs.failure() == "no vehicle can take part in the negotiation"
+                       ? NegotiationStatus::kNoParticipants
+                       : NegotiationStatus::kFailed;
+  result->message = gcs.failure().empty() ? "negotiation did not finish" : gcs.failure();
+  if (result->status == NegotiationStatus::kNoParticipants) {
+    for (const VehicleShare& s : result->shares) {
+      if (!s.note.empty()) result->message += "; " + s.id + " " + s.note;
+    }
+  }
+  double capacity = 0.0;
+  for (const VehicleShare& s : result->shares) capacity += s.capacity_m2;
+  if (capacity >= result->field_area_m2) return;
+  if (result->status == NegotiationStatus::kFailed) {
+    result->status = NegotiationStatus::kInsufficientCapacity;
+  }
+  std::ostringstream msg;
+  msg.precision(2);
+  msg << std::fixed << "; the fleet can survey about " << capacity / 1e4 << " ha of the field's "
+      << result->field_area_m2 / 1e4
+      << " ha (add vehicles, fly higher or faster, lower the overlap, or survey part of "
+         "the field)";
+  result->message += msg.str();
+}
+
+// An agreement: complete, or short of capacity where a participant said so.
+void ExplainAgreement(NegotiationResult* result) {
+  result->status = NegotiationStatus::kAgreement;
+  std::ostringstream msg;
+  double capacity = 0.0;
+  for (const VehicleShare& s : result->shares) {
+    if (s.participated) capacity += s.capacity_m2;
+    if (s.participated && !s.note.empty()) {
+      result->status = NegotiationStatus::kInsufficientCapacity;
+      msg << (msg.tellp() > 0 ? "; " : "") << s.id << ": " << s.note;
+    }
+  }
+  if (result->status == NegotiationStatus::kInsufficientCapacity) {
+    msg.precision(2);
+    msg << std::fixed << "; the fleet can survey about " << capacity / 1e4 << " ha of the field's "
+        << result->field_area_m2 / 1e4
+        << " ha (add vehicles, fly higher or faster, or lower the overlap)";
+  } else {
+    msg << "agreement after " << result->rounds << " rounds";
+  }
+  result->message = msg.str();
+}
+
+}  // namespace
+
 NegotiationResult Negotiate(const mission::Mission& mission,
                             const GridOptions& grid,
                             const NegotiationOptions& options,
-                            const NetworkOptions& network) {
+                            const NetworkOptions& network, const CapacityModel& capacity) {
+  RequireValid(grid, ErrorSource::kPlan);
+  RequireValid(options, ErrorSource::kPlan);
   const auto t0 = std::chrono::steady_clock::now();
   NegotiationResult result;
   const SlabGeometry field(mission.field.Flyable());
@@ -161,7 +247,7 @@ NegotiationResult Negotiate(const mission::Mission& mission,
   for (size_t i = 0; i < mission.fleet.size(); ++i) {
     agents.push_back(std::make_unique<NegotiationAgent>(
         static_cast<std::uint8_t>(i),
-        DescribeSelf(mission.fleet[i], field, grid, options), &field, options));
+        DescribeSelf(mission.fleet[i], field, grid, options, capacity), &field, options));
     bus.Attach(static_cast<std::uint8_t>(i), agents.back().get());
   }
   GroundStation gcs(static_cast<int>(mission.fleet.size()), options);
@@ -177,29 +263,7 @@ NegotiationResult Negotiate(const mission::Mission& mission,
   result.simulated_time_s = bus.now_s();
   result.events = gcs.events();
   for (size_t i = 0; i < mission.fleet.size(); ++i) {
-    VehicleShare s;
-    s.id = mission.fleet[i].id;
-    s.capacity_m2 = agents[i]->self().capacity_m2;
-    const auto id = static_cast<std::uint8_t>(i);
-    if (auto it = gcs.declines().find(id); it != gcs.declines().end()) {
-      s.note = it->second;
-      result.events.push_back(s.id + " declined: " + it->second);
-    }
-    if (auto it = gcs.reports().find(id); it != gcs.reports().end()) {
-      const Message& r = it->second;
-      s.participated = true;
-      // The cuts, not the float polygons, define the share exactly.
-      s.area = field.Slab(r.values.at(0), r.values.at(1));
-      s.area_m2 = mission::AreaM2(s.area);
-      s.share = result.field_area_m2 > 0 ? s.area_m2 / result.field_area_m2 : 0;
-      s.utility = r.values.size() > 4 ? r.values[4] : 0.0;
-      if (r.flag) s.note = r.text;
-    } else if (s.note.empty() && gcs.agreed()) {
-      s.note = "did not answer the call for participation; the negotiation "
-               "went on without it";
-      result.events.push_back(s.id + " " + s.note);
-    }
-    result.shares.push_back(std::move(s));
+    result.shares.push_back(ShareOf(mission, i, *agents[i], gcs, field, &result));
   }
   std::vector<mission::Polygon> all;
   for (const VehicleShare& s : result.shares) {
@@ -207,53 +271,10 @@ NegotiationResult Negotiate(const mission::Mission& mission,
   }
   result.union_area_m2 = mission::AreaM2(mission::UnionAll(all));
   result.overlap_area_m2 = OverlapArea(result.shares);
-
-  if (!gcs.agreed()) {
-    result.status = gcs.failure() == "no vehicle can take part in the negotiation"
-                        ? NegotiationStatus::kNoParticipants
-                        : NegotiationStatus::kFailed;
-    result.message = gcs.failure().empty() ? "negotiation did not finish" : gcs.failure();
-    if (result.status == NegotiationStatus::kNoParticipants) {
-      for (const VehicleShare& s : result.shares) {
-        if (!s.note.empty()) result.message += "; " + s.id + " " + s.note;
-      }
-    }
-    // A field far beyond the fleet's reach is the likely cause: say so.
-    double capacity = 0.0;
-    for (const VehicleShare& s : result.shares) capacity += s.capacity_m2;
-    if (capacity < result.field_area_m2) {
-      // Not a protocol fault but a field too large for the fleet: bad input.
-      if (result.status == NegotiationStatus::kFailed) {
-        result.status = NegotiationStatus::kInsufficientCapacity;
-      }
-      std::ostringstream msg;
-      msg.precision(2);
-      msg << std::fixed << "; the fleet can survey about " << capacity / 1e4 << " ha of the field's "
-          << result.field_area_m2 / 1e4
-          << " ha (add vehicles, fly higher or faster, lower the overlap, or survey part of "
-             "the field)";
-      result.message += msg.str();
-    }
+  if (gcs.agreed()) {
+    ExplainAgreement(&result);
   } else {
-    result.status = NegotiationStatus::kAgreement;
-    std::ostringstream msg;
-    double capacity = 0.0;
-    for (const VehicleShare& s : result.shares) {
-      if (s.participated) capacity += s.capacity_m2;
-      if (s.participated && !s.note.empty()) {
-        result.status = NegotiationStatus::kInsufficientCapacity;
-        msg << (msg.tellp() > 0 ? "; " : "") << s.id << ": " << s.note;
-      }
-    }
-    if (result.status == NegotiationStatus::kInsufficientCapacity) {
-      msg.precision(2);
-      msg << std::fixed << "; the fleet can survey about " << capacity / 1e4
-          << " ha of the field's " << result.field_area_m2 / 1e4
-          << " ha (add vehicles, fly higher or faster, or lower the overlap)";
-    } else {
-      msg << "agreement after " << result.rounds << " rounds";
-    }
-    result.message = msg.str();
+    ExplainFailure(gcs, &result);
   }
   result.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;

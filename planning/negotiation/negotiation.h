@@ -60,6 +60,7 @@ struct NetworkOptions {
 NegotiationResult Negotiate(const mission::Mission& mission,
                             const GridOptions& grid,
                             const NegotiationOptions& options,
-                            const NetworkOptions& network = {});
+                            const NetworkOptions& network = {},
+                            const CapacityModel& capacity = {});
 
 }  // namespace fleetmap::planning

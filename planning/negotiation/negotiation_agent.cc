@@ -18,19 +18,19 @@ float AsFloat(double v) { return static_cast<float>(v); }
 }  // namespace
 
 double SurveyRateM2PerS(const mission::Vehicle& vehicle, const GridOptions& grid,
-                        const NegotiationOptions& options) {
+                        const CapacityModel& capacity) {
   const mission::Footprint f = vehicle.FootprintM();
   const double swath_m = f.width_m * (1.0 - grid.side_overlap);
   const double step_m = f.height_m * (1.0 - grid.front_overlap);
   const double cell_s =
-      mission::TrapezoidTimeS(step_m, vehicle.speed_mps, options.survey_accel_mps2) +
-      options.photo_stop_s;
+      mission::TrapezoidTimeS(step_m, vehicle.speed_mps, capacity.survey_accel_mps2) +
+      capacity.photo_stop_s;
   return swath_m * step_m / cell_s;
 }
 
 AgentSelf DescribeSelf(const mission::Vehicle& vehicle,
                        const SlabGeometry& field, const GridOptions& grid,
-                       const NegotiationOptions& options) {
+                       const NegotiationOptions& options, const CapacityModel& capacity) {
   AgentSelf self;
   self.id = vehicle.id;
   self.start = vehicle.takeoff.utm;
@@ -43,9 +43,9 @@ AgentSelf DescribeSelf(const mission::Vehicle& vehicle,
   const double endurance_s = vehicle.EnduranceS(options.reserve_fraction);
   // Each pack flies to the field and back.
   self.usable_time_s = vehicle.batteries * (endurance_s - transit_s);
-  const auto scale = options.capacity_scale.find(vehicle.id);
-  self.capacity_m2 = std::max(0.0, self.usable_time_s) * SurveyRateM2PerS(vehicle, grid, options) *
-                     (scale == options.capacity_scale.end() ? 1.0 : scale->second);
+  const auto scale = capacity.scale.find(vehicle.id);
+  self.capacity_m2 = std::max(0.0, self.usable_time_s) * SurveyRateM2PerS(vehicle, grid, capacity) *
+                     (scale == capacity.scale.end() ? 1.0 : scale->second);
   if (self.usable_time_s <= 0.0) {
     std::ostringstream s;
     s.precision(1);

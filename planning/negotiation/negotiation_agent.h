@@ -23,16 +23,16 @@ struct AgentSelf {
 /// Capacity from the vehicle's own figures: usable endurance (autonomy less
 /// the reserve, the transit to and from the field, climb and descent, for
 /// each of its packs) times the survey rate, times its own correction
-/// (NegotiationOptions::capacity_scale).
+/// (CapacityModel::scale).
 AgentSelf DescribeSelf(const mission::Vehicle& vehicle,
                        const SlabGeometry& field, const GridOptions& grid,
-                       const NegotiationOptions& options);
+                       const NegotiationOptions& options, const CapacityModel& capacity);
 
 /// The area a vehicle surveys per second: one cell (photo swath x photo
 /// step, from its footprint and the overlaps) per flight from rest to rest
 /// over the step plus the stop for the photo, m^2/s.
 double SurveyRateM2PerS(const mission::Vehicle& vehicle, const GridOptions& grid,
-                        const NegotiationOptions& options);
+                        const CapacityModel& capacity);
 
 /// One vehicle's negotiating agent (seed §2, Figure 2). It knows its own
 /// AgentSelf and the task T0 (the field, common to all) and talks only

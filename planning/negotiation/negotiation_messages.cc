@@ -46,7 +46,7 @@ class Reader {
   explicit Reader(const std::vector<std::uint8_t>& in) : in_(in) {}
   std::uint8_t U8() {
     if (pos_ >= in_.size()) {
-      throw Error("planning", "truncated negotiation message (" +
+      throw Error(ErrorSource::kPlan, "truncated negotiation message (" +
                                   std::to_string(in_.size()) + " bytes)");
     }
     return in_[pos_++];
@@ -80,7 +80,7 @@ class Reader {
  private:
   size_t Checked(size_t n) const {
     if (n > in_.size() - pos_) {
-      throw Error("planning", "truncated negotiation message (a count of " + std::to_string(n) +
+      throw Error(ErrorSource::kPlan, "truncated negotiation message (a count of " + std::to_string(n) +
                                   " with " + std::to_string(in_.size() - pos_) + " bytes left)");
     }
     return n;
@@ -121,7 +121,7 @@ std::vector<std::uint8_t> Encode(const Message& m, const mission::Utm& origin) {
   w.U16(m.round);
   w.U16(m.clock);
   if (m.direction > 1 || m.flag > 1) {
-    throw Error("planning", "negotiation " + ToString(m.type) + " message: direction " +
+    throw Error(ErrorSource::kPlan, "negotiation " + ToString(m.type) + " message: direction " +
                                 std::to_string(m.direction) + " and flag " +
                                 std::to_string(m.flag) + " must be 0 or 1 (one bit each)");
   }
@@ -146,7 +146,7 @@ std::vector<std::uint8_t> Encode(const Message& m, const mission::Utm& origin) {
   // The text's length is one byte on the air: a longer text is a bug to
   // report, not a message to cut short.
   if (m.text.size() > 255) {
-    throw Error("planning", "negotiation " + ToString(m.type) + " message: its text of " +
+    throw Error(ErrorSource::kPlan, "negotiation " + ToString(m.type) + " message: its text of " +
                                 std::to_string(m.text.size()) +
                                 " bytes exceeds the 255 its one-byte length can say ('" +
                                 m.text.substr(0, 40) + "...')");
@@ -162,7 +162,7 @@ Message Decode(const std::vector<std::uint8_t>& bytes,
   Message m;
   const std::uint8_t type = r.U8();
   if (type < 1 || type > static_cast<std::uint8_t>(MessageType::kReport)) {
-    throw Error("planning", "negotiation message of unknown type " +
+    throw Error(ErrorSource::kPlan, "negotiation message of unknown type " +
                                 std::to_string(type));
   }
   m.type = static_cast<MessageType>(type);
@@ -196,7 +196,7 @@ Message Decode(const std::vector<std::uint8_t>& bytes,
   }
   m.text.resize(r.U8());
   for (auto& c : m.text) c = static_cast<char>(r.U8());
-  if (!r.done()) throw Error("planning", "negotiation message has trailing bytes");
+  if (!r.done()) throw Error(ErrorSource::kPlan, "negotiation message has trailing bytes");
   return m;
 }
 

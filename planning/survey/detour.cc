@@ -1,6 +1,7 @@
 #include "planning/survey/detour.h"
 
 #include <algorithm>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <ogr_geometry.h>
@@ -20,57 +21,71 @@ constexpr int kQuarterSegments = 2;
 constexpr double kGrowth = 1.25;
 constexpr double kGrowthM = 1.0;
 
-}  // namespace
+// What a leg from a to b must keep from each obstacle: the margin, or less
+// near an end that is itself closer.
+struct Clearances {
+  std::vector<double> clearance;
+  std::vector<mission::Box> bounds;
+};
 
-std::optional<std::vector<Utm>> Detour(const Utm& a, const Utm& b,
-                                       const std::vector<Obstacle>& obstacles, double margin_m,
-                                       std::string* blocking) {
-  const size_t z = obstacles.size();
-  std::vector<double> clearance(z);
-  std::vector<mission::Box> bounds(z);
-  for (size_t k = 0; k < z; ++k) {
-    const mission::Ring& ring = obstacles[k].ring;
-    clearance[k] = std::min(margin_m, kEndClearanceShare * std::min(mission::PointRingDistanceM(a, ring),
-                                                                    mission::PointRingDistanceM(b, ring)));
-    bounds[k] = mission::BoundsOf(obstacles[k].ring);
+Clearances ClearancesFor(const Utm& a, const Utm& b, const std::vector<Obstacle>& obstacles,
+                         double margin_m) {
+  Clearances c;
+  for (const Obstacle& o : obstacles) {
+    c.clearance.push_back(std::min(
+        margin_m, kEndClearanceShare * std::min(mission::PointRingDistanceM(a, o.ring),
+                                                mission::PointRingDistanceM(b, o.ring))));
+    c.bounds.push_back(mission::BoundsOf(o.ring));
   }
-  // A leg is clear when it keeps each obstacle's clearance, and never
-  // touches one (a clearance of 0 means an end is inside it).
-  auto clear = [&](const Utm& u, const Utm& v) {
-    for (size_t k = 0; k < z; ++k) {
-      const double c = clearance[k];
-      if (std::max(u.x(), v.x()) < bounds[k].min.x() - c ||
-          std::min(u.x(), v.x()) > bounds[k].max.x() + c ||
-          std::max(u.y(), v.y()) < bounds[k].min.y() - c ||
-          std::min(u.y(), v.y()) > bounds[k].max.y() + c) {
-        continue;
-      }
-      const double d = mission::SegmentRingDistanceM(u, v, obstacles[k].ring);
-      if (d <= 0.0 || d < c - 1e-9) return false;
-    }
-    return true;
-  };
-  if (clear(a, b)) return std::vector<Utm>{};
+  return c;
+}
 
-  // Nodes: the two ends, then the corners of every grown obstacle that are
-  // themselves clear of all the obstacles.
+// A leg is clear when it keeps each obstacle's clearance, and never
+// touches one (a clearance of 0 means an end is inside it).
+bool LegClear(const Utm& u, const Utm& v, const std::vector<Obstacle>& obstacles,
+              const Clearances& c) {
+  for (size_t k = 0; k < obstacles.size(); ++k) {
+    const double m = c.clearance[k];
+    const mission::Box& box = c.bounds[k];
+    if (std::max(u.x(), v.x()) < box.min.x() - m || std::min(u.x(), v.x()) > box.max.x() + m ||
+        std::max(u.y(), v.y()) < box.min.y() - m || std::min(u.y(), v.y()) > box.max.y() + m) {
+      continue;
+    }
+    const double d = mission::SegmentRingDistanceM(u, v, obstacles[k].ring);
+    if (d <= 0.0 || d < m - 1e-9) return false;
+  }
+  return true;
+}
+
+// The graph's nodes: the two ends, then the corners of every grown
+// obstacle that are themselves clear of all the obstacles.
+std::vector<Utm> DetourNodes(const Utm& a, const Utm& b, const std::vector<Obstacle>& obstacles,
+                             const Clearances& c) {
   std::vector<Utm> node = {a, b};
-  for (size_t k = 0; k < z; ++k) {
-    const std::unique_ptr<OGRGeometry> shape = mission::ToOgr(mission::Polygon{obstacles[k].ring, {}});
+  for (size_t k = 0; k < obstacles.size(); ++k) {
+    const std::unique_ptr<OGRGeometry> shape =
+        mission::ToOgr(mission::Polygon{obstacles[k].ring, {}});
     const std::unique_ptr<OGRGeometry> grown(
-        shape->Buffer(kGrowth * clearance[k] + kGrowthM, kQuarterSegments));
+        shape->Buffer(kGrowth * c.clearance[k] + kGrowthM, kQuarterSegments));
     if (!grown) continue;
     for (const mission::Polygon& p : mission::PolygonsOf(*grown)) {
-      for (const Utm& c : p.outer) {
+      for (const Utm& corner : p.outer) {
         bool ok = true;
-        for (size_t j = 0; j < z && ok; ++j) {
-          ok = mission::PointRingDistanceM(c, obstacles[j].ring) >= std::max(clearance[j], 1e-6);
+        for (size_t j = 0; j < obstacles.size() && ok; ++j) {
+          ok = mission::PointRingDistanceM(corner, obstacles[j].ring) >=
+               std::max(c.clearance[j], 1e-6);
         }
-        if (ok) node.push_back(c);
+        if (ok) node.push_back(corner);
       }
     }
   }
-  // Dijkstra on the visibility graph, edges tested as they are relaxed.
+  return node;
+}
+
+// Dijkstra from node 0 to node 1 on the visibility graph, edges tested as
+// they are relaxed: each node's predecessor (-1: unreached).
+std::vector<int> ShortestPath(const std::vector<Utm>& node,
+                              const std::function<bool(const Utm&, const Utm&)>& clear) {
   const size_t n = node.size();
   std::vector<double> dist(n, std::numeric_limits<double>::infinity());
   std::vector<int> prev(n, -1);
@@ -95,13 +110,26 @@ std::optional<std::vector<Utm>> Detour(const Utm& a, const Utm& b,
       }
     }
   }
+  return prev;
+}
+
+}  // namespace
+
+std::optional<std::vector<Utm>> Detour(const Utm& a, const Utm& b,
+                                       const std::vector<Obstacle>& obstacles, double margin_m,
+                                       std::string* blocking) {
+  const Clearances c = ClearancesFor(a, b, obstacles, margin_m);
+  auto clear = [&](const Utm& u, const Utm& v) { return LegClear(u, v, obstacles, c); };
+  if (clear(a, b)) return std::vector<Utm>{};
+  const std::vector<Utm> node = DetourNodes(a, b, obstacles, c);
+  const std::vector<int> prev = ShortestPath(node, clear);
   if (prev[1] < 0) {
     double nearest = std::numeric_limits<double>::infinity();
-    for (size_t k = 0; k < z; ++k) {
-      const double d = mission::SegmentRingDistanceM(a, b, obstacles[k].ring);
+    for (const Obstacle& o : obstacles) {
+      const double d = mission::SegmentRingDistanceM(a, b, o.ring);
       if (d < nearest) {
         nearest = d;
-        if (blocking) *blocking = obstacles[k].name;
+        if (blocking) *blocking = o.name;
       }
     }
     return std::nullopt;

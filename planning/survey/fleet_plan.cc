@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/text_format.h"
+#include "planning/survey/plan_timing.h"
 
 namespace fleetmap::planning {
 namespace {
@@ -83,13 +84,14 @@ void Shortfall(FleetPlan* fp) {
 }  // namespace
 
 FleetPlan PlanFleet(const mission::Mission& mission, const GridOptions& grid,
-                    const CoverageOptions& coverage, NegotiationOptions negotiation,
-                    const SurveyLimits& limits, int max_bargains) {
+                    const CoverageOptions& coverage, const NegotiationOptions& negotiation,
+                    const SurveyLimits& limits, int max_bargains, const CapacityScale& start) {
   CheckSurveyGrid(mission, grid);
+  CapacityModel capacity{limits.accel_mps2, coverage.photo_hold_s + kPhotoSettleS, start};
   FleetPlan fp;
   bool stretched = false;
   for (fp.bargains = 1;; ++fp.bargains) {
-    NegotiationResult n = Negotiate(mission, grid, negotiation);
+    NegotiationResult n = Negotiate(mission, grid, negotiation, {}, capacity);
     if (!stretched && NoShares(n)) {
       // The field is beyond the fleet's estimate: bargain over it with every
       // capacity stretched alike, and let the
@@ -101,12 +103,12 @@ FleetPlan PlanFleet(const mission::Mission& mission, const GridOptions& grid,
       if (capacity_m2 > 0 && n.field_area_m2 <= kMostStretch * capacity_m2) {
         const double stretch = 1.05 * n.field_area_m2 / capacity_m2;
         for (const mission::Vehicle& v : mission.fleet) {
-          negotiation.capacity_scale.emplace(v.id, 1.0).first->second *= stretch;
+          capacity.scale.emplace(v.id, 1.0).first->second *= stretch;
         }
         fp.events.push_back("the fleet can fly about " + Fixed(capacity_m2 / 1e4, 2) +
                             " ha of the field's " + Fixed(n.field_area_m2 / 1e4, 2) +
                             " ha; it is bargained over with every estimate stretched alike");
-        n = Negotiate(mission, grid, negotiation);
+        n = Negotiate(mission, grid, negotiation, {}, capacity);
       }
     }
     // Shares beyond the estimates are planned: the plans say what is short.
@@ -129,7 +131,7 @@ FleetPlan PlanFleet(const mission::Mission& mission, const GridOptions& grid,
     fp.survey = PlanSurvey(mission, fp.negotiation, grid, coverage, limits);
     if (!AnyShort(fp.survey) || fp.bargains >= max_bargains) break;
     double change = 0.0, corrected_m2 = 0.0;
-    const std::string why = Correct(fp, &negotiation.capacity_scale, &change, &corrected_m2);
+    const std::string why = Correct(fp, &capacity.scale, &change, &corrected_m2);
     // The estimates already agree with the plans: bargaining again would
     // give the same shares.
     if (change < kAgreedChange) break;
@@ -141,7 +143,7 @@ FleetPlan PlanFleet(const mission::Mission& mission, const GridOptions& grid,
     }
     fp.events.push_back("bargain " + std::to_string(fp.bargains + 1) + ": " + why);
   }
-  fp.capacity_scale = negotiation.capacity_scale;
+  fp.capacity_scale = capacity.scale;
   if (AnyShort(fp.survey)) Shortfall(&fp);
   return fp;
 }

@@ -17,7 +17,7 @@ struct FleetPlan {
   SurveyPlan survey;            ///< empty when the negotiation failed
   int bargains = 0;             ///< negotiations run (1: the first plans fitted)
   /// Vehicle id -> the factor its capacity estimate ended with.
-  std::map<std::string, double> capacity_scale;
+  CapacityScale capacity_scale;
   std::vector<std::string> events;  ///< why each bargain after the first was run
   /// Some plan needs more than its vehicle's packs: what is short.
   bool short_of_batteries = false;
@@ -34,8 +34,12 @@ struct FleetPlan {
 /// times it) is bargained over with every capacity stretched alike and planned, so that the
 /// plans say what is short. Returns after a failed negotiation with an
 /// empty survey (the caller reports it).
+/// Each agent's estimate starts from its `start` correction (none: 1) and
+/// assumes the survey flown at limits.accel_mps2 with coverage.photo_hold_s
+/// at each photo.
 FleetPlan PlanFleet(const mission::Mission& mission, const GridOptions& grid,
-                    const CoverageOptions& coverage, NegotiationOptions negotiation,
-                    const SurveyLimits& limits, int max_bargains = 6);
+                    const CoverageOptions& coverage, const NegotiationOptions& negotiation,
+                    const SurveyLimits& limits, int max_bargains = 6,
+                    const CapacityScale& start = {});
 
 }  // namespace fleetmap::planning

@@ -103,8 +103,4 @@ Eigen::Vector3d PlannedTrack::At(double t_s) {
   return InLeg(plan_, from, w[leg_], t_s - leave);
 }
 
-Eigen::Vector3d PlannedPosition(const mission::FlightPlan& plan, double t_s) {
-  return PlannedTrack(plan).At(t_s);
-}
-
 }  // namespace fleetmap::planning

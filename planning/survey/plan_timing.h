@@ -32,10 +32,7 @@ double PlannedDurationS(const mission::FlightPlan& plan);
 
 /// Position of a flight plan at time t after the fleet's start: UTM x, y
 /// and altitude (0 on the ground: before take-off, during a swap, after
-/// landing).
-Eigen::Vector3d PlannedPosition(const mission::FlightPlan& plan, double t_s);
-
-/// PlannedPosition for times that only grow, in constant time per call.
+/// landing), for times that only grow, in constant time per call.
 class PlannedTrack {
  public:
   explicit PlannedTrack(const mission::FlightPlan& plan);

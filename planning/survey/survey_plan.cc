@@ -139,15 +139,15 @@ Approach PairSeparation(const std::vector<Eigen::Vector3d>& a, double a_delay_s,
       const Eigen::Vector3d& pb = b[j];
       if (pb.z() < 0.5) continue;
       const double apart_m = (pa - pb).head<2>().norm();
-      const double across = std::max(0.0, apart_m - o.separation_margin_m);
-      const double up = std::max(0.0, std::abs(pa.z() - pb.z()) - o.vertical_margin_m);
+      const double across = std::max(0.0, apart_m - o.SeparationMarginM());
+      const double up = std::max(0.0, std::abs(pa.z() - pb.z()) - o.VerticalMarginM());
       const double d = std::hypot(across, up);
       if (d < best.with_margin_m) {
         best.with_margin_m = d;
         best.at_s = k * kSampleS;
         if (d < enough_m) return best;
       }
-      const double spare_m = apart_m - o.separation_margin_m - o.min_separation_m;
+      const double spare_m = apart_m - o.SeparationMarginM() - o.min_separation_m;
       if (spare_m > 2.0 * b_step_m) j += static_cast<long>(spare_m / b_step_m) - 1;
     }
   }
@@ -239,7 +239,7 @@ GridInputs GridInputsOf(const mission::Mission& mission, const NegotiationResult
 std::vector<Grid> CandidateGrids(const mission::Mission& mission, const GridOptions& options,
                                  const CoverageOptions& coverage, const std::vector<int>& members,
                                  GridInputs* in) {
-  if (options.optimise_angle && options.mode == GridMode::kFootprint) {
+  if (!options.angle_deg && options.mode == GridMode::kFootprint) {
     std::vector<double> speed_mps;
     for (int m : members) speed_mps.push_back(mission.fleet[m].speed_mps);
     std::vector<std::pair<double, Grid>> grids;
@@ -255,9 +255,7 @@ std::vector<Grid> CandidateGrids(const mission::Mission& mission, const GridOpti
     for (auto& [estimate_s, g] : grids) out.push_back(std::move(g));
     return out;
   }
-  in->angle_rad = options.optimise_angle && options.mode == GridMode::kFixed
-                      ? 0.0
-                      : options.angle_deg * std::numbers::pi / 180.0;
+  in->angle_rad = options.angle_deg.value_or(0.0) * std::numbers::pi / 180.0;
   return {BuildGrid(*in)};
 }
 
@@ -274,7 +272,7 @@ constexpr double kSameDoneShare = 0.02;  ///< finishing this much later is as so
 /// with the fewest turns, then the soonest done. Ties: the first. Under
 /// `objective: turns` the fewest turns of all, then the soonest done.
 size_t PickPlan(const std::vector<SurveyPlan>& plans, const CoverageOptions& coverage) {
-  const double same_done_share = coverage.objective == "turns"
+  const double same_done_share = coverage.objective == CoverageObjective::kTurns
                                      ? std::numeric_limits<double>::infinity()
                                      : kSameDoneShare;
   auto dropped = [](const SurveyPlan& s) {
@@ -351,7 +349,7 @@ std::vector<double> FlownAltitudes(const mission::Mission& mission, const std::v
   const int top = order.empty() ? -1 : members[order.back()];
   const double top_m = top < 0 ? 0.0 : altitude[top];
   if (top_m > mission::kMaxAltitudeM) {
-    throw Error("planning", "altitude layers " + Fixed(step, 1) + " m apart put " +
+    throw Error(ErrorSource::kPlan, "altitude layers " + Fixed(step, 1) + " m apart put " +
                                 mission.fleet[top].id + " at " + Fixed(top_m, 1) +
                                 " m, above the " + Fixed(mission::kMaxAltitudeM, 0) +
                                 " m that fleetmap plans for; fly fewer vehicles, a smaller "
@@ -388,11 +386,11 @@ void LegBuilder::NoWay(const Utm& p, const std::string& to, const std::string& b
   for (const Obstacle& o : obstacles_) {
     for (const auto& [end, name] : {std::pair{here, from_}, std::pair{p, to}}) {
       if (mission::InsideRing(end, o.ring)) {
-        throw Error("planning", v_.id + ": " + name + " is inside the no-fly zone '" + o.name + "'");
+        throw Error(ErrorSource::kPlan, v_.id + ": " + name + " is inside the no-fly zone '" + o.name + "'");
       }
     }
   }
-  throw Error("planning", v_.id + ": no way from " + from_ + " to " + to +
+  throw Error(ErrorSource::kPlan, v_.id + ": no way from " + from_ + " to " + to +
                               " keeps clear of the no-fly zone '" + blocking +
                               "' (grid.no_fly_margin_m = " + Fixed(margin_m_, 1) + " m)");
 }
@@ -547,7 +545,7 @@ void PlannedQos(const mission::Mission& mission, SurveyPlan* out) {
                  ? static_cast<double>(out->sampled_cells) / out->target_cells
                  : 0.0;
   if (out->target_cells > 0 && out->sampled_cells == 0) {
-    throw Error("planning",
+    throw Error(ErrorSource::kPlan,
                 "the plans photograph none of the field's " + std::to_string(out->target_cells) +
                     " target cells (QoS 0 %): " + std::to_string(out->security_cells) +
                     " of them are security strips between " +
@@ -571,11 +569,11 @@ void Separate(const GridOptions& options, SurveyPlan* out) {
     }
   }
   if (closest.with_margin_m < options.min_separation_m) {
-    throw Error("planning",
+    throw Error(ErrorSource::kPlan,
                 "planned flights come within " + Fixed(closest.with_margin_m, 1) +
                     " m of each other once the navigation margins (grid.separation_margin_m = " +
-                    Fixed(options.separation_margin_m, 1) + " m, grid.vertical_margin_m = " +
-                    Fixed(options.vertical_margin_m, 1) + " m) are taken off (" + where +
+                    Fixed(options.SeparationMarginM(), 1) + " m, grid.vertical_margin_m = " +
+                    Fixed(options.VerticalMarginM(), 1) + " m) are taken off (" + where +
                     "), closer than grid.min_separation_m = " + Fixed(options.min_separation_m, 1) +
                     " m; fly fewer vehicles, or separate them (grid.separation: strips or "
                     "altitude, grid.layer_spacing_m)");
@@ -602,12 +600,12 @@ void CheckSurveyGrid(const mission::Mission& mission, const GridOptions& options
   }
   std::vector<int> members;
   GridInputs in = GridInputsOf(mission, everyone, options, &members);
-  in.angle_rad = options.optimise_angle ? 0.0 : options.angle_deg * std::numbers::pi / 180.0;
+  in.angle_rad = options.angle_deg.value_or(0.0) * std::numbers::pi / 180.0;
   CheckGridSize(in);
 }
 
 double LayerStepM(const GridOptions& options) {
-  return std::max(options.layer_spacing_m, options.min_separation_m + options.vertical_margin_m);
+  return std::max(options.layer_spacing_m, options.min_separation_m + options.VerticalMarginM());
 }
 
 /// The survey on one grid: cells, altitudes, each vehicle's plan, QoS and
@@ -632,6 +630,8 @@ SurveyPlan PlanOnGrid(const mission::Mission& mission, const GridOptions& option
 SurveyPlan PlanSurvey(const mission::Mission& mission, const NegotiationResult& negotiation,
                       const GridOptions& options, const CoverageOptions& coverage,
                       const SurveyLimits& limits) {
+  RequireValid(options, ErrorSource::kPlan);
+  RequireValid(coverage, ErrorSource::kPlan);
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<int> members;
   GridInputs in = GridInputsOf(mission, negotiation, options, &members);

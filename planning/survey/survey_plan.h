@@ -1,4 +1,5 @@
 #pragma once
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -53,10 +54,11 @@ struct SurveyPlan {
   int total_turns = 0;
   int total_boustrophedon_turns = 0;
   double planning_time_s = 0.0;
-  double min_separation_m = 0.0;  ///< closest planned approach of two vehicles
+  /// Closest planned approach of two vehicles; infinity for a fleet of one.
+  double min_separation_m = std::numeric_limits<double>::infinity();
   /// The same after the navigation margins (GridOptions), the figure that
   /// must reach grid.min_separation_m.
-  double min_separation_with_margin_m = 0.0;
+  double min_separation_with_margin_m = std::numeric_limits<double>::infinity();
   std::vector<std::string> warnings;
 };
 

@@ -98,7 +98,7 @@ std::vector<BadInput> Catalogue() {
       {"huge_latitude", edit("[40.1890, -3.4840]", "[1e308, -3.4840]"), 2,
        {":4: field.boundary[0][0] (lat): expected a number [-90, 90], got 1e308"}},
       {"huge_seed", edit("name: square\n", "name: square\nseed: 99999999999999999999999\n"), 2,
-       {":2: seed: expected a number [0, 9.0072e+15], got 99999999999999999999999"}},
+       {":2: seed: expected a number [0, 9007199254740991], got 99999999999999999999999"}},
       {"grid_too_fine", edit("front_overlap: 0.6", "front_overlap: 0.999999"), 2,
        {"exceeds grid.max_cells = 5000000; fly higher"}},
       {"duplicate_key", edit("  - id: a\n", "  - id: a\n    id: b\n"), 2,
@@ -241,7 +241,7 @@ std::vector<BadInput> Catalogue() {
         "allow_partial: true"}},
       {"search_budget_past_its_maximum",
        edit("grid:\n", "coverage:\n  node_budget: 1000000000000\ngrid:\n"), 2,
-       {":21: coverage.node_budget: expected a number [1, 1e+09], got 1000000000000"}},
+       {":21: coverage.node_budget: expected a number [1, 1000000000], got 1000000000000"}},
       {"strips_that_leave_nothing_to_photograph", [](const fs::path&) { return Fleet(40); }, 2,
        {"the plans photograph none of the field's 587 target cells (QoS 0 %): 587 of them are "
         "security strips between 40 vehicles' shares"}},

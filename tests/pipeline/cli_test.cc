@@ -5,6 +5,7 @@
 #include <regex>
 
 #include "core/version.h"
+#include "tests/support/square_mission.h"
 #include "tests/test_util.h"
 
 namespace fleetmap::pipeline {
@@ -157,6 +158,24 @@ TEST(CliSimulate, UnstableGainsAreAnErrorAndWriteNoFlightLogs) {
   EXPECT_NE(r.err.find("diverged"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(out / "flight"));
   EXPECT_FALSE(std::filesystem::exists(out / "summary.json"));
+}
+
+// Issue 34: a fleet of one printed "closest approach 0.0 m ()" and wrote
+// 0 m into the summary, an approach that never happened.
+TEST(CliSimulate, AFleetOfOneHasNoClosestApproach) {
+  const auto dir = testing_util::FreshDir("sim_one");
+  testing_util::WriteFile(dir / "mission.yaml", testing_util::kValid);
+  auto r = testing_util::RunFleetmap(
+      {"simulate", (dir / "mission.yaml").string(), "-o", (dir / "out").string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("closest approach: none, no two vehicles were in the air together"),
+            std::string::npos)
+      << r.out;
+  EXPECT_EQ(r.out.find("closest approach 0.0 m"), std::string::npos) << r.out;
+  const auto summary = nlohmann::json::parse(testing_util::ReadFile(dir / "out" / "summary.json"));
+  EXPECT_TRUE(summary["flight"]["min_separation_m"].is_null()) << summary["flight"];
+  EXPECT_TRUE(summary["planning"]["min_separation_m"].is_null()) << summary["planning"];
+  EXPECT_TRUE(summary["planning"]["min_separation_with_margin_m"].is_null());
 }
 
 TEST(CliCapture, WritesGeotaggedPhotosTheSidecarAndTheTruth) {

@@ -95,7 +95,7 @@ TEST(Config, FieldOfViewOf180DegreesIsReported) {
   const std::string yaml =
       std::string(kValid) +
       "cameras:\n  wide:\n    focal_length_mm: 4\n    hfov_deg: 180\n";
-  EXPECT_TRUE(FailsWith(yaml, "cameras.wide.hfov_deg: expected a number (0, 180), got 180", 26));
+  EXPECT_TRUE(FailsWith(yaml, "cameras.wide.hfov_deg: expected a number (0, 150], got 180", 26));
 }
 
 TEST(Config, OverlapOfOneIsReported) {
@@ -110,7 +110,7 @@ TEST(Config, TruthGsdIsANumberOrAuto) {
     return LoadConfig(WriteFile(dir / "mission.yaml",
                                 std::string(kValid) + "imaging: {truth_gsd_m: " + value + "}\n"));
   };
-  EXPECT_EQ(load("auto").imaging.truth_gsd_m, 0.0);
+  EXPECT_FALSE(load("auto").imaging.truth_gsd_m.has_value());
   EXPECT_EQ(load("0.02").imaging.truth_gsd_m, 0.02);
   EXPECT_TRUE(FailsWith(std::string(kValid) + "imaging: {truth_gsd_m: fine}\n",
                         "imaging.truth_gsd_m: expected a number [0.001, 1] or auto, got 'fine'", 23));
@@ -460,6 +460,40 @@ TEST(Config, APlatformsEnergyModelIsCalibratedByItsEndurance) {
                        "hovering for autonomy_min = 200.0 min"),
             std::string::npos)
       << r.err;
+}
+
+// Issue 34: cameras and altitudes that no survey has. Each validated
+// before: a 179.9999-degree lens with a 45 836 km footprint, a focal length
+// of 1e-300 mm with a footprint printed as a 300-digit number.
+std::string WithCamera(const std::string& camera, const std::string& altitude = "20") {
+  std::string yaml = Replace(std::string(kValid), "    platform: hummingbird\n",
+                             "    platform: hummingbird\n    camera: c\n");
+  yaml = Replace(yaml, "    altitude_m: 20\n", "    altitude_m: " + altitude + "\n");
+  return yaml + "cameras:\n  c: " + camera + "\n";
+}
+
+TEST(Config, ALensWiderThanAPinholeCameraHoldsIsAnError) {
+  EXPECT_TRUE(FailsWith(WithCamera("{focal_length_mm: 4.5, hfov_deg: 179.9999}"),
+                        "cameras.c.hfov_deg: expected a number (0, 150], got 179.9999", 25));
+  EXPECT_TRUE(FailsWith(WithCamera("{focal_length_mm: 1, sensor_size_mm: [10, 8]}"),
+                        "cameras.c: its field of view is 157.4 degrees, wider than the 150", 25));
+}
+
+TEST(Config, AFocalLengthNoCameraHasIsAnError) {
+  EXPECT_TRUE(FailsWith(WithCamera("{focal_length_mm: 1e-300}"),
+                        "cameras.c.focal_length_mm: expected a number [0.5, 1000], got 1e-300",
+                        25));
+}
+
+TEST(Config, AnAltitudeWhosePhotosNoSurveyFliesIsAnError) {
+  // A 1 mm lens at 500 m: 2.4 m a pixel.
+  EXPECT_TRUE(FailsWith(WithCamera("{focal_length_mm: 1, sensor_size_mm: [6.17, 4.55]}", "500"),
+                        "fleet[0].altitude_m: at 500.0 m camera 'c' takes photos of 3085.0 x "
+                        "2275.0 m at 241.016 cm a pixel, outside the 0.05 to 100 cm a pixel",
+                        17));
+  // A 1000 mm lens at 1 m: a pixel of 0.4 micrometres.
+  EXPECT_TRUE(FailsWith(WithCamera("{focal_length_mm: 1000, sensor_size_mm: [0.5, 0.5]}", "1"),
+                        "fleet[0].altitude_m: at 1.0 m camera 'c'", 17));
 }
 
 }  // namespace

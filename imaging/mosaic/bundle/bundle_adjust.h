@@ -116,6 +116,10 @@ bool ProjectGround(const BundleResult& b, int c, double x, double y, double* u, 
 bool ProjectPoint(const BundleResult& b, int c, const Eigen::Vector3d& world, double* u,
                   double* v);
 
+/// Where camera `c` sees `world`, px; `*ok` false behind the camera (the
+/// pixel is then meaningless).
+cv::Point2d ProjectPixel(const BundleResult& b, int c, const Eigen::Vector3d& world, bool* ok);
+
 /// Ground point (on z = ground_z) that pixel (u, v) of camera `c` sees.
 Eigen::Vector2d BackProject(const BundleResult& b, int camera, double u, double v);
 

@@ -195,7 +195,7 @@ double GroundSurface::HeightAt(double x, double y) const {
   return (r0[0] * (1 - ax) + r0[1] * ax) * (1 - ay) + (r1[0] * (1 - ax) + r1[1] * ax) * ay;
 }
 
-SurfaceFit FitGroundSurface(const BundleResult& b, const std::string& choice) {
+SurfaceFit FitGroundSurface(const BundleResult& b, GroundChoice choice) {
   SurfaceFit f;
   std::vector<Eigen::Vector3d> pts;
   std::vector<double> w;
@@ -234,8 +234,8 @@ SurfaceFit FitGroundSurface(const BundleResult& b, const std::string& choice) {
       RmsAt(b, tps, pts, [&](double x, double y) { return f.surface.HeightAt(x, y); });
   const std::string both = Fixed(f.surface_rms_px, 3) + " px on the surface against " +
                            Fixed(f.plane_rms_px, 3) + " px on the plane";
-  if (choice == "plane" || choice == "surface") {
-    f.used = choice == "surface";
+  if (choice != GroundChoice::kAuto) {
+    f.used = choice == GroundChoice::kSurface;
     f.reason = "as set (" + both + ")";
   } else {
     f.used = f.surface_rms_px < kSurfaceBetter * f.plane_rms_px;

@@ -41,7 +41,7 @@ constexpr double kSurfaceBetter = 0.9;
 /// least squares with a second-difference penalty, twice with robust
 /// weights. `choice` is "auto" (the surface when it reprojects the tie
 /// points better than kSurfaceBetter x the plane), "plane" or "surface".
-SurfaceFit FitGroundSurface(const BundleResult& b, const std::string& choice);
+SurfaceFit FitGroundSurface(const BundleResult& b, GroundChoice choice);
 
 /// Writes the surface as a single-band float32 Cloud Optimized GeoTIFF in
 /// `epsg`, each node the centre of its pixel.

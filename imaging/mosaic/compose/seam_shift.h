@@ -22,15 +22,10 @@ cv::Point2d PhaseShift(const cv::Mat& a, const cv::Mat& b, const cv::Mat& hann, 
 
 /// A shift is measured when the correlation peak is at least this...
 constexpr double kMinSeamResponse = 0.1;
-/// ... and stands out by this ratio (PhaseShift's peak_ratio). Unrelated
-/// 48 x 48 px patches of Seneca's map (20 000 pairs of patches 200 px or
-/// more apart) reach a response of 0.1 in 48 % of cases and 0.3 in 8 %, so
-/// the response alone does not tell a measured shift on a real field; their
-/// peak ratio is under 1.54 in 99 % of 5 000 pairs and under 2 in all,
-/// while views of the same ground, shifted, blurred by 1 px and noisy, are
-/// over 4.5 in 99 %. It asks for texture finer than a few pixels: views of
-/// noise blurred over 3 px, shifted and noisy, pass in only 30 %, so that
-/// a plain field is not measured (the count of samples measured says so).
+/// ... and stands out by this ratio (PhaseShift's peak_ratio): on a real
+/// field the response alone passes unrelated patches as often as not, and a
+/// plain field is then left unmeasured (figures in docs/imaging.md, the map's
+/// quality).
 constexpr double kMinPeakRatio = 2.0;
 
 /// The misalignment of two views of the same ground (kSeamPatch x

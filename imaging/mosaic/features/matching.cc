@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numbers>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/features2d.hpp>
 #include <opencv2/flann.hpp>
@@ -35,11 +36,11 @@ constexpr int kFastThreshold = 20, kLowContrastFastThreshold = 10;
 // (`pyramid_levels`, 3: 1 to 1.44) is enough, and its finest levels are the
 // most accurate.
 cv::Ptr<cv::Feature2D> MakeDetector(const MosaicOptions& o, int fast_threshold = kFastThreshold) {
-  if (o.features == "orb") {
+  if (o.features == FeatureDetector::kOrb) {
     return cv::ORB::create(o.max_features, 1.2f, o.pyramid_levels, 31, 0, 2,
                            cv::ORB::HARRIS_SCORE, 31, fast_threshold);
   }
-  if (o.features == "akaze") return cv::AKAZE::create();
+  if (o.features == FeatureDetector::kAkaze) return cv::AKAZE::create();
   return cv::SIFT::create(o.max_features);
 }
 
@@ -318,7 +319,7 @@ std::vector<PhotoFeatures> DetectFeatures(const PhotoSet& set, const MosaicOptio
           std::vector<cv::KeyPoint> kps;
           cv::Mat descriptors;
           detector->detectAndCompute(gray, cv::noArray(), kps, descriptors);
-          if (options.features == "orb" &&
+          if (options.features == FeatureDetector::kOrb &&
               static_cast<int>(kps.size()) < options.guided_features * 4 / 5) {
             MakeDetector(options, kLowContrastFastThreshold)
                 ->detectAndCompute(gray, cv::noArray(), kps, descriptors);
@@ -374,7 +375,7 @@ std::vector<std::pair<int, int>> CandidatePairs(const PhotoSet& set, const Mosai
     for (auto [d, j] : by_distance[i]) {
       if (d > reach) break;
       const Eigen::Vector2d v = set.photos[j].gps.head<2>() - set.photos[i].gps.head<2>();
-      const int octant = static_cast<int>(std::floor((std::atan2(v.y(), v.x()) + M_PI) / (M_PI / 4))) & 7;
+      const int octant = static_cast<int>(std::floor((std::atan2(v.y(), v.x()) + std::numbers::pi) / (std::numbers::pi / 4))) & 7;
       if (taken[octant]) continue;
       taken[octant] = true;
       pairs.insert({std::min(i, j), std::max(i, j)});
@@ -388,7 +389,7 @@ std::vector<PhotoPair> MatchPairs(const std::vector<PhotoFeatures>& features,
                                   const MosaicOptions& o, const ProgressFn& progress) {
   std::vector<PhotoPair> result(candidates.size());
   std::atomic<long long> matched{0};
-  const bool binary = (o.features == "orb" || o.features == "akaze") &&
+  const bool binary = (o.features == FeatureDetector::kOrb || o.features == FeatureDetector::kAkaze) &&
                       std::all_of(features.begin(), features.end(), [](const PhotoFeatures& f) {
                         return f.descriptors.empty() || f.descriptors.cols % 8 == 0;
                       });

@@ -40,20 +40,57 @@ float IndexOf(BandOrder order, float b1, float b2, float b3) {
   return std::clamp(num / den, -1.0f, 1.0f);
 }
 
-}  // namespace
+// The index's raster: a tiled float32 GeoTIFF at `tmp` on the map's grid
+// coarsened `factor` times, NaN where there is no index.
+std::unique_ptr<GDALDataset> CreateIndexRaster(const std::filesystem::path& tmp, GDALDataset& map,
+                                               int factor, int block_px,
+                                               const std::string& index) {
+  double gt[6];
+  map.GetGeoTransform(gt);
+  const int w = (map.GetRasterXSize() + factor - 1) / factor;
+  const int h = (map.GetRasterYSize() + factor - 1) / factor;
+  GDALDriver* gtiff = GetGDALDriverManager()->GetDriverByName("GTiff");
+  std::unique_ptr<GDALDataset> ds(
+      gtiff->Create(tmp.c_str(), w, h, 1, GDT_Float32, TiledOptions(block_px).List()));
+  if (!ds) FailRaster(tmp, "cannot create the vegetation index");
+  gt[1] *= factor;
+  gt[5] *= factor;
+  ds->SetGeoTransform(gt);
+  ds->SetSpatialRef(map.GetSpatialRef());
+  GDALRasterBand* band = ds->GetRasterBand(1);
+  band->SetNoDataValue(NAN);
+  band->SetDescription(index.c_str());
+  return ds;
+}
 
-bool ParseBandOrder(const std::string& text, BandOrder* order) {
-  static const std::array<std::pair<const char*, BandOrder>, 4> names = {
-      {{"RGB", BandOrder::kRgb}, {"NGB", BandOrder::kNgb}, {"RGN", BandOrder::kRgn},
-       {"NRG", BandOrder::kNrg}}};
-  for (const auto& [name, o] : names) {
-    if (text == name) {
-      *order = o;
-      return true;
+// The index of each pixel of `rgba` (the map averaged over the coarser
+// pixels) into `out`; each finite value counted in `histogram` (0.01 steps).
+void IndexRow(BandOrder order, const std::vector<unsigned char>& rgba, std::vector<float>* out,
+              std::vector<long long>* histogram, long long* pixels) {
+  for (size_t k = 0; k < out->size(); ++k) {
+    const unsigned char* p = &rgba[k * 4];
+    // Averaged with the pixels without data (zeros) at the map's edge:
+    // divided by the alpha, half covered or more has data.
+    const float a = p[3] / 255.0f;
+    (*out)[k] = p[3] < 128 ? NAN : IndexOf(order, p[0] / a, p[1] / a, p[2] / a);
+    if (std::isfinite((*out)[k])) {
+      ++(*histogram)[static_cast<size_t>(std::lround(((*out)[k] + 1.0f) * 100.0f))];
+      ++*pixels;
     }
   }
-  return false;
 }
+
+// The `q` quantile of the index from its histogram.
+double Percentile(const std::vector<long long>& histogram, long long pixels, double q) {
+  long long seen = 0;
+  for (size_t b = 0; b < histogram.size(); ++b) {
+    seen += histogram[b];
+    if (seen >= q * pixels) return b / 100.0 - 1.0;
+  }
+  return 1.0;
+}
+
+}  // namespace
 
 VegetationIndex WriteVegetationIndex(const std::filesystem::path& mosaic, BandOrder order,
                                      double gsd_m, const std::string& compress, int block_px,
@@ -79,22 +116,8 @@ VegetationIndex WriteVegetationIndex(const std::filesystem::path& mosaic, BandOr
   v.gsd_m = gt[1] * factor;
   const std::filesystem::path tmp =
       path.parent_path() / ("." + path.filename().string() + ".rows.tif");
-  GDALDriver* gtiff = GetGDALDriverManager()->GetDriverByName("GTiff");
-  CPLStringList topt;
-  topt.SetNameValue("TILED", "YES");
-  topt.SetNameValue("BLOCKXSIZE", std::to_string(block_px).c_str());
-  topt.SetNameValue("BLOCKYSIZE", std::to_string(block_px).c_str());
-  topt.SetNameValue("BIGTIFF", "IF_SAFER");
-  std::unique_ptr<GDALDataset> ds(gtiff->Create(tmp.c_str(), w, h, 1, GDT_Float32, topt.List()));
-  if (!ds) FailRaster(tmp, "cannot create the vegetation index");
-  gt[1] *= factor;
-  gt[5] *= factor;
-  ds->SetGeoTransform(gt);
-  ds->SetSpatialRef(in->GetSpatialRef());
+  std::unique_ptr<GDALDataset> ds = CreateIndexRaster(tmp, *in, factor, block_px, v.index);
   GDALRasterBand* band = ds->GetRasterBand(1);
-  band->SetNoDataValue(NAN);
-  band->SetDescription(v.index.c_str());
-  // A histogram of the index in 0.01 steps, for the percentiles.
   std::vector<long long> histogram(201, 0);
   std::vector<unsigned char> rgba;
   std::vector<float> out;
@@ -111,33 +134,15 @@ VegetationIndex WriteVegetationIndex(const std::filesystem::path& mosaic, BandOr
                      bands, 4, static_cast<GSpacing>(w) * 4, 1, &extra) != CE_None) {
       FailRaster(mosaic, "cannot read the map back");
     }
-    for (size_t k = 0; k < out.size(); ++k) {
-      const unsigned char* p = &rgba[k * 4];
-      // Averaged with the pixels without data (zeros) at the map's edge:
-      // divided by the alpha, half covered or more has data.
-      const float a = p[3] / 255.0f;
-      out[k] = p[3] < 128 ? NAN : IndexOf(order, p[0] / a, p[1] / a, p[2] / a);
-      if (std::isfinite(out[k])) {
-        ++histogram[static_cast<size_t>(std::lround((out[k] + 1.0f) * 100.0f))];
-        ++v.pixels;
-      }
-    }
+    IndexRow(order, rgba, &out, &histogram, &v.pixels);
     if (band->RasterIO(GF_Write, 0, y0, w, rows, out.data(), w, rows, GDT_Float32, 0, 0,
                        nullptr) != CE_None) {
       FailRaster(tmp, "cannot write the vegetation index");
     }
   }
-  auto percentile = [&](double q) {
-    long long seen = 0;
-    for (size_t b = 0; b < histogram.size(); ++b) {
-      seen += histogram[b];
-      if (seen >= q * v.pixels) return b / 100.0 - 1.0;
-    }
-    return 1.0;
-  };
-  v.p2 = percentile(0.02);
-  v.p50 = percentile(0.5);
-  v.p98 = percentile(0.98);
+  v.p2 = Percentile(histogram, v.pixels, 0.02);
+  v.p50 = Percentile(histogram, v.pixels, 0.5);
+  v.p98 = Percentile(histogram, v.pixels, 0.98);
   CPLStringList copt = CogOptions(compress, block_px, true);
   copt.SetNameValue("RESAMPLING", "AVERAGE");
   CopyToCog(std::move(ds), tmp, path, copt, "cannot write the vegetation index");

@@ -2,17 +2,9 @@
 #include <filesystem>
 #include <string>
 
+#include "imaging/imaging_options.h"
+
 namespace fleetmap::imaging {
-
-/// Which band of the photos is which (mosaic.band_order), as stored in the
-/// map's first three bands: RGB, a consumer camera; NGB, a camera
-/// converted to near-infrared in its red channel behind a blue filter
-/// (green and blue kept); RGN, near-infrared in the third band; NRG,
-/// colour-infrared (near-infrared, red, green).
-enum class BandOrder { kRgb, kNgb, kRgn, kNrg };
-
-/// "RGB", "NGB", "RGN" or "NRG"; false for anything else.
-bool ParseBandOrder(const std::string& text, BandOrder* order);
 
 /// What the vegetation-index map holds.
 struct VegetationIndex {

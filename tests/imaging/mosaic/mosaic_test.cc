@@ -339,7 +339,9 @@ TEST_F(MosaicRun, ImagesTakeTheMapResolutionAndFeatureCountFromTheCommandLine) {
   auto bad = RunFleetmap({"mosaic", "--images", (*out_ / "images").string(), "-o", out.string(),
                           "--gsd-m", "20"});
   EXPECT_EQ(bad.exit_code, 1);
-  EXPECT_NE(bad.err.find("--gsd-m: Value 20 not in range"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("--gsd-m: gsd_m must be a number in [0.001, 10] or auto, got 20"),
+            std::string::npos)
+      << bad.err;
 }
 
 // Key-by-key comparison of two summaries. The version and the mission
@@ -643,7 +645,7 @@ TEST_F(MosaicRun, ADiskThatFillsUpWhileTheMapIsWrittenIsAClearError) {
     ::setrlimit(RLIMIT_FSIZE, &old_limit);
   }
   EXPECT_EQ(r.exit_code, 3) << r.err;
-  EXPECT_EQ(r.err.rfind("error: imaging: " + out.string() + "/.map.partial/", 0), 0u) << r.err;
+  EXPECT_EQ(r.err.rfind("error: io: " + out.string() + "/.map.partial/", 0), 0u) << r.err;
   EXPECT_NE(r.err.find(mounted ? "the disk is full" : "cannot write"), std::string::npos) << r.err;
   EXPECT_TRUE(left.empty()) << "left behind: " << ::testing::PrintToString(left);
 }

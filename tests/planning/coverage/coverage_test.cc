@@ -86,7 +86,7 @@ TEST(Coverage, MinTurnSearchEqualsExhaustiveSearch) {
     const Grid g = MakeGrid(8, 8, cells);
     CoverageProblem p{&g, cells, mission::Utm(-5, -5), mission::Utm(85, 85), 5.0};
     CoverageOptions o;
-    o.planner = "wavefront";
+    o.planner = PlannerChoice::kWavefront;
     const CellPath got = MakeWavefrontPlanner()->Plan(p, o);
     ASSERT_TRUE(got.search_complete) << "trial " << trial << ": budget ran out";
     const std::vector<int> pot = WavefrontPotential(p);

@@ -27,15 +27,16 @@ mission::Mission TwoOnOnePack() {
 
 TEST(FleetPlan, AnAgentThatOverratesItselfIsCorrectedUntilEveryPlanFits) {
   const mission::Mission m = TwoOnOnePack();
-  NegotiationOptions overrated;
-  overrated.capacity_scale["a"] = 1.6;  // a thinks it can do 60 % more than it can
+  const CapacityScale overrated = {{"a", 1.6}};  // a thinks it can do 60 % more than it can
   // Without a second bargain a cannot fly its share on its pack.
-  const FleetPlan once = PlanFleet(m, GridOptions{}, CoverageOptions{}, overrated, {}, 1);
+  const FleetPlan once =
+      PlanFleet(m, GridOptions{}, CoverageOptions{}, NegotiationOptions{}, {}, 1, overrated);
   ASSERT_TRUE(once.negotiation.ok()) << once.negotiation.message;
   EXPECT_TRUE(once.short_of_batteries);
   EXPECT_GT(once.survey.vehicles[0].photos_dropped, 0);
 
-  const FleetPlan fp = PlanFleet(m, GridOptions{}, CoverageOptions{}, overrated, {});
+  const FleetPlan fp =
+      PlanFleet(m, GridOptions{}, CoverageOptions{}, NegotiationOptions{}, {}, 6, overrated);
   ASSERT_TRUE(fp.negotiation.ok()) << fp.negotiation.message;
   EXPECT_GE(fp.bargains, 2);
   EXPECT_FALSE(fp.short_of_batteries) << fp.shortfall;

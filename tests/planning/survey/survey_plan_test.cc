@@ -84,7 +84,6 @@ SurveyPlan ExpectAutoAngleIsTheBestCandidate(const std::string& dataset) {
   bool found = false;
   for (double a : CandidateGridAngles(c.mission.field, c.mission.field.Flyable())) {
     GridOptions fixed = c.grid;
-    fixed.optimise_angle = false;
     fixed.angle_deg = a * 180.0 / std::numbers::pi;
     fixed_plans.push_back(
         PlanSurvey(c.mission, n, fixed, c.coverage, c.negotiation.reserve_fraction));
@@ -129,13 +128,12 @@ TEST(SurveyPlan, TurnsObjectivePlansFewerTurnsThanTheSweepOnItsGrid) {
   pipeline::Config c = pipeline::LoadConfig(testing_util::SourcePath("datasets/mendoza_pivots/mission.yaml"));
   const NegotiationResult n = Negotiate(c.mission, c.grid, c.negotiation);
   const SurveyPlan fast = PlanSurvey(c.mission, n, c.grid, c.coverage, c.negotiation.reserve_fraction);
-  c.coverage.objective = "turns";
+  c.coverage.objective = CoverageObjective::kTurns;
   const SurveyPlan few = PlanSurvey(c.mission, n, c.grid, c.coverage, c.negotiation.reserve_fraction);
   GridOptions same_grid = c.grid;
-  same_grid.optimise_angle = false;
   same_grid.angle_deg = few.grid.angle_rad * 180.0 / std::numbers::pi;
   CoverageOptions sweep = c.coverage;
-  sweep.planner = "sweep";
+  sweep.planner = PlannerChoice::kSweep;
   const SurveyPlan swept = PlanSurvey(c.mission, n, same_grid, sweep, c.negotiation.reserve_fraction);
   EXPECT_LT(few.total_turns, fast.total_turns);
   EXPECT_LE(few.total_turns, 0.85 * swept.total_turns)

@@ -63,7 +63,7 @@ BundleResult BlockOver(Ground ground) {
 
 TEST(GroundSurface, AHillIsFoundFromTheTiePointsAndChosenOverThePlane) {
   const BundleResult b = BlockOver(Hill);
-  const SurfaceFit f = FitGroundSurface(b, "auto");
+  const SurfaceFit f = FitGroundSurface(b, GroundChoice::kAuto);
   ASSERT_FALSE(f.surface.empty()) << f.reason;
   EXPECT_TRUE(f.used) << f.reason;
   EXPECT_GT(f.points, 1000);
@@ -83,26 +83,26 @@ TEST(GroundSurface, AHillIsFoundFromTheTiePointsAndChosenOverThePlane) {
 
 TEST(GroundSurface, FlatGroundKeepsThePlane) {
   const BundleResult b = BlockOver([](double, double) { return kPlaneZ; });
-  const SurfaceFit f = FitGroundSurface(b, "auto");
+  const SurfaceFit f = FitGroundSurface(b, GroundChoice::kAuto);
   ASSERT_FALSE(f.surface.empty());
   EXPECT_FALSE(f.used) << f.reason;
   EXPECT_LT(f.relief_m, 0.2);
   // As set, whatever the tie points say.
-  EXPECT_TRUE(FitGroundSurface(b, "surface").used);
-  EXPECT_FALSE(FitGroundSurface(BlockOver(Hill), "plane").used);
+  EXPECT_TRUE(FitGroundSurface(b, GroundChoice::kSurface).used);
+  EXPECT_FALSE(FitGroundSurface(BlockOver(Hill), GroundChoice::kPlane).used);
 }
 
 TEST(GroundSurface, TooFewTiePointsKeepThePlaneAndSaySo) {
   BundleResult b = BlockOver(Hill);
   b.tie_points.resize(20);
-  const SurfaceFit f = FitGroundSurface(b, "auto");
+  const SurfaceFit f = FitGroundSurface(b, GroundChoice::kAuto);
   EXPECT_TRUE(f.surface.empty());
   EXPECT_FALSE(f.used);
   EXPECT_NE(f.reason.find("only"), std::string::npos) << f.reason;
 }
 
 TEST(GroundSurface, IsWrittenAsAFloatCogInItsCrsWithEachNodeAPixelCentre) {
-  const SurfaceFit f = FitGroundSurface(BlockOver(Hill), "auto");
+  const SurfaceFit f = FitGroundSurface(BlockOver(Hill), GroundChoice::kAuto);
   const std::filesystem::path dir = testing_util::FreshDir("ground_surface");
   WriteGroundSurface(f.surface, 32630, "ZSTD", dir / "dsm.tif");
   EXPECT_FALSE(std::filesystem::exists(dir / ".dsm.tif.grid.tif"));

@@ -2,6 +2,7 @@
 // nadir cameras, so that which photo composes each ground pixel shows in
 // the map's colour.
 #include "imaging/mosaic/compose/ortho.h"
+#include "imaging/mosaic/compose/exposure.h"
 
 #include <gdal_priv.h>
 #include <gtest/gtest.h>

@@ -118,12 +118,5 @@ TEST(VegetationIndex, ACoarserIndexAveragesTheBandsFirst) {
   EXPECT_NEAR(g2[1], 0.2, 1e-12);
 }
 
-TEST(VegetationIndex, TheBandOrdersAreTheFourNamed) {
-  BandOrder o;
-  for (const char* name : {"RGB", "NGB", "RGN", "NRG"}) EXPECT_TRUE(ParseBandOrder(name, &o)) << name;
-  EXPECT_FALSE(ParseBandOrder("rgb", &o));
-  EXPECT_FALSE(ParseBandOrder("CIR", &o));
-}
-
 }  // namespace
 }  // namespace fleetmap::imaging

@@ -1,0 +1,179 @@
+#include "imaging/mosaic/compose/exposure.h"
+
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "imaging/mosaic/compose/lattice.h"
+
+namespace fleetmap::imaging {
+namespace {
+
+// Where two photos see the same ground: their colours (after the
+// vignetting) averaged over each of 3 x 3 parts of the first photo, with
+// where in each photo that part lies, as (u - cx) / width, (v - cy) / height.
+constexpr int kOverlapParts = 3;
+struct OverlapPart {
+  cv::Vec3d a, b;  // mean colours
+  double ax = 0, ay = 0, bx = 0, by = 0;
+  int count = 0;
+};
+struct Overlap {
+  int a = 0, b = 0;
+  std::array<OverlapPart, kOverlapParts * kOverlapParts> parts;
+};
+
+std::vector<Overlap> Overlaps(const PhotoSet& set, const BundleResult& b,
+                              const std::vector<PhotoPair>& pairs,
+                              const std::vector<Vignetting>& vignetting) {
+  // The previews are enough for brightness over a photo.
+  auto sample = [&](int c, const Eigen::Vector2d& g, cv::Vec3f* colour, double* x, double* y) {
+    double u, v;
+    const cv::Mat& small = set.photos[c].preview;
+    if (small.empty() || !ProjectGround(b, c, g.x(), g.y(), &u, &v)) return false;
+    const double sx = static_cast<double>(small.cols) / set.photos[c].width_px;
+    const double sy = static_cast<double>(small.rows) / set.photos[c].height_px;
+    if (!Bilinear(small, u * sx, v * sy, colour)) return false;
+    const int k = b.cameras[c].intrinsics;
+    const Intrinsics& in = b.intrinsics[k];
+    *colour *= static_cast<float>(1.0 / vignetting[k].Factor(RadiusSquaredAt(in, u, v)));
+    *x = (u - in.cx) / std::max(1, in.width);
+    *y = (v - in.cy) / std::max(1, in.height);
+    return true;
+  };
+  std::vector<Overlap> out;
+  for (const PhotoPair& pr : pairs) {
+    if (!b.cameras[pr.a].registered || !b.cameras[pr.b].registered) continue;
+    const Intrinsics& in = b.intrinsics[b.cameras[pr.a].intrinsics];
+    Overlap o;
+    o.a = pr.a;
+    o.b = pr.b;
+    int total = 0;
+    for (int i = 1; i < 16; ++i) {
+      for (int j = 1; j < 16; ++j) {
+        const Eigen::Vector2d g = BackProject(b, pr.a, in.width * i / 16.0, in.height * j / 16.0);
+        cv::Vec3f ca, cb;
+        double ax, ay, bx, by;
+        if (!std::isfinite(g.x()) || !sample(pr.a, g, &ca, &ax, &ay) ||
+            !sample(pr.b, g, &cb, &bx, &by)) {
+          continue;
+        }
+        OverlapPart& p = o.parts[((j - 1) * kOverlapParts / 15) * kOverlapParts +
+                                 (i - 1) * kOverlapParts / 15];
+        p.a += cv::Vec3d(ca), p.b += cv::Vec3d(cb);
+        p.ax += ax, p.ay += ay, p.bx += bx, p.by += by;
+        ++p.count;
+        ++total;
+      }
+    }
+    if (total < 10) continue;
+    for (OverlapPart& p : o.parts) {
+      if (p.count == 0) continue;
+      const double k = 1.0 / p.count;
+      p.a *= k, p.b *= k;
+      p.ax *= k, p.ay *= k, p.bx *= k, p.by *= k;
+    }
+    out.push_back(o);
+  }
+  return out;
+}
+
+constexpr double kSigmaN = 10.0;  // DN, of a mean over an overlap
+
+// The solution of (A + prior I) x = rhs, A given as triplets (summed where
+// they repeat): each overlap ties two photos, so A is sparse (a dense 2n x
+// 2n matrix would take 3.2 GB at 10 000 photos, and its factorisation grows
+// as n^3). `fallback` (what the prior pulls towards) if it cannot be solved.
+Eigen::VectorXd SolveNormalEquations(int n, std::vector<Eigen::Triplet<double>>* a, double prior,
+                                     const Eigen::VectorXd& rhs, double fallback) {
+  for (int i = 0; i < n; ++i) a->emplace_back(i, i, prior);
+  Eigen::SparseMatrix<double> m(n, n);
+  m.setFromTriplets(a->begin(), a->end());
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(m);
+  if (ldlt.info() != Eigen::Success) return Eigen::VectorXd::Constant(n, fallback);
+  return ldlt.solve(rhs);
+}
+
+// Per photo and channel, the level: least squares of sum N (g_a m_a -
+// g_b m_b)^2 / sn^2 over the overlaps' means + sum (1 - g)^2 / sg^2
+// (OpenCV's GainCompensator model).
+std::vector<cv::Vec3d> Levels(const std::vector<Overlap>& overlaps, int n) {
+  constexpr double kSigmaG = 0.1;
+  std::vector<cv::Vec3d> levels(n, cv::Vec3d(1, 1, 1));
+  for (int ch = 0; ch < 3; ++ch) {
+    std::vector<Eigen::Triplet<double>> a;
+    for (const Overlap& o : overlaps) {
+      double ma = 0, mb = 0;
+      int count = 0;
+      for (const OverlapPart& p : o.parts) {
+        ma += p.a[ch] * p.count, mb += p.b[ch] * p.count, count += p.count;
+      }
+      ma /= count, mb /= count;
+      const double w = count / (kSigmaN * kSigmaN);
+      a.emplace_back(o.a, o.a, w * ma * ma);
+      a.emplace_back(o.b, o.b, w * mb * mb);
+      a.emplace_back(o.a, o.b, -w * ma * mb);
+      a.emplace_back(o.b, o.a, -w * ma * mb);
+    }
+    const Eigen::VectorXd rhs = Eigen::VectorXd::Constant(n, 1.0 / (kSigmaG * kSigmaG));
+    const Eigen::VectorXd x = SolveNormalEquations(n, &a, 1.0 / (kSigmaG * kSigmaG), rhs, 1.0);
+    for (int i = 0; i < n; ++i) levels[i][ch] = std::clamp(x(i), 0.5, 2.0);
+  }
+  return levels;
+}
+
+// Per photo, the brightness's tilt across it, the same in every channel so
+// that no colour drifts (and no band ratio, so the vegetation index keeps
+// its values): least squares of Y_a (1 + t_a . p_a) - Y_b (1 + t_b . p_b)
+// over the overlaps' parts, Y the mean luminance at the photos' levels,
+// pulled towards 0.
+std::vector<Eigen::Vector2d> Tilts(const std::vector<Overlap>& overlaps,
+                                   const std::vector<cv::Vec3d>& levels, int n) {
+  constexpr double kSigmaTilt = 0.1;
+  auto luminance = [](const cv::Vec3d& bgr, const cv::Vec3d& level) {
+    return 0.114 * bgr[0] * level[0] + 0.587 * bgr[1] * level[1] + 0.299 * bgr[2] * level[2];
+  };
+  std::vector<Eigen::Triplet<double>> a;
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(2 * n);
+  for (const Overlap& o : overlaps) {
+    for (const OverlapPart& p : o.parts) {
+      if (p.count < 5) continue;
+      const double ya = luminance(p.a, levels[o.a]), yb = luminance(p.b, levels[o.b]);
+      const double row[4] = {ya * p.ax, ya * p.ay, -yb * p.bx, -yb * p.by};
+      const int at[4] = {2 * o.a, 2 * o.a + 1, 2 * o.b, 2 * o.b + 1};
+      const double w = p.count / (kSigmaN * kSigmaN);
+      for (int r = 0; r < 4; ++r) {
+        rhs(at[r]) -= w * row[r] * (ya - yb);
+        for (int c = 0; c < 4; ++c) a.emplace_back(at[r], at[c], w * row[r] * row[c]);
+      }
+    }
+  }
+  const Eigen::VectorXd t = SolveNormalEquations(2 * n, &a, 1.0 / (kSigmaTilt * kSigmaTilt), rhs, 0.0);
+  std::vector<Eigen::Vector2d> tilts(n);
+  for (int i = 0; i < n; ++i) {
+    tilts[i] = Eigen::Vector2d(std::clamp(t(2 * i), -0.5, 0.5), std::clamp(t(2 * i + 1), -0.5, 0.5));
+  }
+  return tilts;
+}
+
+}  // namespace
+
+std::vector<PhotoGain> ExposureGains(const PhotoSet& set, const BundleResult& b,
+                                     const std::vector<PhotoPair>& pairs,
+                                     const std::vector<Vignetting>& vignetting) {
+  const int n = static_cast<int>(set.photos.size());
+  const std::vector<Overlap> overlaps = Overlaps(set, b, pairs, vignetting);
+  const std::vector<cv::Vec3d> levels = Levels(overlaps, n);
+  const std::vector<Eigen::Vector2d> tilts = Tilts(overlaps, levels, n);
+  std::vector<PhotoGain> gains(n);
+  for (int i = 0; i < n; ++i) {
+    gains[i].level = levels[i];
+    gains[i].across = levels[i] * tilts[i].x();
+    gains[i].down = levels[i] * tilts[i].y();
+  }
+  return gains;
+}
+
+}  // namespace fleetmap::imaging
