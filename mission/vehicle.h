@@ -10,6 +10,9 @@ namespace fleetmap::mission {
 /// The highest survey altitude fleetmap plans for, m above the take-off
 /// point (the `altitude_m` key's maximum).
 inline constexpr double kMaxAltitudeM = 500.0;
+/// The fastest a survey vehicle flies, m/s (144 km/h: above any mapping
+/// multirotor's or fixed wing's cruise); the speed keys' maximum.
+inline constexpr double kMaxSurveySpeedMps = 40.0;
 
 /// One member of the fleet, as configured.
 struct Vehicle {

@@ -231,7 +231,8 @@ std::map<std::string, mission::Platform> ReadPlatforms(YamlMap m, YamlContext* c
     plat.payload_kg = p.Number("payload_kg", plat.payload_kg, Range::NonNegative());
     plat.autonomy_min = p.Number("autonomy_min", plat.autonomy_min, {0, 600, true});
     plat.wind_load_mps = p.Number("wind_load_mps", plat.wind_load_mps, Range::NonNegative());
-    plat.max_speed_mps = p.Number("max_speed_mps", plat.max_speed_mps, {0, 100, true});
+    plat.max_speed_mps =
+        p.Number("max_speed_mps", plat.max_speed_mps, {0, mission::kMaxSurveySpeedMps, true});
     YamlMap physics = p.Map("physics");
     const bool efficiency_given = physics.valid() && physics.Has("power_efficiency");
     ReadPhysics(physics, &plat.physics, ctx);
@@ -391,7 +392,7 @@ std::vector<VehicleInput> ReadFleet(const YAML::Node& fleet,
     veh.platform = platforms.at(platform);
     veh.camera = cameras.at(v.Choice("camera", "default", camera_names));
     veh.altitude_m = v.Number("altitude_m", veh.altitude_m, {0, mission::kMaxAltitudeM, true, false});
-    veh.speed_mps = v.Number("speed_mps", veh.speed_mps, {0, 100, true, false});
+    veh.speed_mps = v.Number("speed_mps", veh.speed_mps, {0, mission::kMaxSurveySpeedMps, true});
     veh.batteries = static_cast<int>(v.Integer("batteries", veh.batteries, {1, 100}));
     CheckSurveyGsd(v, veh, ctx);
     if (veh.speed_mps > veh.platform.max_speed_mps + 1e-9) {

@@ -496,5 +496,16 @@ TEST(Config, AnAltitudeWhosePhotosNoSurveyFliesIsAnError) {
                         "fleet[0].altitude_m: at 1.0 m camera 'c'", 17));
 }
 
+// A platform as fast as a racing drone validated at 90 m/s (324 km/h).
+TEST(Config, ASpeedNoSurveyFliesIsAnError) {
+  std::string yaml = Replace(std::string(kValid), "    platform: hummingbird\n",
+                             "    platform: racer\n");
+  yaml = Replace(yaml, "    speed_mps: 5\n", "    speed_mps: 80\n");
+  yaml += "platforms:\n  racer: {base: hummingbird, max_speed_mps: 90}\n";
+  EXPECT_TRUE(FailsWith(yaml, "platforms.racer.max_speed_mps: expected a number (0, 40], got 90",
+                        24));
+  EXPECT_TRUE(FailsWith(yaml, "fleet[0].speed_mps: expected a number (0, 40], got 80", 17));
+}
+
 }  // namespace
 }  // namespace fleetmap::pipeline
