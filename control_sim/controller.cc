@@ -93,13 +93,15 @@ class OuterLoop {
 };
 
 /// What both attitude laws share: the outer (position) loop, which tilts
-/// the thrust towards the acceleration it asks for, and the vehicle's
-/// inertia and angular acceleration limit.
+/// the thrust towards the acceleration it asks for, the vehicle's inertia
+/// and angular acceleration limit, and the attitude and rate loops' gains
+/// (PID's k_att and k_rate, the backstepping's c1 and c2).
 class TiltingController : public Controller {
  protected:
   TiltingController(const mission::PlatformPhysics& p, const GainOptions& g)
       : outer_(p.mass_kg, g), J_(p.inertia_kgm2),
-        max_alpha_(Quadrotor(p).MaxAngularAcceleration()) {}
+        max_alpha_(Quadrotor(p).MaxAngularAcceleration()),
+        k_att_(2 * std::numbers::pi * g.attitude_hz), k_rate_(kRateLoop * k_att_) {}
   /// The thrust and the attitude set point for the reference at `t`.
   void Tilt(double t, const Estimate& est, const ReferenceFn& ref, double dt, bool feedforward) {
     const Reference r = ref(t);
@@ -110,6 +112,7 @@ class TiltingController : public Controller {
   OuterLoop outer_;
   Eigen::Vector3d J_;
   Eigen::Vector3d max_alpha_;
+  const double k_att_, k_rate_;
   double thrust_ = 0.0;
   Eigen::Vector3d rpy_d_ = Eigen::Vector3d::Zero();
 };
@@ -120,11 +123,7 @@ class TiltingController : public Controller {
 class PidController : public TiltingController {
  public:
   PidController(const mission::PlatformPhysics& p, const GainOptions& g, bool feedforward)
-      : TiltingController(p, g), feedforward_(feedforward) {
-    k_att_ = 2 * std::numbers::pi * g.attitude_hz;
-    k_rate_ = kRateLoop * k_att_;
-    ki_ = g.integral * k_rate_ * k_att_;
-  }
+      : TiltingController(p, g), feedforward_(feedforward), ki_(g.integral * k_rate_ * k_att_) {}
   std::string name() const override { return feedforward_ ? "pid_ff" : "pid"; }
   void Outer(double t, const Estimate& est, const ReferenceFn& ref, double dt) override {
     Tilt(t, est, ref, dt, feedforward_);
@@ -149,7 +148,7 @@ class PidController : public TiltingController {
 
  private:
   bool feedforward_;
-  double k_att_, k_rate_, ki_;
+  double ki_;
   Eigen::Vector3d integral_ = Eigen::Vector3d::Zero();
 };
 
@@ -166,11 +165,7 @@ class PidController : public TiltingController {
 class BacksteppingFstController : public TiltingController {
  public:
   BacksteppingFstController(const mission::PlatformPhysics& p, const GainOptions& g, bool fst)
-      : TiltingController(p, g), fst_(fst) {
-    c1_ = 2 * std::numbers::pi * g.attitude_hz;
-    c2_ = kRateLoop * c1_;
-    lambda_ = g.integral * c1_ * c1_;
-  }
+      : TiltingController(p, g), fst_(fst), lambda_(g.integral * k_att_ * k_att_) {}
   std::string name() const override { return fst_ ? "backstepping_fst" : "backstepping"; }
   void Outer(double t, const Estimate& est, const ReferenceFn& ref, double dt) override {
     Tilt(t, est, ref, dt, true);
@@ -189,7 +184,7 @@ class BacksteppingFstController : public TiltingController {
     const Eigen::Vector3d err = AttitudeError(rpy_d_, est.rpy);
     for (int i = 0; i < 3; ++i) {
       const double e1 = err[i];
-      const double wd_raw = c1_ * e1 + rate_d_[i] + lambda_ * chi_[i];
+      const double wd_raw = k_att_ * e1 + rate_d_[i] + lambda_ * chi_[i];
       const double wd = std::clamp(wd_raw, -kMaxRateRadps, kMaxRateRadps);
       // Anti-windup: integrate only while the virtual rate is not limited;
       // the integral may bias the rate by at most 0.5 rad/s.
@@ -202,8 +197,8 @@ class BacksteppingFstController : public TiltingController {
       // law is J (w_d' + e1 + c2 e2), which expands to eq. 11. A saturated
       // virtual rate has no derivative.
       const double wd_dot =
-          (wd == wd_raw ? c1_ * (rate_d_[i] - est.rates[i]) + lambda_ * e1 : 0.0) + accel_d_[i];
-      alpha[i] = std::clamp(wd_dot + e1 + c2_ * e2, -max_alpha_[i], max_alpha_[i]);
+          (wd == wd_raw ? k_att_ * (rate_d_[i] - est.rates[i]) + lambda_ * e1 : 0.0) + accel_d_[i];
+      alpha[i] = std::clamp(wd_dot + e1 + k_rate_ * e2, -max_alpha_[i], max_alpha_[i]);
     }
     const Eigen::Vector3d Jw = J_.cwiseProduct(est.rates);
     return {thrust_, J_.cwiseProduct(alpha) + est.rates.cross(Jw)};
@@ -215,7 +210,7 @@ class BacksteppingFstController : public TiltingController {
 
  private:
   bool fst_;
-  double c1_, c2_, lambda_;
+  double lambda_;
   Eigen::Vector3d rate_d_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d accel_d_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d chi_ = Eigen::Vector3d::Zero();

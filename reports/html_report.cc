@@ -167,7 +167,8 @@ void Intro(const json& s, std::ostringstream& h) {
     const json& m = s["mission"];
     h << "<p>" << Num(m.value("field_area_m2", json()), 0) << " m² flyable, UTM zone "
       << Escape(m.value("utm_zone", "")) << " (EPSG:" << m.value("epsg", 0) << "), "
-      << m.value("vehicles", 0) << " vehicles, fleetmap "
+      << m.value("vehicles", 0) << (m.value("vehicles", 0) == 1 ? " vehicle" : " vehicles")
+      << ", fleetmap "
       << Escape(m.value("fleetmap_version", "")) << ".</p>\n";
   } else {
     const json& mo = s.value("mosaic", json::object());
