@@ -286,7 +286,7 @@ void ReadSummary(const fs::path& out, reports::ReportInputs* in) {
 // index.html and the tables as CSV; `report` is committed by the caller.
 void WritePage(const reports::ReportInputs& in, const fs::path& dir) {
   WriteFileAtomic(dir / "index.html", reports::HtmlReport(in));
-  WriteFileAtomic(dir / "timing.csv", reports::TimingCsv(in.timing));
+  WriteFileAtomic(dir / "timing.csv", reports::TimingCsv(in.timing, in.stages));
   if (in.summary.contains("mosaic")) {
     WriteFileAtomic(dir / "mosaic_quality.csv", reports::MosaicQualityCsv(in.summary));
   }
@@ -307,6 +307,7 @@ void RunReportStage(const Config& config, const fs::path& out, std::ostream& log
   }
   reports::ReportInputs in;
   in.title = "fleetmap report: " + config.mission.name;
+  in.stages = StageNames();
   ReadSummary(out, &in);
   in.partition = ReadJson(out / "plan" / "partition.geojson");
   in.paths = ReadJson(out / "plan" / "paths.geojson");
@@ -331,6 +332,7 @@ void RunMapReport(const fs::path& out, const std::string& digest, const std::str
                   std::ostream& log) {
   reports::ReportInputs in;
   in.title = "fleetmap map: " + name;
+  in.stages = StageNames();
   ReadSummary(out, &in);
   Overlays(out / "map", in.summary, &in);
   Libraries(&in);

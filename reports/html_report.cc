@@ -423,9 +423,9 @@ void NotInMapSection(const json& photos, std::ostringstream& h) {
   h << "</table>\n";
 }
 
-void TimingSection(const json& t, std::ostringstream& h) {
+void TimingSection(const json& t, const std::vector<std::string>& stages, std::ostringstream& h) {
   h << "<h2>Timing</h2>\n<table><tr><th>stage</th><th>time (s)</th><th>peak memory (MB)</th></tr>\n";
-  for (const char* st : {"plan", "simulate", "capture", "mosaic", "report"}) {
+  for (const std::string& st : stages) {
     if (!t.contains(st)) continue;
     h << "<tr><td>" << st << "</td><td>" << Num(t[st].value("time_s", json()), 2) << "</td><td>"
       << Num(t[st].value("peak_memory_mb", json()), 0) << "</td></tr>\n";
@@ -498,7 +498,7 @@ std::string HtmlReport(const ReportInputs& in) {
   if (!mosaic.value("photos_not_in_map", json::array()).empty()) {
     NotInMapSection(mosaic["photos_not_in_map"], h);
   }
-  if (!in.timing.empty()) TimingSection(in.timing, h);
+  if (!in.timing.empty()) TimingSection(in.timing, in.stages, h);
   if (!in.series.empty()) ChartsSection(in.series, h);
   Scripts(in, h);
   return h.str();

@@ -24,6 +24,7 @@ struct Overlay {
 /// the mosaic stage) are left out of the page.
 struct ReportInputs {
   std::string title;          ///< "fleetmap report: belmonte", "fleetmap map: seneca"
+  std::vector<std::string> stages;  ///< the stages in their order, for the timing table
   nlohmann::json summary;     ///< OUT/summary.json
   nlohmann::json timing;      ///< OUT/timing.json (an empty object when there is none)
   nlohmann::json partition;   ///< OUT/plan/partition.geojson

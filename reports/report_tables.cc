@@ -62,10 +62,10 @@ std::string MosaicQualityCsv(const json& summary) {
   return s.str();
 }
 
-std::string TimingCsv(const json& timing) {
+std::string TimingCsv(const json& timing, const std::vector<std::string>& stages) {
   std::ostringstream s;
   s << "stage,time_s,peak_memory_mb\n";
-  for (const char* st : {"plan", "simulate", "capture", "mosaic", "report"}) {
+  for (const std::string& st : stages) {
     const json t = timing.value(st, json());
     if (t.is_null()) continue;
     s << st << "," << Cell(t.value("time_s", json())) << "," << Cell(t.value("peak_memory_mb", json()))

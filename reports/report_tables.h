@@ -12,7 +12,8 @@ std::string PathsCsv(const nlohmann::json& summary);
 /// OUT/report/mosaic_quality.csv: key,value for every scalar of `mosaic`
 /// (nested keys joined with '.').
 std::string MosaicQualityCsv(const nlohmann::json& summary);
-/// OUT/report/timing.csv: stage,time_s,peak_memory_mb.
-std::string TimingCsv(const nlohmann::json& timing);
+/// OUT/report/timing.csv: stage,time_s,peak_memory_mb, a row for each of
+/// `stages` that `timing` holds, in their order.
+std::string TimingCsv(const nlohmann::json& timing, const std::vector<std::string>& stages);
 
 }  // namespace fleetmap::reports
