@@ -35,6 +35,7 @@ add_library(fleetmap_imaging
   mosaic/compose/photo_cache.cc
   mosaic/compose/seam_shift.cc
   mosaic/compose/seam_ties.cc
+  mosaic/compose/seam_visibility.cc
   mosaic/compose/vignetting.cc
   mosaic/outputs/mosaic_quality.cc
   mosaic/outputs/overviews.cc

@@ -381,6 +381,15 @@ void MapSection(const json& mosaic, bool mission, std::ostringstream& h) {
              " samples measured; the others' two views do not correlate)";
   }
   row("seam misalignment RMS (px)", seams);
+  if (mosaic.contains("seam_visibility")) {
+    const json& v = mosaic["seam_visibility"];
+    row("seam visibility (1: no more than the field's texture)",
+        Num(v.value("ratio", json()), 2) + " (the brightness step across the seams " +
+            Num(v.value("seam_step_dn", json()), 1) + " DN, inside one photo " +
+            Num(v.value("control_step_dn", json()), 1) + " DN; the two views disagree along " +
+            Num(v.value("disagreeing_share", json(0.0)).get<double>() * 100, 1) +
+            " % of the seam lines)");
+  }
   if (mosaic.contains("ground")) {
     const json& g = mosaic["ground"];
     const bool dsm = g.contains("file") && g["file"].is_string();

@@ -41,6 +41,7 @@ add_executable(fleetmap_tests
   imaging/mosaic/bundle/ground_surface_test.cc
   imaging/mosaic/compose/seam_shift_test.cc
   imaging/mosaic/compose/seam_ties_test.cc
+  imaging/mosaic/compose/seam_visibility_test.cc
   imaging/mosaic/compose/ortho_test.cc
   imaging/mosaic/real_photos_test.cc
   imaging/mosaic/outputs/vegetation_index_test.cc

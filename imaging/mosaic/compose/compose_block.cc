@@ -133,12 +133,15 @@ struct SeamAt {
 // the seams; the brightness steps on the seam lines counted, and one seam
 // pixel in kSeamEvery kept for measuring.
 void ComposePixels(const BlockContext& ctx, const std::vector<Candidate>& cands,
-                   const BlockRect& q, ComposedBlock* out, std::vector<SeamAt>* seam_at) {
+                   const BlockRect& q, ComposedBlock* out, cv::Mat* labels,
+                   std::vector<SeamAt>* seam_at) {
   const double gsd = ctx.ortho.gsd_m;
   const double feather = std::max(ctx.feather_m, 1e-6);
   const int bw = q.width, bh = q.height;
   out->pixels.create(bh, bw, CV_8UC4);
   out->pixels.setTo(cv::Scalar(0, 0, 0, 0));
+  labels->create(bh, bw, CV_32S);
+  labels->setTo(cv::Scalar(-1));
   const int cells_x = CellsAcross(bw), cells_y = CellsAcross(bh);
   const std::vector<std::vector<int>> active = ActiveCandidates(cands, cells_x, cells_y, feather);
   constexpr int kHalf = kSeamPatch / 2;
@@ -146,17 +149,20 @@ void ComposePixels(const BlockContext& ctx, const std::vector<Candidate>& cands,
   std::vector<float> us(cands.size()), vs(cands.size());
   for (int y = 0; y < bh; ++y) {
     cv::Vec4b* row = out->pixels.ptr<cv::Vec4b>(y);
+    int* label = labels->ptr<int>(y);
     for (int x = 0; x < bw; ++x) {
       const CellWeights w = WeightsAt(x, y);
       const Nearest n = NearestAt(cands, active[static_cast<size_t>(w.j) * cells_x + w.i], w, &us, &vs);
       if (n.best < 0) continue;
+      label[x] = cands[n.best].c;
       cv::Vec3f col = CorrectedColour(cands[n.best], us[n.best], vs[n.best]);
       if (n.second >= 0 && n.s2 - n.s1 < feather) {
         const float w1 = static_cast<float>(0.5 + 0.5 * (n.s2 - n.s1) / feather);
         const cv::Vec3f other = CorrectedColour(cands[n.second], us[n.second], vs[n.second]);
-        float step = 0;
+        float step = 0, differ = 0;
         for (int ch = 0; ch < 3; ++ch) {
           step += col[ch] - other[ch];
+          differ += std::fabs(col[ch] - other[ch]);
           col[ch] = w1 * col[ch] + (1 - w1) * other[ch];
         }
         // The brightness step between the two photos on the seam line:
@@ -165,6 +171,8 @@ void ComposePixels(const BlockContext& ctx, const std::vector<Candidate>& cands,
         if (on_seam) {
           out->step_sum += std::fabs(step) / 3.0;
           ++out->step_count;
+          ++out->visibility.seam_pixels;
+          if (differ / 3 > kDisagreeDn) ++out->visibility.disagreeing_pixels;
         }
         // Seam samples whose patch lies inside the block.
         if (on_seam && x >= kHalf && y >= kHalf && x + kHalf <= bw && y + kHalf <= bh &&
@@ -227,7 +235,9 @@ ComposedBlock ComposeBlock(const BlockContext& ctx, const PhotoSet& set, PhotoCa
   const std::vector<Candidate> cands = CandidatesWithImages(ctx, set, cache, q, photos);
   ComposedBlock out;
   std::vector<SeamAt> seam_at;
-  ComposePixels(ctx, cands, q, &out, &seam_at);
+  cv::Mat labels;
+  ComposePixels(ctx, cands, q, &out, &labels, &seam_at);
+  MeasureSeamVisibility(out.pixels, labels, &out.visibility);
   MeasureSeams(ctx, cands, q, seam_at, &out.seams);
   CountCoverage(AreaMask(ctx, q), &out);
   return out;

@@ -4,6 +4,7 @@
 
 #include "imaging/mosaic/compose/lattice.h"
 #include "imaging/mosaic/compose/photo_cache.h"
+#include "imaging/mosaic/compose/seam_visibility.h"
 
 namespace fleetmap::imaging {
 
@@ -14,6 +15,7 @@ struct ComposedBlock {
   std::vector<SeamSample> seams;
   double step_sum = 0;  ///< brightness steps on the seam lines, summed
   long long step_count = 0;
+  SeamVisibility visibility;
 };
 
 /// One output block: the photos that compose it (PhotosComposing), nearest

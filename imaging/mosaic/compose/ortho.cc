@@ -131,6 +131,7 @@ void ComposeBatches(const BlockContext& ctx, const PhotoSet& set, PhotoCache& ca
       covered += blk.covered;
       step_sum += blk.step_sum;
       step_count += blk.step_count;
+      r->seam_visibility.Add(blk.visibility);
       r->seams.insert(r->seams.end(), blk.seams.begin(), blk.seams.end());
       writer->Write(batches[k][m].x, batches[k][m].y, blk.pixels, pyramids[m]);
     }

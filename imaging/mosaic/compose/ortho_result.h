@@ -3,6 +3,7 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "imaging/mosaic/compose/seam_visibility.h"
 #include "imaging/mosaic/compose/vignetting.h"
 
 namespace fleetmap::imaging {
@@ -41,6 +42,8 @@ struct OrthoResult {
   /// Mean brightness step (of 255) between the two photos on the seam
   /// lines, after the corrections: what shows as a photo's outline.
   double seam_step_dn = 0.0;
+  /// How visible the seams are against the field's own texture.
+  SeamVisibility seam_visibility;
   double compose_time_s = 0.0;
   double cog_time_s = 0.0;
 };
