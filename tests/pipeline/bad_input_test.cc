@@ -29,6 +29,7 @@ namespace fs = std::filesystem;
 using testing_util::FreshDir;
 using testing_util::kValid;
 using testing_util::Replace;
+using testing_util::SmallSquare;
 using testing_util::RunFleetmap;
 using testing_util::WriteFile;
 
@@ -462,8 +463,9 @@ std::vector<BadCommand> CommandCatalogue() {
       // Another mission's plan over A's flights: the report once showed B's
       // plan with A's flights.
       {"report_of_a_plan_over_another_missions_flights",
-       [m](const fs::path& d) {
-         EXPECT_EQ(RunFleetmap({"simulate", m(d), "-o", (d / "out").string()}).exit_code, 0);
+       [](const fs::path& d) {
+         const std::string a = WriteFile(d / "a.yaml", SmallSquare()).string();
+         EXPECT_EQ(RunFleetmap({"simulate", a, "-o", (d / "out").string()}).exit_code, 0);
          EXPECT_EQ(RunFleetmap({"plan", OtherMission(d), "-o", (d / "out").string()}).exit_code, 0);
          return Args({"report", OtherMission(d), "-o", (d / "out").string()});
        },

@@ -164,7 +164,7 @@ TEST(CliSimulate, UnstableGainsAreAnErrorAndWriteNoFlightLogs) {
 // 0 m into the summary, an approach that never happened.
 TEST(CliSimulate, AFleetOfOneHasNoClosestApproach) {
   const auto dir = testing_util::FreshDir("sim_one");
-  testing_util::WriteFile(dir / "mission.yaml", testing_util::kValid);
+  testing_util::WriteFile(dir / "mission.yaml", testing_util::SmallSquare());
   auto r = testing_util::RunFleetmap(
       {"simulate", (dir / "mission.yaml").string(), "-o", (dir / "out").string()});
   ASSERT_EQ(r.exit_code, 0) << r.err;

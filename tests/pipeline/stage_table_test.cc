@@ -48,7 +48,7 @@ TEST(StageTable, TheCapturesThreadCountDoesNotCarryIntoTheNextStage) {
   const auto dir = testing_util::FreshDir("stage_threads");
   // Small photos, so that rendering them on one thread is quick.
   const std::string yaml =
-      testing_util::Replace(testing_util::kValid, "    platform: hummingbird\n",
+      testing_util::Replace(testing_util::SmallSquare(), "    platform: hummingbird\n",
                             "    platform: hummingbird\n    camera: small\n") +
       "cameras:\n  small: {resolution_px: [160, 120]}\n"
       "imaging: {threads: 1, truth_gsd_m: 0.2, write_truth: false}\n";

@@ -40,4 +40,19 @@ inline std::string Replace(std::string text, const std::string& from, const std:
   return text;
 }
 
+/// kValid on a 170 x 55 m corner of its square, without the no-fly zone: a
+/// flight of a minute, for tests of what a stage does rather than of what
+/// it flies (under the sanitizers the whole square's flight takes 45 s).
+inline std::string SmallSquare() {
+  std::string text = Replace(kValid,
+                             "    - [40.1890, -3.4800]\n    - [40.1910, -3.4800]\n"
+                             "    - [40.1910, -3.4840]\n",
+                             "    - [40.1890, -3.4820]\n    - [40.1895, -3.4820]\n"
+                             "    - [40.1895, -3.4840]\n");
+  return Replace(text,
+                 "  no_fly:\n    - name: well\n      boundary: [[40.1900, -3.4830], [40.1900, "
+                 "-3.4829], [40.1901, -3.4829]]\n",
+                 "");
+}
+
 }  // namespace fleetmap::testing_util
