@@ -30,6 +30,7 @@ add_library(fleetmap_imaging
   mosaic/compose/block_order.cc
   mosaic/compose/compose_block.cc
   mosaic/compose/exposure.cc
+  mosaic/compose/gain_field.cc
   mosaic/compose/lattice.cc
   mosaic/compose/ortho.cc
   mosaic/compose/photo_cache.cc

@@ -81,6 +81,10 @@ const OptionSchema<MosaicOptions>& MosaicOptions::Schema() {
                 "tie points measured along the seams every so many metres, for the ground "
                 "surface (docs/imaging.md, step 5); 0: none")
         .Bool("exposure_compensation", &O::exposure_compensation, "per-photo gains")
+        .Choice("exposure_model", &O::exposure_model, GainModelNames(),
+                "exposure model: `tilt`, a level per channel and a plane across each photo; "
+                "`field`, the level and a smooth gain on 8 x 8 nodes over each photo, which "
+                "takes out the sun's hotspot (Seneca's seam visibility 1.23 and 1.02)")
         .Bool("vignetting_correction", &O::vignetting_correction,
               "fit each camera's vignetting over the overlaps and remove it")
         .Integer("block_px", &O::block_px, {64, 8192},

@@ -45,6 +45,14 @@ inline const std::vector<std::string>& FeatureDetectorNames() {
   return names;
 }
 
+/// How the photos' brightness is made to agree (exposure.h): a level per
+/// channel and a tilt across each photo, or a level and a smooth gain field.
+enum class GainModel { kTilt, kField };
+inline const std::vector<std::string>& GainModelNames() {
+  static const std::vector<std::string> names = {"tilt", "field"};
+  return names;
+}
+
 /// What the map is orthorectified onto: "auto" (the surface fitted to the
 /// tie points when it reprojects them better than the plane), "plane" (the
 /// bundle's) or "surface".
@@ -104,6 +112,7 @@ struct MosaicOptions {
   /// (seam_ties.h); 0: none.
   double seam_tie_step_m = 1.5;
   bool exposure_compensation = true;
+  GainModel exposure_model = GainModel::kField;
   bool vignetting_correction = true;  ///< fit each camera's vignetting over the overlaps, remove it
   int block_px = 512;          ///< output block (and COG tile) size
   double cache_mb = 1024;      ///< decoded photos kept in memory

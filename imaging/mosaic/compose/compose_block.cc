@@ -53,6 +53,11 @@ std::vector<Candidate> CandidatesWithImages(const BlockContext& ctx, const Photo
     cd.level = cv::Vec3f(g.level);
     cd.across = cv::Vec3f(g.across) * (1.0f / std::max(1, in.width));
     cd.down = cv::Vec3f(g.down) * (1.0f / std::max(1, in.height));
+    if (!g.field.empty()) {
+      cd.field = &g.field;
+      cd.field_sx = static_cast<float>(g.field.cols - 1) / std::max(1, in.width);
+      cd.field_sy = static_cast<float>(g.field.rows - 1) / std::max(1, in.height);
+    }
   }
   return cands;
 }

@@ -1,59 +1,48 @@
 #include "imaging/mosaic/compose/exposure.h"
 
 #include <Eigen/SparseCholesky>
-#include <Eigen/SparseCore>
 #include <algorithm>
-#include <array>
 #include <cmath>
+#include <utility>
 
+#include "imaging/mosaic/compose/exposure_solve.h"
 #include "imaging/mosaic/compose/lattice.h"
 
 namespace fleetmap::imaging {
-namespace {
 
-// Where two photos see the same ground: their colours (after the
-// vignetting) averaged over each of 3 x 3 parts of the first photo, with
-// where in each photo that part lies, as (u - cx) / width, (v - cy) / height.
-constexpr int kOverlapParts = 3;
-struct OverlapPart {
-  cv::Vec3d a, b;  // mean colours
-  double ax = 0, ay = 0, bx = 0, by = 0;
-  int count = 0;
-};
-struct Overlap {
-  int a = 0, b = 0;
-  std::array<OverlapPart, kOverlapParts * kOverlapParts> parts;
-};
+bool SampleColour(const GainInputs& in, int c, const Eigen::Vector2d& g, cv::Vec3f* colour,
+                  double* u, double* v) {
+  const cv::Mat& small = in.set.photos[c].preview;
+  if (small.empty() || !ProjectGround(in.b, c, g.x(), g.y(), u, v)) return false;
+  const double sx = static_cast<double>(small.cols) / in.set.photos[c].width_px;
+  const double sy = static_cast<double>(small.rows) / in.set.photos[c].height_px;
+  if (!Bilinear(small, *u * sx, *v * sy, colour)) return false;
+  const int k = in.b.cameras[c].intrinsics;
+  *colour *= static_cast<float>(1.0 / in.vignetting[k].Factor(RadiusSquaredAt(in.b.intrinsics[k], *u, *v)));
+  return true;
+}
 
-std::vector<Overlap> Overlaps(const PhotoSet& set, const BundleResult& b,
-                              const std::vector<PhotoPair>& pairs,
-                              const std::vector<Vignetting>& vignetting) {
-  // The previews are enough for brightness over a photo.
+std::vector<Overlap> Overlaps(const GainInputs& in, const std::vector<PhotoPair>& pairs) {
+  const BundleResult& b = in.b;
   auto sample = [&](int c, const Eigen::Vector2d& g, cv::Vec3f* colour, double* x, double* y) {
     double u, v;
-    const cv::Mat& small = set.photos[c].preview;
-    if (small.empty() || !ProjectGround(b, c, g.x(), g.y(), &u, &v)) return false;
-    const double sx = static_cast<double>(small.cols) / set.photos[c].width_px;
-    const double sy = static_cast<double>(small.rows) / set.photos[c].height_px;
-    if (!Bilinear(small, u * sx, v * sy, colour)) return false;
-    const int k = b.cameras[c].intrinsics;
-    const Intrinsics& in = b.intrinsics[k];
-    *colour *= static_cast<float>(1.0 / vignetting[k].Factor(RadiusSquaredAt(in, u, v)));
-    *x = (u - in.cx) / std::max(1, in.width);
-    *y = (v - in.cy) / std::max(1, in.height);
+    if (!SampleColour(in, c, g, colour, &u, &v)) return false;
+    const Intrinsics& k = b.intrinsics[b.cameras[c].intrinsics];
+    *x = (u - k.cx) / std::max(1, k.width);
+    *y = (v - k.cy) / std::max(1, k.height);
     return true;
   };
   std::vector<Overlap> out;
   for (const PhotoPair& pr : pairs) {
     if (!b.cameras[pr.a].registered || !b.cameras[pr.b].registered) continue;
-    const Intrinsics& in = b.intrinsics[b.cameras[pr.a].intrinsics];
+    const Intrinsics& first = b.intrinsics[b.cameras[pr.a].intrinsics];
     Overlap o;
     o.a = pr.a;
     o.b = pr.b;
     int total = 0;
     for (int i = 1; i < 16; ++i) {
       for (int j = 1; j < 16; ++j) {
-        const Eigen::Vector2d g = BackProject(b, pr.a, in.width * i / 16.0, in.height * j / 16.0);
+        const Eigen::Vector2d g = BackProject(b, pr.a, first.width * i / 16.0, first.height * j / 16.0);
         cv::Vec3f ca, cb;
         double ax, ay, bx, by;
         if (!std::isfinite(g.x()) || !sample(pr.a, g, &ca, &ax, &ay) ||
@@ -80,12 +69,45 @@ std::vector<Overlap> Overlaps(const PhotoSet& set, const BundleResult& b,
   return out;
 }
 
+std::vector<PhotoPair> OverlappingPairs(const BundleResult& b) {
+  struct Box { double x0, y0, x1, y1; bool ok; };
+  const int n = static_cast<int>(b.cameras.size());
+  std::vector<Box> box(n, Box{0, 0, 0, 0, false});
+  for (int c = 0; c < n; ++c) {
+    if (!b.cameras[c].registered) continue;
+    const Intrinsics& in = b.intrinsics[b.cameras[c].intrinsics];
+    Box bx{1e300, 1e300, -1e300, -1e300, true};
+    for (const auto& [u, v] : {std::pair{0.0, 0.0}, {1.0, 0.0}, {0.0, 1.0}, {1.0, 1.0}}) {
+      const Eigen::Vector2d g = BackProject(b, c, u * in.width, v * in.height);
+      if (!std::isfinite(g.x())) bx.ok = false;
+      bx.x0 = std::min(bx.x0, g.x()), bx.y0 = std::min(bx.y0, g.y());
+      bx.x1 = std::max(bx.x1, g.x()), bx.y1 = std::max(bx.y1, g.y());
+    }
+    box[c] = bx;
+  }
+  std::vector<PhotoPair> out;
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      const Box& p = box[i];
+      const Box& q = box[j];
+      if (!p.ok || !q.ok) continue;
+      const double w = std::min(p.x1, q.x1) - std::max(p.x0, q.x0);
+      const double h = std::min(p.y1, q.y1) - std::max(p.y0, q.y0);
+      const double smaller = std::min((p.x1 - p.x0) * (p.y1 - p.y0), (q.x1 - q.x0) * (q.y1 - q.y0));
+      if (w <= 0 || h <= 0 || w * h < 0.2 * smaller) continue;
+      PhotoPair pr;
+      pr.a = i, pr.b = j;
+      out.push_back(pr);
+    }
+  }
+  return out;
+}
+
 constexpr double kSigmaN = 10.0;  // DN, of a mean over an overlap
 
-// The solution of (A + prior I) x = rhs, A given as triplets (summed where
-// they repeat): each overlap ties two photos, so A is sparse (a dense 2n x
+// Each overlap ties two photos, so A is sparse (a dense 2n x
 // 2n matrix would take 3.2 GB at 10 000 photos, and its factorisation grows
-// as n^3). `fallback` (what the prior pulls towards) if it cannot be solved.
+// as n^3).
 Eigen::VectorXd SolveNormalEquations(int n, std::vector<Eigen::Triplet<double>>* a, double prior,
                                      const Eigen::VectorXd& rhs, double fallback) {
   for (int i = 0; i < n; ++i) a->emplace_back(i, i, prior);
@@ -94,6 +116,19 @@ Eigen::VectorXd SolveNormalEquations(int n, std::vector<Eigen::Triplet<double>>*
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(m);
   if (ldlt.info() != Eigen::Success) return Eigen::VectorXd::Constant(n, fallback);
   return ldlt.solve(rhs);
+}
+
+double Luminance(const cv::Vec3d& bgr, const cv::Vec3d& level) {
+  return 0.114 * bgr[0] * level[0] + 0.587 * bgr[1] * level[1] + 0.299 * bgr[2] * level[2];
+}
+
+void OverlapMeans(const Overlap& o, int ch, double* ma, double* mb, int* count) {
+  *ma = *mb = 0;
+  *count = 0;
+  for (const OverlapPart& p : o.parts) {
+    *ma += p.a[ch] * p.count, *mb += p.b[ch] * p.count, *count += p.count;
+  }
+  *ma /= std::max(1, *count), *mb /= std::max(1, *count);
 }
 
 // Per photo and channel, the level: least squares of sum N (g_a m_a -
@@ -105,12 +140,9 @@ std::vector<cv::Vec3d> Levels(const std::vector<Overlap>& overlaps, int n) {
   for (int ch = 0; ch < 3; ++ch) {
     std::vector<Eigen::Triplet<double>> a;
     for (const Overlap& o : overlaps) {
-      double ma = 0, mb = 0;
-      int count = 0;
-      for (const OverlapPart& p : o.parts) {
-        ma += p.a[ch] * p.count, mb += p.b[ch] * p.count, count += p.count;
-      }
-      ma /= count, mb /= count;
+      double ma, mb;
+      int count;
+      OverlapMeans(o, ch, &ma, &mb, &count);
       const double w = count / (kSigmaN * kSigmaN);
       a.emplace_back(o.a, o.a, w * ma * ma);
       a.emplace_back(o.b, o.b, w * mb * mb);
@@ -124,6 +156,8 @@ std::vector<cv::Vec3d> Levels(const std::vector<Overlap>& overlaps, int n) {
   return levels;
 }
 
+namespace {
+
 // Per photo, the brightness's tilt across it, the same in every channel so
 // that no colour drifts (and no band ratio, so the vegetation index keeps
 // its values): least squares of Y_a (1 + t_a . p_a) - Y_b (1 + t_b . p_b)
@@ -132,15 +166,12 @@ std::vector<cv::Vec3d> Levels(const std::vector<Overlap>& overlaps, int n) {
 std::vector<Eigen::Vector2d> Tilts(const std::vector<Overlap>& overlaps,
                                    const std::vector<cv::Vec3d>& levels, int n) {
   constexpr double kSigmaTilt = 0.1;
-  auto luminance = [](const cv::Vec3d& bgr, const cv::Vec3d& level) {
-    return 0.114 * bgr[0] * level[0] + 0.587 * bgr[1] * level[1] + 0.299 * bgr[2] * level[2];
-  };
   std::vector<Eigen::Triplet<double>> a;
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(2 * n);
   for (const Overlap& o : overlaps) {
     for (const OverlapPart& p : o.parts) {
       if (p.count < 5) continue;
-      const double ya = luminance(p.a, levels[o.a]), yb = luminance(p.b, levels[o.b]);
+      const double ya = Luminance(p.a, levels[o.a]), yb = Luminance(p.b, levels[o.b]);
       const double row[4] = {ya * p.ax, ya * p.ay, -yb * p.bx, -yb * p.by};
       const int at[4] = {2 * o.a, 2 * o.a + 1, 2 * o.b, 2 * o.b + 1};
       const double w = p.count / (kSigmaN * kSigmaN);
@@ -158,22 +189,35 @@ std::vector<Eigen::Vector2d> Tilts(const std::vector<Overlap>& overlaps,
   return tilts;
 }
 
+
+
+class TiltCompensator : public GainCompensator {
+ public:
+  std::vector<PhotoGain> Gains(const GainInputs& in) const override {
+    const int n = static_cast<int>(in.set.photos.size());
+    const std::vector<Overlap> overlaps = Overlaps(in, in.pairs);
+    const std::vector<cv::Vec3d> levels = Levels(overlaps, n);
+    const std::vector<Eigen::Vector2d> tilts = Tilts(overlaps, levels, n);
+    std::vector<PhotoGain> gains(n);
+    for (int i = 0; i < n; ++i) {
+      gains[i].level = levels[i];
+      gains[i].across = levels[i] * tilts[i].x();
+      gains[i].down = levels[i] * tilts[i].y();
+    }
+    return gains;
+  }
+};
+
 }  // namespace
 
-std::vector<PhotoGain> ExposureGains(const PhotoSet& set, const BundleResult& b,
-                                     const std::vector<PhotoPair>& pairs,
-                                     const std::vector<Vignetting>& vignetting) {
-  const int n = static_cast<int>(set.photos.size());
-  const std::vector<Overlap> overlaps = Overlaps(set, b, pairs, vignetting);
-  const std::vector<cv::Vec3d> levels = Levels(overlaps, n);
-  const std::vector<Eigen::Vector2d> tilts = Tilts(overlaps, levels, n);
-  std::vector<PhotoGain> gains(n);
-  for (int i = 0; i < n; ++i) {
-    gains[i].level = levels[i];
-    gains[i].across = levels[i] * tilts[i].x();
-    gains[i].down = levels[i] * tilts[i].y();
+std::unique_ptr<GainCompensator> MakeGainCompensator(GainModel model) {
+  switch (model) {
+    case GainModel::kTilt:
+      return std::make_unique<TiltCompensator>();
+    case GainModel::kField:
+      return MakeFieldCompensator();
   }
-  return gains;
+  return nullptr;
 }
 
 }  // namespace fleetmap::imaging

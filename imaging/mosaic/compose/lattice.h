@@ -2,6 +2,7 @@
 // Where the photos' pixels fall over an output block: exact projections on
 // a lattice of kGridStep pixels, bilinear between, and the candidates (the
 // photos that may see a block) with what composing needs of each.
+#include <algorithm>
 #include <memory>
 #include <opencv2/core.hpp>
 #include <vector>
@@ -88,11 +89,27 @@ struct Candidate {
   float cx = 0, cy = 0, inv_half_diagonal2 = 0;
   // Its PhotoGain, per pixel: gain = level + across (u - cx) + down (v - cy).
   cv::Vec3f level = cv::Vec3f(1, 1, 1), across = cv::Vec3f(0, 0, 0), down = cv::Vec3f(0, 0, 0);
+  // Its gain field (PhotoGain::field), or nullptr, and the nodes a pixel.
+  const cv::Mat1f* field = nullptr;
+  float field_sx = 0, field_sy = 0;
 };
+
+/// A gain field's value at (x, y) in node units, bilinear, clamped to the
+/// field's edge.
+inline float FieldAt(const cv::Mat1f& f, float x, float y) {
+  x = std::clamp(x, 0.0f, static_cast<float>(f.cols - 1));
+  y = std::clamp(y, 0.0f, static_cast<float>(f.rows - 1));
+  const int i = std::min(static_cast<int>(x), f.cols - 2), j = std::min(static_cast<int>(y), f.rows - 2);
+  const float ax = x - i, ay = y - j;
+  const float* r0 = f[j];
+  const float* r1 = f[j + 1];
+  return (r0[i] * (1 - ax) + r0[i + 1] * ax) * (1 - ay) + (r1[i] * (1 - ax) + r1[i + 1] * ax) * ay;
+}
 
 /// The gain of a candidate at its pixel (u, v), per channel.
 inline cv::Vec3f GainAt(const Candidate& cd, float u, float v) {
-  return cd.level + cd.across * (u - cd.cx) + cd.down * (v - cd.cy);
+  const cv::Vec3f g = cd.level + cd.across * (u - cd.cx) + cd.down * (v - cd.cy);
+  return cd.field ? g * FieldAt(*cd.field, u * cd.field_sx, v * cd.field_sy) : g;
 }
 
 constexpr int kVignettingBins = 1024;

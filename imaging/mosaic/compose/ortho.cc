@@ -85,8 +85,9 @@ std::vector<std::vector<float>> Corrections(const PhotoSet& set, const BundleRes
                                           : std::vector<Vignetting>(b.intrinsics.size());
   std::vector<std::vector<float>> devignette;
   for (const Vignetting& v : r->vignetting) devignette.push_back(InverseTable(v, kVignettingBins));
-  r->gains = o.exposure_compensation ? ExposureGains(set, b, pairs, r->vignetting)
-                                     : std::vector<PhotoGain>(set.photos.size());
+  r->gains = o.exposure_compensation
+                 ? MakeGainCompensator(o.exposure_model)->Gains(GainInputs{set, b, pairs, r->vignetting})
+                 : std::vector<PhotoGain>(set.photos.size());
   return devignette;
 }
 

@@ -21,8 +21,14 @@ struct SeamSample {
 /// pixel (u, v) is `level` + `across` x (u - cx) / width + `down` x
 /// (v - cy) / height, a plane over the photo: the exposure, and the
 /// brightness that the sun's angle and the ground's sheen tilt across it.
+/// Times `field` where there is one: a luminance gain on a lattice of nodes
+/// over the photo (row 0 and column 0 on its top-left corner, the last on
+/// its bottom-right), bilinear between them, the same in every channel so
+/// that band ratios keep their values: brightness that varies inside the
+/// photo, as the sun's hotspot round the aircraft's shadow.
 struct PhotoGain {
   cv::Vec3d level = cv::Vec3d(1, 1, 1), across = cv::Vec3d(0, 0, 0), down = cv::Vec3d(0, 0, 0);
+  cv::Mat1f field;
 };
 
 /// What the orthorectification produced.

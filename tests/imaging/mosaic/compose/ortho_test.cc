@@ -3,6 +3,7 @@
 // the map's colour.
 #include "imaging/mosaic/compose/ortho.h"
 #include "imaging/mosaic/compose/exposure.h"
+#include "imaging/mosaic/compose/lattice.h"
 
 #include <gdal_priv.h>
 #include <gtest/gtest.h>
@@ -134,8 +135,10 @@ TEST(Ortho, ExposureGainsTakeOutABrightnessTiltAcrossAPhoto) {
   PhotoPair pr;
   pr.a = 0;
   pr.b = 1;
+  const std::vector<Vignetting> none(1);
+  const std::vector<PhotoPair> pairs = {pr};
   const std::vector<PhotoGain> g =
-      ExposureGains(h.set, h.b, {pr}, std::vector<Vignetting>(1));
+      MakeGainCompensator(GainModel::kTilt)->Gains(GainInputs{h.set, h.b, pairs, none});
   // The corrected brightness of each photo where both see ground x.
   auto corrected = [&](int c, double x) {
     double u, v;
@@ -148,6 +151,63 @@ TEST(Ortho, ExposureGainsTakeOutABrightnessTiltAcrossAPhoto) {
   }
   // The same in every channel: no colour drifts.
   EXPECT_DOUBLE_EQ(g[1].across[0] / g[1].level[0], g[1].across[2] / g[1].level[2]);
+}
+
+// The sun's hotspot: six photos of uniform ground (100 DN), two strips of
+// three 25 m apart, each 25 % brighter round the same point of the frame
+// (u = 120, v = 150 px, a Gaussian of 60 px) as the aircraft's shadow is.
+// The worst disagreement of two photos over ground both see, after the
+// gains: a tilt cannot follow the spot; the field does.
+double HotspotDisagreementDn(GainModel model) {
+  const fs::path dir = testing_util::FreshDir("ortho_hotspot");
+  HandBlock h = RedBlockAndABlueStray(dir);
+  auto raw = [](double u, double v) {
+    return 100.0 * (1 + 0.25 * std::exp(-((u - 120) * (u - 120) + (v - 150) * (v - 150)) / (2 * 60.0 * 60.0)));
+  };
+  const int w = 160, ht = 120;  // previews of the 400 x 300 photos
+  cv::Mat preview(ht, w, CV_8UC3);
+  for (int y = 0; y < ht; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const uchar v = cv::saturate_cast<uchar>(raw((x + 0.5) * 400.0 / w, (y + 0.5) * 300.0 / ht));
+      preview.at<cv::Vec3b>(y, x) = cv::Vec3b(v, v, v);
+    }
+  }
+  h.set.photos.resize(6, h.set.photos[0]);
+  h.b.cameras.resize(6, h.b.cameras[0]);
+  std::vector<PhotoPair> pairs;
+  for (int k = 0; k < 6; ++k) {
+    h.set.photos[k].preview = preview;
+    h.b.cameras[k].center = Eigen::Vector3d(25.0 * (k % 3), 25.0 * (k / 3), 100);
+    for (int m = 0; m < k; ++m) pairs.push_back(PhotoPair{m, k, {}, cv::Matx33d::eye(), {}});
+  }
+  const std::vector<Vignetting> none(1);
+  const std::vector<PhotoGain> g = MakeGainCompensator(model)->Gains(GainInputs{h.set, h.b, pairs, none});
+  auto corrected = [&](int c, double u, double v) {
+    const PhotoGain& p = g[c];
+    double gain = p.level[1] + p.across[1] * (u - 200) / 400 + p.down[1] * (v - 150) / 300;
+    if (!p.field.empty()) gain *= FieldAt(p.field, u * (p.field.cols - 1) / 400, v * (p.field.rows - 1) / 300);
+    return raw(u, v) * gain;
+  };
+  double worst = 0;
+  for (double x = -30; x <= 80; x += 2.5) {
+    for (double y = -20; y <= 45; y += 2.5) {
+      double lo = 1e9, hi = -1e9;
+      for (int c = 0; c < 6; ++c) {
+        double u, v;
+        if (!ProjectGround(h.b, c, x, y, &u, &v) || u < 0 || v < 0 || u > 400 || v > 300) continue;
+        lo = std::min(lo, corrected(c, u, v)), hi = std::max(hi, corrected(c, u, v));
+      }
+      if (hi > lo) worst = std::max(worst, hi - lo);
+    }
+  }
+  return worst;
+}
+
+TEST(Ortho, AGainFieldTakesOutTheSunsHotspot) {
+  const double tilt = HotspotDisagreementDn(GainModel::kTilt);
+  const double field = HotspotDisagreementDn(GainModel::kField);
+  EXPECT_GT(tilt, 10.0);
+  EXPECT_LT(field, 3.0) << "tilt " << tilt << " DN";
 }
 
 }  // namespace
