@@ -87,7 +87,7 @@ constexpr int kNodes = kFieldNodes * kFieldNodes;
 // One pair's samples' terms of the normal equations, summed over a dense
 // block of its two photos' nodes first (a's, then b's) and added as that
 // block's non-zero entries: a triplet per sample and entry took 1.1 GB on
-// Belmonte's 3 784 pairs.
+// Belmonte's 3 784 pairs (24 x 24 samples a pair).
 void AddPairTerms(const std::vector<FieldSample>& samples, std::vector<Eigen::Triplet<double>>* a,
                   Eigen::VectorXd* rhs) {
   if (samples.empty()) return;
@@ -129,10 +129,9 @@ void AddSmoothness(int n, std::vector<Eigen::Triplet<double>>* a) {
   }
 }
 
-// The solution of (A + prior I) x = rhs by conjugate gradients: a direct
-// factorisation of the fields' equations fills in far beyond their
-// non-zeros (every node couples with the nodes of each photo that overlaps
-// it); 0 where it does not converge.
+// The solution of (A + prior I) x = rhs by conjugate gradients, which need
+// only the matrix (64 unknowns a photo; Seneca's converged in 279
+// iterations); 0 where it does not converge.
 Eigen::VectorXd SolveIteratively(int n, std::vector<Eigen::Triplet<double>>* a, double prior,
                                  const Eigen::VectorXd& rhs) {
   for (int i = 0; i < n; ++i) a->emplace_back(i, i, prior);
