@@ -383,12 +383,11 @@ void MapSection(const json& mosaic, bool mission, std::ostringstream& h) {
   row("seam misalignment RMS (px)", seams);
   if (mosaic.contains("seam_visibility")) {
     const json& v = mosaic["seam_visibility"];
-    row("seam visibility (1: no more than the field's texture)",
-        Num(v.value("ratio", json()), 2) + " (the brightness step across the seams " +
-            Num(v.value("seam_step_dn", json()), 1) + " DN, inside one photo " +
-            Num(v.value("control_step_dn", json()), 1) + " DN; the two views disagree along " +
-            Num(v.value("disagreeing_share", json(0.0)).get<double>() * 100, 1) +
-            " % of the seam lines)");
+    row("seam visibility (1: as the texture)",
+        Num(v.value("ratio", json()), 2) + " (step " + Num(v.value("seam_step_dn", json()), 1) +
+            " DN across seams, " + Num(v.value("control_step_dn", json()), 1) +
+            " DN inside a photo; views differ on " +
+            Num(v.value("disagreeing_share", json(0.0)).get<double>() * 100, 1) + " %)");
   }
   if (mosaic.contains("ground")) {
     const json& g = mosaic["ground"];
