@@ -157,18 +157,25 @@ TEST(Ortho, ExposureGainsTakeOutABrightnessTiltAcrossAPhoto) {
 // three 25 m apart, each 25 % brighter round the same point of the frame
 // (u = 120, v = 150 px, a Gaussian of 60 px) as the aircraft's shadow is.
 // The worst disagreement of two photos over ground both see, after the
-// gains: a tilt cannot follow the spot; the field does.
-double HotspotDisagreementDn(GainModel model) {
+// gains (a tilt cannot follow the spot; the field does), and the photos'
+// mean brightness after the gains over what it was before.
+struct HotspotResult {
+  double worst_dn = 0, brightness_kept = 0;
+};
+// `vignetting` darkens the previews too (and is removed before the gains).
+HotspotResult AfterTheGains(GainModel model, Vignetting vignetting = {}) {
   const fs::path dir = testing_util::FreshDir("ortho_hotspot");
   HandBlock h = RedBlockAndABlueStray(dir);
   auto raw = [](double u, double v) {
     return 100.0 * (1 + 0.25 * std::exp(-((u - 120) * (u - 120) + (v - 150) * (v - 150)) / (2 * 60.0 * 60.0)));
   };
+  const Intrinsics& in = h.b.intrinsics[0];
+  auto seen = [&](double u, double v) { return raw(u, v) * vignetting.Factor(RadiusSquaredAt(in, u, v)); };
   const int w = 160, ht = 120;  // previews of the 400 x 300 photos
   cv::Mat preview(ht, w, CV_8UC3);
   for (int y = 0; y < ht; ++y) {
     for (int x = 0; x < w; ++x) {
-      const uchar v = cv::saturate_cast<uchar>(raw((x + 0.5) * 400.0 / w, (y + 0.5) * 300.0 / ht));
+      const uchar v = cv::saturate_cast<uchar>(seen((x + 0.5) * 400.0 / w, (y + 0.5) * 300.0 / ht));
       preview.at<cv::Vec3b>(y, x) = cv::Vec3b(v, v, v);
     }
   }
@@ -180,15 +187,17 @@ double HotspotDisagreementDn(GainModel model) {
     h.b.cameras[k].center = Eigen::Vector3d(25.0 * (k % 3), 25.0 * (k / 3), 100);
     for (int m = 0; m < k; ++m) pairs.push_back(PhotoPair{m, k, {}, cv::Matx33d::eye(), {}});
   }
-  const std::vector<Vignetting> none(1);
-  const std::vector<PhotoGain> g = MakeGainCompensator(model)->Gains(GainInputs{h.set, h.b, pairs, none});
+  const std::vector<Vignetting> cameras = {vignetting};
+  const std::vector<PhotoGain> g =
+      MakeGainCompensator(model)->Gains(GainInputs{h.set, h.b, pairs, cameras});
   auto corrected = [&](int c, double u, double v) {
     const PhotoGain& p = g[c];
     double gain = p.level[1] + p.across[1] * (u - 200) / 400 + p.down[1] * (v - 150) / 300;
     if (!p.field.empty()) gain *= FieldAt(p.field, u * (p.field.cols - 1) / 400, v * (p.field.rows - 1) / 300);
     return raw(u, v) * gain;
   };
-  double worst = 0;
+  HotspotResult r;
+  double before = 0, after = 0;
   for (double x = -30; x <= 80; x += 2.5) {
     for (double y = -20; y <= 45; y += 2.5) {
       double lo = 1e9, hi = -1e9;
@@ -196,18 +205,30 @@ double HotspotDisagreementDn(GainModel model) {
         double u, v;
         if (!ProjectGround(h.b, c, x, y, &u, &v) || u < 0 || v < 0 || u > 400 || v > 300) continue;
         lo = std::min(lo, corrected(c, u, v)), hi = std::max(hi, corrected(c, u, v));
+        before += seen(u, v), after += corrected(c, u, v);
       }
-      if (hi > lo) worst = std::max(worst, hi - lo);
+      if (hi > lo) r.worst_dn = std::max(r.worst_dn, hi - lo);
     }
   }
-  return worst;
+  r.brightness_kept = after / before;
+  return r;
 }
 
 TEST(Ortho, AGainFieldTakesOutTheSunsHotspot) {
-  const double tilt = HotspotDisagreementDn(GainModel::kTilt);
-  const double field = HotspotDisagreementDn(GainModel::kField);
-  EXPECT_GT(tilt, 10.0);
-  EXPECT_LT(field, 3.0) << "tilt " << tilt << " DN";
+  const HotspotResult tilt = AfterTheGains(GainModel::kTilt);
+  const HotspotResult field = AfterTheGains(GainModel::kField);
+  EXPECT_GT(tilt.worst_dn, 10.0);
+  EXPECT_LT(field.worst_dn, 3.0) << "tilt " << tilt.worst_dn << " DN";
+}
+
+// The gains fix the photos' brightness relative to each other; the field's
+// are then scaled so that the photos keep their mean brightness (without
+// that, Seneca's map came out 14 % brighter than its photos, and clipped).
+TEST(Ortho, AGainFieldKeepsThePhotosMeanBrightness) {
+  Vignetting v;  // corners at 0.67 of the centre
+  v.b1 = -0.4;
+  v.samples = 1000;
+  EXPECT_NEAR(AfterTheGains(GainModel::kField, v).brightness_kept, 1.0, 0.03);
 }
 
 }  // namespace
