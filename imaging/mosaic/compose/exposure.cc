@@ -70,30 +70,21 @@ std::vector<Overlap> Overlaps(const GainInputs& in, const std::vector<PhotoPair>
 }
 
 std::vector<PhotoPair> OverlappingPairs(const BundleResult& b) {
-  struct Box { double x0, y0, x1, y1; bool ok; };
   const int n = static_cast<int>(b.cameras.size());
-  std::vector<Box> box(n, Box{0, 0, 0, 0, false});
+  std::vector<FootprintBox> box(n);
   for (int c = 0; c < n; ++c) {
-    if (!b.cameras[c].registered) continue;
-    const Intrinsics& in = b.intrinsics[b.cameras[c].intrinsics];
-    Box bx{1e300, 1e300, -1e300, -1e300, true};
-    for (const auto& [u, v] : {std::pair{0.0, 0.0}, {1.0, 0.0}, {0.0, 1.0}, {1.0, 1.0}}) {
-      const Eigen::Vector2d g = BackProject(b, c, u * in.width, v * in.height);
-      if (!std::isfinite(g.x())) bx.ok = false;
-      bx.x0 = std::min(bx.x0, g.x()), bx.y0 = std::min(bx.y0, g.y());
-      bx.x1 = std::max(bx.x1, g.x()), bx.y1 = std::max(bx.y1, g.y());
-    }
-    box[c] = bx;
+    if (b.cameras[c].registered) box[c] = FootprintOf(b, c);
   }
   std::vector<PhotoPair> out;
   for (int i = 0; i < n; ++i) {
     for (int j = i + 1; j < n; ++j) {
-      const Box& p = box[i];
-      const Box& q = box[j];
-      if (!p.ok || !q.ok) continue;
-      const double w = std::min(p.x1, q.x1) - std::max(p.x0, q.x0);
-      const double h = std::min(p.y1, q.y1) - std::max(p.y0, q.y0);
-      const double smaller = std::min((p.x1 - p.x0) * (p.y1 - p.y0), (q.x1 - q.x0) * (q.y1 - q.y0));
+      const FootprintBox& p = box[i];
+      const FootprintBox& q = box[j];
+      if (p.minx > p.maxx || q.minx > q.maxx) continue;  // not registered, or no footprint
+      const double w = std::min(p.maxx, q.maxx) - std::max(p.minx, q.minx);
+      const double h = std::min(p.maxy, q.maxy) - std::max(p.miny, q.miny);
+      const double smaller = std::min((p.maxx - p.minx) * (p.maxy - p.miny),
+                                      (q.maxx - q.minx) * (q.maxy - q.miny));
       if (w <= 0 || h <= 0 || w * h < 0.2 * smaller) continue;
       PhotoPair pr;
       pr.a = i, pr.b = j;
