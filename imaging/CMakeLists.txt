@@ -34,6 +34,8 @@ add_library(fleetmap_imaging
   mosaic/compose/lattice.cc
   mosaic/compose/ortho.cc
   mosaic/compose/photo_cache.cc
+  mosaic/compose/seam_finder.cc
+  mosaic/compose/seam_graph_cut.cc
   mosaic/compose/seam_shift.cc
   mosaic/compose/seam_ties.cc
   mosaic/compose/seam_visibility.cc

@@ -76,6 +76,10 @@ const OptionSchema<MosaicOptions>& MosaicOptions::Schema() {
         .Number("geotag_tolerance_sigma", &O::geotag_tolerance_sigma, {0, 100, true},
                 "pairs that disagree with the geotags by more are refitted or dropped")
         .Bool("use_gcps", &O::use_gcps, "use `gcp_list.txt` when there is one")
+        .Choice("seams", &O::seams, SeamModelNames(),
+                "where the seams run: `nadir`, each ground pixel from the photo whose nadir is "
+                "nearest; `graphcut`, round what two photos see differently (trees, roofs, "
+                "vehicles) and through plain ground, near the nadirs")
         .Number("feather_m", &O::feather_m, {0, 100}, "width of the blend across seams, m")
         .Number("seam_tie_step_m", &O::seam_tie_step_m, {0, 100},
                 "tie points measured along the seams every so many metres, for the ground "

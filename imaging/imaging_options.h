@@ -53,6 +53,14 @@ inline const std::vector<std::string>& GainModelNames() {
   return names;
 }
 
+/// Which photo draws each part of the map (seam_finder.h): the one whose
+/// nadir is nearest, or the labelling a graph cut finds.
+enum class SeamModel { kNadir, kGraphCut };
+inline const std::vector<std::string>& SeamModelNames() {
+  static const std::vector<std::string> names = {"nadir", "graphcut"};
+  return names;
+}
+
 /// What the map is orthorectified onto: "auto" (the surface fitted to the
 /// tie points when it reprojects them better than the plane), "plane" (the
 /// bundle's) or "surface".
@@ -113,6 +121,7 @@ struct MosaicOptions {
   double seam_tie_step_m = 1.5;
   bool exposure_compensation = true;
   GainModel exposure_model = GainModel::kField;
+  SeamModel seams = SeamModel::kGraphCut;
   bool vignetting_correction = true;  ///< fit each camera's vignetting over the overlaps, remove it
   int block_px = 512;          ///< output block (and COG tile) size
   double cache_mb = 1024;      ///< decoded photos kept in memory

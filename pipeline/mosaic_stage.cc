@@ -98,7 +98,8 @@ MosaicOutcome RunMosaicStage(const imaging::MosaicInputs& inputs,
       << ", matching " << Fixed(r.timing.matching_s, 2) << ", bundle "
       << Fixed(r.timing.bundle_s, 2) << ", ground " << Fixed(r.timing.ground_s, 2)
       << " (seam tie points " << Fixed(r.timing.seam_ties_s, 2) << "), map "
-      << Fixed(r.timing.compose_s, 2) << ", COG "
+      << Fixed(r.timing.compose_s, 2) << " (seams " << Fixed(r.ortho.seam_finder.time_s, 2)
+      << "), COG "
       << Fixed(r.timing.cog_s, 2) << ", vegetation index " << Fixed(r.timing.vegetation_s, 2)
       << ", quality " << Fixed(r.timing.quality_s, 2) << "\n";
   log << "  peak memory after features " << Fixed(r.timing.features_peak_mb, 0) << " MB, matching "

@@ -389,6 +389,13 @@ void MapSection(const json& mosaic, bool mission, std::ostringstream& h) {
             " DN inside a photo; views differ on " +
             Num(v.value("disagreeing_share", json(0.0)).get<double>() * 100, 1) + " %)");
   }
+  if (mosaic.contains("seam_finder") && mosaic["seam_finder"].value("model", "") == "graphcut") {
+    const json& f = mosaic["seam_finder"];
+    const double nodes = std::max(1.0, f.value("nodes", json(0)).get<double>());
+    row("seams placed", "by graph cut: " +
+                            Num(100.0 * f.value("moved_nodes", json(0)).get<double>() / nodes, 1) +
+                            " % of the map moved off the nearest nadir");
+  }
   if (mosaic.contains("ground")) {
     const json& g = mosaic["ground"];
     const bool dsm = g.contains("file") && g["file"].is_string();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <opencv2/imgproc.hpp>
 
 #include "imaging/mosaic/compose/seam_shift.h"
@@ -10,7 +11,7 @@ namespace fleetmap::imaging {
 namespace {
 
 // One seam pixel in this many is sampled for the seam measure.
-constexpr long long kSeamEvery = 97;
+constexpr long long kSeamEvery = 23;
 
 // The seam misalignment at block pixel (x, y), where candidates ka and kb
 // meet: their views of the kSeamPatch x kSeamPatch pixels around it,
@@ -38,26 +39,12 @@ double SeamShiftAt(const std::vector<Candidate>& cands, int ka, int kb, int x, i
 std::vector<Candidate> CandidatesWithImages(const BlockContext& ctx, const PhotoSet& set,
                                             PhotoCache& cache, const BlockRect& q,
                                             const std::vector<int>& photos) {
-  const BundleResult& b = ctx.b;
   std::vector<Candidate> cands = Lattices(ctx, set, q, photos);
   for (Candidate& cd : cands) {
     cd.image = cache.Get(cd.c);
     cd.cols = static_cast<float>(cd.image->cols);
     cd.rows = static_cast<float>(cd.image->rows);
-    const Intrinsics& in = b.intrinsics[b.cameras[cd.c].intrinsics];
-    cd.devignette = &ctx.devignette[b.cameras[cd.c].intrinsics];
-    cd.cx = static_cast<float>(in.cx);
-    cd.cy = static_cast<float>(in.cy);
-    cd.inv_half_diagonal2 = static_cast<float>(1.0 / (in.cx * in.cx + in.cy * in.cy));
-    const PhotoGain& g = ctx.ortho.gains[cd.c];
-    cd.level = cv::Vec3f(g.level);
-    cd.across = cv::Vec3f(g.across) * (1.0f / std::max(1, in.width));
-    cd.down = cv::Vec3f(g.down) * (1.0f / std::max(1, in.height));
-    if (!g.field.empty()) {
-      cd.field = &g.field;
-      cd.field_sx = static_cast<float>(g.field.cols - 1) / std::max(1, in.width);
-      cd.field_sy = static_cast<float>(g.field.rows - 1) / std::max(1, in.height);
-    }
+    AttachCorrections(ctx, &cd);
   }
   return cands;
 }
@@ -119,14 +106,11 @@ Nearest NearestAt(const std::vector<Candidate>& cands, const std::vector<int>& l
   return n;
 }
 
-// A candidate's colour at its pixel (u, v), the vignetting removed and its
-// gain applied.
+// A candidate's colour at its pixel (u, v) of the full-size photo.
 cv::Vec3f CorrectedColour(const Candidate& cd, float u, float v) {
-  cv::Vec3f c;
-  Bilinear(*cd.image, u, v, &c);
-  c *= Devignette(cd, u, v);
-  const cv::Vec3f g = GainAt(cd, u, v);
-  return cv::Vec3f(c[0] * g[0], c[1] * g[1], c[2] * g[2]);
+  cv::Vec3f c(0, 0, 0);
+  CorrectedColour(cd, *cd.image, 1.0f, u, v, &c);
+  return c;
 }
 
 // Where a seam is sampled: block pixel (x, y) and the two candidates.
@@ -134,59 +118,123 @@ struct SeamAt {
   int x, y, ka, kb;
 };
 
+// Per pixel of a block, what the seam measures need: the candidates that
+// drew it (-1: none) and the next, and where the next was near enough to
+// be compared, their brightness step (the photo of lower index less the
+// other's) and difference.
+struct PixelSeams {
+  cv::Mat1i best, second;
+  cv::Mat1f step, differ;  // DN, NaN where not compared
+};
+
+// The brightness step between two photos at a seam pixel is their
+// difference averaged over the pixels this near (both sides, the same two
+// photos compared): the step that shows as a photo's outline, without the
+// texture's misregistration, which averages out.
+constexpr int kStepReachPx = 4;
+
+// One pixel: from its nearest candidate, feathered with the next within the
+// feather, and the two compared within `compare_m` of the seam.
+cv::Vec3f ComposePixel(const std::vector<Candidate>& cands, const Nearest& n,
+                       const std::vector<float>& us, const std::vector<float>& vs, double feather,
+                       double compare_m, float* step, float* differ) {
+  cv::Vec3f col = CorrectedColour(cands[n.best], us[n.best], vs[n.best]);
+  if (n.second < 0 || n.s2 - n.s1 >= std::max(feather, compare_m)) return col;
+  const cv::Vec3f other = CorrectedColour(cands[n.second], us[n.second], vs[n.second]);
+  *step = 0;
+  *differ = 0;
+  for (int ch = 0; ch < 3; ++ch) {
+    *step += (col[ch] - other[ch]) / 3;
+    *differ += std::fabs(col[ch] - other[ch]) / 3;
+  }
+  if (n.s2 - n.s1 < feather) {
+    const float w1 = static_cast<float>(0.5 + 0.5 * (n.s2 - n.s1) / feather);
+    col = w1 * col + (1 - w1) * other;
+  }
+  return col;
+}
+
 // Every pixel of the block from its nearest candidate, feathered across
-// the seams; the brightness steps on the seam lines counted, and one seam
-// pixel in kSeamEvery kept for measuring.
+// the seams.
 void ComposePixels(const BlockContext& ctx, const std::vector<Candidate>& cands,
-                   const BlockRect& q, ComposedBlock* out, cv::Mat* labels,
-                   std::vector<SeamAt>* seam_at) {
-  const double gsd = ctx.ortho.gsd_m;
+                   const BlockRect& q, ComposedBlock* out, cv::Mat* labels, PixelSeams* ps) {
   const double feather = std::max(ctx.feather_m, 1e-6);
+  // Beyond any score's change over one pixel, so that both sides of every
+  // seam line are compared.
+  const double compare_m = 4 * ctx.ortho.gsd_m;
   const int bw = q.width, bh = q.height;
   out->pixels.create(bh, bw, CV_8UC4);
   out->pixels.setTo(cv::Scalar(0, 0, 0, 0));
   labels->create(bh, bw, CV_32S);
   labels->setTo(cv::Scalar(-1));
+  ps->best = cv::Mat1i(bh, bw, -1);
+  ps->second = cv::Mat1i(bh, bw, -1);
+  ps->step = cv::Mat1f(bh, bw, std::numeric_limits<float>::quiet_NaN());
+  ps->differ = cv::Mat1f(bh, bw, 0.0f);
   const int cells_x = CellsAcross(bw), cells_y = CellsAcross(bh);
-  const std::vector<std::vector<int>> active = ActiveCandidates(cands, cells_x, cells_y, feather);
-  constexpr int kHalf = kSeamPatch / 2;
-  long long seam_hits = 0;
+  const std::vector<std::vector<int>> active =
+      ActiveCandidates(cands, cells_x, cells_y, std::max(feather, compare_m));
   std::vector<float> us(cands.size()), vs(cands.size());
   for (int y = 0; y < bh; ++y) {
     cv::Vec4b* row = out->pixels.ptr<cv::Vec4b>(y);
-    int* label = labels->ptr<int>(y);
     for (int x = 0; x < bw; ++x) {
       const CellWeights w = WeightsAt(x, y);
       const Nearest n = NearestAt(cands, active[static_cast<size_t>(w.j) * cells_x + w.i], w, &us, &vs);
       if (n.best < 0) continue;
-      label[x] = cands[n.best].c;
-      cv::Vec3f col = CorrectedColour(cands[n.best], us[n.best], vs[n.best]);
-      if (n.second >= 0 && n.s2 - n.s1 < feather) {
-        const float w1 = static_cast<float>(0.5 + 0.5 * (n.s2 - n.s1) / feather);
-        const cv::Vec3f other = CorrectedColour(cands[n.second], us[n.second], vs[n.second]);
-        float step = 0, differ = 0;
-        for (int ch = 0; ch < 3; ++ch) {
-          step += col[ch] - other[ch];
-          differ += std::fabs(col[ch] - other[ch]);
-          col[ch] = w1 * col[ch] + (1 - w1) * other[ch];
-        }
-        // The brightness step between the two photos on the seam line:
-        // what would show as a photo's outline.
-        const bool on_seam = n.s2 - n.s1 < 2 * gsd;
-        if (on_seam) {
-          out->step_sum += std::fabs(step) / 3.0;
-          ++out->step_count;
-          ++out->visibility.seam_pixels;
-          if (differ / 3 > kDisagreeDn) ++out->visibility.disagreeing_pixels;
-        }
-        // Seam samples whose patch lies inside the block.
-        if (on_seam && x >= kHalf && y >= kHalf && x + kHalf <= bw && y + kHalf <= bh &&
-            (++seam_hits % kSeamEvery) == 0) {
-          seam_at->push_back({x, y, n.best, n.second});
-        }
-      }
+      labels->at<int>(y, x) = cands[n.best].c;
+      ps->best(y, x) = n.best;
+      ps->second(y, x) = n.second;
+      const cv::Vec3f col = ComposePixel(cands, n, us, vs, feather, compare_m, &ps->step(y, x),
+                                         &ps->differ(y, x));
+      if (n.second >= 0 && cands[n.best].c > cands[n.second].c) ps->step(y, x) *= -1;
       row[x] = cv::Vec4b(cv::saturate_cast<uchar>(col[0]), cv::saturate_cast<uchar>(col[1]),
                          cv::saturate_cast<uchar>(col[2]), 255);
+    }
+  }
+}
+
+// The step between the two photos compared at seam pixel (x, y), averaged
+// over kStepReachPx around it.
+double StepAround(const PixelSeams& ps, int x, int y) {
+  const int a = std::min(ps.best(y, x), ps.second(y, x)), b = std::max(ps.best(y, x), ps.second(y, x));
+  double sum = 0;
+  int count = 0;
+  for (int j = std::max(0, y - kStepReachPx); j <= std::min(ps.step.rows - 1, y + kStepReachPx); ++j) {
+    for (int i = std::max(0, x - kStepReachPx); i <= std::min(ps.step.cols - 1, x + kStepReachPx); ++i) {
+      const int pa = ps.best(j, i), pb = ps.second(j, i);
+      if (std::isnan(ps.step(j, i)) || std::min(pa, pb) != a || std::max(pa, pb) != b) continue;
+      sum += ps.step(j, i);
+      ++count;
+    }
+  }
+  return sum / count;  // (x, y) itself counts
+}
+
+// The seam lines: the pixels whose photo is not their left or upper
+// neighbour's. Their brightness steps between the two photos are summed,
+// the disagreeing ones counted, and one in kSeamEvery, whose patch lies
+// inside the block, kept for measuring.
+void MeasureSeamLines(const cv::Mat& labels, const PixelSeams& ps, ComposedBlock* out,
+                      std::vector<SeamAt>* seam_at) {
+  constexpr int kHalf = kSeamPatch / 2;
+  long long seam_hits = 0;
+  for (int y = 0; y < labels.rows; ++y) {
+    const int* label = labels.ptr<int>(y);
+    const int* up = y > 0 ? labels.ptr<int>(y - 1) : nullptr;
+    for (int x = 0; x < labels.cols; ++x) {
+      const int l = label[x];
+      const bool on_seam = l >= 0 && ((x > 0 && label[x - 1] >= 0 && label[x - 1] != l) ||
+                                      (up && up[x] >= 0 && up[x] != l));
+      if (!on_seam) continue;
+      ++out->visibility.seam_pixels;
+      if (std::isnan(ps.step(y, x))) continue;
+      out->step_sum += std::fabs(StepAround(ps, x, y));
+      ++out->step_count;
+      if (ps.differ(y, x) > kDisagreeDn) ++out->visibility.disagreeing_pixels;
+      if (x >= kHalf && y >= kHalf && x + kHalf <= labels.cols && y + kHalf <= labels.rows &&
+          (++seam_hits % kSeamEvery) == 0) {
+        seam_at->push_back({x, y, ps.best(y, x), ps.second(y, x)});
+      }
     }
   }
 }
@@ -241,7 +289,9 @@ ComposedBlock ComposeBlock(const BlockContext& ctx, const PhotoSet& set, PhotoCa
   ComposedBlock out;
   std::vector<SeamAt> seam_at;
   cv::Mat labels;
-  ComposePixels(ctx, cands, q, &out, &labels, &seam_at);
+  PixelSeams ps;
+  ComposePixels(ctx, cands, q, &out, &labels, &ps);
+  MeasureSeamLines(labels, ps, &out, &seam_at);
   MeasureSeamVisibility(out.pixels, labels, &out.visibility);
   MeasureSeams(ctx, cands, q, seam_at, &out.seams);
   CountCoverage(AreaMask(ctx, q), &out);

@@ -1,16 +1,21 @@
 #include "imaging/mosaic/compose/lattice.h"
 
+#include "imaging/mosaic/compose/seam_finder.h"
+
 #include <algorithm>
 #include <cmath>
 
 namespace fleetmap::imaging {
 namespace {
 
-// Where photo c's pixels fall over a block whose top-left corner is
-// (x0, y0) in UTM, on a gw x gh lattice of kGridStep pixels; the size is
+// Where photo c's pixels fall over block q (its corner on a node of the
+// map's lattice), on a gw x gh lattice of kGridStep pixels; the size is
 // the photo header's until the image is decoded.
-Candidate LatticeOf(const BlockContext& ctx, const PhotoSet& set, int c, double x0, double y0,
+Candidate LatticeOf(const BlockContext& ctx, const PhotoSet& set, int c, const BlockRect& q,
                     int gw, int gh) {
+  const double x0 = ctx.ortho.origin_x + q.x * ctx.ortho.gsd_m;
+  const double y0 = ctx.ortho.origin_y - q.y * ctx.ortho.gsd_m;
+  const int i0 = q.x / kGridStep, j0 = q.y / kGridStep;  // its first node, in the map's lattice
   const BundleResult& b = ctx.b;
   const double gsd = ctx.ortho.gsd_m;
   Candidate cd;
@@ -28,9 +33,10 @@ Candidate LatticeOf(const BlockContext& ctx, const PhotoSet& set, int c, double 
                    &u, &v);
       cd.u.at<float>(j, i) = static_cast<float>(u);
       cd.v.at<float>(j, i) = static_cast<float>(v);
+      const float nadir_m =
+          static_cast<float>(std::hypot(x - b.cameras[c].center.x(), y - b.cameras[c].center.y()));
       cd.score.at<float>(j, i) =
-          static_cast<float>(std::hypot(x - b.cameras[c].center.x(), y - b.cameras[c].center.y())) +
-          ctx.score_offset[c];
+          (ctx.seams ? ctx.seams->ScoreAt(c, i0 + i, j0 + j, nadir_m) : nadir_m) + ctx.score_offset[c];
     }
   }
   return cd;
@@ -145,13 +151,29 @@ std::vector<std::vector<int>> ActiveCandidates(const std::vector<Candidate>& can
   return active;
 }
 
+void AttachCorrections(const BlockContext& ctx, Candidate* cd) {
+  const BundleResult& b = ctx.b;
+  const Intrinsics& in = b.intrinsics[b.cameras[cd->c].intrinsics];
+  cd->devignette = &ctx.devignette[b.cameras[cd->c].intrinsics];
+  cd->cx = static_cast<float>(in.cx);
+  cd->cy = static_cast<float>(in.cy);
+  cd->inv_half_diagonal2 = static_cast<float>(1.0 / (in.cx * in.cx + in.cy * in.cy));
+  const PhotoGain& g = ctx.ortho.gains[cd->c];
+  cd->level = cv::Vec3f(g.level);
+  cd->across = cv::Vec3f(g.across) * (1.0f / std::max(1, in.width));
+  cd->down = cv::Vec3f(g.down) * (1.0f / std::max(1, in.height));
+  if (!g.field.empty()) {
+    cd->field = &g.field;
+    cd->field_sx = static_cast<float>(g.field.cols - 1) / std::max(1, in.width);
+    cd->field_sy = static_cast<float>(g.field.rows - 1) / std::max(1, in.height);
+  }
+}
+
 std::vector<Candidate> Lattices(const BlockContext& ctx, const PhotoSet& set, const BlockRect& q,
                                 const std::vector<int>& photos) {
-  const double gsd = ctx.ortho.gsd_m;
-  const double x0 = ctx.ortho.origin_x + q.x * gsd, y0 = ctx.ortho.origin_y - q.y * gsd;
   const int gw = q.width / kGridStep + 2, gh = q.height / kGridStep + 2;
   std::vector<Candidate> cands;
-  for (int c : photos) cands.push_back(LatticeOf(ctx, set, c, x0, y0, gw, gh));
+  for (int c : photos) cands.push_back(LatticeOf(ctx, set, c, q, gw, gh));
   return cands;
 }
 

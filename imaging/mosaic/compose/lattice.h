@@ -15,6 +15,8 @@
 
 namespace fleetmap::imaging {
 
+struct SeamFields;
+
 constexpr int kGridStep = 16;  // projections are exact every 16 px, bilinear between
 
 /// The box a photo's footprint covers on the ground, UTM.
@@ -75,7 +77,8 @@ struct BlockContext {
   const std::vector<mission::Polygon>& area;
   double feather_m;
   const GroundSurface* ground;  // nullptr: the bundle's plane
-  const std::vector<float>& score_offset;  // per photo, added to its distance from the nadir
+  const std::vector<float>& score_offset;  // per photo, added to its score
+  const SeamFields* seams = nullptr;  // nullptr: the score is the distance from the nadir
 };
 
 /// A photo that may see a block: where each ground pixel falls in it (u, v)
@@ -121,6 +124,23 @@ inline float Devignette(const Candidate& cd, float u, float v) {
   const int k = std::min(kVignettingBins, static_cast<int>(p * (kVignettingBins / kVignettingMaxP)));
   return (*cd.devignette)[k];
 }
+
+/// A candidate's colour at its pixel (u, v) of `image`, a decode of the
+/// photo reduced `scale` times, the vignetting removed and its gain applied;
+/// false where the image does not reach.
+inline bool CorrectedColour(const Candidate& cd, const cv::Mat& image, float scale, float u,
+                            float v, cv::Vec3f* out) {
+  cv::Vec3f c;
+  if (!Bilinear(image, u / scale, v / scale, &c)) return false;
+  c *= Devignette(cd, u, v);
+  const cv::Vec3f g = GainAt(cd, u, v);
+  *out = cv::Vec3f(c[0] * g[0], c[1] * g[1], c[2] * g[2]);
+  return true;
+}
+
+/// Sets what removes a candidate's vignetting and applies its gain
+/// (ctx.devignette, ctx.ortho.gains).
+void AttachCorrections(const BlockContext& ctx, Candidate* cd);
 
 /// For each grid cell of a block, the candidates that can be the nearest
 /// photo or blend with it there. Differences of bilinear maps are bilinear,

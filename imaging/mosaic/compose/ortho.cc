@@ -13,6 +13,7 @@
 #include "imaging/mosaic/compose/compose_block.h"
 #include "imaging/mosaic/compose/exposure.h"
 #include "imaging/mosaic/compose/lattice.h"
+#include "imaging/mosaic/compose/seam_finder.h"
 #include "imaging/mosaic/outputs/overviews.h"
 #include "imaging/mosaic/outputs/tiled_map_writer.h"
 
@@ -160,8 +161,10 @@ OrthoResult WriteOrthomosaic(const PhotoSet& set, const BundleResult& b,
   TiledMapWriter writer(path, r.width_px, r.height_px, o.block_px, r.origin_x, r.origin_y,
                         r.gsd_m, epsg);
   const std::vector<float> score_offset = ScoreOffsets(b, fp.used);
-  const BlockContext ctx{b, r, devignette, fp.used, fp.foot, area, o.feather_m, ground,
-                         score_offset};
+  BlockContext ctx{b, r, devignette, fp.used, fp.foot, area, o.feather_m, ground, score_offset};
+  const SeamFields seams = MakeSeamFinder(o.seams)->Find(ctx, set, &r.seam_finder);
+  r.seam_finder.model = NameOf(o.seams, SeamModelNames());
+  ctx.seams = &seams;
   const std::vector<std::vector<BlockRect>> batches = BlockBatches(fp, r, o.block_px);
   std::vector<std::vector<std::vector<int>>> photos_of;
   std::vector<std::vector<int>> steps = ComposeSchedule(ctx, set, batches, &photos_of);

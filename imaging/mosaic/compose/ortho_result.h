@@ -1,6 +1,7 @@
 #pragma once
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
+#include <string>
 #include <vector>
 
 #include "imaging/mosaic/compose/seam_visibility.h"
@@ -31,6 +32,15 @@ struct PhotoGain {
   cv::Mat1f field;
 };
 
+/// What the seam finder (seam_finder.h) chose, for the log and quality.json.
+struct SeamStats {
+  std::string model;              ///< SeamModelNames
+  long long nodes = 0;            ///< lattice nodes that some photo sees
+  long long moved_nodes = 0;      ///< of those, drawn by another photo than the nearest nadir's
+  double energy_nadir = 0, energy = 0;  ///< the cost of the nearest-nadir seams, and of the chosen
+  double time_s = 0;
+};
+
 /// What the orthorectification produced.
 struct OrthoResult {
   int width_px = 0, height_px = 0;
@@ -50,6 +60,7 @@ struct OrthoResult {
   double seam_step_dn = 0.0;
   /// How visible the seams are against the field's own texture.
   SeamVisibility seam_visibility;
+  SeamStats seam_finder;
   double compose_time_s = 0.0;
   double cog_time_s = 0.0;
 };

@@ -8,6 +8,8 @@
 #include <gdal_priv.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <opencv2/imgcodecs.hpp>
 
 #include "tests/test_util.h"
@@ -229,6 +231,67 @@ TEST(Ortho, AGainFieldKeepsThePhotosMeanBrightness) {
   v.b1 = -0.4;
   v.samples = 1000;
   EXPECT_NEAR(AfterTheGains(GainModel::kField, v).brightness_kept, 1.0, 0.03);
+}
+
+// A tree with parallax: two photos 50 m apart over plain ground (150 DN)
+// see its crown, 8 m in radius, in rows of light and dark leaves 2 m wide, 3 m
+// out from where the other sees it (each photo sees the top pushed away
+// from its nadir). The nearest-nadir seam, midway at x = 25 m, cuts both
+// crowns: the map shows the lens between them, 107 m^2, that is neither
+// view. A seam that goes round the crown takes it whole from one photo:
+// 201 m^2.
+double TreeAreaM2(SeamModel seams) {
+  const fs::path dir = testing_util::FreshDir("ortho_tree");
+  HandBlock h = RedBlockAndABlueStray(dir);
+  h.set.photos.resize(2);
+  h.b.cameras.resize(2);
+  h.b.component = {0, 0};
+  const double crown_x[2] = {28, 22}, radius_m = 8;
+  for (int c = 0; c < 2; ++c) {
+    h.b.cameras[c].center = Eigen::Vector3d(50.0 * c, 0, 100);
+    cv::Mat photo(300, 400, CV_8UC3);
+    for (int v = 0; v < photo.rows; ++v) {
+      for (int u = 0; u < photo.cols; ++u) {
+        const Eigen::Vector2d g = BackProject(h.b, c, u + 0.5, v + 0.5);
+        const double dx = g.x() - crown_x[c], dy = g.y();
+        const bool crown = std::hypot(dx, dy) < radius_m;
+        const bool light = static_cast<int>(std::floor((dx + 1) / 2 + 100)) % 2 == 0;
+        photo.at<cv::Vec3b>(v, u) = !crown ? cv::Vec3b(150, 150, 150)
+                                    : light ? cv::Vec3b(70, 130, 70)
+                                            : cv::Vec3b(30, 70, 30);
+      }
+    }
+    cv::imwrite(h.set.photos[c].path.string(), photo);
+  }
+  MosaicOptions o;
+  o.gsd_m = 0.125;  // lattice nodes 2 m apart
+  o.exposure_compensation = false;
+  o.vignetting_correction = false;
+  o.seams = seams;
+  PhotoCache cache(h.set, 64);
+  GDALAllRegister();
+  const fs::path map = dir / "map.tif";
+  WriteOrthomosaic(h.set, h.b, nullptr, {}, o, cache, std::nullopt, {}, 32630, map);
+  GDALDataset* ds = static_cast<GDALDataset*>(GDALOpen(map.c_str(), GA_ReadOnly));
+  EXPECT_NE(ds, nullptr);
+  if (!ds) return 0;
+  const int w = ds->GetRasterXSize(), ht = ds->GetRasterYSize();
+  std::vector<unsigned char> red(static_cast<size_t>(w) * ht), alpha(red.size());
+  for (auto [band, data] : {std::pair{1, &red}, {4, &alpha}}) {
+    EXPECT_EQ(ds->GetRasterBand(band)->RasterIO(GF_Read, 0, 0, w, ht, data->data(), w, ht, GDT_Byte,
+                                                0, 0, nullptr),
+              CE_None);
+  }
+  GDALClose(ds);
+  long long dark = 0;
+  for (size_t k = 0; k < red.size(); ++k) dark += alpha[k] > 0 && red[k] < 95;
+  return dark * o.gsd_m.value() * o.gsd_m.value();
+}
+
+TEST(Ortho, ACostSeamGoesRoundATreeThatTheNadirSeamCuts) {
+  const double crown_m2 = M_PI * 8 * 8;
+  EXPECT_LT(TreeAreaM2(SeamModel::kNadir), 0.6 * crown_m2);
+  EXPECT_NEAR(TreeAreaM2(SeamModel::kGraphCut), crown_m2, 0.08 * crown_m2);
 }
 
 }  // namespace
