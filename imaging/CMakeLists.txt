@@ -27,11 +27,13 @@ add_library(fleetmap_imaging
   mosaic/bundle/tracks.cc
   mosaic/bundle/flight_heights.cc
   mosaic/bundle/ground_surface.cc
+  mosaic/compose/blender.cc
   mosaic/compose/block_order.cc
   mosaic/compose/compose_block.cc
   mosaic/compose/exposure.cc
   mosaic/compose/gain_field.cc
   mosaic/compose/lattice.cc
+  mosaic/compose/node_views.cc
   mosaic/compose/ortho.cc
   mosaic/compose/photo_cache.cc
   mosaic/compose/seam_finder.cc

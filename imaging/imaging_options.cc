@@ -80,6 +80,10 @@ const OptionSchema<MosaicOptions>& MosaicOptions::Schema() {
                 "where the seams run: `nadir`, each ground pixel from the photo whose nadir is "
                 "nearest; `graphcut`, round what two photos see differently (trees, roofs, "
                 "vehicles) and through plain ground, near the nadirs")
+        .Choice("blend", &O::blend, BlendModelNames(),
+                "how the photos are blended across the seams: `feather`, linearly over "
+                "`feather_m`; `twoband`, besides, their low frequencies over a wide band (σ 64 "
+                "px), so that a brightness difference between two photos does not step at the seam")
         .Number("feather_m", &O::feather_m, {0, 100}, "width of the blend across seams, m")
         .Number("seam_tie_step_m", &O::seam_tie_step_m, {0, 100},
                 "tie points measured along the seams every so many metres, for the ground "

@@ -61,6 +61,14 @@ inline const std::vector<std::string>& SeamModelNames() {
   return names;
 }
 
+/// How the photos are blended across the seams (blender.h): linearly over
+/// the feather, or the low frequencies over a wide band besides.
+enum class BlendModel { kFeather, kTwoBand };
+inline const std::vector<std::string>& BlendModelNames() {
+  static const std::vector<std::string> names = {"feather", "twoband"};
+  return names;
+}
+
 /// What the map is orthorectified onto: "auto" (the surface fitted to the
 /// tie points when it reprojects them better than the plane), "plane" (the
 /// bundle's) or "surface".
@@ -122,6 +130,7 @@ struct MosaicOptions {
   bool exposure_compensation = true;
   GainModel exposure_model = GainModel::kField;
   SeamModel seams = SeamModel::kGraphCut;
+  BlendModel blend = BlendModel::kTwoBand;
   bool vignetting_correction = true;  ///< fit each camera's vignetting over the overlaps, remove it
   int block_px = 512;          ///< output block (and COG tile) size
   double cache_mb = 1024;      ///< decoded photos kept in memory

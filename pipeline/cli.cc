@@ -86,7 +86,7 @@ void AddImagesOptions(CLI::App* c, Request* r) {
   CLI::Option* images = c->add_option(
       "--images", r->images_dir, "a folder of geotagged photos to mosaic instead of a mission's");
   for (const char* key : {"gsd_m", "max_features", "sensor_width_mm", "band_order", "ground",
-                          "exposure_model", "seams", "cache_mb", "compress"}) {
+                          "exposure_model", "seams", "blend", "cache_mb", "compress"}) {
     AddOptionFlag(c, imaging::MosaicOptions::Schema(), key, &r->images_options, "with --images: ")
         ->needs(images);
   }

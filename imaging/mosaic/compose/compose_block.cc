@@ -106,11 +106,12 @@ Nearest NearestAt(const std::vector<Candidate>& cands, const std::vector<int>& l
   return n;
 }
 
-// A candidate's colour at its pixel (u, v) of the full-size photo.
-cv::Vec3f CorrectedColour(const Candidate& cd, float u, float v) {
+// A candidate's colour at its pixel (u, v) of the full-size photo, block
+// pixel w, with what the blender adds.
+cv::Vec3f CorrectedColour(const Candidate& cd, float u, float v, const CellWeights& w) {
   cv::Vec3f c(0, 0, 0);
   CorrectedColour(cd, *cd.image, 1.0f, u, v, &c);
-  return c;
+  return cd.correction.empty() ? c : c + Interpolate3(cd.correction, w);
 }
 
 // Where a seam is sampled: block pixel (x, y) and the two candidates.
@@ -135,12 +136,12 @@ constexpr int kStepReachPx = 4;
 
 // One pixel: from its nearest candidate, feathered with the next within the
 // feather, and the two compared within `compare_m` of the seam.
-cv::Vec3f ComposePixel(const std::vector<Candidate>& cands, const Nearest& n,
+cv::Vec3f ComposePixel(const std::vector<Candidate>& cands, const Nearest& n, const CellWeights& w,
                        const std::vector<float>& us, const std::vector<float>& vs, double feather,
                        double compare_m, float* step, float* differ) {
-  cv::Vec3f col = CorrectedColour(cands[n.best], us[n.best], vs[n.best]);
+  cv::Vec3f col = CorrectedColour(cands[n.best], us[n.best], vs[n.best], w);
   if (n.second < 0 || n.s2 - n.s1 >= std::max(feather, compare_m)) return col;
-  const cv::Vec3f other = CorrectedColour(cands[n.second], us[n.second], vs[n.second]);
+  const cv::Vec3f other = CorrectedColour(cands[n.second], us[n.second], vs[n.second], w);
   *step = 0;
   *differ = 0;
   for (int ch = 0; ch < 3; ++ch) {
@@ -184,7 +185,7 @@ void ComposePixels(const BlockContext& ctx, const std::vector<Candidate>& cands,
       labels->at<int>(y, x) = cands[n.best].c;
       ps->best(y, x) = n.best;
       ps->second(y, x) = n.second;
-      const cv::Vec3f col = ComposePixel(cands, n, us, vs, feather, compare_m, &ps->step(y, x),
+      const cv::Vec3f col = ComposePixel(cands, n, w, us, vs, feather, compare_m, &ps->step(y, x),
                                          &ps->differ(y, x));
       if (n.second >= 0 && cands[n.best].c > cands[n.second].c) ps->step(y, x) *= -1;
       row[x] = cv::Vec4b(cv::saturate_cast<uchar>(col[0]), cv::saturate_cast<uchar>(col[1]),

@@ -25,6 +25,8 @@ Candidate LatticeOf(const BlockContext& ctx, const PhotoSet& set, int c, const B
   cd.u.create(gh, gw, CV_32F);
   cd.v.create(gh, gw, CV_32F);
   cd.score.create(gh, gw, CV_32F);
+  const bool corrected = ctx.seams && !ctx.seams->of.empty() && !ctx.seams->of[c].correction.empty();
+  if (corrected) cd.correction.create(gh, gw, CV_32FC3);
   for (int j = 0; j < gh; ++j) {
     for (int i = 0; i < gw; ++i) {
       const double x = x0 + (i * kGridStep + 0.5) * gsd, y = y0 - (j * kGridStep + 0.5) * gsd;
@@ -37,6 +39,7 @@ Candidate LatticeOf(const BlockContext& ctx, const PhotoSet& set, int c, const B
           static_cast<float>(std::hypot(x - b.cameras[c].center.x(), y - b.cameras[c].center.y()));
       cd.score.at<float>(j, i) =
           (ctx.seams ? ctx.seams->ScoreAt(c, i0 + i, j0 + j, nadir_m) : nadir_m) + ctx.score_offset[c];
+      if (corrected) cd.correction.at<cv::Vec3f>(j, i) = ctx.seams->CorrectionAt(c, i0 + i, j0 + j);
     }
   }
   return cd;

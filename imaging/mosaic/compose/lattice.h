@@ -52,6 +52,14 @@ inline float Interpolate(const cv::Mat& nodes, const CellWeights& w) {
          (n1[w.i] * (1 - w.ax) + n1[w.i + 1] * w.ax) * w.ay;
 }
 
+/// The colour lattice `nodes` (CV_32FC3) between its nodes.
+inline cv::Vec3f Interpolate3(const cv::Mat& nodes, const CellWeights& w) {
+  const cv::Vec3f* n0 = nodes.ptr<cv::Vec3f>(w.j);
+  const cv::Vec3f* n1 = nodes.ptr<cv::Vec3f>(w.j + 1);
+  return (n0[w.i] * (1 - w.ax) + n0[w.i + 1] * w.ax) * (1 - w.ay) +
+         (n1[w.i] * (1 - w.ax) + n1[w.i + 1] * w.ax) * w.ay;
+}
+
 /// Bilinear sample at continuous pixel coordinates (corner convention).
 inline bool Bilinear(const cv::Mat& img, double u, double v, cv::Vec3f* out) {
   const double x = u - 0.5, y = v - 0.5;
@@ -95,6 +103,8 @@ struct Candidate {
   // Its gain field (PhotoGain::field), or nullptr, and the nodes a pixel.
   const cv::Mat1f* field = nullptr;
   float field_sx = 0, field_sy = 0;
+  // What the blender adds to its colour, at the grid nodes (CV_32FC3); empty: nothing.
+  cv::Mat correction;
 };
 
 /// A gain field's value at (x, y) in node units, bilinear, clamped to the

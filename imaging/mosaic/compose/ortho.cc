@@ -9,6 +9,7 @@
 #include "core/error.h"
 #include "core/stopwatch.h"
 #include "imaging/gdal_output.h"
+#include "imaging/mosaic/compose/blender.h"
 #include "imaging/mosaic/compose/block_order.h"
 #include "imaging/mosaic/compose/compose_block.h"
 #include "imaging/mosaic/compose/exposure.h"
@@ -92,6 +93,25 @@ std::vector<std::vector<float>> Corrections(const PhotoSet& set, const BundleRes
   return devignette;
 }
 
+// Which photo draws each part of the map and what the blender adds to
+// each, from the photos' views of the map's lattice (when the finder or
+// the blender needs them).
+SeamFields ChooseSeams(const BlockContext& ctx, const PhotoSet& set, const MosaicOptions& o,
+                       SeamStats* stats) {
+  const auto t0 = std::chrono::steady_clock::now();
+  stats->model = NameOf(o.seams, SeamModelNames());
+  const std::unique_ptr<SeamFinder> finder = MakeSeamFinder(o.seams);
+  const std::unique_ptr<Blender> blender = MakeBlender(o.blend);
+  SeamFields fields;
+  if (!finder->NeedsViews() && !blender->NeedsViews()) return fields;
+  const NodeViews views = SampleNodeViews(ctx, set);
+  const cv::Mat1i labels = finder->Labels(views, ctx.used, stats);
+  if (!labels.empty()) ScoresFromLabels(views, labels, ctx.used, kGridStep * ctx.ortho.gsd_m, &fields);
+  blender->Corrections(views, labels.empty() ? views.nadir_label : labels, ctx.used, &fields);
+  stats->time_s = SecondsSince(t0);
+  return fields;
+}
+
 // Blocks in an order that keeps a photo's blocks together: tiles of a
 // third of a photo's footprint (so that the photos of a tile fit the
 // cache), batches of at least 8 blocks for the threads.
@@ -162,8 +182,7 @@ OrthoResult WriteOrthomosaic(const PhotoSet& set, const BundleResult& b,
                         r.gsd_m, epsg);
   const std::vector<float> score_offset = ScoreOffsets(b, fp.used);
   BlockContext ctx{b, r, devignette, fp.used, fp.foot, area, o.feather_m, ground, score_offset};
-  const SeamFields seams = MakeSeamFinder(o.seams)->Find(ctx, set, &r.seam_finder);
-  r.seam_finder.model = NameOf(o.seams, SeamModelNames());
+  const SeamFields seams = ChooseSeams(ctx, set, o, &r.seam_finder);
   ctx.seams = &seams;
   const std::vector<std::vector<BlockRect>> batches = BlockBatches(fp, r, o.block_px);
   std::vector<std::vector<std::vector<int>>> photos_of;

@@ -294,5 +294,54 @@ TEST(Ortho, ACostSeamGoesRoundATreeThatTheNadirSeamCuts) {
   EXPECT_NEAR(TreeAreaM2(SeamModel::kGraphCut), crown_m2, 0.08 * crown_m2);
 }
 
+// Two photos 50 m apart over uniform ground, one 30 DN brighter (no gains,
+// so nothing else evens them). The feather steps by the whole difference
+// within a metre; the two-band blend spreads it over tens of metres (σ 64
+// px, 16 m at 0.25 m), and each photo keeps its own brightness far from
+// the seam.
+struct BlendResult {
+  double step_dn = 0;         // the map's brightness 2 m either side of the seam, apart
+  double seam_step_dn = 0;    // OrthoResult::seam_step_dn
+  double left_dn = 0, right_dn = 0;  // 20 m beyond each nadir, away from the seam
+};
+BlendResult BlendAcrossTheSeam(BlendModel blend) {
+  const fs::path dir = testing_util::FreshDir("ortho_blend");
+  HandBlock h = RedBlockAndABlueStray(dir);
+  h.set.photos.resize(2);
+  h.b.cameras.resize(2);
+  h.b.component = {0, 0};
+  for (int c = 0; c < 2; ++c) {
+    h.b.cameras[c].center = Eigen::Vector3d(50.0 * c, 0, 100);
+    const uchar grey = c == 0 ? 100 : 130;
+    cv::imwrite(h.set.photos[c].path.string(), cv::Mat(300, 400, CV_8UC3, cv::Scalar::all(grey)));
+  }
+  MosaicOptions o;
+  o.gsd_m = 0.25;
+  o.exposure_compensation = false;
+  o.vignetting_correction = false;
+  o.seams = SeamModel::kNadir;  // midway, at x = 25 m
+  o.blend = blend;
+  PhotoCache cache(h.set, 64);
+  GDALAllRegister();
+  const fs::path map = dir / "map.tif";
+  BlendResult r;
+  r.seam_step_dn = WriteOrthomosaic(h.set, h.b, nullptr, {}, o, cache, std::nullopt, {}, 32630, map).seam_step_dn;
+  r.step_dn = ColourAt(map, 27, 0)[0] - ColourAt(map, 23, 0)[0];
+  r.left_dn = ColourAt(map, -20, 0)[0];
+  r.right_dn = ColourAt(map, 70, 0)[0];
+  return r;
+}
+
+TEST(Ortho, TheTwoBandBlendSpreadsABrightnessStepOverMetres) {
+  const BlendResult feather = BlendAcrossTheSeam(BlendModel::kFeather);
+  const BlendResult two_band = BlendAcrossTheSeam(BlendModel::kTwoBand);
+  EXPECT_GT(feather.step_dn, 25);
+  EXPECT_GT(feather.seam_step_dn, 25);
+  EXPECT_LT(two_band.step_dn, 4) << "feather " << feather.step_dn;
+  EXPECT_LT(two_band.seam_step_dn, 4);
+  EXPECT_NEAR(two_band.left_dn, 100, 3);
+  EXPECT_NEAR(two_band.right_dn, 130, 3);
+}
+
 }  // namespace
 }  // namespace fleetmap::imaging
