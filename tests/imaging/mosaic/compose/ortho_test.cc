@@ -233,6 +233,17 @@ TEST(Ortho, AGainFieldKeepsThePhotosMeanBrightness) {
   EXPECT_NEAR(AfterTheGains(GainModel::kField, v).brightness_kept, 1.0, 0.03);
 }
 
+// The hand block's first two photos, one group, their nadirs at x = 0
+// and 50 m (footprints 100 x 75 m); their files are the caller's to write.
+HandBlock TwoPhotos50MetresApart(const fs::path& dir) {
+  HandBlock h = RedBlockAndABlueStray(dir);
+  h.set.photos.resize(2);
+  h.b.cameras.resize(2);
+  h.b.component = {0, 0};
+  for (int c = 0; c < 2; ++c) h.b.cameras[c].center = Eigen::Vector3d(50.0 * c, 0, 100);
+  return h;
+}
+
 // A tree with parallax: two photos 50 m apart over plain ground (150 DN)
 // see its crown, 8 m in radius, in rows of light and dark leaves 2 m wide, 3 m
 // out from where the other sees it (each photo sees the top pushed away
@@ -242,13 +253,9 @@ TEST(Ortho, AGainFieldKeepsThePhotosMeanBrightness) {
 // 201 m^2.
 double TreeAreaM2(SeamModel seams) {
   const fs::path dir = testing_util::FreshDir("ortho_tree");
-  HandBlock h = RedBlockAndABlueStray(dir);
-  h.set.photos.resize(2);
-  h.b.cameras.resize(2);
-  h.b.component = {0, 0};
+  HandBlock h = TwoPhotos50MetresApart(dir);
   const double crown_x[2] = {28, 22}, radius_m = 8;
   for (int c = 0; c < 2; ++c) {
-    h.b.cameras[c].center = Eigen::Vector3d(50.0 * c, 0, 100);
     cv::Mat photo(300, 400, CV_8UC3);
     for (int v = 0; v < photo.rows; ++v) {
       for (int u = 0; u < photo.cols; ++u) {
@@ -306,12 +313,8 @@ struct BlendResult {
 };
 BlendResult BlendAcrossTheSeam(BlendModel blend) {
   const fs::path dir = testing_util::FreshDir("ortho_blend");
-  HandBlock h = RedBlockAndABlueStray(dir);
-  h.set.photos.resize(2);
-  h.b.cameras.resize(2);
-  h.b.component = {0, 0};
+  HandBlock h = TwoPhotos50MetresApart(dir);
   for (int c = 0; c < 2; ++c) {
-    h.b.cameras[c].center = Eigen::Vector3d(50.0 * c, 0, 100);
     const uchar grey = c == 0 ? 100 : 130;
     cv::imwrite(h.set.photos[c].path.string(), cv::Mat(300, 400, CV_8UC3, cv::Scalar::all(grey)));
   }
