@@ -96,7 +96,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
           break;
         }
         case 1:
-          fleetmap::pipeline::ClaimOutputFolder(out, {sandbox / "mission.yaml"});
+          (void)fleetmap::pipeline::ClaimOutputFolder(out, {sandbox / "mission.yaml"});
           break;
         case 2: {  // a stage commits files whose names come from the input
           const bool hostile = in.Byte() & 1;

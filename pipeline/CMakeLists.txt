@@ -11,6 +11,7 @@ add_library(fleetmap_pipeline
   cli.cc
   mission_summary.cc
   mosaic_stage.cc
+  output_lock.cc
   output_root.cc
   plan_stage.cc
   progress.cc

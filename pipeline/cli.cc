@@ -139,8 +139,8 @@ int Validate(const Request& r, std::ostream& out) {
 // `mosaic --images DIR`: the map, then its report, with a summary after each.
 int MosaicImages(const Request& r, std::ostream& out) {
   const imaging::MosaicInputs inputs = ImagesMosaicInputs(r.images_dir);
-  ClaimOutputFolder(r.out_dir,
-                    {inputs.images, inputs.gcp_file, inputs.geo_file, inputs.markers_file});
+  const OutputLock lock = ClaimOutputFolder(
+      r.out_dir, {inputs.images, inputs.gcp_file, inputs.geo_file, inputs.markers_file});
   const std::string digest = ImagesDigest(inputs.images, r.images_options);
   RefuseMissionOutputs(r.out_dir, digest);
   MarkReplaced(r.out_dir, Stage::kMosaic, Stage::kReport, digest);
@@ -190,7 +190,8 @@ int RunMission(const Request& r, const Commands& commands, CLI::App* c, std::ost
   Config config = LoadConfig(r.mission_path);  // bad input first
   for (const std::string& w : config.warnings) out << "warning: " << w << "\n";
   const fs::path out_path(r.out_dir);
-  ClaimOutputFolder(out_path, config.inputs);  // before minutes of work, not after
+  // Before minutes of work, not after; the lock is held to the end.
+  const OutputLock lock = ClaimOutputFolder(out_path, config.inputs);
   if (c == commands.report) {
     RunReportStage(config, r.out_dir, out);
     return 0;

@@ -199,7 +199,8 @@ void RefuseUnlessEmpty(const fs::path& out) {
     const std::string name = e.path().filename().string();
     std::error_code kind;
     const bool logs = name == kLogsFolder && e.is_directory(kind) && !e.is_symlink(kind);
-    if (logs || HoldsNoFiles(e.path())) continue;
+    const bool lock = name == kLockFile && e.is_regular_file(kind) && !e.is_symlink(kind);
+    if (logs || lock || HoldsNoFiles(e.path())) continue;
     if (first.empty() || name < first) first = name;
   }
   if (first.empty()) return;
@@ -227,7 +228,7 @@ bool HoldsNoFiles(const fs::path& folder) {
   return !ec;
 }
 
-void ClaimOutputFolder(const fs::path& out, const std::vector<fs::path>& inputs) {
+OutputLock ClaimOutputFolder(const fs::path& out, const std::vector<fs::path>& inputs) {
   const fs::path abs = Normal(out);
   if (abs == abs.root_path()) Refuse(out, "is the root folder; give fleetmap a folder of its own, e.g. -o out");
   if (const char* home = std::getenv("HOME"); home && *home && Normal(home) == abs) {
@@ -246,7 +247,13 @@ void ClaimOutputFolder(const fs::path& out, const std::vector<fs::path>& inputs)
   }
   if (fs::is_directory(abs, ec) && ReadMarker(out).is_null()) RefuseUnlessEmpty(out);
   CheckWritableDir(out);
-  if (ReadMarker(out).is_null()) WriteMarker(out, NewMarker());
+  OutputLock lock = OutputLock::Take(out);
+  // Again under the lock: a run that held it may have written since.
+  if (ReadMarker(out).is_null()) {
+    RefuseUnlessEmpty(out);
+    WriteMarker(out, NewMarker());
+  }
+  return lock;
 }
 
 void CheckReplaceable(const fs::path& out, const std::string& name) {

@@ -3,6 +3,8 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/output_lock.h"
+
 namespace fleetmap::pipeline {
 
 /// The file in OUT that records what fleetmap wrote there: for each entry
@@ -28,9 +30,11 @@ bool HoldsNoFiles(const std::filesystem::path& folder);
 /// mission file, field file, photo folder, GCP file) or being one; a
 /// non-empty folder without fleetmap's marker (naming its first file; a
 /// `kLogsFolder` folder, and folders that hold no files, leave it empty); a
-/// marker that is not fleetmap's. Writes nothing.
-void ClaimOutputFolder(const std::filesystem::path& out,
-                       const std::vector<std::filesystem::path>& inputs);
+/// marker that is not fleetmap's; another run writing into it (its lock,
+/// output_lock.h, held). Then makes the folder, takes its lock and writes
+/// the marker; the lock is held while the returned object lives.
+[[nodiscard]] OutputLock ClaimOutputFolder(const std::filesystem::path& out,
+                                           const std::vector<std::filesystem::path>& inputs);
 
 /// fleetmap::Error (exit 2) unless OUT/<name> is absent, or fleetmap wrote
 /// it and nothing in it has changed since: the message names the first file

@@ -8,6 +8,8 @@
 #include <unistd.h>
 #include <vector>
 
+#include "pipeline/output_lock.h"
+
 #include "pipeline/cli.h"
 
 namespace fleetmap::testing_util {
@@ -69,12 +71,14 @@ inline std::string ReadFile(const std::filesystem::path& path) {
 }
 
 /// What a failed run left in `out`, by name: everything but fleetmap's
-/// record of the folder (.fleetmap.json) when it records nothing written.
+/// record of the folder (.fleetmap.json) when it records nothing written,
+/// and the folder's lock (pipeline::kLockFile).
 inline std::vector<std::string> LeftBehind(const std::filesystem::path& out) {
   std::vector<std::string> left;
   std::error_code ec;
   for (const auto& e : std::filesystem::directory_iterator(out, ec)) {
     const std::string name = e.path().filename().string();
+    if (name == pipeline::kLockFile) continue;
     if (name == ".fleetmap.json") {
       const std::string text = ReadFile(e.path());
       if (text.find("\"entries\": {}") != std::string::npos) continue;

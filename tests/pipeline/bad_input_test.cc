@@ -533,7 +533,8 @@ std::map<fs::path, std::string> Snapshot(const fs::path& dir) {
   std::error_code ec;
   for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator();
        it.increment(ec)) {
-    if (it->is_symlink() || !it->is_regular_file() || it->path().filename() == ".fleetmap.json") {
+    const fs::path name = it->path().filename();
+    if (it->is_symlink() || !it->is_regular_file() || name == ".fleetmap.json" || name == kLockFile) {
       continue;
     }
     files[it->path()] = testing_util::ReadFile(it->path());

@@ -37,24 +37,45 @@ std::string ErrorOf(F f) {
   return "";
 }
 
+// One run at a time in a folder: a second claim while the first's lock is
+// held is refused at once, naming the holder; the lock goes with its holder.
+// Before, two runs started 2.5 s apart mixed their stages in one folder.
+TEST(ClaimOutputFolder, RefusesASecondRunWhileTheFirstHoldsTheFolder) {
+  const fs::path dir = testing_util::FreshDir("claim_lock");
+  {
+    const OutputLock first = ClaimOutputFolder(dir / "out", {});
+    const std::string why = ErrorOf([&] { (void)ClaimOutputFolder(dir / "out", {}); });
+    EXPECT_NE(why.find((dir / "out").string() + ": another fleetmap run is writing into this "
+                       "folder (pid " + std::to_string(getpid()) + ", `"),
+              std::string::npos)
+        << why;
+    EXPECT_NE(why.find("wait for it to end, or choose another output folder"), std::string::npos);
+  }
+  EXPECT_EQ(ErrorOf([&] { (void)ClaimOutputFolder(dir / "out", {}); }), "");
+  // The lock file is fleetmap's: a folder holding only it is still empty.
+  fs::create_directories(dir / "fresh");
+  testing_util::WriteFile(dir / "fresh" / kLockFile, "");
+  EXPECT_EQ(ErrorOf([&] { (void)ClaimOutputFolder(dir / "fresh", {}); }), "");
+}
+
 TEST(ClaimOutputFolder, TakesANewOrEmptyFolderAndRefusesAFolderOfUserFiles) {
   const fs::path dir = FreshDir("claim");
-  ClaimOutputFolder(dir / "new", {});
+  (void)ClaimOutputFolder(dir / "new", {});
   EXPECT_TRUE(fs::exists(dir / "new" / kOutputMarker));
   fs::create_directories(dir / "empty");
-  ClaimOutputFolder(dir / "empty", {});
-  ClaimOutputFolder(dir / "empty", {});  // its own again
+  (void)ClaimOutputFolder(dir / "empty", {});
+  (void)ClaimOutputFolder(dir / "empty", {});  // its own again
   fs::create_directories(dir / "user" / "images");
   WriteFile(dir / "user" / "images" / "DJI_0001.JPG", "photo");
   WriteFile(dir / "user" / "b.txt", "notes");
-  const std::string why = ErrorOf([&] { ClaimOutputFolder(dir / "user", {}); });
+  const std::string why = ErrorOf([&] { (void)ClaimOutputFolder(dir / "user", {}); });
   EXPECT_NE(why.find("is not empty and fleetmap did not make it (it holds 'b.txt'"),
             std::string::npos) << why;
   EXPECT_FALSE(fs::exists(dir / "user" / kOutputMarker));
   WriteFile(dir / "bad_marker" / kOutputMarker, "{}");
   fs::create_directories(dir / "bad_marker");
   WriteFile(dir / "bad_marker" / kOutputMarker, "{\"x\": 1}");
-  EXPECT_NE(ErrorOf([&] { ClaimOutputFolder(dir / "bad_marker", {}); })
+  EXPECT_NE(ErrorOf([&] { (void)ClaimOutputFolder(dir / "bad_marker", {}); })
                 .find("not the record fleetmap keeps of what it wrote"),
             std::string::npos);
 }
@@ -69,58 +90,58 @@ TEST(ClaimOutputFolder, TakesAFolderHoldingOnlyAWorkflowsLogsAndEmptyFolders) {
   WriteFile(dir / "job" / "logs" / "plan.log", "error: mission.yaml:3: ...");
   fs::create_directories(dir / "job" / "plan");  // made by Snakemake for plan/waypoints.csv
   fs::create_directories(dir / "job" / "map" / "deeper");
-  ClaimOutputFolder(dir / "job", {});
+  (void)ClaimOutputFolder(dir / "job", {});
   EXPECT_TRUE(fs::exists(dir / "job" / kOutputMarker));
   EXPECT_TRUE(fs::exists(dir / "job" / "logs" / "plan.log"));
   WriteFile(dir / "file" / "logs", "not a folder");
   fs::create_directories(dir / "nested" / "map" / "deeper");
   WriteFile(dir / "nested" / "map" / "deeper" / "mine.tif", "a file deep down");
-  EXPECT_NE(ErrorOf([&] { ClaimOutputFolder(dir / "nested", {}); }).find("(it holds 'map'"),
+  EXPECT_NE(ErrorOf([&] { (void)ClaimOutputFolder(dir / "nested", {}); }).find("(it holds 'map'"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([&] { ClaimOutputFolder(dir / "file", {}); })
+  EXPECT_NE(ErrorOf([&] { (void)ClaimOutputFolder(dir / "file", {}); })
                 .find("is not empty and fleetmap did not make it (it holds 'logs'"),
             std::string::npos);
   WriteFile(dir / "more" / "logs" / "plan.log", "log");
   WriteFile(dir / "more" / "notes.txt", "mine");
-  EXPECT_NE(ErrorOf([&] { ClaimOutputFolder(dir / "more", {}); })
+  EXPECT_NE(ErrorOf([&] { (void)ClaimOutputFolder(dir / "more", {}); })
                 .find("(it holds 'notes.txt'"),
             std::string::npos);
 }
 
 TEST(ClaimOutputFolder, RefusesTheRootTheHomeAndTheWorkingFolderAndAnyFolderHoldingAnInput) {
   const fs::path dir = FreshDir("places");
-  EXPECT_NE(ErrorOf([] { ClaimOutputFolder("/", {}); }).find("is the root folder"),
+  EXPECT_NE(ErrorOf([] { (void)ClaimOutputFolder("/", {}); }).find("is the root folder"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([] { ClaimOutputFolder("/tmp/..", {}); }).find("is the root folder"),
+  EXPECT_NE(ErrorOf([] { (void)ClaimOutputFolder("/tmp/..", {}); }).find("is the root folder"),
             std::string::npos);
   const char* old_home = std::getenv("HOME");
   const std::string saved = old_home ? old_home : "";
   ::setenv("HOME", (dir / "home").c_str(), 1);
   fs::create_directories(dir / "home");
-  const std::string home = ErrorOf([&] { ClaimOutputFolder(dir / "home" / ".", {}); });
+  const std::string home = ErrorOf([&] { (void)ClaimOutputFolder(dir / "home" / ".", {}); });
   if (old_home) ::setenv("HOME", saved.c_str(), 1); else ::unsetenv("HOME");
   EXPECT_NE(home.find("is your home folder"), std::string::npos) << home;
   const fs::path cwd = fs::current_path();
   fs::create_directories(dir / "work");
   fs::current_path(dir / "work");
-  const std::string here = ErrorOf([] { ClaimOutputFolder(".", {}); });
+  const std::string here = ErrorOf([] { (void)ClaimOutputFolder(".", {}); });
   fs::current_path(cwd);
   EXPECT_NE(here.find("is the working folder"), std::string::npos) << here;
   const fs::path mission = WriteFile(dir / "project" / "mission.yaml", "x");
   fs::create_directories(dir / "project");
   WriteFile(mission, "name: x\n");
   for (const fs::path& out : {dir / "project", dir, dir / "project" / ".." / "project"}) {
-    const std::string why = ErrorOf([&] { ClaimOutputFolder(out, {mission}); });
+    const std::string why = ErrorOf([&] { (void)ClaimOutputFolder(out, {mission}); });
     EXPECT_NE(why.find("holds the input " + mission.string()), std::string::npos) << why;
   }
   // A photo folder given as the output folder, and one inside it.
-  EXPECT_NE(ErrorOf([&] { ClaimOutputFolder(dir / "project", {dir / "project"}); }), "");
-  ClaimOutputFolder(dir / "project" / "out", {mission});  // beside the input is fine
+  EXPECT_NE(ErrorOf([&] { (void)ClaimOutputFolder(dir / "project", {dir / "project"}); }), "");
+  (void)ClaimOutputFolder(dir / "project" / "out", {mission});  // beside the input is fine
 }
 
 TEST(StagedDir, ReplacesOnlyWhatFleetmapWroteAndKeepsAUserFileByteForByte) {
   const fs::path out = FreshDir("stage");
-  ClaimOutputFolder(out, {});
+  (void)ClaimOutputFolder(out, {});
   {
     StagedDir plan(out, "plan", "m1");
     WriteFileAtomic(plan.path() / "a.plan", "one");
@@ -159,7 +180,7 @@ TEST(StagedDir, ReplacesOnlyWhatFleetmapWroteAndKeepsAUserFileByteForByte) {
 // bytes of the same size and time is not.
 TEST(OutputRecord, AFileOnlyTouchedIsUnchangedAndOneRewrittenIsChanged) {
   const fs::path out = FreshDir("touched");
-  ClaimOutputFolder(out, {});
+  (void)ClaimOutputFolder(out, {});
   {
     StagedDir plan(out, "plan", "m1");
     WriteFileAtomic(plan.path() / "a.plan", "four");
@@ -179,7 +200,7 @@ TEST(OutputRecord, AFileOnlyTouchedIsUnchangedAndOneRewrittenIsChanged) {
 
 TEST(OutputRecord, StaleEntriesAndOwnedFilesAreTracked) {
   const fs::path out = FreshDir("record");
-  ClaimOutputFolder(out, {});
+  (void)ClaimOutputFolder(out, {});
   WriteOwnedFile(out, "summary.json", "{}\n", "m1");
   EXPECT_EQ(StateOf(out, "summary.json", "m1"), EntryState::kCurrent);
   MarkStale(out, {"summary.json", "plan"});

@@ -55,7 +55,7 @@ TEST(StageTable, TheCapturesThreadCountDoesNotCarryIntoTheNextStage) {
   const Config config = LoadConfig(testing_util::WriteFile(dir / "mission.yaml", yaml));
   const int before = cv::getNumThreads();
   ASSERT_NE(before, 1) << "the test needs OpenCV on more than one thread";
-  ClaimOutputFolder(dir / "out", config.inputs);
+  const OutputLock lock = ClaimOutputFolder(dir / "out", config.inputs);
   std::ostringstream log;
   RunStages(config, Stage::kPlan, Stage::kCapture, dir / "out", log);
   EXPECT_EQ(cv::getNumThreads(), before);

@@ -26,11 +26,12 @@ cleanup() {
 trap cleanup EXIT
 
 # Every output except those that carry times (timing.json, the report's
-# timing table and page, fleetmap's record of file times) and the logs.
+# timing table and page, fleetmap's record of file times, the lock that
+# names the run) and the logs.
 outputs() {
   (cd "$1" && find . -type f -not -path './.snakemake/*' -not -path '*/logs/*' \
      -not -name timing.json -not -name timing.csv -not -name index.html \
-     -not -name .fleetmap.json | sort)
+     -not -name .fleetmap.json -not -name .fleetmap.lock | sort)
 }
 same_outputs() {  # same_outputs A B [JOB]: B's outputs (of JOB) are A's, byte for byte
   local a=$1 b=$2 job=${3:-} n=0 f
