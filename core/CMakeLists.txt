@@ -1,5 +1,6 @@
 # Utilities below every module: errors, text, digests, atomic files.
 add_library(fleetmap_core
+  input_file.cc
   option_schema.cc
   output_files.cc
   safe_name.cc

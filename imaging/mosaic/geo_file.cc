@@ -5,6 +5,7 @@
 #include <optional>
 #include <sstream>
 
+#include "core/input_file.h"
 #include "mission/geo_frame.h"
 #include "core/text_format.h"
 
@@ -37,6 +38,7 @@ std::optional<mission::GeoFrame> FrameOf(const std::string& crs, bool* known) {
 std::map<std::string, Geotag> ReadGeoFile(const std::filesystem::path& path,
                                           std::vector<std::string>* warnings) {
   std::map<std::string, Geotag> out;
+  RequireInputFileIfPresent(path, kMaxSidecarFileBytes, "the geo file", ErrorSource::kMosaic);
   std::ifstream in(path);
   if (path.empty() || !in) return out;
   const std::string file = path.filename().string();

@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
+#include "core/input_file.h"
 #include "imaging/exif_tags.h"
 #include "imaging/mosaic/geo_file.h"
 #include "imaging/photo_intrinsics.h"
@@ -91,6 +92,7 @@ namespace {
 // that does not decode. `probe` is the data decoded at 1/8.
 std::string BytesProblem(const std::filesystem::path& path, std::optional<PhotoTags>* tags,
                          cv::Mat* probe) {
+  if (const std::optional<std::string> why = InputFileProblem(path, kMaxPhotoFileBytes)) return *why;
   const PhotoFormat format = FormatOf(path);
   if (format == PhotoFormat::kNone) return "not a JPEG, PNG or TIFF file (by its first bytes)";
   std::string exif_why;
@@ -381,6 +383,8 @@ void ReadGcpLine(const std::string& file, int n, const std::string& line,
 // Ground control, OpenDroneMap's format: a CRS line, then a point a line;
 // ignored, with a warning, in another CRS than the photos'.
 void ReadGcps(const std::filesystem::path& gcp_file, PhotoSet* set) {
+  RequireInputFileIfPresent(gcp_file, kMaxSidecarFileBytes, "the ground control file",
+                            ErrorSource::kMosaic);
   std::ifstream gcp(gcp_file);
   if (gcp_file.empty() || !gcp) return;
   std::string line;

@@ -17,6 +17,7 @@
 #include "control_sim/controller.h"
 #include "core/digest.h"
 #include "core/error.h"
+#include "core/input_file.h"
 #include "core/safe_name.h"
 #include "core/text_format.h"
 #include "core/version.h"
@@ -760,6 +761,7 @@ Config LoadConfig(const std::filesystem::path& path) {
   if (std::filesystem::is_directory(path, ec)) {
     throw Error(ErrorSource::kConfig, path.string() + ": is a folder; give the mission file in it (a .yaml)");
   }
+  RequireInputFile(path, kMaxMissionFileBytes, "the mission file", ErrorSource::kConfig);
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     throw Error(ErrorSource::kConfig, path.string() + ": cannot open the mission file (" +

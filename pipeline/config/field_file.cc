@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "core/error.h"
+#include "core/input_file.h"
 
 namespace fleetmap::pipeline {
 namespace {
@@ -44,6 +45,7 @@ std::unique_ptr<GDALDataset> OpenVector(const std::filesystem::path& path) {
   if (!std::filesystem::exists(path, ec)) {
     throw Error(ErrorSource::kConfig, file + ": field file does not exist");
   }
+  RequireInputFile(path, kMaxFieldFileBytes, "the field file", ErrorSource::kConfig);
   std::unique_ptr<GDALDataset> ds(static_cast<GDALDataset*>(GDALOpenEx(
       file.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, nullptr, nullptr, nullptr)));
   if (!ds) {

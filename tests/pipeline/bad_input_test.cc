@@ -5,6 +5,7 @@
 // photos); corrupt photos too.
 #include <gtest/gtest.h>
 #include <sys/mount.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -246,6 +247,14 @@ std::vector<BadInput> Catalogue() {
       {"strips_that_leave_nothing_to_photograph", [](const fs::path&) { return Fleet(40); }, 2,
        {"the plans photograph none of the field's 587 target cells (QoS 0 %): 587 of them are "
         "security strips between 40 vehicles' shares"}},
+      // Inputs are files of a size with a bound (core/input_file.h): a FIFO
+      // blocked the run forever.
+      {"field_file_that_is_a_fifo",
+       [](const fs::path& dir) {
+         EXPECT_EQ(mkfifo((dir / "field.geojson").c_str(), 0644), 0);
+         return Replace(kValid, kBoundary, "  file: field.geojson\n");
+       },
+       2, {"field.geojson: the field file is a FIFO (a named pipe), not a file"}},
       {"corrupt_field_file",
        [](const fs::path& dir) {
          WriteFile(dir / "field.geojson", "{\"type\": \"FeatureCollection\", \"features\": [{");
@@ -512,6 +521,43 @@ std::vector<BadCommand> CommandCatalogue() {
        [](const fs::path& d) {
          return Args({(d / "photos").string() + ": the geotags of all 2 photos lie within 0.00 m "
                       "of each other, so they give no baseline"});
+       }},
+      // A mission that is a FIFO, a device or a file past its bound: one
+      // error before it is read. The FIFO and /dev/zero blocked forever (the
+      // latter growing to 4.1 GB), and 17 MiB of comments were parsed.
+      {"mission_that_is_a_fifo",
+       [](const fs::path& d) {
+         EXPECT_EQ(mkfifo((d / "pipe.yaml").c_str(), 0644), 0);
+         return Args({"run", (d / "pipe.yaml").string(), "-o", (d / "out").string()});
+       },
+       2,
+       [](const fs::path& d) {
+         return Args({(d / "pipe.yaml").string() + ": the mission file is a FIFO (a named pipe), not a file"});
+       }},
+      {"mission_that_is_a_device",
+       [](const fs::path& d) { return Args({"run", "/dev/zero", "-o", (d / "out").string()}); }, 2,
+       [](const fs::path&) { return Args({"/dev/zero: the mission file is a device, not a file"}); }},
+      {"mission_past_its_size_limit",
+       [](const fs::path& d) {
+         std::string comments;
+         while (comments.size() < (17u << 20)) comments += "# a comment line of a mission file\n";
+         WriteFile(d / "huge.yaml", comments + kValid);
+         return Args({"validate", (d / "huge.yaml").string()});
+       },
+       2,
+       [](const fs::path& d) {
+         return Args({(d / "huge.yaml").string() +
+                      ": the mission file is 17 MiB, more than the 16 MiB fleetmap reads of such a file"});
+       }},
+      {"geo_file_that_is_a_fifo",
+       [](const fs::path& d) {
+         PutPhoto(d / "photos" / "a.jpg", 40.19);
+         EXPECT_EQ(mkfifo((d / "photos" / "geo.txt").c_str(), 0644), 0);
+         return Args({"mosaic", "--images", (d / "photos").string(), "-o", (d / "out").string()});
+       },
+       2,
+       [](const fs::path& d) {
+         return Args({(d / "photos" / "geo.txt").string() + ": the geo file is a FIFO (a named pipe), not a file"});
        }},
       {"photo_folder_with_a_link_loop",
        [](const fs::path& d) {

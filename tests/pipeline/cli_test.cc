@@ -37,7 +37,9 @@ TEST(Cli, ValidatePrintsTheBelmonteSummary) {
 TEST(Cli, MissingMissionFileIsAnError) {
   auto r = RunFleetmap({"validate", "/nonexistent/mission.yaml"});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("/nonexistent/mission.yaml: cannot open"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("/nonexistent/mission.yaml: the mission file cannot be read (No such file or directory)"),
+            std::string::npos)
+      << r.err;
 }
 
 TEST(Cli, UnknownSubcommandIsAUsageError) {

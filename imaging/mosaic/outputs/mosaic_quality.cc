@@ -10,6 +10,8 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
+#include "core/input_file.h"
+
 namespace fleetmap::imaging {
 ErrorStats Stats(std::vector<double> v) {
   ErrorStats s;
@@ -30,6 +32,7 @@ ErrorStats Stats(std::vector<double> v) {
 
 std::vector<KnownMarker> ReadMarkers(const std::filesystem::path& path) {
   std::vector<KnownMarker> out;
+  RequireInputFileIfPresent(path, kMaxSidecarFileBytes, "the markers file", ErrorSource::kMosaic);
   std::ifstream in(path);
   std::string line;
   if (!in || !std::getline(in, line)) return out;
