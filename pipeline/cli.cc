@@ -65,12 +65,17 @@ std::string FolderName(const fs::path& images) {
   return Printable(abs.filename().string(), 80);
 }
 
+// The stages `mosaic --images` runs.
+constexpr Stage kImagesFirst = Stage::kMosaic, kImagesLast = Stage::kReport;
+
 // `mosaic --images` into a folder that holds a mission's stages would leave
-// a map beside another mission's plan and photos.
+// a map beside another mission's plan and photos; its own stages' outputs
+// (an earlier map and report) it replaces.
 void RefuseMissionOutputs(const fs::path& out, const std::string& digest) {
   for (const StageSpec& stage : Stages()) {
+    if (stage.stage >= kImagesFirst && stage.stage <= kImagesLast) continue;
     for (const std::string& entry : stage.outputs) {
-      if (entry == "map" || HoldsNoFiles(out / entry) ||
+      if (HoldsNoFiles(out / entry) ||
           StateOf(out, entry, digest) == EntryState::kAbsent) {
         continue;
       }
@@ -143,7 +148,7 @@ int MosaicImages(const Request& r, std::ostream& out) {
       r.out_dir, {inputs.images, inputs.gcp_file, inputs.geo_file, inputs.markers_file});
   const std::string digest = ImagesDigest(inputs.images, r.images_options);
   RefuseMissionOutputs(r.out_dir, digest);
-  MarkReplaced(r.out_dir, Stage::kMosaic, Stage::kReport, digest);
+  MarkReplaced(r.out_dir, kImagesFirst, kImagesLast, digest);
   nlohmann::json summary;
   nlohmann::json timing = {{"mosaic", TimeStage([&] {
                               MosaicOutcome m = RunMosaicStage(inputs, r.images_options,

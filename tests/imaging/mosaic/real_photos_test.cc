@@ -119,6 +119,15 @@ TEST(RealPhotos, SenecaMapsFromAFreshCloneInItsUtmZoneAtItsOwnResolution) {
   const fs::path shot =
       testing_util::ExpectOpensInChromium(html, testing_util::FreshDir("seneca_chromium"));
   EXPECT_GT(fs::file_size(shot), 50000u);
+
+  // The same command again, into its own folder, maps the same bytes. It
+  // was refused: "OUT/report: this folder holds a mission's outputs".
+  const std::string first_map = testing_util::ReadFile(out / "map" / "mosaic.tif");
+  const auto again = testing_util::RunFleetmap(
+      {"mosaic", "--images", testing_util::SourcePath("tests/data/seneca/images"), "-o",
+       out.string(), "--band-order", "NGB"});
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_TRUE(testing_util::ReadFile(out / "map" / "mosaic.tif") == first_map);
 }
 
 // A photo is decoded for a block only where it composes part of it. The
