@@ -11,6 +11,15 @@ inline std::string Fixed(double v, int digits) {
   return buf;
 }
 
+/// `in` as one CSV field (RFC 4180): quoted, with its quotes doubled, when
+/// it holds a comma, a quote or a line break; as it is otherwise.
+inline std::string CsvField(const std::string& in) {
+  if (in.find_first_of(",\"\r\n") == std::string::npos) return in;
+  std::string out = "\"";
+  for (char c : in) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
 /// `in` safe as XML or HTML text and attribute values.
 inline std::string XmlEscape(const std::string& in) {
   std::string out;

@@ -229,6 +229,10 @@ bool HoldsNoFiles(const fs::path& folder) {
 }
 
 OutputLock ClaimOutputFolder(const fs::path& out, const std::vector<fs::path>& inputs) {
+  if (out.empty()) {
+    throw Error(ErrorSource::kOutput, "the output folder is an empty path (-o ''); give fleetmap "
+                                      "a folder of its own, e.g. -o out", ExitCode::kBadInput);
+  }
   const fs::path abs = Normal(out);
   if (abs == abs.root_path()) Refuse(out, "is the root folder; give fleetmap a folder of its own, e.g. -o out");
   if (const char* home = std::getenv("HOME"); home && *home && Normal(home) == abs) {

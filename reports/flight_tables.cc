@@ -69,7 +69,7 @@ std::string MetricsCsv(const control_sim::FleetFlight& fleet) {
   }
   s << ",photos,photos_planned,returned_home,sorties,aborted,forced_landing\n";
   for (const control_sim::FlightLog& v : fleet.vehicles) {
-    s << v.vehicle << "," << v.controller;
+    s << CsvField(v.vehicle) << "," << CsvField(v.controller);
     for (const auto& [name, value] : MetricColumns(v.metrics)) {
       s << "," << std::fixed << std::setprecision(3) << value;
     }

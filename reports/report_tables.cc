@@ -1,6 +1,7 @@
 #include "reports/report_tables.h"
 
 #include "core/json_text.h"
+#include "core/text_format.h"
 
 #include <sstream>
 
@@ -10,7 +11,7 @@ namespace {
 using nlohmann::json;
 
 std::string Cell(const json& j) {
-  if (j.is_string()) return j.get<std::string>();
+  if (j.is_string()) return CsvField(j.get<std::string>());
   if (j.is_null()) return "";
   return JsonText(j);
 }

@@ -32,6 +32,7 @@ add_executable(fleetmap_tests
   control_sim/flight_test.cc
   control_sim/frenet_serret_test.cc
   reports/html_report_test.cc
+  reports/report_tables_test.cc
   imaging/capture/capture_test.cc
   imaging/mosaic/compose/block_order_test.cc
   imaging/mosaic/features/matching_test.cc

@@ -106,7 +106,7 @@ std::string WaypointsCsv(const SurveyPlan& plan) {
     const std::vector<double> times = WaypointTimesS(v.flight);
     int seq = 0;
     for (const mission::Waypoint& w : v.flight.waypoints) {
-      s << v.id << "," << seq << "," << std::fixed << std::setprecision(7)
+      s << CsvField(v.id) << "," << seq << "," << std::fixed << std::setprecision(7)
         << w.position.lat_deg << "," << w.position.lon_deg << "," << std::setprecision(2)
         << w.altitude_m << "," << mission::ToString(w.action) << "," << w.hold_s << ","
         << std::setprecision(1) << times[seq] << "\n";

@@ -391,6 +391,13 @@ std::vector<BadCommand> CommandCatalogue() {
   return {
       {"out_is_the_root", [m](const fs::path& d) { return Args({"run", m(d), "-o", "/"}); }, 2,
        [](const fs::path&) { return Args({"error: output: /: is the root folder"}); }},
+      // It said "output: : is the root folder".
+      {"out_that_is_an_empty_path", [m](const fs::path& d) { return Args({"run", m(d), "-o", ""}); },
+       2,
+       [](const fs::path&) {
+         return Args({"error: output: the output folder is an empty path (-o ''); give fleetmap a "
+                      "folder of its own, e.g. -o out"});
+       }},
       {"out_is_the_home_folder",
        [m](const fs::path& d) {
          fs::create_directories(d / "home");
