@@ -156,7 +156,8 @@ void ListPhotosNotInMap(const PhotoCache& cache, MosaicReport* r) {
     r->not_in_map.push_back({r->photos.photos[i].name,
                              apart ? "matches none of the main block, whose photos see all of its "
                                      "ground"
-                                   : "nearer photos see all of its ground"});
+                                   : "other photos draw all of its ground (nearer its nadir, or "
+                                     "seamed where the views agree)"});
   }
   for (int i : cache.undecodable()) {
     const std::string why = "cannot be decoded at full size";
