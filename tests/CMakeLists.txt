@@ -15,6 +15,7 @@ add_executable(fleetmap_tests
   pipeline/cli_test.cc
   pipeline/bad_input_test.cc
   pipeline/output_folder_test.cc
+  pipeline/read_only_inputs_test.cc
   pipeline/concurrent_run_test.cc
   pipeline/output_root_test.cc
   pipeline/progress_test.cc

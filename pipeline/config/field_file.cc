@@ -1,11 +1,14 @@
 #include "pipeline/config/field_file.h"
 
+#include <cpl_string.h>
 #include <gdal_priv.h>
 #include <ogrsf_frmts.h>
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <memory>
+#include <vector>
 
 #include "core/error.h"
 #include "core/input_file.h"
@@ -37,6 +40,24 @@ struct RawPolygon {
   const OGRPolygon* polygon;
 };
 
+// The open options that keep a driver from writing beside the user's file
+// (GML's .gfs schema cache; SQLite's -wal and -shm for a GeoPackage in WAL
+// mode), by the driver that will read it. Other drivers write nothing.
+CPLStringList OpenOptionsThatWriteNothing(const std::string& file) {
+  static const std::map<std::string, std::vector<const char*>> kByDriver = {
+      {"GML", {"WRITE_GFS=NO"}},
+      {"GPKG", {"IMMUTABLE=YES"}},
+  };
+  CPLStringList options;
+  GDALDriverH driver = GDALIdentifyDriverEx(file.c_str(), GDAL_OF_VECTOR, nullptr, nullptr);
+  if (!driver) return options;
+  const auto it = kByDriver.find(GDALGetDriverShortName(driver));
+  if (it != kByDriver.end()) {
+    for (const char* o : it->second) options.AddString(o);
+  }
+  return options;
+}
+
 // The file as an OGR vector dataset; an error naming it when it is none.
 std::unique_ptr<GDALDataset> OpenVector(const std::filesystem::path& path) {
   GDALAllRegister();
@@ -46,8 +67,9 @@ std::unique_ptr<GDALDataset> OpenVector(const std::filesystem::path& path) {
     throw Error(ErrorSource::kConfig, file + ": field file does not exist");
   }
   RequireInputFile(path, kMaxFieldFileBytes, "the field file", ErrorSource::kConfig);
+  const CPLStringList options = OpenOptionsThatWriteNothing(file);
   std::unique_ptr<GDALDataset> ds(static_cast<GDALDataset*>(GDALOpenEx(
-      file.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, nullptr, nullptr, nullptr)));
+      file.c_str(), GDAL_OF_VECTOR | GDAL_OF_READONLY, nullptr, options.List(), nullptr)));
   if (!ds) {
     throw Error(ErrorSource::kConfig, file +
                               ": not a vector file OGR can read (expected "
