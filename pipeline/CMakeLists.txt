@@ -10,6 +10,7 @@ add_library(fleetmap_pipeline
   capture_stage.cc
   cli.cc
   mission_summary.cc
+  interrupt.cc
   mosaic_stage.cc
   output_lock.cc
   output_root.cc

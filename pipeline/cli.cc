@@ -12,6 +12,7 @@
 #include "core/text_format.h"
 #include "core/version.h"
 #include "pipeline/config/config.h"
+#include "pipeline/interrupt.h"
 #include "pipeline/mission_summary.h"
 #include "pipeline/mosaic_stage.h"
 #include "pipeline/option_flags.h"
@@ -149,6 +150,7 @@ int MosaicImages(const Request& r, std::ostream& out) {
   const std::string digest = ImagesDigest(inputs.images, r.images_options);
   RefuseMissionOutputs(r.out_dir, digest);
   MarkReplaced(r.out_dir, kImagesFirst, kImagesLast, digest);
+  SetInterruptStage("mosaic", "the same command maps the photos again");
   nlohmann::json summary;
   nlohmann::json timing = {{"mosaic", TimeStage([&] {
                               MosaicOutcome m = RunMosaicStage(inputs, r.images_options,

@@ -283,7 +283,28 @@ void RecordWritten(const fs::path& out, const std::string& name, const std::stri
   if (marker.is_null()) marker = NewMarker();
   marker["entries"][name] = {
       {"mission_digest", digest}, {"stale", false}, {"files", ToJson(ListEntry(OutputPath(out, name)))}};
+  try {
+    WriteMarker(out, marker);
+  } catch (...) {
+    // Unrecorded, it would be a file fleetmap did not write, and block the
+    // next run (a full disk at the record's write).
+    std::error_code ec;
+    fs::remove_all(OutputPath(out, name), ec);
+    throw;
+  }
+}
+
+void RecordStageResult(const fs::path& out, const std::string& name, const json& result) {
+  json marker = ReadMarker(out);
+  if (marker.is_null() || !marker["entries"].contains(name)) return;
+  marker["entries"][name]["stage_result"] = result;
   WriteMarker(out, marker);
+}
+
+json RecordedStageResult(const fs::path& out, const std::string& name, const std::string& digest) {
+  if (StateOf(out, name, digest) != EntryState::kCurrent) return json();
+  const json marker = ReadMarker(out);
+  return marker["entries"][name].value("stage_result", json());
 }
 
 void MarkStale(const fs::path& out, const std::vector<std::string>& names) {

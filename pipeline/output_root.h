@@ -1,5 +1,6 @@
 #pragma once
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -42,9 +43,22 @@ bool HoldsNoFiles(const std::filesystem::path& folder);
 void CheckReplaceable(const std::filesystem::path& out, const std::string& name);
 
 /// Records OUT/<name>, just written, as fleetmap's, made from the mission
-/// with `digest`, and not stale.
+/// with `digest`, and not stale. When the record cannot be written (a full
+/// disk), OUT/<name> is removed before the error goes on: unrecorded, it
+/// would block the next run.
 void RecordWritten(const std::filesystem::path& out, const std::string& name,
                    const std::string& digest);
+
+/// Keeps `result` (a stage's part of summary.json and its timing.json entry)
+/// in the record of OUT/<name>, the stage's first output, so that a run
+/// stopped later (killed, interrupted) resumes after the stage. Replacing
+/// OUT/<name> drops it.
+void RecordStageResult(const std::filesystem::path& out, const std::string& name,
+                       const nlohmann::json& result);
+/// The result recorded with OUT/<name>; null when there is none, or
+/// OUT/<name> is not current for the mission with `digest`.
+nlohmann::json RecordedStageResult(const std::filesystem::path& out, const std::string& name,
+                                   const std::string& digest);
 
 /// Marks the recorded entries among `names` as stale: a run is about to
 /// replace them, and until it does they no longer match the mission.

@@ -17,6 +17,7 @@ add_executable(fleetmap_tests
   pipeline/output_folder_test.cc
   pipeline/read_only_inputs_test.cc
   pipeline/concurrent_run_test.cc
+  pipeline/stopped_run_test.cc
   pipeline/output_root_test.cc
   pipeline/progress_test.cc
   pipeline/safe_flights_test.cc

@@ -220,5 +220,50 @@ TEST(OutputRecord, StaleEntriesAndOwnedFilesAreTracked) {
   EXPECT_EQ(StateOf(out, "images", "m1"), EntryState::kCurrent);
 }
 
+// A record that cannot be written (a full disk) leaves no file under its
+// final name: summary.json, timing.json and plan/ stayed, unrecorded, and
+// the same command then failed with "fleetmap did not write this". The
+// record's temporary name made a folder fails its write, even for root.
+TEST(OutputRecord, AFileWhoseRecordCannotBeWrittenIsNotLeftBehind) {
+  const fs::path out = FreshDir("record_full");
+  (void)ClaimOutputFolder(out, {});
+  const fs::path blocker = out / (std::string(kOutputMarker) + ".partial");
+  fs::create_directories(blocker);
+  try {
+    WriteOwnedFile(out, "summary.json", "{}\n", "m1");
+    ADD_FAILURE() << "the record's write did not fail";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.exit_code(), 3) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+  {
+    StagedDir plan(out, "plan", "m1");
+    WriteFile(plan.path() / "a.kml", "a");
+    EXPECT_THROW(plan.Commit(), Error);
+  }
+  EXPECT_FALSE(fs::exists(out / "plan"));
+  fs::remove(blocker);
+  WriteOwnedFile(out, "summary.json", "{}\n", "m1");
+  EXPECT_EQ(StateOf(out, "summary.json", "m1"), EntryState::kCurrent);
+}
+
+// What a stage recorded when it completed goes with its folder: replaced,
+// the folder's record holds none until the stage records it again.
+TEST(OutputRecord, AStagesResultIsKeptWithItsFolderUntilTheFolderIsReplaced) {
+  const fs::path out = FreshDir("record_result");
+  (void)ClaimOutputFolder(out, {});
+  fs::create_directories(out / "plan");
+  WriteFile(out / "plan" / "a.kml", "a");
+  RecordWritten(out, "plan", "m1");
+  EXPECT_TRUE(RecordedStageResult(out, "plan", "m1").is_null());
+  RecordStageResult(out, "plan", {{"summary", {{"planning", 1}}}});
+  EXPECT_EQ(RecordedStageResult(out, "plan", "m1")["summary"]["planning"], 1);
+  EXPECT_TRUE(RecordedStageResult(out, "plan", "m2").is_null());
+  MarkStale(out, {"plan"});
+  EXPECT_TRUE(RecordedStageResult(out, "plan", "m1").is_null());
+  RecordWritten(out, "plan", "m1");
+  EXPECT_TRUE(RecordedStageResult(out, "plan", "m1").is_null());
+}
+
 }  // namespace
 }  // namespace fleetmap::pipeline

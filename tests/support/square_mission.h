@@ -55,4 +55,8 @@ inline std::string SmallSquare() {
                  "");
 }
 
+/// SmallSquare() flown from 40 m: 22 photos, a whole run in seconds, for
+/// tests that run the binary several times.
+inline std::string HighSmallSquare() { return Replace(SmallSquare(), "altitude_m: 20", "altitude_m: 40"); }
+
 }  // namespace fleetmap::testing_util

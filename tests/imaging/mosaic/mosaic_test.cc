@@ -560,7 +560,8 @@ TEST_F(MosaicRun, RunFromAStageKeepsWhatCameBefore) {
   const fs::path empty = testing_util::FreshDir("from_nothing");
   auto refused = RunFleetmap({"run", mission, "-o", empty.string(), "--from", "capture"});
   EXPECT_EQ(refused.exit_code, 2);
-  EXPECT_NE(refused.err.find("summary.json: missing, or made from another mission file"),
+  EXPECT_NE(refused.err.find("plan: missing: the plan stage did not complete in this folder for "
+                            "this mission file; resume from it (--from plan)"),
             std::string::npos)
       << refused.err;
   EXPECT_FALSE(fs::exists(empty / "images"));
