@@ -6,6 +6,7 @@
 #include <mutex>
 
 #include "core/error.h"
+#include "core/text_format.h"
 
 namespace fleetmap::imaging {
 namespace {
@@ -41,6 +42,20 @@ double FromDms(const Exiv2::Value& v) {
     scale /= 60.0;
   }
   return out;
+}
+
+// -1 for the reference's second letter (S, W), else 1; a reference that
+// is missing or neither letter is read as the first (N, E) and said so in
+// `problem`: photos whose tags were stripped of it map a hemisphere away.
+double HemisphereSign(const Exiv2::Exifdatum* ref, const char* tag, char plus, char minus,
+                      std::string* problem) {
+  const std::string value = ref ? ref->toString() : "";
+  if (value.size() == 1 && value[0] == minus) return -1.0;
+  if (value.size() == 1 && value[0] == plus) return 1.0;
+  if (!problem->empty()) *problem += ", ";
+  *problem += ref ? tag + std::string(" '") + Printable(value, 8) + "' is neither " + plus + " nor " + minus
+                  : "no " + std::string(tag);
+  return 1.0;
 }
 
 long AsInt(const Exiv2::Exifdatum& d) {
@@ -251,8 +266,10 @@ std::optional<PhotoTags> ReadPhotoTags(const std::filesystem::path& path, std::s
     if (lat && lon) {
       t.lat_deg = FromDms(lat->value());
       t.lon_deg = FromDms(lon->value());
-      if (auto* r = find("Exif.GPSInfo.GPSLatitudeRef"); r && r->toString() == "S") t.lat_deg *= -1;
-      if (auto* r = find("Exif.GPSInfo.GPSLongitudeRef"); r && r->toString() == "W") t.lon_deg *= -1;
+      t.lat_deg *= HemisphereSign(find("Exif.GPSInfo.GPSLatitudeRef"), "GPSLatitudeRef", 'N', 'S',
+                                  &t.gps_reference_problem);
+      t.lon_deg *= HemisphereSign(find("Exif.GPSInfo.GPSLongitudeRef"), "GPSLongitudeRef", 'E', 'W',
+                                  &t.gps_reference_problem);
       if (auto* a = find("Exif.GPSInfo.GPSAltitude")) {
         t.alt_m = ToDouble(a->value());
         if (auto* r = find("Exif.GPSInfo.GPSAltitudeRef"); r && AsInt(*r) == 1) t.alt_m *= -1;

@@ -31,6 +31,10 @@ struct PhotoTags {
   double alt_m = 0.0;               ///< above sea level (GPSAltitudeRef 1: below)
   bool has_heading = false;
   double heading_deg = 0.0;         ///< image direction, clockwise from true north
+  /// Why the geotag's hemisphere is a guess, "" when it is not: a missing
+  /// or unknown GPSLatitudeRef (N/S) or GPSLongitudeRef (E/W), read as
+  /// north or east.
+  std::string gps_reference_problem;
   // DJI's XMP (namespace drone-dji): what the drone's own sensors said.
   bool has_relative_altitude = false;
   double relative_altitude_m = 0.0;  ///< above the take-off point

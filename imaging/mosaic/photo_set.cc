@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -151,7 +152,7 @@ std::string GeotagProblem(const PhotoTags& tags, const std::optional<Geotag>& si
     }
   } else if (tags.has_gps) {
     *tag = {tags.lat_deg, tags.lon_deg, tags.alt_m, tags.has_heading, tags.heading_deg,
-            tags.has_altitude};
+            tags.has_altitude, tags.gps_reference_problem};
   } else {
     return "no GPS geotag in EXIF or geo.txt";
   }
@@ -315,6 +316,58 @@ std::vector<Geo> ReadPhotos(const std::vector<std::filesystem::path>& files,
   return found;
 }
 
+// "a.jpg, b.jpg, c.jpg and 9 more": the photos a warning is about.
+std::string SomeNames(const std::vector<std::string>& names) {
+  constexpr size_t kNamed = 3;
+  std::string text;
+  for (size_t i = 0; i < names.size() && i < kNamed; ++i) text += (i ? ", " : "") + names[i];
+  if (names.size() > kNamed) text += " and " + std::to_string(names.size() - kNamed) + " more";
+  return text;
+}
+
+// Photos whose EXIF GPS lost its hemisphere (N/S, E/W) are read as north
+// and east: stripped by a tool, a site west of Greenwich mapped hundreds of km
+// east, in another zone, without a word.
+void WarnOfGuessedHemispheres(const std::vector<Geo>& found, PhotoSet* set) {
+  std::vector<std::string> guessed;
+  std::string example;
+  for (const Geo& g : found) {
+    if (g.tag.reference_problem.empty()) continue;
+    guessed.push_back(g.photo.name);
+    if (example.empty()) example = g.tag.reference_problem;
+  }
+  if (guessed.empty()) return;
+  set->warnings.push_back(
+      std::to_string(guessed.size()) + " of " + std::to_string(found.size()) +
+      " photos have EXIF GPS without its hemisphere (" + example + "): " + SomeNames(guessed) +
+      "; they are read as north and east. If the site is south of the equator or west of "
+      "Greenwich they are placed wrong: give their positions in geo.txt");
+}
+
+// Geotags in two UTM zones or hemispheres, with a gap between them wider
+// than a survey leaves between photos: two sites, or geotags that lie.
+// A set that crosses a zone's edge along its strips is not flagged.
+void WarnOfSplitZones(const std::vector<Geo>& found, PhotoSet* set) {
+  constexpr double kGapM = 1000.0;
+  const auto side = [](const Geotag& t) { return std::make_pair(mission::UtmZoneOf(t.lon_deg), t.lat_deg >= 0); };
+  const auto first = side(found.front().tag);
+  std::vector<std::string> apart;
+  double gap_m = std::numeric_limits<double>::infinity();
+  for (const Geo& a : found) {
+    if (side(a.tag) == first) continue;
+    apart.push_back(a.photo.name);
+    for (const Geo& b : found) {
+      if (side(b.tag) == first) gap_m = std::min(gap_m, (a.photo.gps - b.photo.gps).head<2>().norm());
+    }
+  }
+  if (apart.empty() || gap_m < kGapM) return;
+  set->warnings.push_back(
+      "the photos lie in two UTM zones or hemispheres, " + Fixed(gap_m / 1000.0, 1) +
+      " km apart at the nearest: " + std::to_string(apart.size()) + " photo(s) (" +
+      SomeNames(apart) + ") are away from the other " + std::to_string(found.size() - apart.size()) +
+      " (two sites, or geotags that lost their hemisphere?); map each site's photos alone");
+}
+
 // The photos in the UTM zone of their geotags' centroid; an error when
 // their geotags give no baseline to scale and place the map by.
 void PlacePhotos(const std::filesystem::path& dir, std::vector<Geo> found, PhotoSet* set) {
@@ -330,6 +383,7 @@ void PlacePhotos(const std::filesystem::path& dir, std::vector<Geo> found, Photo
     g.photo.gps.y() = u.y();
     set->photos.push_back(g.photo);
   }
+  WarnOfSplitZones(found, set);
   // Photos all tagged at one spot (a camera that kept its first fix) give
   // no spread.
   Eigen::Vector2d lo = set->photos.front().gps.head<2>(), hi = lo;
@@ -421,6 +475,7 @@ PhotoSet LoadPhotoSet(const std::filesystem::path& dir,
     for (const std::string& w : set.warnings) msg += "\n  " + w;
     throw Error(ErrorSource::kMosaic, msg);
   }
+  WarnOfGuessedHemispheres(found, &set);
   PlacePhotos(dir, std::move(found), &set);
   ReadGcps(gcp_file, &set);
   return set;

@@ -55,6 +55,9 @@ struct Geotag {
   bool has_heading = false;
   double heading_deg = 0.0;
   bool has_altitude = true;
+  /// From EXIF whose hemisphere references are missing or unknown
+  /// (PhotoTags::gps_reference_problem), "" otherwise.
+  std::string reference_problem;
 };
 
 /// One image file as a mosaic input: EXIF (exiv2), a reduced decode to prove

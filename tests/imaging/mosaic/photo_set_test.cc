@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <exiv2/exiv2.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include "imaging/exif_tags.h"
@@ -114,7 +115,7 @@ TEST(ReadPhoto, APngNamedJpgIsReadAsThePngItIs) {
   camera.height_px = testing_util::SmallImage().rows;
   std::string why;
   Geotag tag;
-  const auto p = ReadPhoto(dir / "a.jpg", Geotag{40.19, -3.48, 700.0, false, 0.0}, camera, 0.0, &tag,
+  const auto p = ReadPhoto(dir / "a.jpg", Geotag{40.19, -3.48, 700.0, false, 0.0, true, ""}, camera, 0.0, &tag,
                            &why);
   ASSERT_TRUE(p) << why;
   EXPECT_EQ(p->width_px, camera.width_px);
@@ -184,6 +185,53 @@ TEST(LoadPhotoSet, AGcpLineWithAbsurdValuesIsIgnoredWithAWarning) {
   EXPECT_TRUE(warned);
 }
 
+// `path` without its EXIF tag `key`, as a tool that strips tags leaves it.
+void StripTag(const fs::path& path, const std::string& key) {
+  auto image = Exiv2::ImageFactory::open(path.string());
+  image->readMetadata();
+  Exiv2::ExifData& exif = image->exifData();
+  const auto it = exif.findKey(Exiv2::ExifKey(key));
+  ASSERT_NE(it, exif.end()) << key;
+  exif.erase(it);
+  image->writeMetadata();
+}
+
+// The warnings of `set` that hold `text`.
+int WarningsWith(const PhotoSet& set, const std::string& text) {
+  int n = 0;
+  for (const std::string& w : set.warnings) n += w.find(text) != std::string::npos;
+  return n;
+}
+
+// Issue 36, class 8: photos west of Greenwich whose E/W tags were stripped
+// mapped 593 km east, in another UTM zone, without a warning.
+TEST(LoadPhotoSet, GeotagsWithoutTheirHemisphereAreNamedAndASplitSetIsFlagged) {
+  const fs::path dir = testing_util::FreshDir("hemisphere");
+  TaggedPhoto(dir, "a.jpg");
+  StripTag(TaggedPhoto(dir, "b.jpg", [](PhotoTags* t) { t->lat_deg += 0.0001; }),
+           "Exif.GPSInfo.GPSLongitudeRef");
+  StripTag(TaggedPhoto(dir, "c.jpg", [](PhotoTags* t) { t->lat_deg += 0.0002; }),
+           "Exif.GPSInfo.GPSLongitudeRef");
+  const PhotoSet set = LoadPhotoSet(dir, std::nullopt, 0.0, "");
+  EXPECT_EQ(WarningsWith(set, "2 of 3 photos have EXIF GPS without its hemisphere (no GPSLongitudeRef): "
+                              "b.jpg, c.jpg; they are read as north and east"),
+            1);
+  EXPECT_EQ(WarningsWith(set, "the photos lie in two UTM zones or hemispheres, 593.0 km apart at the "
+                              "nearest: 2 photo(s) (b.jpg, c.jpg) are away from the other 1"),
+            1)
+      << ::testing::PrintToString(set.warnings);
+}
+
+// A survey across a zone's edge (0 degrees here) is one site: not flagged.
+TEST(LoadPhotoSet, ASurveyAcrossAZonesEdgeIsNotFlagged) {
+  const fs::path dir = testing_util::FreshDir("zone_edge");
+  TaggedPhoto(dir, "a.jpg", [](PhotoTags* t) { t->lon_deg = -0.0002; });
+  TaggedPhoto(dir, "b.jpg", [](PhotoTags* t) { t->lon_deg = 0.0002; });
+  const PhotoSet set = LoadPhotoSet(dir, std::nullopt, 0.0, "");
+  EXPECT_EQ(WarningsWith(set, "two UTM zones"), 0) << ::testing::PrintToString(set.warnings);
+  EXPECT_EQ(WarningsWith(set, "hemisphere"), 0);
+}
+
 TEST(ReadPhoto, APngWithASidecarGeotagAndTheConfiguredCameraIsAPhoto) {
   const fs::path dir = testing_util::FreshDir("png");
   const fs::path path = dir / "a.png";
@@ -191,7 +239,7 @@ TEST(ReadPhoto, APngWithASidecarGeotagAndTheConfiguredCameraIsAPhoto) {
   mission::Camera camera;
   camera.width_px = testing_util::SmallImage().cols;
   camera.height_px = testing_util::SmallImage().rows;
-  const Geotag sidecar{40.19, -3.48, 700.0, false, 0.0};
+  const Geotag sidecar{40.19, -3.48, 700.0, false, 0.0, true, ""};
   std::string why;
   Geotag tag;
   const auto p = ReadPhoto(path, sidecar, camera, 0.0, &tag, &why);
