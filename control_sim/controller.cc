@@ -13,7 +13,7 @@
 namespace fleetmap::control_sim {
 namespace {
 
-constexpr double kMaxTiltRad = 35.0 * std::numbers::pi / 180.0;
+constexpr double kMaxTiltRad = kMaxTiltDeg * std::numbers::pi / 180.0;
 constexpr double kZeta = 0.9;
 constexpr double kMaxRateRadps = 3.0;     // attitude rate limit
 constexpr double kRateLoop = 3.0;         // rate loop / attitude loop bandwidth
@@ -217,6 +217,10 @@ class BacksteppingFstController : public TiltingController {
 };
 
 }  // namespace
+
+double StrongestAirspeedHeldMps(const mission::PlatformPhysics& physics) {
+  return physics.mass_kg * kGravityMps2 * std::tan(kMaxTiltRad) / physics.drag_coeff_nspm;
+}
 
 std::unique_ptr<Controller> MakeController(const std::string& name,
                                            const mission::PlatformPhysics& physics,

@@ -42,6 +42,15 @@ class Controller {
   virtual void Reset() = 0;
 };
 
+/// The tilt the controllers allow (every one shares the outer loop's limit).
+inline constexpr double kMaxTiltDeg = 35.0;
+
+/// The strongest airspeed the platform can hold level at the tilt limit:
+/// its weight times tan(kMaxTiltDeg) against its body drag. A wind plus the
+/// speed it must make into it above this cannot be flown (the controller
+/// diverges).
+double StrongestAirspeedHeldMps(const mission::PlatformPhysics& physics);
+
 /// One of ControllerNames() (simulation_options.h).
 std::unique_ptr<Controller> MakeController(const std::string& name,
                                            const mission::PlatformPhysics& physics,

@@ -207,6 +207,7 @@ MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
                              block.pairs, o, cache, in.clip, in.area, r.photos.frame.epsg(),
                              map_path, composing);
   ListPhotosNotInMap(cache, &r);
+  RequireUnchangedSince(r.photos, in.images);
   r.timing.compose_s = r.ortho.compose_time_s;
   r.timing.map_peak_mb = PeakMemoryMb();
   r.timing.cog_s = r.ortho.cog_time_s;

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
+#include <chrono>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -216,6 +218,17 @@ std::string IntrinsicsProblem(const PhotoTags& tags,
   return "";
 }
 
+// The file's size and modification time now; false when it cannot be read.
+bool FileStamp(const std::filesystem::path& path, std::uintmax_t* bytes, std::int64_t* time_ns) {
+  std::error_code ec;
+  *bytes = std::filesystem::file_size(path, ec);
+  if (ec) return false;
+  const auto time = std::filesystem::last_write_time(path, ec);
+  if (ec) return false;
+  *time_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(time.time_since_epoch()).count();
+  return true;
+}
+
 }  // namespace
 
 std::optional<Photo> ReadPhoto(const std::filesystem::path& path,
@@ -227,8 +240,11 @@ std::optional<Photo> ReadPhoto(const std::filesystem::path& path,
   Photo p;
   p.path = path;
   p.name = path.filename().string();
+  // Stamped before it is read: a change while it is read shows later.
+  const bool stamped = FileStamp(path, &p.file_bytes, &p.file_time_ns);
   Geotag tag;
   *why = BytesProblem(path, &tags, &probe);
+  if (why->empty() && !stamped) *why = "its size and time cannot be read";
   if (why->empty()) *why = SizeProblem(*tags, probe, &p);
   if (why->empty()) *why = GeotagProblem(*tags, sidecar, &tag);
   if (!why->empty()) return std::nullopt;
@@ -466,6 +482,7 @@ PhotoSet LoadPhotoSet(const std::filesystem::path& dir,
                       const std::filesystem::path& geo_file) {
   PhotoSet set;
   const std::vector<std::filesystem::path> files = ImageFiles(dir, &set);
+  set.image_files = files;
   const std::map<std::string, Geotag> sidecar = ReadGeoFile(geo_file, &set.warnings);
   std::vector<Geo> found = ReadPhotos(files, sidecar, fallback_camera, sensor_width_mm, &set);
   if (found.size() < 2) {
@@ -479,6 +496,36 @@ PhotoSet LoadPhotoSet(const std::filesystem::path& dir,
   PlacePhotos(dir, std::move(found), &set);
   ReadGcps(gcp_file, &set);
   return set;
+}
+
+void RequireUnchangedSince(const PhotoSet& set, const std::filesystem::path& dir) {
+  std::vector<std::string> changed;
+  for (const Photo& p : set.photos) {
+    std::uintmax_t bytes = 0;
+    std::int64_t time_ns = 0;
+    if (!FileStamp(p.path, &bytes, &time_ns) || bytes != p.file_bytes || time_ns != p.file_time_ns) {
+      changed.push_back(Printable(p.name));
+    }
+  }
+  const std::set<std::filesystem::path> known(set.image_files.begin(), set.image_files.end());
+  PhotoSet listing;
+  std::vector<std::string> added;
+  for (const std::filesystem::path& f : ImageFiles(dir, &listing)) {
+    if (!known.count(f)) added.push_back(Printable(f.filename().string()));
+  }
+  if (changed.empty() && added.empty()) return;
+  std::string what;
+  if (!changed.empty()) {
+    what = std::to_string(changed.size()) + " photo(s) changed or went away since they were read (" +
+           SomeNames(changed) + ")";
+  }
+  if (!added.empty()) {
+    what += (what.empty() ? "" : ", and ") + std::to_string(added.size()) +
+            " image file(s) appeared (" + SomeNames(added) + ")";
+  }
+  throw Error(ErrorSource::kMosaic, Printable(dir.string(), 400) + ": " + what +
+                                        " while the photos were mapped: are they still being "
+                                        "copied? Map them once the copy is complete");
 }
 
 }  // namespace fleetmap::imaging

@@ -1,5 +1,6 @@
 #pragma once
 #include <Eigen/Core>
+#include <cstdint>
 #include <filesystem>
 #include <opencv2/core.hpp>
 #include <optional>
@@ -33,6 +34,10 @@ struct Photo {
   bool has_relative_altitude = false;
   double relative_altitude_m = 0.0;  ///< above the take-off point (DJI XMP)
   std::string capture_time;    ///< EXIF DateTimeOriginal, "" when none
+  /// The file as it was read: a photo that changes later (still being
+  /// copied) would map other pixels than it was matched by.
+  std::uintmax_t file_bytes = 0;
+  std::int64_t file_time_ns = 0;
   std::string focal_source;    ///< where focal_px came from (photo_intrinsics.h)
   /// The photo in colour, at most kPreviewWidthPx wide: what checking that
   /// it decodes gave, kept for exposure compensation.
@@ -93,6 +98,7 @@ struct PhotoSet {
   std::vector<Photo> photos;
   std::vector<GcpObservation> gcps;
   std::vector<PhotoLeftOut> skipped;  ///< files that are not photos fleetmap can use
+  std::vector<std::filesystem::path> image_files;  ///< the folder's image files when read
   std::vector<std::string> warnings;  ///< the skipped files, and bad GCP lines
 };
 
@@ -109,5 +115,12 @@ PhotoSet LoadPhotoSet(const std::filesystem::path& dir,
                       const std::optional<mission::Camera>& fallback_camera,
                       double sensor_width_mm, const std::filesystem::path& gcp_file,
                       const std::filesystem::path& geo_file = {});
+
+/// Throws fleetmap::Error (exit 2) when a photo of `set` is not as it was
+/// read (its size or time changed, or it is gone), or the folder `dir`
+/// holds image files it did not when it was read: photos still being
+/// copied gave a map with a grey third and "79 of 79 registered". The
+/// message names the photos.
+void RequireUnchangedSince(const PhotoSet& set, const std::filesystem::path& dir);
 
 }  // namespace fleetmap::imaging

@@ -15,6 +15,7 @@
 
 #include "control_sim/battery.h"
 #include "control_sim/controller.h"
+#include "control_sim/wind.h"
 #include "core/digest.h"
 #include "core/error.h"
 #include "core/input_file.h"
@@ -446,6 +447,39 @@ void CheckAbortTimes(const YAML::Node simulation, const std::vector<VehicleInput
   }
 }
 
+/// The wind at the vehicle's height (the simulation's log profile), its
+/// gusts and the speed a vehicle must make into them, against
+/// the airspeed its platform can hold at the tilt limit: above it the
+/// flight cannot be flown, and the controller diverged with "check
+/// simulation.gains". Said here, at validate, once for the fleet.
+void CheckWindAgainstFleet(const YAML::Node simulation, const std::vector<VehicleInput>& fleet,
+                           const control_sim::WindOptions& wind, YamlContext* ctx) {
+  std::vector<std::string> over;
+  std::string first;
+  for (const VehicleInput& in : fleet) {
+    const mission::Vehicle& v = in.vehicle;
+    const double held_mps = control_sim::StrongestAirspeedHeldMps(v.platform.physics);
+    const double aloft_mps = control_sim::MeanWindAt(wind.speed_mps, v.altitude_m);
+    const double needed_mps = aloft_mps + wind.gust_mps + v.speed_mps;
+    if (needed_mps <= held_mps) continue;
+    over.push_back(v.id);
+    if (!first.empty()) continue;
+    first = "a wind of " + Fixed(wind.speed_mps, 1) + " m/s at 6 m" +
+            (wind.gust_mps > 0 ? " with gusts of " + Fixed(wind.gust_mps, 1) + " m/s" : "") +
+            " is beyond what " + v.id + " (" + v.platform.name + ") can fly: it blows " +
+            Fixed(aloft_mps, 1) + " m/s at its " + Fixed(v.altitude_m, 0) + " m; making its " +
+            Fixed(v.speed_mps, 1) + " m/s into it takes " + Fixed(needed_mps, 1) +
+            " m/s of airspeed, and at its " + Fixed(control_sim::kMaxTiltDeg, 0) +
+            "-degree tilt limit it holds " + Fixed(held_mps, 1) + " m/s (its rated wind load is " +
+            Fixed(v.platform.wind_load_mps, 1) + " m/s)";
+  }
+  if (over.empty()) return;
+  if (over.size() > 1) first += "; so are " + std::to_string(over.size() - 1) + " other vehicle(s)";
+  YAML::Node at = simulation;
+  if (at.IsMap() && at["wind"].IsMap()) at = at["wind"]["speed_mps"].IsDefined() ? at["wind"]["speed_mps"] : at["wind"];
+  ctx->Add(at, "simulation.wind.speed_mps", first);
+}
+
 /// A stage's options from its section `section`: the schema's keys (and
 /// `extra`'s, read between the plain and the nested ones), then the options'
 /// own checks across keys.
@@ -732,6 +766,7 @@ Config LoadConfigFromString(const std::string& yaml, const std::string& file_nam
   ResolveMargins(cfg.simulation.sensors, &cfg.grid);
   CheckFleetLimits(root["fleet"], vehicles, cfg.grid, root["grid"], &ctx);
   CheckAbortTimes(top.Raw("simulation"), vehicles, &cfg, &ctx);
+  CheckWindAgainstFleet(top.Raw("simulation"), vehicles, cfg.simulation.wind, &ctx);
   cfg.allow_partial = top.Bool("allow_partial", false);
   if (top.Choice("paper_reference", "none", {"none", "belmonte"}) == "belmonte") {
     cfg.mission.paper_reference = "belmonte";

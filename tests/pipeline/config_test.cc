@@ -1,5 +1,7 @@
 #include <gdal_priv.h>
 #include <gtest/gtest.h>
+
+#include <algorithm>
 #include <ogrsf_frmts.h>
 
 #include <regex>
@@ -204,6 +206,23 @@ TEST(Config, UnknownSiteSuggestsTheRightOne) {
 TEST(Config, SpeedAboveThePlatformMaximumIsReported) {
   EXPECT_TRUE(FailsWith(Replace(kValid, "speed_mps: 5", "speed_mps: 20"),
                         "exceeds the hummingbird's maximum", 17));
+}
+
+// Issue 36, class 9: a wind beyond what the platform can hold was valid,
+// and the simulation ended "controller diverged... check simulation.gains".
+TEST(Config, AWindBeyondWhatThePlatformCanFlyIsReportedAtValidate) {
+  const std::string windy = std::string(kValid) + "simulation:\n  wind:\n    speed_mps: 60\n";
+  const int line = static_cast<int>(std::count(windy.begin(), windy.end(), '\n'));
+  EXPECT_TRUE(FailsWith(windy,
+                        "simulation.wind.speed_mps: a wind of 60.0 m/s at 6 m is beyond what a "
+                        "(hummingbird) can fly: it blows 74.6 m/s at its 20 m; making its 5.0 m/s "
+                        "into it takes 79.6 m/s of airspeed, and at its 35-degree tilt limit it "
+                        "holds 46.7 m/s (its rated wind load is 8.0 m/s)",
+                        line));
+  // Above the rated wind load but within what it holds (41.5 m/s aloft on
+  // the square from 40 m flew; 45.7 m/s diverged): flown, with a warning.
+  const auto dir = FreshDir("windy");
+  EXPECT_NO_THROW(LoadConfig(WriteFile(dir / "m.yaml", Replace(windy, "speed_mps: 60", "speed_mps: 30"))));
 }
 
 TEST(Config, ReportsEveryProblemInOnePass) {

@@ -3,6 +3,7 @@
 #include <exiv2/exiv2.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "core/error.h"
 #include "imaging/exif_tags.h"
 #include "imaging/mosaic/geo_file.h"
 #include "imaging/photo_intrinsics.h"
@@ -230,6 +231,37 @@ TEST(LoadPhotoSet, ASurveyAcrossAZonesEdgeIsNotFlagged) {
   const PhotoSet set = LoadPhotoSet(dir, std::nullopt, 0.0, "");
   EXPECT_EQ(WarningsWith(set, "two UTM zones"), 0) << ::testing::PrintToString(set.warnings);
   EXPECT_EQ(WarningsWith(set, "hemisphere"), 0);
+}
+
+// Issue 36, class 6: photos still being copied while they were mapped gave
+// a map with a grey third, "79 of 79 registered" and exit 0.
+TEST(LoadPhotoSet, APhotoThatChangesOrAppearsAfterItWasReadStopsTheMap) {
+  const fs::path dir = testing_util::FreshDir("changing");
+  TaggedPhoto(dir, "a.jpg");
+  const fs::path b = TaggedPhoto(dir, "b.jpg", [](PhotoTags* t) { t->lat_deg += 0.0001; });
+  const PhotoSet set = LoadPhotoSet(dir, std::nullopt, 0.0, "");
+  RequireUnchangedSince(set, dir);  // nothing changed
+  const std::string bytes = testing_util::ReadFile(b);
+  testing_util::WriteFile(b, bytes + std::string(1000, '\0'));  // the copy went on
+  auto message = [&] {
+    try {
+      RequireUnchangedSince(set, dir);
+    } catch (const Error& e) {
+      EXPECT_EQ(e.exit_code(), 2);
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(message().find(dir.string() + ": 1 photo(s) changed or went away since they were read "
+                           "(b.jpg) while the photos were mapped: are they still being copied?"),
+            std::string::npos)
+      << message();
+  fs::remove(b);
+  TaggedPhoto(dir, "c.jpg");
+  EXPECT_NE(message().find("1 photo(s) changed or went away since they were read (b.jpg), and 1 "
+                           "image file(s) appeared (c.jpg)"),
+            std::string::npos)
+      << message();
 }
 
 TEST(ReadPhoto, APngWithASidecarGeotagAndTheConfiguredCameraIsAPhoto) {
