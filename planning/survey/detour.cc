@@ -142,8 +142,32 @@ std::optional<std::vector<Utm>> Detour(const Utm& a, const Utm& b,
 
 std::vector<Obstacle> ObstaclesOf(const mission::Field& field) {
   std::vector<Obstacle> out;
-  for (const mission::NoFlyZone& z : field.no_fly) out.push_back({z.name, z.ring});
+  for (const mission::NoFlyZone& z : field.no_fly) out.push_back({z.name, ObstacleRing(z.ring)});
   return out;
+}
+
+mission::Ring ObstacleRing(const mission::Ring& ring) {
+  if (ring.size() <= kMaxExactObstacleVertices) return ring;
+  // Douglas-Peucker moves the boundary by at most its tolerance, so the
+  // ring grown by 1.5 tolerances and simplified by one still holds the
+  // zone, at least half a tolerance clear of it.
+  const std::unique_ptr<OGRGeometry> shape = mission::ToOgr(mission::Polygon{ring, {}});
+  const std::unique_ptr<OGRGeometry> grown(
+      shape->Buffer(1.5 * kObstacleSimplifyM, kQuarterSegments));
+  if (!grown) return ring;
+  const std::unique_ptr<OGRGeometry> simple(grown->SimplifyPreserveTopology(kObstacleSimplifyM));
+  if (!simple) return ring;
+  // Its largest part's outer ring: slivers and holes the simplification
+  // may leave (a shore digitised at 1 cm) are filled, which only grows it.
+  const std::vector<mission::Polygon> parts = mission::PolygonsOf(*simple);
+  const auto largest = std::max_element(parts.begin(), parts.end(), [](const auto& a, const auto& b) {
+    return a.AreaM2() < b.AreaM2();
+  });
+  if (largest == parts.end() || largest->outer.size() >= ring.size()) return ring;
+  for (const Utm& corner : ring) {
+    if (!mission::InsideRing(corner, largest->outer)) return ring;
+  }
+  return largest->outer;
 }
 
 std::function<std::vector<mission::Utm>(const mission::Utm&, const mission::Utm&)> DetourRoute(

@@ -32,8 +32,21 @@ std::optional<std::vector<mission::Utm>> Detour(const mission::Utm& a, const mis
                                                 const std::vector<Obstacle>& obstacles,
                                                 double margin_m, std::string* blocking);
 
-/// The field's no-fly zones as obstacles.
+/// The field's no-fly zones as obstacles, each through ObstacleRing.
 std::vector<Obstacle> ObstaclesOf(const mission::Field& field);
+
+/// Zones of more vertices than this are flown round as ObstacleRing
+/// simplifies them: a detour's visibility graph grows as the cube of the
+/// vertices (a zone of 500 vertices took 132 s to plan).
+constexpr size_t kMaxExactObstacleVertices = 64;
+/// The simplification's tolerance: the simplified ring holds the zone with
+/// at least half of it to spare, and at most 2.5 times it more.
+constexpr double kObstacleSimplifyM = 0.5;
+
+/// `ring` as a detour flies round it: itself up to kMaxExactObstacleVertices
+/// vertices; beyond, a ring of fewer vertices that holds it (grown by 1.5
+/// kObstacleSimplifyM, then Douglas-Peucker by kObstacleSimplifyM).
+mission::Ring ObstacleRing(const mission::Ring& ring);
 
 /// Detour() as a function of the two ends, for the flights the plan does not
 /// hold (returns on low battery, aborts, resumptions): the corners of the

@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
 #include "mission/plane_geometry.h"
 #include "tests/support/generated_fields.h"
 
@@ -88,6 +92,41 @@ TEST(Detour, TwoZonesWithAGapNarrowerThanTheMarginAreGoneAroundBoth) {
   // 163.4 m at least), not through the gap (120 m).
   EXPECT_GT(LengthM(a, *via, b), 163.0);
   EXPECT_LT(LengthM(a, *via, b), 175.0);
+}
+
+// A pond digitised with 4 000 vertices, its shore wobbling by 0.2 m.
+mission::Ring DigitisedPond(int n) {
+  mission::Ring ring;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * std::numbers::pi * i / n;
+    const double r = 40 + 12 * std::sin(7 * a) + 0.2 * std::sin(301 * a);
+    ring.push_back(Utm(r * std::cos(a), r * std::sin(a)));
+  }
+  return ring;
+}
+
+// Issue 36, class 5: a detour round a zone of 500 vertices made planning
+// take 132 s (the visibility graph grows as the cube of the vertices). The
+// zone is flown round as a ring of far fewer vertices that holds it.
+TEST(Detour, AZoneOfManyVerticesIsFlownRoundAsASmallerRingThatHoldsIt) {
+  const mission::Ring pond = DigitisedPond(4000);
+  const mission::Ring simple = ObstacleRing(pond);
+  EXPECT_LT(simple.size(), 200u);
+  double farthest_m = 0.0;
+  for (const Utm& corner : pond) EXPECT_TRUE(mission::InsideRing(corner, simple));
+  for (const Utm& corner : simple) {
+    farthest_m = std::max(farthest_m, mission::PointRingDistanceM(corner, pond));
+  }
+  EXPECT_LE(farthest_m, 2.5 * kObstacleSimplifyM + 0.25);
+  // A zone of few vertices is flown round as it is.
+  const mission::Ring square = Rect(20, 20, kOrigin);
+  EXPECT_EQ(ObstacleRing(square), square);
+  // And the detour round the simplified ring keeps the margin from the pond.
+  const std::vector<Obstacle> obstacles = {{"pond", simple}};
+  const Utm a(-80, 0), b(80, 0);
+  const auto via = Detour(a, b, obstacles, 5.0, nullptr);
+  ASSERT_TRUE(via);
+  EXPECT_GE(ClosestM(a, *via, b, pond), 5.0);
 }
 
 }  // namespace
