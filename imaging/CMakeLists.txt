@@ -16,6 +16,7 @@ add_library(fleetmap_imaging
   capture/photo_effects.cc
   capture/truth_raster.cc
   mosaic/geo_file.cc
+  mosaic/map_size.cc
   mosaic/mosaic.cc
   mosaic/photo_set.cc
   mosaic/features/homography.cc

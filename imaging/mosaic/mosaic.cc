@@ -1,4 +1,5 @@
 #include "imaging/mosaic/mosaic.h"
+#include "imaging/mosaic/map_size.h"
 
 #include <chrono>
 #include <cmath>
@@ -145,6 +146,19 @@ void FitTheGround(const MosaicOptions& o, const std::filesystem::path& map_path,
   r->timing.ground_peak_mb = PeakMemoryMb();
 }
 
+// With the ground sampling distance set, the map is at least as large as
+// the geotags' extent: checked before the minutes of matching, not when
+// the raster is made.
+void RequireMapOfGeotagsWithinLimits(const PhotoSet& set, const MosaicOptions& o) {
+  if (!o.gsd_m) return;
+  Eigen::Vector2d lo = set.photos.front().gps.head<2>(), hi = lo;
+  for (const Photo& p : set.photos) {
+    lo = lo.cwiseMin(p.gps.head<2>());
+    hi = hi.cwiseMax(p.gps.head<2>());
+  }
+  RequireMapWithinLimits(hi.x() - lo.x(), hi.y() - lo.y(), *o.gsd_m);
+}
+
 // Every photo that is not in the map, and why: skipped when read, left out
 // of the block, hidden by nearer photos, or undecodable at full size.
 void ListPhotosNotInMap(const PhotoCache& cache, MosaicReport* r) {
@@ -190,6 +204,7 @@ MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
   r.features = NameOf(o.features, FeatureDetectorNames());
   const auto start = std::chrono::steady_clock::now();
   r.photos = LoadPhotoSet(in.images, in.camera, o.sensor_width_mm, in.gcp_file, in.geo_file);
+  RequireMapOfGeotagsWithinLimits(r.photos, o);
   r.warnings = r.photos.warnings;
   r.photos_input = static_cast<int>(r.photos.photos.size() + r.photos.skipped.size());
   r.timing.load_s = SecondsSince(start);

@@ -15,6 +15,7 @@
 #include "core/input_file.h"
 #include "imaging/exif_tags.h"
 #include "imaging/mosaic/geo_file.h"
+#include "imaging/mosaic/map_size.h"
 #include "imaging/photo_intrinsics.h"
 #include "core/error.h"
 #include "core/text_format.h"
@@ -384,6 +385,30 @@ void WarnOfSplitZones(const std::vector<Geo>& found, PhotoSet* set) {
       " (two sites, or geotags that lost their hemisphere?); map each site's photos alone");
 }
 
+// Photos more than kMaxPhotoSpanM apart are two sites (or geotags that
+// lie): one map of both was mostly empty, and too large to write.
+void RequireOneSite(const std::filesystem::path& dir, const PhotoSet& set) {
+  const Photo* a = &set.photos.front();
+  const Photo* b = a;
+  double span_m = 0.0;
+  for (const Photo& p : set.photos) {
+    const double d = (p.gps - set.photos.front().gps).head<2>().norm();
+    if (d > span_m) span_m = d, b = &p;
+  }
+  for (const Photo& p : set.photos) {
+    const double d = (p.gps - b->gps).head<2>().norm();
+    if (d > span_m) span_m = d, a = &p;
+  }
+  if (!(span_m > kMaxPhotoSpanM)) return;
+  std::string message = Printable(dir.string(), 400) + ": the photos span " +
+                        Fixed(span_m / 1000.0, 1) + " km (" + Printable(a->name) + " to " +
+                        Printable(b->name) +
+                        "): two sites, or geotags that lie? fleetmap maps one site of at most " +
+                        Fixed(kMaxPhotoSpanM / 1000.0, 0) + " km: map each site's photos alone";
+  for (const std::string& w : set.warnings) message += "\n  " + w;  // a lost hemisphere, say
+  throw Error(ErrorSource::kMosaic, message);
+}
+
 // The photos in the UTM zone of their geotags' centroid; an error when
 // their geotags give no baseline to scale and place the map by.
 void PlacePhotos(const std::filesystem::path& dir, std::vector<Geo> found, PhotoSet* set) {
@@ -407,6 +432,7 @@ void PlacePhotos(const std::filesystem::path& dir, std::vector<Geo> found, Photo
     lo = lo.cwiseMin(p.gps.head<2>());
     hi = hi.cwiseMax(p.gps.head<2>());
   }
+  RequireOneSite(dir, *set);
   if ((hi - lo).norm() < 1.0) {
     throw Error(ErrorSource::kMosaic, Printable(dir.string(), 400) + ": the geotags of all " +
                               std::to_string(set->photos.size()) + " photos lie within " +

@@ -15,6 +15,7 @@
 #include "imaging/mosaic/compose/exposure.h"
 #include "imaging/mosaic/compose/lattice.h"
 #include "imaging/mosaic/compose/seam_finder.h"
+#include "imaging/mosaic/map_size.h"
 #include "imaging/mosaic/outputs/overviews.h"
 #include "imaging/mosaic/outputs/tiled_map_writer.h"
 
@@ -73,6 +74,7 @@ Footprints PlaceCanvas(const BundleResult& b, const GroundSurface* ground, const
   const double gsd = r->gsd_m;
   r->origin_x = std::floor(all.minx / gsd) * gsd;
   r->origin_y = std::ceil(all.maxy / gsd) * gsd;
+  RequireMapWithinLimits(all.maxx - r->origin_x, r->origin_y - all.miny, gsd);
   r->width_px = static_cast<int>(std::ceil((all.maxx - r->origin_x) / gsd));
   r->height_px = static_cast<int>(std::ceil((r->origin_y - all.miny) / gsd));
   return fp;

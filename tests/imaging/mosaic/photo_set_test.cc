@@ -6,6 +6,7 @@
 #include "core/error.h"
 #include "imaging/exif_tags.h"
 #include "imaging/mosaic/geo_file.h"
+#include "imaging/mosaic/map_size.h"
 #include "imaging/photo_intrinsics.h"
 #include "imaging/mosaic/photo_set.h"
 #include "tests/support/small_photo.h"
@@ -205,20 +206,42 @@ int WarningsWith(const PhotoSet& set, const std::string& text) {
 }
 
 // Issue 36, class 8: photos west of Greenwich whose E/W tags were stripped
-// mapped 593 km east, in another UTM zone, without a warning.
-TEST(LoadPhotoSet, GeotagsWithoutTheirHemisphereAreNamedAndASplitSetIsFlagged) {
+// mapped 593 km east, in another UTM zone, without a warning. Now the set
+// is refused as two sites, and the message names the photos that lost
+// their hemisphere.
+TEST(LoadPhotoSet, GeotagsWithoutTheirHemisphereAreNamedWhenTheSetIsRefusedAsTwoSites) {
   const fs::path dir = testing_util::FreshDir("hemisphere");
   TaggedPhoto(dir, "a.jpg");
   StripTag(TaggedPhoto(dir, "b.jpg", [](PhotoTags* t) { t->lat_deg += 0.0001; }),
            "Exif.GPSInfo.GPSLongitudeRef");
   StripTag(TaggedPhoto(dir, "c.jpg", [](PhotoTags* t) { t->lat_deg += 0.0002; }),
            "Exif.GPSInfo.GPSLongitudeRef");
+  try {
+    LoadPhotoSet(dir, std::nullopt, 0.0, "");
+    ADD_FAILURE() << "two sites 593 km apart were loaded as one";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(dir.string() + ": the photos span 593.0 km (a.jpg to b.jpg): two sites, or "
+                     "geotags that lie? fleetmap maps one site of at most 100 km"),
+              std::string::npos)
+        << m;
+    EXPECT_NE(m.find("2 of 3 photos have EXIF GPS without its hemisphere (no GPSLongitudeRef): "
+                     "b.jpg, c.jpg; they are read as north and east"),
+              std::string::npos)
+        << m;
+  }
+}
+
+// Near the equator a lost N/S moves photos 67 km: mapped, and flagged.
+TEST(LoadPhotoSet, ASetSplitAcrossTheEquatorIsFlagged) {
+  const fs::path dir = testing_util::FreshDir("equator");
+  TaggedPhoto(dir, "a.jpg", [](PhotoTags* t) { t->lat_deg = -0.3; });
+  StripTag(TaggedPhoto(dir, "b.jpg", [](PhotoTags* t) { t->lat_deg = -0.3001; }),
+           "Exif.GPSInfo.GPSLatitudeRef");
   const PhotoSet set = LoadPhotoSet(dir, std::nullopt, 0.0, "");
-  EXPECT_EQ(WarningsWith(set, "2 of 3 photos have EXIF GPS without its hemisphere (no GPSLongitudeRef): "
-                              "b.jpg, c.jpg; they are read as north and east"),
-            1);
-  EXPECT_EQ(WarningsWith(set, "the photos lie in two UTM zones or hemispheres, 593.0 km apart at the "
-                              "nearest: 2 photo(s) (b.jpg, c.jpg) are away from the other 1"),
+  EXPECT_EQ(WarningsWith(set, "1 of 2 photos have EXIF GPS without its hemisphere (no GPSLatitudeRef)"), 1);
+  EXPECT_EQ(WarningsWith(set, "the photos lie in two UTM zones or hemispheres, 66.3 km apart at the "
+                              "nearest: 1 photo(s) (b.jpg) are away from the other 1"),
             1)
       << ::testing::PrintToString(set.warnings);
 }
@@ -231,6 +254,42 @@ TEST(LoadPhotoSet, ASurveyAcrossAZonesEdgeIsNotFlagged) {
   const PhotoSet set = LoadPhotoSet(dir, std::nullopt, 0.0, "");
   EXPECT_EQ(WarningsWith(set, "two UTM zones"), 0) << ::testing::PrintToString(set.warnings);
   EXPECT_EQ(WarningsWith(set, "hemisphere"), 0);
+}
+
+// Issue 36, class 5: photos of two sites 1 000 km apart, or a ground
+// sampling distance of 1 mm over a field, ended in GDAL's "2437939200000
+// bytes necessary" after the matching; 1e-9 m overflowed the raster's size.
+TEST(MapSize, AMapPastTheLimitsSaysHowLargeAndTheFinestGsdThatFits) {
+  EXPECT_NO_THROW(RequireMapWithinLimits(340, 220, 0.02));
+  try {
+    RequireMapWithinLimits(340, 220, 0.001);
+    ADD_FAILURE() << "a map of 75 gigapixels was allowed";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.exit_code(), 2);
+    EXPECT_NE(std::string(e.what()).find(
+                  "the map would be 340000 x 220000 px (74.8 gigapixels) for 340 x 220 m at 0.10 cm a "
+                  "pixel, more than the 10 gigapixels and 1000000 px a side fleetmap makes: set "
+                  "mosaic.gsd_m (--gsd-m) to at least 0.0027 m"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(RequireMapWithinLimits(340, 220, 1e-9), Error);
+  EXPECT_THROW(RequireMapWithinLimits(2e6, 10, 1.0), Error);  // a side of 2 million px
+}
+
+TEST(LoadPhotoSet, PhotosOfTwoSitesFarApartAreRefusedByName) {
+  const fs::path dir = testing_util::FreshDir("two_sites");
+  TaggedPhoto(dir, "a.jpg");
+  TaggedPhoto(dir, "b.jpg", [](PhotoTags* t) { t->lat_deg += 0.0001; });
+  TaggedPhoto(dir, "far.jpg", [](PhotoTags* t) { t->lat_deg += 9.0; });
+  try {
+    LoadPhotoSet(dir, std::nullopt, 0.0, "");
+    ADD_FAILURE() << "two sites 1000 km apart were loaded as one";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.exit_code(), 2);
+    EXPECT_NE(std::string(e.what()).find(": the photos span 999."), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("(a.jpg to far.jpg)"), std::string::npos) << e.what();
+  }
 }
 
 // Issue 36, class 6: photos still being copied while they were mapped gave
