@@ -32,7 +32,7 @@ using testing_util::RunFleetmap;
 using testing_util::StartFleetmap;
 
 // Waits until the run `pid` is writing `stage` (its partial folder is
-// there), then sends `signal`. Whether the signal came while it ran: a
+// there), then sends `signal` (0: none, only the wait). Whether the signal came while it ran: a
 // stage of milliseconds (the plan) may be over before it is seen.
 bool SignalDuring(pid_t pid, const fs::path& out, const StageSpec& stage, int signal) {
   const fs::path partial = out / ("." + stage.outputs.front() + ".partial");
@@ -118,6 +118,31 @@ TEST(StoppedRuns, SigtermSaysWhereTheRunStoppedAndKeepsItsLog) {
   const testing_util::CliResult resumed = RunFleetmap({"run", mission, "-o", out.string(), "--from", "capture"});
   EXPECT_EQ(resumed.exit_code, 0) << resumed.err;
   EXPECT_FALSE(fs::exists(out / ".images.partial"));
+}
+
+// `rm -rf OUT` 4 s into a run ended with exit 0 and "outputs in out" while
+// plan/ and flight/ were gone: the later stages made OUT again.
+TEST(StoppedRuns, FoldersRemovedUnderARunFailItInsteadOfEndingComplete) {
+  const fs::path dir = testing_util::FreshDir("removed");
+  const std::string mission = testing_util::WriteFile(dir / "m.yaml", HighSmallSquare()).string();
+  const fs::path out = dir / "out";
+  const pid_t pid = StartFleetmap({"run", mission, "-o", out.string()}, dir / "run.log");
+  // What the stage being written needs is gone with OUT too (it then fails
+  // writing it); the folders that are done are what the end must notice.
+  ASSERT_TRUE(SignalDuring(pid, out, SpecOf(Stage::kCapture), 0));  // signal 0: only wait
+  fs::remove_all(out / "plan");
+  fs::remove_all(out / "flight");
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 3);
+  const std::string log = ReadFile(dir / "run.log");
+  EXPECT_NE(log.find((out / "plan").string() + ": removed or changed while this run was writing "
+                     "into " + out.string()),
+            std::string::npos)
+      << log;
+  EXPECT_EQ(log.find("outputs in"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
 }
 
 }  // namespace

@@ -5,8 +5,11 @@
 #include <ogr_spatialref.h>
 
 #include <cmath>
+#include <cstdint>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <utility>
 
 #include "tests/support/chromium.h"
 #include "tests/test_util.h"
@@ -19,8 +22,19 @@ namespace fs = std::filesystem;
 // Every photo says 4000 x 3000 px in EXIF and holds 3600 x 2700: before
 // fleetmap used the decoded size, all nine were skipped and the run ended
 // with "0 usable photo(s)".
+// Each file below `dir` with its size and time: the photo folder as the
+// user left it (issue 36, class 4: nothing is written beside the inputs).
+std::map<std::string, std::pair<std::uintmax_t, fs::file_time_type>> Listing(const fs::path& dir) {
+  std::map<std::string, std::pair<std::uintmax_t, fs::file_time_type>> files;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    files[e.path().string()] = {e.is_regular_file() ? e.file_size() : 0, e.last_write_time()};
+  }
+  return files;
+}
+
 TEST(RealPhotos, SenecaMapsFromAFreshCloneInItsUtmZoneAtItsOwnResolution) {
   const fs::path out = testing_util::FreshDir("seneca_out");
+  const auto inputs_before = Listing(testing_util::SourcePath("tests/data/seneca"));
   const auto r = testing_util::RunFleetmap(
       {"mosaic", "--images", testing_util::SourcePath("tests/data/seneca/images"), "-o",
        out.string(), "--band-order", "NGB"});
@@ -128,6 +142,8 @@ TEST(RealPhotos, SenecaMapsFromAFreshCloneInItsUtmZoneAtItsOwnResolution) {
        out.string(), "--band-order", "NGB"});
   ASSERT_EQ(again.exit_code, 0) << again.err;
   EXPECT_TRUE(testing_util::ReadFile(out / "map" / "mosaic.tif") == first_map);
+  EXPECT_EQ(Listing(testing_util::SourcePath("tests/data/seneca")), inputs_before)
+      << "a file was written or changed beside the photos";
 }
 
 // A photo is decoded for a block only where it composes part of it. The
