@@ -91,7 +91,7 @@ void RefuseMissionOutputs(const fs::path& out, const std::string& digest) {
 void AddImagesOptions(CLI::App* c, Request* r) {
   CLI::Option* images = c->add_option(
       "--images", r->images_dir, "a folder of geotagged photos to mosaic instead of a mission's");
-  for (const char* key : {"gsd_m", "max_features", "sensor_width_mm", "band_order", "ground",
+  for (const char* key : {"gsd_m", "features", "max_features", "sensor_width_mm", "band_order", "ground",
                           "exposure_model", "seams", "blend", "cache_mb", "compress"}) {
     AddOptionFlag(c, imaging::MosaicOptions::Schema(), key, &r->images_options, "with --images: ")
         ->needs(images);

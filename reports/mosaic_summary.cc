@@ -118,6 +118,7 @@ json MosaicSummary(const imaging::MosaicReport& r) {
       {"components", b.components},
       {"largest_component", b.largest_component},
       {"features", r.features},
+      {"features_reason", r.detector_reason},
       {"pyramid_levels", r.pyramid_levels},
       {"pyramid_reason", r.pyramid_reason},
       {"pairs_candidate", r.pairs_candidate},

@@ -37,6 +37,7 @@ add_executable(fleetmap_tests
   reports/report_tables_test.cc
   imaging/capture/capture_test.cc
   imaging/mosaic/compose/block_order_test.cc
+  imaging/mosaic/bundle/initial_poses_test.cc
   imaging/mosaic/features/matching_test.cc
   imaging/mosaic/features/homography_test.cc
   imaging/mosaic/mosaic_test.cc

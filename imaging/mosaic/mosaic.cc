@@ -128,6 +128,37 @@ Block AdjustOnTheFullPyramidIfNeeded(const MosaicInputs& in,
   return block;
 }
 
+// ORB's strongest responses cluster on texture that does not repeat
+// between views (sand, grass and paths under a DJI): when its block holds
+// less than kSecondDetectorShare of the photos, every pair is matched
+// again with AKAZE, kept if that ties more together. On Brighton Beach
+// (18 DJI photos) ORB tied 10 and AKAZE 18; Seneca's ORB block holds 96 %
+// and never pays AKAZE's time (3 s a photo against ORB's 0.04).
+constexpr double kSecondDetectorShare = 0.9;
+
+Block AdjustWithASecondDetectorIfNeeded(const MosaicInputs& in,
+                                        const std::vector<std::pair<int, int>>& candidates,
+                                        const MosaicOptions& o, const ProgressFn& matching,
+                                        Block block, MosaicReport* r) {
+  const int photos = static_cast<int>(r->photos.photos.size());
+  const int held = block.bundle.largest_component;
+  if (o.features != FeatureDetector::kOrb || held >= kSecondDetectorShare * photos) {
+    r->detector_reason = o.features != FeatureDetector::kOrb ? "as set" : "the block held " +
+        std::to_string(held) + " of " + std::to_string(photos) + " photos with " + r->features;
+    return block;
+  }
+  MosaicOptions second = o;
+  second.features = FeatureDetector::kAkaze;
+  Block other = Adjust(in, candidates, second, matching, r);
+  const bool better = other.bundle.largest_component > held;
+  r->detector_reason = "the block held " + std::to_string(held) + " of " + std::to_string(photos) +
+                       " photos with orb; akaze " + std::to_string(other.bundle.largest_component) +
+                       (better ? ", so akaze's were kept" : ", not kept");
+  if (!better) return block;
+  r->features = NameOf(second.features, FeatureDetectorNames());
+  return other;
+}
+
 // The ground's shape from the tie points (with the seams' when asked),
 // written as map/dsm.tif.
 void FitTheGround(const MosaicOptions& o, const std::filesystem::path& map_path,
@@ -213,6 +244,7 @@ MosaicReport BuildMosaic(const MosaicInputs& in, const MosaicOptions& o,
   r.pairs_candidate = static_cast<int>(candidates.size());
   Block block = AdjustOnTheFullPyramidIfNeeded(in, candidates, o, matching,
                                                Adjust(in, candidates, o, matching, &r), &r);
+  block = AdjustWithASecondDetectorIfNeeded(in, candidates, o, matching, std::move(block), &r);
   r.bundle = std::move(block.bundle);
   for (const std::string& w : r.bundle.warnings) r.warnings.push_back(w);
   FitTheGround(o, map_path, &r);

@@ -49,6 +49,9 @@ struct MosaicReport {
   std::string features;
   int pyramid_levels = 0;  ///< ORB's, as used
   std::string pyramid_reason;  ///< why those: "the block held together on 3 levels", ...
+  /// Why `features` is the detector: "as set", or whether a second one
+  /// (AKAZE, when ORB's block held under 90 % of the photos) was kept.
+  std::string detector_reason;
   PhotoSet photos;
   BundleResult bundle;
   SurfaceFit ground;       ///< map/dsm.tif beside the map, when fitted

@@ -16,6 +16,7 @@
 #include "imaging/mosaic/median.h"
 
 namespace fleetmap::imaging::bundle {
+
 namespace {
 
 constexpr double kMaxGimbalTiltDeg = 20.0;  // from nadir: an oblique photo beyond
@@ -37,7 +38,13 @@ double CircularMean(const std::vector<std::pair<double, double>>& angle_weight) 
   return std::atan2(sy, sx);
 }
 
-// Headings (ENU yaw) of the photos: from the tags when they have one;
+// The rotation of a pair's homography: yaw_b - yaw_a.
+double PairRotation(const PhotoPair& pr) {
+  const cv::Matx33d& h = pr.a_to_b;
+  return std::atan2(h(1, 0) - h(0, 1), h(0, 0) + h(1, 1));
+}
+
+// Headings (ENU yaw) of the photos: from the tags when they have one
 // otherwise first from the pairs' image motion against their GPS baselines
 // (`votes`), then refined by rotation averaging: yaw_b = yaw_a + the
 // rotation of the pair's homography, estimates more than 20 degrees from
@@ -59,6 +66,7 @@ std::vector<double> InitialYaws(const PhotoSet& set, const std::vector<PhotoPair
     }
     if (p.has_heading || !votes[i].empty()) all.push_back({yaw[i], 1.0});
   }
+  TurnContradictedHeadings(votes, known, &yaw);
   const double fleet = all.empty() ? 0.0 : CircularMean(all);
   for (int i = 0; i < n; ++i) {
     if (!known[i] && votes[i].empty()) yaw[i] = fleet;
@@ -66,8 +74,7 @@ std::vector<double> InitialYaws(const PhotoSet& set, const std::vector<PhotoPair
   for (int iteration = 0; iteration < 5; ++iteration) {
     std::vector<std::vector<std::pair<double, double>>> est(n);
     for (const PhotoPair& pr : pairs) {
-      const cv::Matx33d& h = pr.a_to_b;
-      const double phi = std::atan2(h(1, 0) - h(0, 1), h(0, 0) + h(1, 1));  // yaw_b - yaw_a
+      const double phi = PairRotation(pr);
       const double w = static_cast<double>(pr.matches.size());
       est[pr.b].push_back({yaw[pr.a] + phi, w});
       est[pr.a].push_back({yaw[pr.b] - phi, w});
@@ -226,6 +233,19 @@ std::vector<std::string> PlaceCameras(const PhotoSet& set, const std::vector<Pho
     b->cameras[i].angle_axis = AngleAxisFor(b->cameras[i].center, yaw[i], pitch_rad);
   }
   return left_out;
+}
+
+int TurnContradictedHeadings(const std::vector<std::vector<std::pair<double, double>>>& votes,
+                             const std::vector<char>& known, std::vector<double>* yaw) {
+  int turned = 0;
+  for (size_t i = 0; i < yaw->size(); ++i) {
+    if (!known[i] || votes[i].empty()) continue;
+    const double off = std::remainder(CircularMean(votes[i]) - (*yaw)[i], 2 * std::numbers::pi);
+    if (std::fabs(off) <= std::numbers::pi / 2) continue;
+    (*yaw)[i] += std::numbers::pi;
+    ++turned;
+  }
+  return turned;
 }
 
 }  // namespace fleetmap::imaging::bundle

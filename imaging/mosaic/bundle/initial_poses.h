@@ -19,6 +19,15 @@ struct PairVotes {
   std::vector<std::vector<std::pair<double, double>>> yaw;       // (angle, weight)
 };
 
+/// Tagged headings (`yaw`, ENU, rad; `known[i]` when tagged) that the
+/// photo's own pairs contradict by more than a right angle are turned
+/// round: `votes[i]` (PairVotes::yaw) are the headings its pairs' image
+/// motion gives against their GPS baselines. A DJI strip flown back carried
+/// yaws 180 degrees from what its images show, and its pairs with the
+/// strips beside it were refused by the geotags. Returns how many turned.
+int TurnContradictedHeadings(const std::vector<std::vector<std::pair<double, double>>>& votes,
+                             const std::vector<char>& known, std::vector<double>* yaw);
+
 /// Step 2.
 PairVotes VotesFromPairs(const PhotoSet& set, const std::vector<PhotoPair>& pairs);
 

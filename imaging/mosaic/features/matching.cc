@@ -40,7 +40,9 @@ cv::Ptr<cv::Feature2D> MakeDetector(const MosaicOptions& o, int fast_threshold =
     return cv::ORB::create(o.max_features, 1.2f, o.pyramid_levels, 31, 0, 2,
                            cv::ORB::HARRIS_SCORE, 31, fast_threshold);
   }
-  if (o.features == FeatureDetector::kAkaze) return cv::AKAZE::create();
+  // 256-bit descriptors, whole 64-bit words for the Hamming matcher (the
+  // full 486 bits went to FLANN, which takes floats only, and failed).
+  if (o.features == FeatureDetector::kAkaze) return cv::AKAZE::create(cv::AKAZE::DESCRIPTOR_MLDB, 256);
   return cv::SIFT::create(o.max_features);
 }
 
