@@ -11,6 +11,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <string>
 #include <thread>
@@ -45,6 +46,27 @@ bool SignalDuring(pid_t pid, const fs::path& out, const StageSpec& stage, int si
     std::this_thread::sleep_for(std::chrono::microseconds(200));
   }
   return kill(pid, signal) == 0;
+}
+
+// A run of HighSmallSquare() into `dir`/out, in the background, with `act`
+// done to it (and its OUT) once it writes the capture, then waited for.
+struct StoppedRun {
+  fs::path dir, out;
+  std::string mission;
+  bool acted = false;  ///< the capture was seen, and `act` done
+  int status = 0;      ///< waitpid's
+};
+
+StoppedRun StopDuringCapture(const std::string& name, const std::function<void(pid_t, const fs::path& out)>& act) {
+  StoppedRun r;
+  r.dir = testing_util::FreshDir(name);
+  r.mission = testing_util::WriteFile(r.dir / "m.yaml", HighSmallSquare()).string();
+  r.out = r.dir / "out";
+  const pid_t pid = StartFleetmap({"run", r.mission, "-o", r.out.string()}, r.dir / "run.log");
+  r.acted = SignalDuring(pid, r.out, SpecOf(Stage::kCapture), 0);  // signal 0: only the wait
+  if (r.acted) act(pid, r.out);
+  waitpid(pid, &r.status, 0);
+  return r;
 }
 
 // The folder `out` holds what `lone` holds, byte for byte.
@@ -83,13 +105,11 @@ TEST(StoppedRuns, AKilledRunResumesFromTheStageItWasInAndEndsAsAnUninterruptedOn
 }
 
 TEST(StoppedRuns, ALaterStageCannotResumeBeforeTheStageThatWasKilled) {
-  const fs::path dir = testing_util::FreshDir("killed_capture");
-  const std::string mission = testing_util::WriteFile(dir / "m.yaml", HighSmallSquare()).string();
-  const fs::path out = dir / "out";
-  const pid_t pid = StartFleetmap({"run", mission, "-o", out.string()}, dir / "run.log");
-  ASSERT_TRUE(SignalDuring(pid, out, SpecOf(Stage::kCapture), SIGKILL));
-  int status = 0;
-  waitpid(pid, &status, 0);
+  const StoppedRun r =
+      StopDuringCapture("killed_capture", [](pid_t pid, const fs::path&) { kill(pid, SIGKILL); });
+  ASSERT_TRUE(r.acted);
+  const fs::path& out = r.out;
+  const std::string& mission = r.mission;
   const testing_util::CliResult later = RunFleetmap({"run", mission, "-o", out.string(), "--from", "mosaic"});
   EXPECT_EQ(later.exit_code, 2);
   EXPECT_NE(later.err.find((out / "images").string() + ": missing: the capture stage did not complete in this "
@@ -99,15 +119,14 @@ TEST(StoppedRuns, ALaterStageCannotResumeBeforeTheStageThatWasKilled) {
 }
 
 TEST(StoppedRuns, SigtermSaysWhereTheRunStoppedAndKeepsItsLog) {
-  const fs::path dir = testing_util::FreshDir("terminated");
-  const std::string mission = testing_util::WriteFile(dir / "m.yaml", HighSmallSquare()).string();
-  const fs::path out = dir / "out";
-  const pid_t pid = StartFleetmap({"run", mission, "-o", out.string()}, dir / "run.log");
-  ASSERT_TRUE(SignalDuring(pid, out, SpecOf(Stage::kCapture), SIGTERM));
-  int status = 0;
-  waitpid(pid, &status, 0);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 143);
+  const StoppedRun r =
+      StopDuringCapture("terminated", [](pid_t pid, const fs::path&) { kill(pid, SIGTERM); });
+  ASSERT_TRUE(r.acted);
+  const fs::path& dir = r.dir;
+  const fs::path& out = r.out;
+  const std::string& mission = r.mission;
+  ASSERT_TRUE(WIFEXITED(r.status));
+  EXPECT_EQ(WEXITSTATUS(r.status), 143);
   const std::string log = ReadFile(dir / "run.log");
   EXPECT_NE(log.find("simulation: "), std::string::npos) << log;
   EXPECT_NE(log.find("error: interrupted at capture; what came before it is complete: resume with "
@@ -123,19 +142,17 @@ TEST(StoppedRuns, SigtermSaysWhereTheRunStoppedAndKeepsItsLog) {
 // `rm -rf OUT` 4 s into a run ended with exit 0 and "outputs in out" while
 // plan/ and flight/ were gone: the later stages made OUT again.
 TEST(StoppedRuns, FoldersRemovedUnderARunFailItInsteadOfEndingComplete) {
-  const fs::path dir = testing_util::FreshDir("removed");
-  const std::string mission = testing_util::WriteFile(dir / "m.yaml", HighSmallSquare()).string();
-  const fs::path out = dir / "out";
-  const pid_t pid = StartFleetmap({"run", mission, "-o", out.string()}, dir / "run.log");
   // What the stage being written needs is gone with OUT too (it then fails
   // writing it); the folders that are done are what the end must notice.
-  ASSERT_TRUE(SignalDuring(pid, out, SpecOf(Stage::kCapture), 0));  // signal 0: only wait
-  fs::remove_all(out / "plan");
-  fs::remove_all(out / "flight");
-  int status = 0;
-  waitpid(pid, &status, 0);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 3);
+  const StoppedRun r = StopDuringCapture("removed", [](pid_t, const fs::path& out) {
+    fs::remove_all(out / "plan");
+    fs::remove_all(out / "flight");
+  });
+  ASSERT_TRUE(r.acted);
+  const fs::path& dir = r.dir;
+  const fs::path& out = r.out;
+  ASSERT_TRUE(WIFEXITED(r.status));
+  EXPECT_EQ(WEXITSTATUS(r.status), 3);
   const std::string log = ReadFile(dir / "run.log");
   EXPECT_NE(log.find((out / "plan").string() + ": removed or changed while this run was writing "
                      "into " + out.string()),
