@@ -96,13 +96,8 @@ Knn2 HammingKnn2(const cv::Mat& a, const cv::Mat& b) {
   return out;
 }
 
-// Orders keypoints and their descriptors' rows by response, strongest
-// first (ties by index).
-void StrongestFirst(std::vector<cv::KeyPoint>* kps, cv::Mat* descriptors) {
-  std::vector<int> order(kps->size());
-  for (size_t k = 0; k < order.size(); ++k) order[k] = static_cast<int>(k);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](int a, int b) { return (*kps)[a].response > (*kps)[b].response; });
+// Puts keypoints and their descriptors' rows in `order`.
+void Reorder(const std::vector<int>& order, std::vector<cv::KeyPoint>* kps, cv::Mat* descriptors) {
   std::vector<cv::KeyPoint> sorted(kps->size());
   cv::Mat rows(descriptors->rows, descriptors->cols, descriptors->type());
   for (size_t k = 0; k < order.size(); ++k) {
@@ -113,23 +108,27 @@ void StrongestFirst(std::vector<cv::KeyPoint>* kps, cv::Mat* descriptors) {
   *descriptors = rows;
 }
 
-// Up to `count` of the strongest keypoints, at most their share from each
-// cell of an 8 x 6 grid over the image (so that a textured corner does not
-// take them all), then the strongest of the rest. `kps` come strongest
-// first (StrongestFirst).
-std::vector<int> PickAnchors(const std::vector<cv::KeyPoint>& kps, cv::Size image, int count) {
-  constexpr int kCols = 8, kRows = 6;
-  std::vector<int> order(kps.size());
+// Orders keypoints and their descriptors' rows by response, strongest
+// first (ties by index).
+void StrongestFirst(std::vector<cv::KeyPoint>* kps, cv::Mat* descriptors) {
+  std::vector<int> order(kps->size());
   for (size_t k = 0; k < order.size(); ++k) order[k] = static_cast<int>(k);
-  if (static_cast<int>(order.size()) <= count) {
-    std::sort(order.begin(), order.end());
-    return order;
-  }
-  const int share = (count + kCols * kRows - 1) / (kCols * kRows);
-  std::vector<int> in_cell(kCols * kRows, 0);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return (*kps)[a].response > (*kps)[b].response; });
+  Reorder(order, kps, descriptors);
+}
+
+// The indices of `kps` (strongest first) with up to `count` spread over a
+// `cols` x `rows` grid over the image first, at most their share from each
+// cell (so that a textured corner does not take them all), then the rest,
+// each part strongest first.
+std::vector<int> SpreadOrder(const std::vector<cv::KeyPoint>& kps, cv::Size image, int count,
+                             int cols, int rows) {
+  const int share = (count + cols * rows - 1) / (cols * rows);
+  std::vector<int> in_cell(cols * rows, 0);
   std::vector<int> picked, rest;
-  for (int k : order) {
-    const int cell = GridCell(kps[k].pt, image.width, image.height, kCols, kRows);
+  for (int k = 0; k < static_cast<int>(kps.size()); ++k) {
+    const int cell = GridCell(kps[k].pt, image.width, image.height, cols, rows);
     if (static_cast<int>(picked.size()) < count && in_cell[cell] < share) {
       ++in_cell[cell];
       picked.push_back(k);
@@ -137,11 +136,50 @@ std::vector<int> PickAnchors(const std::vector<cv::KeyPoint>& kps, cv::Size imag
       rest.push_back(k);
     }
   }
-  for (size_t k = 0; k < rest.size() && static_cast<int>(picked.size()) < count; ++k) {
-    picked.push_back(rest[k]);
-  }
+  picked.insert(picked.end(), rest.begin(), rest.end());
+  return picked;
+}
+
+// The features matched in every pair, spread over a fine grid: the
+// strongest responses cluster on texture that does not repeat between
+// views (docs/features.md has the figures).
+constexpr int kGuidedCols = 32, kGuidedRows = 24;
+// The anchors, for the coarse stage, over a coarser one.
+constexpr int kAnchorCols = 8, kAnchorRows = 6;
+
+// Up to `count` anchors, spread (SpreadOrder), as sorted indices.
+std::vector<int> PickAnchors(const std::vector<cv::KeyPoint>& kps, cv::Size image, int count) {
+  std::vector<int> picked = SpreadOrder(kps, image, count, kAnchorCols, kAnchorRows);
+  picked.resize(std::min<size_t>(picked.size(), count));
   std::sort(picked.begin(), picked.end());
   return picked;
+}
+
+// Fills `f` from the detector's keypoints in a `image`-sized decode
+// scaled by (sx, sy) to full resolution: the guided features spread first,
+// the anchors the strongest of a coarser grid (the strongest hold across
+// scales: Belmonte's fleet flies at several heights).
+void Describe(std::vector<cv::KeyPoint> kps, cv::Mat descriptors, cv::Size image,
+              const MosaicOptions& options, double sx, double sy, PhotoFeatures* f) {
+  StrongestFirst(&kps, &descriptors);
+  const std::vector<int> anchors = PickAnchors(kps, image, options.anchor_features);
+  const std::vector<int> order = SpreadOrder(kps, image, options.guided_features, kGuidedCols, kGuidedRows);
+  Reorder(order, &kps, &descriptors);
+  std::vector<int> position(order.size());
+  for (size_t k = 0; k < order.size(); ++k) position[order[k]] = static_cast<int>(k);
+  f->anchors.clear();
+  for (int a : anchors) f->anchors.push_back(position[a]);
+  std::sort(f->anchors.begin(), f->anchors.end());
+  f->descriptors = descriptors;
+  f->strong = std::min(static_cast<int>(kps.size()), options.guided_features);
+  f->points.reserve(kps.size());
+  for (const cv::KeyPoint& k : kps) {
+    f->points.emplace_back(static_cast<float>((k.pt.x + 0.5) * sx), static_cast<float>((k.pt.y + 0.5) * sy));
+  }
+  f->anchor_descriptors.create(static_cast<int>(f->anchors.size()), descriptors.cols, descriptors.type());
+  for (size_t k = 0; k < f->anchors.size(); ++k) {
+    descriptors.row(f->anchors[k]).copyTo(f->anchor_descriptors.row(static_cast<int>(k)));
+  }
 }
 
 // The features of one photo bucketed in square cells, for radius queries.
@@ -191,7 +229,7 @@ class PointGrid {
 // Ratio-tested matches of every feature of a among the features of b
 // within `radius` of where `h` maps it.
 // Only the first `count_a` features of a and `count_b` of b take part
-// (the strongest: DetectFeatures orders them so).
+// (the strong, spread ones: DetectFeatures orders them so).
 __attribute__((target("popcnt"))) std::vector<std::pair<int, int>> GuidedMatches(
     const PhotoFeatures& fa, const PhotoFeatures& fb, const PointGrid& grid, const cv::Matx33d& h,
     double ratio, int count_a, int count_b) {
@@ -326,21 +364,7 @@ std::vector<PhotoFeatures> DetectFeatures(const PhotoSet& set, const MosaicOptio
             MakeDetector(options, kLowContrastFastThreshold)
                 ->detectAndCompute(gray, cv::noArray(), kps, descriptors);
           }
-          StrongestFirst(&kps, &descriptors);
-          out[i].descriptors = descriptors;
-          out[i].strong = std::min(static_cast<int>(kps.size()), options.guided_features);
-          out[i].points.reserve(kps.size());
-          for (const cv::KeyPoint& k : kps) {
-            out[i].points.emplace_back(static_cast<float>((k.pt.x + 0.5) * sx),
-                                       static_cast<float>((k.pt.y + 0.5) * sy));
-          }
-          out[i].anchors = PickAnchors(kps, gray.size(), options.anchor_features);
-          out[i].anchor_descriptors.create(static_cast<int>(out[i].anchors.size()),
-                                           out[i].descriptors.cols, out[i].descriptors.type());
-          for (size_t k = 0; k < out[i].anchors.size(); ++k) {
-            out[i].descriptors.row(out[i].anchors[k])
-                .copyTo(out[i].anchor_descriptors.row(static_cast<int>(k)));
-          }
+          Describe(std::move(kps), std::move(descriptors), gray.size(), options, sx, sy, &out[i]);
         }
       },
       static_cast<double>(set.photos.size()));

@@ -13,9 +13,10 @@ namespace fleetmap::imaging {
 /// Keypoints of one photo in full-resolution pixel coordinates (from the
 /// image's top-left corner; the first pixel's centre is at 0.5, 0.5).
 struct PhotoFeatures {
-  std::vector<cv::Point2f> points;  ///< strongest first
+  std::vector<cv::Point2f> points;  ///< the `strong` first, then the strongest of the rest
   cv::Mat descriptors;
-  /// The first `strong` points, the strongest, are matched in the guided
+  /// The first `strong` points, the strongest of each cell of a grid over
+  /// the photo, are matched in the guided
   /// stage; the rest too in pairs with few matches among those.
   int strong = 0;
   /// The strongest features, spread over the photo in a grid, for the

@@ -1,5 +1,6 @@
 // Real photos: nine of OpenDroneMap's Seneca set (tests/data/seneca), bytes
-// and EXIF as shipped.
+// and EXIF as shipped, and six DJI photos of Brighton Beach
+// (tests/data/brighton), halved.
 #include <gdal_priv.h>
 #include <gtest/gtest.h>
 #include <ogr_spatialref.h>
@@ -163,6 +164,28 @@ TEST(RealPhotos, EachSenecaPhotoIsDecodedOnceForTheMapInACacheOfSixPhotos) {
   const nlohmann::json q = nlohmann::json::parse(qin), t = nlohmann::json::parse(tin);
   EXPECT_EQ(t["mosaic"]["photo_decodes"].get<int>(), q["photos_in_map"].get<int>()) << t.dump(1);
   EXPECT_LE(t["mosaic"]["peak_cache_mb"].get<double>(), 200.0);
+}
+
+// Two strips flown in opposite directions over sand and grass: ORB's
+// strongest matches do not hold there, and the block is matched again
+// with AKAZE. Before (d49f61d) three of the six were left out with
+// "matches too few others (0 tie points)".
+TEST(RealPhotos, DjiStripsFlownBothWaysOverSandMapWhole) {
+  const fs::path out = testing_util::FreshDir("brighton_out");
+  const auto r = testing_util::RunFleetmap(
+      {"mosaic", "--images", testing_util::SourcePath("tests/data/brighton/images"), "-o",
+       out.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ifstream in(out / "map" / "quality.json");
+  const nlohmann::json q = nlohmann::json::parse(in);
+  EXPECT_EQ(q["photos_in_map"].get<int>(), 6) << q.dump(1);
+  EXPECT_EQ(q["largest_component"].get<int>(), 6);
+  EXPECT_EQ(q["features"], "akaze") << q["features_reason"];
+  EXPECT_LT(q["reprojection_rms_px"].get<double>(), 1.0);
+  // The DJI geotags are good to about a metre; 8.9 m when half the block
+  // was missing.
+  EXPECT_LT(q["gps_residual_rms_m"].get<double>(), 1.5);
+  EXPECT_LT(q["seam_misalignment_px"]["rms"].get<double>(), 2.0);
 }
 
 }  // namespace

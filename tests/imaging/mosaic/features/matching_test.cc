@@ -78,6 +78,26 @@ TEST_F(TwoStageMatching, AnchorsAreTheStrongestFeaturesSpreadOverThePhoto) {
   for (int q : quadrant) EXPECT_GT(q, 50);  // a quarter would be 75
 }
 
+// The strongest responses cluster where the contrast is high (here the
+// left third); the features matched in every pair reach the rest too.
+TEST_F(TwoStageMatching, TheGuidedFeaturesAreSpreadOverTheWholePhoto) {
+  cv::Mat photo = Texture(9, 1200, 900);
+  cv::Mat dull = photo(cv::Rect(400, 0, 800, 900));
+  dull.convertTo(dull, -1, 0.5, 40);
+  set_.photos.clear();
+  Add("contrast.png", photo);
+  MosaicOptions o;
+  const std::vector<PhotoFeatures> f = DetectFeatures(set_, o);
+  ASSERT_EQ(f.size(), 1u);
+  ASSERT_EQ(f[0].strong, o.guided_features);
+  int in_dull = 0;
+  for (int k = 0; k < f[0].strong; ++k) in_dull += f[0].points[k].x > 400;
+  // Spread, 388 of the 2 000 are in the dull two thirds; the strongest
+  // 2 000 put 24 there. (ORB keeps its 6 000 strongest: most are still in
+  // the bright third.)
+  EXPECT_GT(in_dull, 300);
+}
+
 TEST_F(TwoStageMatching, FindsTheOverlapBeyondTheAnchorsAndDropsThePairThatDoesNotOverlap) {
   MosaicOptions o;
   o.anchor_features = 300;
