@@ -115,12 +115,19 @@ void CompareSurvey(const std::string& name, const std::string& file,
   for (const auto& v : b.vehicles) sweep_revisits += v.revisits;
   CompareRow(name + (objective == "turns" ? " (plan, turns)" : " (plan)"), a.target_cells, "auto", a.total_turns, revisits, t, b.total_turns,
              sweep_revisits, t_sweep);
+  double bound_s = 0.0;
+  for (const auto& v : a.vehicles) bound_s = std::max(bound_s, v.lower_bound_s);
+  std::printf("    fleet done %.1f s, lower bound %.1f s (%.3f x)\n", planning::FleetDoneS(a), bound_s,
+              planning::FleetDoneS(a) / std::max(1e-9, bound_s));
   for (size_t i = 0; i < a.vehicles.size() && i < b.vehicles.size(); ++i) {
     std::printf("    %-6s %5d cells %4d turns (sweep %4d) %4d revisits (sweep %4d) "
-                "flight %7.1f s (sweep %7.1f s) in %d (%d) sorties, %.0f m (%.0f m)  %s\n",
+                "flight %7.1f s (sweep %7.1f s; bound %7.1f s, %.3f x) in %d (%d) sorties, "
+                "%.0f m (%.0f m)  %s\n",
                 a.vehicles[i].id.c_str(), a.vehicles[i].cells, a.vehicles[i].turns,
                 b.vehicles[i].turns, a.vehicles[i].revisits, b.vehicles[i].revisits,
-                a.vehicles[i].flight_time_s, b.vehicles[i].flight_time_s, a.vehicles[i].sorties,
+                a.vehicles[i].flight_time_s, b.vehicles[i].flight_time_s, a.vehicles[i].lower_bound_s,
+                a.vehicles[i].flight_time_s / std::max(1e-9, a.vehicles[i].lower_bound_s),
+                a.vehicles[i].sorties,
                 b.vehicles[i].sorties, a.vehicles[i].path_length_m, b.vehicles[i].path_length_m,
                 a.vehicles[i].planner.c_str());
   }

@@ -27,11 +27,14 @@ int Nearest(const CoverageProblem& p, const mission::Utm& to) {
   return best;
 }
 
-/// Branch-and-bound Hamiltonian path search with the fewest turns.
+/// Branch-and-bound Hamiltonian path search with the fewest turns (then
+/// the lowest potential at its end), bounded by the best an earlier start
+/// found: a path is kept only when it beats (`best_turns`, `best_end`).
 class MinTurnSearch {
  public:
-  MinTurnSearch(const CellGraph& l, const std::vector<int>& potential, long budget)
-      : l_(l), pot_(potential), budget_(budget) {}
+  MinTurnSearch(const CellGraph& l, const std::vector<int>& potential, long budget,
+                int best_turns, int best_end)
+      : l_(l), pot_(potential), budget_(budget), best_turns_(best_turns), best_end_(best_end) {}
 
   /// Searches from `start`; returns false if the budget ran out.
   bool Run(int start) {
@@ -78,6 +81,8 @@ class MinTurnSearch {
 
   bool found() const { return !best_path_.empty(); }
   const std::vector<int>& best_path() const { return best_path_; }
+  int best_turns() const { return best_turns_; }
+  int best_end() const { return best_end_; }
   long nodes() const { return nodes_; }
 
  private:
@@ -173,8 +178,7 @@ class MinTurnSearch {
   int zeros_ = 0, ones_ = 0;
   std::vector<int> path_;
   std::vector<Frame> frames_;
-  int best_turns_ = std::numeric_limits<int>::max();
-  int best_end_ = std::numeric_limits<int>::max();
+  int best_turns_, best_end_;
   std::vector<int> best_path_;
 };
 
@@ -234,24 +238,22 @@ class WavefrontPlanner : public CoveragePlanner {
     out.planner = name();
     bool complete = true;
     std::vector<int> best;
-    int best_turns = std::numeric_limits<int>::max(), best_end = 0;
-    const std::vector<int> starts = StartCells(p, kStartCandidates);
-    const long budget = o.node_budget / static_cast<long>(starts.size());
+    int best_turns = std::numeric_limits<int>::max(), best_end = std::numeric_limits<int>::max();
+    // Every start cell, nearest the entry first, each bounded by the best
+    // so far: exact over all of them (the 3 nearest alone missed plans with
+    // up to 5 fewer turns on 23 of 60 small parts).
+    const std::vector<int> starts = StartCells(p, static_cast<int>(p.cells.size()));
     for (int s : starts) {
-      MinTurnSearch search(l, pot, budget);
+      MinTurnSearch search(l, pot, o.node_budget - out.nodes, best_turns, best_end);
       complete = search.Run(l.Local(s)) && complete;
       out.nodes += search.nodes();
-      if (!search.found()) continue;
-      const std::vector<int>& path = search.best_path();
-      std::vector<int> grid_path;
-      for (int c : path) grid_path.push_back(l.cells[c]);
-      const int turns = CountTurns(*p.grid, grid_path);
-      const int end = pot[path.back()];
-      if (turns < best_turns || (turns == best_turns && end < best_end)) {
-        best_turns = turns;
-        best_end = end;
-        best = grid_path;
+      if (search.found()) {
+        best_turns = search.best_turns();
+        best_end = search.best_end();
+        best.clear();
+        for (int c : search.best_path()) best.push_back(l.cells[c]);
       }
+      if (!complete) break;
     }
     if (best.empty()) {
       const int start = l.Local(starts.front());
@@ -377,7 +379,8 @@ int CountTurns(const Grid& grid, const std::vector<int>& cells) {
   int turns = 0, dir = -1;
   for (size_t i = 1; i < cells.size(); ++i) {
     const int d = StepDirection(grid, cells[i - 1], cells[i]);
-    if (dir >= 0 && d != dir) ++turns;
+    // A reversal is two quarter turns, as a U-turn between lines is.
+    if (dir >= 0 && d != dir) turns += d == (dir + 2) % 4 ? 2 : 1;
     dir = d;
   }
   return turns;

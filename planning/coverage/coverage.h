@@ -74,10 +74,12 @@ class CoveragePlanner {
 };
 
 /// Seed §3.3: wavefront (BFS distance transform from the goal cell), then a
-/// depth-limited search from the start cell that tracks the gradient and
+/// depth-limited search from every start cell (nearest the entry first,
+/// each bounded by the best before it) that tracks the gradient and
 /// backtracks over the choices, keeping the revisit-free path of fewest
-/// turns (ties: the one ending nearest the goal). Branch and bound with
-/// dead-end pruning; exact when it finishes within the node budget. Where no
+/// turns (ties: the one ending nearest the goal, then the start nearest the
+/// entry). Branch and bound with dead-end pruning; exact when it finishes
+/// within the node budget. Where no
 /// revisit-free path exists, a gradient walk that crosses visited cells to
 /// the nearest unvisited one, with its revisits counted.
 std::unique_ptr<CoveragePlanner> MakeWavefrontPlanner();
@@ -104,8 +106,6 @@ std::vector<int> StartCells(const CoverageProblem& problem, int k);
 /// Wavefront potential of each problem cell (same order as problem.cells):
 /// 4-connected BFS distance from the goal cell, the cell nearest the exit.
 std::vector<int> WavefrontPotential(const CoverageProblem& problem);
-/// Number of start cells the wavefront search tries.
-inline constexpr int kStartCandidates = 3;
 
 /// Under `objective: turns`, what the planners add for each turn to its
 /// flight: more than any transit or piece flight, so turns come first.
@@ -117,7 +117,8 @@ double TurnCostS(const CoverageOptions& options);
 /// kTurnWeightS a turn under `objective: turns`.
 double PlanCostS(const CellPath& path, const CoverageOptions& options);
 
-/// Turns of a cell path: direction changes between consecutive steps.
+/// Turns of a cell path: direction changes between consecutive steps, a
+/// reversal counted as two.
 int CountTurns(const Grid& grid, const std::vector<int>& cells);
 /// Fills turns, revisits, length and time of a path.
 void Score(const CoverageProblem& problem, const CoverageOptions& options,

@@ -74,6 +74,23 @@ std::vector<double> WaypointTimesS(const mission::FlightPlan& plan) {
   return times;
 }
 
+double LowerBoundS(const mission::FlightPlan& plan, double spacing_m) {
+  const auto& w = plan.waypoints;
+  double stays_s = 0.0, out_s = INFINITY, back_s = INFINITY, altitude_m = 0.0;
+  int photos = 0;
+  for (const mission::Waypoint& p : w) {
+    if (p.action != WaypointAction::kPhoto) continue;
+    ++photos;
+    altitude_m = std::max(altitude_m, p.altitude_m);
+    stays_s += StayS(p);
+    out_s = std::min(out_s, CruiseS(plan, HorizontalM(w.front(), p)));
+    back_s = std::min(back_s, CruiseS(plan, HorizontalM(p, w.back())));
+  }
+  if (photos == 0) return 0.0;
+  return ClimbS(altitude_m) + out_s + stays_s + (photos - 1) * CruiseS(plan, spacing_m) + back_s +
+         DescentS(altitude_m);
+}
+
 double PlannedDurationS(const mission::FlightPlan& plan) {
   const std::vector<double> t = WaypointTimesS(plan);
   return t.empty() ? 0.0 : t.back() + StayS(plan.waypoints.back()) - plan.start_delay_s;

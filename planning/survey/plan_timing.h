@@ -30,6 +30,14 @@ std::vector<double> WaypointTimesS(const mission::FlightPlan& plan);
 /// battery swaps included), s.
 double PlannedDurationS(const mission::FlightPlan& plan);
 
+/// The least time any plan could take to fly the photos of `plan` by the
+/// same flight-time model, s: the climb, the shortest transit from the
+/// take-off site to a photo and from a photo to the landing site, every
+/// photo's stay, one rest-to-rest leg of `spacing_m` (the grid's smallest
+/// centre spacing) between each two photos, and the descent. 0 without
+/// photos.
+double LowerBoundS(const mission::FlightPlan& plan, double spacing_m);
+
 /// Position of a flight plan at time t after the fleet's start: UTM x, y
 /// and altitude (0 on the ground: before take-off, during a swap, after
 /// landing), for times that only grow, in constant time per call.

@@ -529,6 +529,7 @@ VehiclePlan PlanVehicle(const mission::Mission& mission, const Grid& g, int memb
   legs.FlyTo(v.landing.utm, 0.0, WaypointAction::kLand, 0.0,
              "its landing site '" + v.landing.name + "'");
   Summarise(mission, v, options, limits, &plan, warnings);
+  plan.lower_bound_s = LowerBoundS(plan.flight, std::min(g.cell_w_m, g.cell_h_m));
   plan.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tv).count();
   return plan;
 }

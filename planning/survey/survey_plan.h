@@ -40,6 +40,8 @@ struct VehiclePlan {
   std::vector<double> sortie_time_s;  ///< each sortie's estimate
   int photos_dropped = 0;        ///< cells beyond its packs (allow_partial)
   double time_short_s = 0.0;     ///< flight time those still needed
+  /// The least flight time any plan of its photos could take (LowerBoundS), s.
+  double lower_bound_s = 0.0;
 };
 
 /// The whole fleet's coverage (seed §3).

@@ -46,7 +46,7 @@ std::vector<int> RandomBlob(std::mt19937& rng, int n) {
   return cells;
 }
 
-/// Every revisit-free path from the start cells, for the fewest turns and
+/// Every revisit-free path from every start cell, for the fewest turns and
 /// then the lowest wavefront potential at the end.
 struct Best {
   int turns = std::numeric_limits<int>::max();
@@ -91,7 +91,7 @@ TEST(Coverage, MinTurnSearchEqualsExhaustiveSearch) {
     ASSERT_TRUE(got.search_complete) << "trial " << trial << ": budget ran out";
     const std::vector<int> pot = WavefrontPotential(p);
     Best best;
-    for (int s : StartCells(p, kStartCandidates)) {
+    for (int s : cells) {
       std::vector<int> path{s};
       std::vector<char> used(cells.size(), 0);
       used[std::lower_bound(cells.begin(), cells.end(), s) - cells.begin()] = 1;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "planning/survey/plan_timing.h"
 #include "planning/survey/sorties.h"
 #include "tests/support/generated_fields.h"
 
@@ -110,6 +111,33 @@ TEST(Sorties, EverySortieKeepsTheReserveAndThePhotosStayInOrder) {
   }
   EXPECT_NEAR(swaps_s, 90.0 * (v.sorties - 1), 1e-9);
   EXPECT_NEAR(PlannedDurationS(v.flight), v.flight_time_s + swaps_s, 1e-6);
+}
+
+// Issue 39's lower bound: a row of photos flown from a take-off at its
+// first to a landing at its last is as short as any plan of them, so it
+// meets the bound; the planned fleet flies within its bound's reach and
+// never below it.
+TEST(LowerBound, ARowOfPhotosMeetsItAndNoPlanFliesBelowIt) {
+  const mission::GeoFrame frame = mission::GeoFrame::ForZone(30, true);
+  mission::FlightPlan row;
+  row.speed_mps = 5.0;
+  row.waypoints.push_back(mission::MakeWaypoint(frame, kCentre, 30.0, WaypointAction::kTakeoff, 0.0));
+  for (int k = 0; k < 6; ++k) {
+    row.waypoints.push_back(mission::MakeWaypoint(frame, kCentre + Utm(20.0 * k, 0), 30.0,
+                                                  WaypointAction::kPhoto, 1.0));
+  }
+  row.waypoints.push_back(
+      mission::MakeWaypoint(frame, kCentre + Utm(100.0, 0), 30.0, WaypointAction::kLand, 0.0));
+  EXPECT_NEAR(LowerBoundS(row, 20.0), PlannedDurationS(row), 1e-9);
+  EXPECT_LT(LowerBoundS(row, 10.0), PlannedDurationS(row) - 1.0);  // a finer grid bounds lower
+
+  const FleetPlan fleet = PlanFleet(TwoOnOnePack(), GridOptions{}, CoverageOptions{},
+                                    NegotiationOptions{}, SurveyLimits{});
+  ASSERT_EQ(fleet.survey.vehicles.size(), 2u);
+  for (const VehiclePlan& v : fleet.survey.vehicles) {
+    EXPECT_GT(v.lower_bound_s, 0.5 * v.flight_time_s) << v.id;
+    EXPECT_LE(v.lower_bound_s, v.flight_time_s + 1e-9) << v.id;
+  }
 }
 
 }  // namespace
