@@ -31,39 +31,47 @@ int main(int argc, char** argv) {
   std::printf("Table A.1: circle r = %.0f m at %.0f m, wind %.0f m/s (Dryden), ideal sensors;\n"
               "PE = mean horizontal tracking error / altitude\n",
               kRadius, kAltitude, kTableA1.wind_mps);
-  std::printf("%-18s %8s %8s %10s %10s %8s %8s %10s\n", "controller", "v_ref", "v_mps", "PE_pct",
-              "paper_pct", "rmse_m", "max_m", "HE_pct");
+  std::printf("%-18s %6s %8s %8s %10s %10s %8s %8s %10s\n", "controller", "att_hz", "v_ref",
+              "v_mps", "PE_pct", "paper_pct", "rmse_m", "max_m", "HE_pct");
   // The ablation: pid, pid_ff, backstepping, backstepping_fst; the paper
-  // has rows for the first and the last.
+  // has rows for the first and the last. Each with the attitude law at
+  // every physics step and at the seed's 30 Hz.
   const std::vector<std::string>& names = control_sim::ControllerNames();
   const double paper[4][3] = {{2.5, 8, 23}, {NAN, NAN, NAN}, {NAN, NAN, NAN}, {1.2, 3.8, 6.7}};
-  double pe[4][3] = {};
-  for (size_t c = 0; c < names.size(); ++c) {
-    int k = 0;
-    for (double v : control_sim::TableA1SpeedsMps()) {
-      control_sim::TableA1Row row;
-      try {
-        row = control_sim::FlyTableA1(hb, names[c], v);
-      } catch (const std::exception& e) {
-        std::printf("%-18s %8.1f diverged: %s\n", names[c].c_str(), v, e.what());
-        ++k;
-        continue;
+  const std::vector<double>& rates = control_sim::TableA1AttitudeRatesHz();
+  double pe[2][4][3] = {};
+  for (size_t h = 0; h < rates.size() && h < 2; ++h) {
+    for (size_t c = 0; c < names.size(); ++c) {
+      int k = 0;
+      for (double v : control_sim::TableA1SpeedsMps()) {
+        control_sim::TableA1Row row;
+        try {
+          row = control_sim::FlyTableA1(hb, names[c], v, rates[h]);
+        } catch (const std::exception& e) {
+          std::printf("%-18s %6.0f %8.1f diverged: %s\n", names[c].c_str(), rates[h], v, e.what());
+          ++k;
+          continue;
+        }
+        const control_sim::TrackingResult& r = row.tracking;
+        pe[h][c][k] = row.pe_pct;
+        std::printf("%-18s %6.0f %8.1f %8.2f %10.2f %10.1f %8.3f %8.3f %10.2f\n", names[c].c_str(),
+                    row.attitude_rate_hz, v, r.mean_speed_mps, row.pe_pct, paper[c][k++], r.rmse_m,
+                    r.max_error_m, r.altitude_error_pct);
       }
-      const control_sim::TrackingResult& r = row.tracking;
-      pe[c][k] = row.pe_pct;
-      std::printf("%-18s %8.1f %8.2f %10.2f %10.1f %8.3f %8.3f %10.2f\n", names[c].c_str(), v,
-                  r.mean_speed_mps, row.pe_pct, paper[c][k++], r.rmse_m, r.max_error_m,
-                  r.altitude_error_pct);
     }
   }
-  for (int k = 0; k < 3; ++k) {
-    const double v[3] = {2, 5, 10};
-    bench::TableRow("flight", bench::Format("Table A.1 circle, %.0f m/s, 10 m/s wind", v[k]),
-                    bench::Format("backstepping+FST PE %.2f %% (without FST %.2f %%)", pe[3][k],
-                                  pe[2][k]),
-                    bench::Format("PID %.2f %%, PID with feed-forward %.2f %% (paper: BS %.1f, "
-                                  "PID %.1f %%)", pe[0][k], pe[1][k], paper[3][k], paper[0][k]),
-                    bench::Format("%.2f x PID with feed-forward's error", pe[3][k] / pe[1][k]));
+  for (size_t h = 0; h < rates.size() && h < 2; ++h) {
+    for (int k = 0; k < 3; ++k) {
+      const double v[3] = {2, 5, 10};
+      bench::TableRow("flight",
+                      bench::Format("Table A.1 circle, %.0f m/s, 10 m/s wind, attitude law at %.0f Hz",
+                                    v[k], rates[h]),
+                      bench::Format("backstepping+FST PE %.2f %% (without FST %.2f %%)", pe[h][3][k],
+                                    pe[h][2][k]),
+                      bench::Format("PID %.2f %%, PID with feed-forward %.2f %% (paper: BS %.1f, "
+                                    "PID %.1f %%)", pe[h][0][k], pe[h][1][k], paper[3][k], paper[0][k]),
+                      bench::Format("%.2f x PID with feed-forward's error", pe[h][3][k] / pe[h][1][k]));
+    }
   }
   control_sim::SimulationOptions o;  // Table A.1's conditions
   o.wind.speed_mps = kTableA1.wind_mps;
@@ -107,7 +115,7 @@ int main(int argc, char** argv) {
                                            cfg.negotiation.reserve_fraction);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   double flown = 0;
-  for (const auto& v : fleet.vehicles) flown += v.metrics.coverage_time_s;
+  for (const auto& v : fleet.vehicles) flown += v.metrics.airborne_time_s;
   std::printf("\nBelmonte: %zu vehicles, %.0f s of flight simulated in %.3f s on one core "
               "(%.0f x real time per vehicle-second)\n",
               fleet.vehicles.size(), flown, wall, flown / wall);

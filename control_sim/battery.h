@@ -30,6 +30,7 @@ class Battery {
   /// Remaining fraction, 0..1.
   double Remaining() const { return std::max(0.0, 1.0 - used_j_ / capacity_j_); }
   double UsedWh() const { return used_j_ / 3600.0; }
+  double RemainingWh() const { return std::max(0.0, capacity_j_ - used_j_) / 3600.0; }
 
  private:
   double capacity_j_;

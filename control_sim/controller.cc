@@ -1,6 +1,7 @@
 #include "control_sim/controller.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <Eigen/Geometry>
@@ -128,11 +129,12 @@ class PidController : public TiltingController {
   void Outer(double t, const Estimate& est, const ReferenceFn& ref, double dt) override {
     Tilt(t, est, ref, dt, feedforward_);
   }
-  Command Inner(const Estimate& est, double dt) override {
-    // Cascade: attitude error -> rate set-point -> rate PI -> torque.
-    const Eigen::Vector3d e = AttitudeError(rpy_d_, est.rpy);
-    const Eigen::Vector3d rate_cmd = ClampEach(k_att_ * e, kMaxRateRadps);
-    const Eigen::Vector3d rate_err = rate_cmd - est.rates;
+  // Cascade: attitude error -> rate set-point -> rate PI -> torque.
+  void Attitude(const Estimate& est, double) override {
+    rate_cmd_ = ClampEach(k_att_ * AttitudeError(rpy_d_, est.rpy), kMaxRateRadps);
+  }
+  Command Torque(const Estimate& est, double dt) override {
+    const Eigen::Vector3d rate_err = rate_cmd_ - est.rates;
     const Eigen::Vector3d raw = k_rate_ * rate_err + ki_ * integral_;
     const Eigen::Vector3d alpha = ClampEach(raw, max_alpha_);
     // Anti-windup: integrate only on the axes the rotors are not saturating.
@@ -144,12 +146,14 @@ class PidController : public TiltingController {
   void Reset() override {
     outer_.Reset();
     integral_.setZero();
+    rate_cmd_.setZero();
   }
 
  private:
   bool feedforward_;
   double ki_;
   Eigen::Vector3d integral_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d rate_cmd_ = Eigen::Vector3d::Zero();
 };
 
 /// Seed eqs. 7-12 per axis: e1 = angle error, virtual rate
@@ -179,26 +183,34 @@ class BacksteppingFstController : public TiltingController {
     rate_d_ = ClampEach(path_rates(t), kMaxPathRateRadps);
     accel_d_ = ClampEach((path_rates(t + h) - path_rates(t - h)) / (2 * h), kMaxPathAccelRadps2);
   }
-  Command Inner(const Estimate& est, double dt) override {
-    Eigen::Vector3d alpha;
+  // The virtual rate w_d, the angle error e1 and w_d's rate at the law's
+  // rate; the rate error e2 = w_d - w damped every physics step.
+  void Attitude(const Estimate& est, double dt) override {
     const Eigen::Vector3d err = AttitudeError(rpy_d_, est.rpy);
     for (int i = 0; i < 3; ++i) {
       const double e1 = err[i];
       const double wd_raw = k_att_ * e1 + rate_d_[i] + lambda_ * chi_[i];
-      const double wd = std::clamp(wd_raw, -kMaxRateRadps, kMaxRateRadps);
+      wd_[i] = std::clamp(wd_raw, -kMaxRateRadps, kMaxRateRadps);
       // Anti-windup: integrate only while the virtual rate is not limited;
       // the integral may bias the rate by at most 0.5 rad/s.
-      if (wd == wd_raw) {
+      if (wd_[i] == wd_raw) {
         chi_[i] = std::clamp(chi_[i] + e1 * dt, -0.5 / std::max(lambda_, 1e-9),
                              0.5 / std::max(lambda_, 1e-9));
       }
-      const double e2 = wd - est.rates[i];
+      e1_[i] = e1;
+      limited_[i] = wd_[i] != wd_raw;
+    }
+  }
+  Command Torque(const Estimate& est, double) override {
+    Eigen::Vector3d alpha;
+    for (int i = 0; i < 3; ++i) {
+      const double e2 = wd_[i] - est.rates[i];
       // w_d' = c1 e1' + angle_d'' + lambda e1 with e1' = angle_d' - w; the
       // law is J (w_d' + e1 + c2 e2), which expands to eq. 11. A saturated
       // virtual rate has no derivative.
       const double wd_dot =
-          (wd == wd_raw ? k_att_ * (rate_d_[i] - est.rates[i]) + lambda_ * e1 : 0.0) + accel_d_[i];
-      alpha[i] = std::clamp(wd_dot + e1 + k_rate_ * e2, -max_alpha_[i], max_alpha_[i]);
+          (limited_[i] ? 0.0 : k_att_ * (rate_d_[i] - est.rates[i]) + lambda_ * e1_[i]) + accel_d_[i];
+      alpha[i] = std::clamp(wd_dot + e1_[i] + k_rate_ * e2, -max_alpha_[i], max_alpha_[i]);
     }
     const Eigen::Vector3d Jw = J_.cwiseProduct(est.rates);
     return {thrust_, J_.cwiseProduct(alpha) + est.rates.cross(Jw)};
@@ -206,6 +218,9 @@ class BacksteppingFstController : public TiltingController {
   void Reset() override {
     outer_.Reset();
     chi_.setZero();
+    wd_.setZero();
+    e1_.setZero();
+    limited_.fill(false);
   }
 
  private:
@@ -214,6 +229,8 @@ class BacksteppingFstController : public TiltingController {
   Eigen::Vector3d rate_d_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d accel_d_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d chi_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d wd_ = Eigen::Vector3d::Zero(), e1_ = Eigen::Vector3d::Zero();
+  std::array<bool, 3> limited_{};
 };
 
 }  // namespace

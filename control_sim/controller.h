@@ -30,14 +30,20 @@ struct Command {
 
 /// A flight controller (one strategy interface, docs/architecture.md). The outer loop
 /// (position -> thrust and desired attitude) runs at control_rate_hz; the
-/// inner loop (attitude -> torques) at the physics rate, as on the AscTec
-/// low-level processor.
+/// attitude law (attitude error -> the body rates to turn at, and their
+/// rate) at attitude_rate_hz, the seed's 30 Hz on the high-level processor;
+/// the rate damping (those rates -> torques) at the physics rate, as the
+/// AscTec's low-level processor does at 1 kHz.
 class Controller {
  public:
   virtual ~Controller() = default;
   virtual std::string name() const = 0;
   virtual void Outer(double t_s, const Estimate& est, const ReferenceFn& ref, double dt) = 0;
-  virtual Command Inner(const Estimate& est, double dt) = 0;
+  /// The attitude law, every `dt`.
+  virtual void Attitude(const Estimate& est, double dt) = 0;
+  /// The torques for the rates the attitude law last asked, every physics
+  /// step `dt`.
+  virtual Command Torque(const Estimate& est, double dt) = 0;
   /// Forget integral states (after landing).
   virtual void Reset() = 0;
 };

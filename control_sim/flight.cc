@@ -5,6 +5,7 @@
 #include <deque>
 
 #include "control_sim/vehicle_loop.h"
+#include "core/constants.h"
 #include "core/error.h"
 #include "core/text_format.h"
 
@@ -17,6 +18,14 @@ using mission::WaypointAction;
 constexpr double kSettleTimeoutS = 20.0;
 /// A simulated vehicle this far off its planned altitude is warned about.
 constexpr double kAltitudeWarningM = 3.0;
+/// The way home and the descent from the critical level are budgeted at
+/// the sortie's mean power so far (wind and control effort in it; at least
+/// the hover power), times this, the descent for the time to come down at
+/// the descent speed plus kDescentSettleS.
+constexpr double kBudgetPowerMargin = 1.15;
+constexpr double kDescentSettleS = 5.0;
+/// Before this long in the air the sortie's mean is the climb's.
+constexpr double kMeanPowerAfterS = 30.0;
 
 enum class Phase { kGround, kTakeoff, kLeg, kHover, kLand, kSwap, kDone };
 
@@ -58,7 +67,9 @@ class PlanFlight {
         route_(route),
         // On the ground facing the survey heading, so the camera's footprint
         // lies across the flight lines as the plan assumes.
-        loop_(vehicle.platform.physics, o, seed, Vector3d::Zero(), false, plan.yaw_rad) {
+        loop_(vehicle.platform.physics, o, seed, Vector3d::Zero(), false, plan.yaw_rad),
+        hover_w_(PowerW(vehicle.platform.physics,
+                        vehicle.platform.physics.mass_kg * kGravityMps2, 0.0, 0.0)) {
     if (auto it = o.abort_at_s.find(vehicle.id); it != o.abort_at_s.end()) abort_at_s_ = it->second;
     log_.vehicle = vehicle.id;
     log_.controller = o.controller;
@@ -99,12 +110,18 @@ class PlanFlight {
   void Touchdown(double t);
   // The operator's rules.
   void GoHome(double t, bool resume);
+  double BudgetPowerW(double t) const;
+  double DescentBudgetWh(double t) const;
+  double HomeBudgetWh(double t) const;
+  void CheckCritical(double t);
+  void CheckReserve(double t);
   void CheckBattery(double t);
   void CheckAbort(double t);
   // Bookkeeping.
   void Measure(double t);
   void Record(double t);
   void Finish(double t);
+  void MeasureEnergy();
 
   const mission::FlightPlan& plan_;
   const mission::Vehicle& v_;
@@ -120,11 +137,15 @@ class PlanFlight {
   bool in_transit_ = false;
   bool returning_ = false;           ///< going home: photos are not taken
   long resume_wp_ = -1;              ///< after a reserve return, where to go on
-  double hover_since_ = -1, settled_since_ = -1, airborne_since_ = -1, swap_until_ = 0;
+  double hover_since_ = -1, settled_since_ = -1, swap_until_ = 0;
   double abort_at_s_ = -1;
-  bool empty_reported_ = false;
+  double airborne_s_ = 0, grounded_s_ = 0;  ///< time in the air, and on the ground before the end
+  bool empty_reported_ = false, critical_reported_ = false;
   int sortie_ = 0;
-  double pack_start_wh_ = 0, worst_pack_pct_ = 0;
+  double pack_start_wh_ = 0, worst_pack_pct_ = 0, sortie_since_ = 0;
+  /// The hover power at the platform's weight, W: the budgets' floor, asked
+  /// every physics step.
+  const double hover_w_;
   Sums sums_;
   Vector3d last_pos_ = Vector3d::Zero();
   double next_log_ = 0.0;
@@ -147,9 +168,9 @@ void PlanFlight::StartClimb(double t, double altitude_m) {
   seg_.vmax = mission::kClimbSpeedMps;
   seg_.amax = mission::kVerticalAccelMps2;
   phase_ = Phase::kTakeoff;
-  if (airborne_since_ < 0) airborne_since_ = t;
   ++sortie_;
   pack_start_wh_ = loop_.battery().UsedWh();
+  sortie_since_ = t;
 }
 
 void PlanFlight::StartDescent(double t, double speed_mps) {
@@ -315,6 +336,7 @@ void PlanFlight::Touchdown(double t) {
 void PlanFlight::Swap(double t) {
   loop_.Idle(t);
   if (t < swap_until_) return;
+  log_.metrics.sortie_energy_wh.push_back(loop_.battery().UsedWh());
   loop_.SwapBattery();
   returning_ = false;
   if (resume_wp_ < 0) {
@@ -341,34 +363,88 @@ void PlanFlight::GoHome(double t, bool resume) {
   FlyTo(land, t);
 }
 
-void PlanFlight::CheckBattery(double t) {
-  const double left = loop_.battery().Remaining();
+double PlanFlight::BudgetPowerW(double t) const {
+  const double airborne_s = t - sortie_since_;
+  const double mean_w = airborne_s > kMeanPowerAfterS
+                            ? (loop_.battery().UsedWh() - pack_start_wh_) * 3600.0 / airborne_s
+                            : 0.0;
+  return std::max(hover_w_, mean_w) * kBudgetPowerMargin;
+}
+
+/// The energy to come down from here at the descent speed.
+double PlanFlight::DescentBudgetWh(double t) const {
+  const double z = std::max(0.0, loop_.state().position.z());
+  return BudgetPowerW(t) * (z / mission::kDescentSpeedMps + kDescentSettleS) / 3600.0;
+}
+
+/// At the critical level, with the descent's energy above it, the vehicle
+/// lands where it is (already landing: it goes on): an error either way.
+void PlanFlight::CheckCritical(double t) {
+  const double critical_wh = o_.critical_battery_pct / 100.0 * v_.platform.physics.battery_wh;
+  if (critical_reported_ || loop_.battery().RemainingWh() > critical_wh + DescentBudgetWh(t)) return;
+  critical_reported_ = true;
   VehicleMetrics& m = log_.metrics;
-  if (left <= 0.0 && !empty_reported_) {
-    empty_reported_ = true;
-    const double home_m = (Utm(loop_.state().position) - plan_.waypoints.back().utm).norm();
-    log_.errors.push_back(v_.id + ": battery empty " + At(t) + " in the air, " +
-                          Fixed(home_m, 0) + " m from its landing site, after " +
-                          std::to_string(m.photos) + " of " + std::to_string(m.photos_planned) +
-                          " photos; forced landing where it was. The plan asks more than "
-                          "its battery holds: plan again with more batteries or a smaller share");
-    if (phase_ != Phase::kLand) {
-      m.forced_landing = true;
-      transit_.clear();
-      in_transit_ = false;
-      seg_.b = loop_.state().position;
-      StartDescent(t, mission::kDescentSpeedMps);
-    }
-    return;
-  }
-  if (returning_ || left >= reserve_ || (phase_ != Phase::kLeg && phase_ != Phase::kHover)) return;
+  m.critical_battery = true;
+  const double home_m = (Utm(loop_.state().position) - plan_.waypoints.back().utm).norm();
+  const bool landing = phase_ == Phase::kLand;
+  log_.errors.push_back(v_.id + ": battery at its critical level (" +
+                        Fixed(o_.critical_battery_pct, 0) + " %, simulation.critical_battery_pct, " +
+                        "with the descent's energy kept above it) " + At(t) + " in the air, " +
+                        Fixed(home_m, 0) + " m from its landing site, after " +
+                        std::to_string(m.photos) + " of " + std::to_string(m.photos_planned) +
+                        " photos; " + (landing ? "it was already coming down" :
+                                                 "forced landing where it was") +
+                        ". The plan asks more than its battery holds: plan again with more "
+                        "batteries or a smaller share");
+  if (landing) return;
+  m.forced_landing = true;
+  transit_.clear();
+  in_transit_ = false;
+  seg_.b = loop_.state().position;
+  StartDescent(t, mission::kDescentSpeedMps);
+}
+
+/// The energy to fly home from here and come down there above the
+/// critical level.
+double PlanFlight::HomeBudgetWh(double t) const {
+  const double speed_mps = std::min(plan_.speed_mps, v_.platform.max_speed_mps);
+  const double home_m = (Utm(loop_.state().position) - plan_.waypoints.back().utm).norm();
+  return BudgetPowerW(t) * home_m / speed_mps / 3600.0 + DescentBudgetWh(t) +
+         o_.critical_battery_pct / 100.0 * v_.platform.physics.battery_wh;
+}
+
+/// Home at the reserve, or sooner when the pack holds no more than the way
+/// home needs (a descent from high up in a strong wind can need more).
+void PlanFlight::CheckReserve(double t) {
+  if (returning_ || (phase_ != Phase::kLeg && phase_ != Phase::kHover)) return;
+  const double left_wh = loop_.battery().RemainingWh();
+  const double home_wh = HomeBudgetWh(t);
+  const bool at_reserve = loop_.battery().Remaining() < reserve_;
+  if (!at_reserve && left_wh > home_wh) return;
+  VehicleMetrics& m = log_.metrics;
   m.returned_home = true;
   const bool resume = sortie_ < v_.batteries;
-  log_.warnings.push_back(v_.id + ": battery at the " + Fixed(reserve_ * 100, 0) + " % reserve " +
-                          At(t) + " after " + std::to_string(m.photos) + " of " +
-                          std::to_string(m.photos_planned) + " photos; returning home" +
-                          (resume ? " to swap it and resume" : ""));
+  const std::string why =
+      at_reserve ? "at the " + Fixed(reserve_ * 100, 0) + " % reserve"
+                 : "at " + Fixed(100.0 * left_wh / v_.platform.physics.battery_wh, 0) +
+                       " %, what the way home and the descent need";
+  log_.warnings.push_back(v_.id + ": battery " + why + " " + At(t) + " after " +
+                          std::to_string(m.photos) + " of " + std::to_string(m.photos_planned) +
+                          " photos; returning home" + (resume ? " to swap it and resume" : ""));
   GoHome(t, resume);
+}
+
+/// The critical level, then the reserve; an empty pack in the air means
+/// the descent's budget fell short, which no operator may let happen.
+void PlanFlight::CheckBattery(double t) {
+  CheckCritical(t);
+  if (loop_.battery().Remaining() <= 0.0 && !empty_reported_) {
+    empty_reported_ = true;
+    log_.errors.push_back(v_.id + ": battery empty " + At(t) + " in the air, " +
+                          Fixed(loop_.state().position.z(), 0) + " m up, after its critical "
+                          "level: the descent drew more than was kept for it");
+  }
+  CheckReserve(t);
 }
 
 void PlanFlight::CheckAbort(double t) {
@@ -444,7 +520,8 @@ void PlanFlight::Finish(double t) {
     m.position_error_rmse_m = std::sqrt(sums_.err_sq / sums_.err_n);
     m.mean_altitude_m = sums_.alt / sums_.err_n;
     m.altitude_error_rmse_m = std::sqrt(sums_.alt_err_sq / sums_.err_n);
-    m.altitude_error_pct = 100.0 * (sums_.alt_err / sums_.err_n) / altitude;
+    m.height_error_abs_mean_pct = 100.0 * (sums_.alt_err / sums_.err_n) / altitude;
+    m.altitude_error_pct = 100.0 * std::abs(m.mean_altitude_m - altitude) / altitude;
     m.position_error_pct = 100.0 * m.position_error_mean_m / altitude;
     m.position_error_estimate_pct = 100.0 * (sums_.est_err / sums_.err_n) / altitude;
   }
@@ -458,14 +535,27 @@ void PlanFlight::Finish(double t) {
   }
   m.mean_speed_mps = sums_.speed_n ? sums_.speed / sums_.speed_n : 0.0;
   m.wind_mean_mps = sums_.wind_n ? sums_.wind / sums_.wind_n : 0.0;
-  m.coverage_time_s = airborne_since_ >= 0 ? t - airborne_since_ : 0.0;
-  m.mission_time_s = m.setup_time_s + plan_.start_delay_s + m.coverage_time_s;
-  m.energy_wh = loop_.battery().UsedWh();
+  m.coverage_time_s = m.effective_time_s + m.hover_time_s;
+  m.grounded_time_s = m.setup_time_s + grounded_s_;
+  m.mission_time_s = m.grounded_time_s + m.coverage_time_s;
+  m.elapsed_time_s = m.setup_time_s + t;
+  m.airborne_time_s = airborne_s_;
+  MeasureEnergy();
+}
+
+/// Every pack's energy and their sum; the share of the pack that worked
+/// hardest.
+void PlanFlight::MeasureEnergy() {
+  VehicleMetrics& m = log_.metrics;
+  if (sortie_ > static_cast<int>(m.sortie_energy_wh.size())) {
+    m.sortie_energy_wh.push_back(loop_.battery().UsedWh());
+  }
+  m.energy_wh = 0.0;
+  for (double wh : m.sortie_energy_wh) m.energy_wh += wh;
   m.sorties = sortie_;
-  // The pack that worked hardest.
   const double pack_pct =
       100.0 * (loop_.battery().UsedWh() - pack_start_wh_) / v_.platform.physics.battery_wh;
-  m.battery_used_pct = std::max(worst_pack_pct_, std::min(100.0, pack_pct));
+  m.battery_used_pct = std::max(worst_pack_pct_, pack_pct);
 }
 
 FlightLog PlanFlight::Run() {
@@ -491,8 +581,11 @@ FlightLog PlanFlight::Run() {
     }
     if (phase_ == Phase::kDone) break;
     if (Airborne()) {
+      airborne_s_ += dt;
       Measure(t);
       CheckBattery(t);
+    } else {
+      grounded_s_ += dt;
     }
     Record(t);
   }

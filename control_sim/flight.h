@@ -53,7 +53,8 @@ struct VehicleMetrics {
   double position_error_mean_m = 0.0;
   double position_error_rmse_m = 0.0;
   double position_error_max_m = 0.0;
-  double altitude_error_pct = 0.0;   ///< HE: mean |h - h_ref| / h_ref
+  double altitude_error_pct = 0.0;   ///< HE: |mean h - h_ref| / h_ref (seed Table VII)
+  double height_error_abs_mean_pct = 0.0;  ///< fleetmap's: mean |h - h_ref| / h_ref
   double altitude_error_rmse_m = 0.0;
   double altitude_error_max_m = 0.0;
   double altitude_error_max_at_s = 0.0;  ///< when it was largest
@@ -63,17 +64,23 @@ struct VehicleMetrics {
   double wind_max_mps = 0.0;
   double effective_time_s = 0.0;     ///< TE: moving between waypoints
   double hover_time_s = 0.0;         ///< T̄E: hovering at waypoints
-  double coverage_time_s = 0.0;      ///< TC: take-off to touchdown
-  double setup_time_s = 0.0;         ///< TL
-  double mission_time_s = 0.0;       ///< TM = TL + start delay + TC
+  double coverage_time_s = 0.0;      ///< TC = TE + T̄E (seed Table VIII)
+  double airborne_time_s = 0.0;      ///< fleetmap's: in the air, climbs and descents too
+  double setup_time_s = 0.0;         ///< simulation.setup_time_s
+  double grounded_time_s = 0.0;      ///< TL: setup, then on the ground (start delay, swaps)
+  double mission_time_s = 0.0;       ///< TM = TL + TC
+  /// fleetmap's: from the setup's start to the last touchdown.
+  double elapsed_time_s = 0.0;
   double path_length_m = 0.0;        ///< P, flown
   double battery_used_pct = 0.0;
-  double energy_wh = 0.0;
+  double energy_wh = 0.0;            ///< drawn from every pack
+  std::vector<double> sortie_energy_wh;  ///< drawn from each pack, in order
   int photos = 0;
   int photos_planned = 0;
   bool returned_home = false;        ///< the reserve was reached first
   bool aborted = false;              ///< simulation.abort_at_s sent it home
-  bool forced_landing = false;       ///< the battery ran empty in the air
+  bool critical_battery = false;     ///< the battery reached its critical level in the air
+  bool forced_landing = false;       ///< and the vehicle came down where it was
   int sorties = 0;                   ///< take-offs (batteries used)
 };
 
@@ -86,7 +93,8 @@ struct FlightLog {
   std::vector<CaptureEvent> captures;
   VehicleMetrics metrics;
   std::vector<std::string> warnings;
-  /// What no operator may let happen (the battery ran empty in the air).
+  /// What no operator may let happen (the battery reached its critical
+  /// level in the air).
   std::vector<std::string> errors;
 };
 
@@ -119,8 +127,9 @@ using RouteFn =
 /// ground (battery_swap_s) while the vehicle has packs left. At the
 /// reserve, or at its abort time, the vehicle flies home along `route`;
 /// after a reserve return it resumes where it stopped on a fresh pack, if
-/// it has one. An empty battery in the air is a forced landing where the
-/// vehicle is (an error). Throws fleetmap::Error (exit 4) when the
+/// it has one. A battery at its critical level in the air (with the
+/// descent's energy above it) is a forced landing where the vehicle is (an
+/// error). Throws fleetmap::Error (exit 4) when the
 /// controller diverges.
 FlightLog FlyPlan(const mission::FlightPlan& plan, const mission::Vehicle& vehicle,
                   const SimulationOptions& options, double reserve_fraction,

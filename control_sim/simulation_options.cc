@@ -55,9 +55,9 @@ const OptionSchema<SimulationOptions>& SimulationOptions::Schema() {
         .Number("control_rate_hz", &O::control_rate_hz, {0, 10000, true},
                 "outer control loop (paper §5.1), Hz; at most `physics_rate_hz`")
         .Number("attitude_rate_hz", &O::attitude_rate_hz, {0, 100000},
-                "attitude law's update rate, Hz, torque held in between; 0: every physics step "
-                "(the seed's 30 Hz makes the vehicles leave their altitude by metres under "
-                "sensor noise, [simulation](simulation.md)); at most `physics_rate_hz`")
+                "attitude law's update rate, Hz (the seed's is 30); 0: every physics step; the "
+                "rate damping runs every physics step ([simulation](simulation.md)); at most "
+                "`physics_rate_hz`")
         .Number("imu_rate_hz", &O::imu_rate_hz, {0, 10000, true},
                 "IMU rate, Hz; at most `physics_rate_hz`")
         .Number("gps_rate_hz", &O::gps_rate_hz, {0, 100, true}, "GPS rate, Hz; at most `imu_rate_hz`")
@@ -73,6 +73,9 @@ const OptionSchema<SimulationOptions>& SimulationOptions::Schema() {
         .Number("max_time_s", &O::max_time_s, {1, 1e6}, "safety stop of the simulation, s")
         .Number("battery_swap_s", &O::battery_swap_s, {0, 86400},
                 "time on the ground between two sorties, s")
+        .Number("critical_battery_pct", &O::critical_battery_pct, {0, 50},
+                "charge at which a vehicle lands where it is (PX4's emergency level), %; the "
+                "descent's energy is budgeted above it, and reaching it is an error (exit 5)")
         .Nested("wind", &O::wind, WindSchema())
         .Nested("sensors", &O::sensors, SensorSchema())
         .Nested("gains", &O::gains, GainSchema());

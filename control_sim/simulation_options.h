@@ -59,10 +59,9 @@ struct SimulationOptions {
   std::string controller = "backstepping_fst";  ///< one of ControllerNames()
   double physics_rate_hz = 400.0;
   double control_rate_hz = 30.0;   ///< outer (position) loop, seed §5.1
-  /// Inner (attitude) loop's update rate, the torque held in between: the
-  /// seed's 30 samples per second on the HL processor (§5.1), for every
-  /// controller so that Table A.1 compares like with like. 0: every physics
-  /// step.
+  /// The attitude law's update rate (the seed's 30 samples per second on
+  /// the HL processor, §5.1), for every controller alike; the rate damping
+  /// runs every physics step. 0: every physics step.
   double attitude_rate_hz = 0.0;
   double imu_rate_hz = 100.0;
   double gps_rate_hz = 1.0;
@@ -74,6 +73,9 @@ struct SimulationOptions {
   double settle_speed_mps = 0.5;   ///< and how slow
   double max_time_s = 7200.0;      ///< safety stop of the simulation
   double battery_swap_s = 120.0;   ///< on the ground between two sorties
+  /// The charge at which a vehicle lands where it is, %: PX4's emergency
+  /// level (BAT_EMERGEN_THR, 5 %). The descent's energy is budgeted above it.
+  double critical_battery_pct = 5.0;
   /// Vehicle id -> time after the fleet's start at which the operator
   /// aborts its flight and it returns home.
   std::map<std::string, double> abort_at_s;

@@ -18,22 +18,28 @@ struct TableA1Flight {
 
 /// The reference speeds of the table's columns, m/s.
 const std::vector<double>& TableA1SpeedsMps();
+/// The attitude law's rates of the table's two sets of rows, Hz: every
+/// physics step (400), and the seed's 30 (§5.1).
+const std::vector<double>& TableA1AttitudeRatesHz();
 
 /// One cell of the table.
 struct TableA1Row {
   std::string controller;
+  double attitude_rate_hz = 0.0;  ///< the attitude law's rate
   double speed_mps = 0.0;
   TrackingResult tracking;
   /// PE: the mean horizontal tracking error over the altitude, %.
   double pe_pct = 0.0;
 };
 
-/// `controller` on the circle at `speed_mps`; throws fleetmap::Error
-/// (exit 4) when it diverges.
+/// `controller` on the circle at `speed_mps`, its attitude law at
+/// `attitude_rate_hz` (the physics rate when it is that or 0); throws
+/// fleetmap::Error (exit 4) when it diverges.
 TableA1Row FlyTableA1(const mission::PlatformPhysics& physics, const std::string& controller,
-                      double speed_mps);
+                      double speed_mps, double attitude_rate_hz = 0.0);
 
-/// Every controller of ControllerNames() at every speed, in that order.
+/// At every attitude rate, every controller of ControllerNames() at every
+/// speed, in that order.
 std::vector<TableA1Row> TableA1(const mission::PlatformPhysics& physics);
 
 }  // namespace fleetmap::control_sim

@@ -91,8 +91,9 @@ void VehicleLoop::Step(double t, const ReferenceFn& ref) {
   if (t + 1e-12 >= next_attitude_) {
     const double period = attitude_period_ > 0 ? attitude_period_ : dt_;
     next_attitude_ = t + period;
-    command_ = controller_->Inner(sensors_.estimate(), period);
+    controller_->Attitude(sensors_.estimate(), period);
   }
+  command_ = controller_->Torque(sensors_.estimate(), dt_);
   const Eigen::Vector4d w = quad_.Mix(command_.thrust_n, command_.torque);
   quad_.Step(&state_, w, wind_now_, dt_);
   double thrust = 0;

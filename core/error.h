@@ -11,6 +11,7 @@ enum class ExitCode {
   kBadInput = 2,     ///< a mission file, field file, photo folder or value
   kIo = 3,           ///< a file that cannot be read or written
   kStageFailed = 4,  ///< a stage could not do its work (a controller diverged, ...)
+  kUnsafeFlight = 5, ///< the outputs are whole, but a simulated flight broke a safety rule
 };
 
 /// Where an error comes from, the first word of its message: what was read

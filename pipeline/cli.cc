@@ -193,6 +193,17 @@ std::pair<Stage, Stage> StagesOf(const Request& r, const Commands& commands, CLI
   return {Stage::kPlan, last};
 }
 
+// The outputs are whole, but the flights they show must not be flown: a
+// distinct exit code, so that a script does not send the plans on.
+int UnsafeFlightExit(const nlohmann::json& summary, std::ostream& out) {
+  const nlohmann::json errors =
+      summary.value("flight", nlohmann::json::object()).value("errors", nlohmann::json::array());
+  if (errors.empty()) return 0;
+  out << "error: simulate: " << errors.size() << " safety rule(s) broken in the simulated "
+      << "flights (the error lines above, summary.json flight.errors); do not fly these plans\n";
+  return static_cast<int>(ExitCode::kUnsafeFlight);
+}
+
 int RunMission(const Request& r, const Commands& commands, CLI::App* c, std::ostream& out) {
   Config config = LoadConfig(r.mission_path);  // bad input first
   for (const std::string& w : config.warnings) out << "warning: " << w << "\n";
@@ -204,10 +215,10 @@ int RunMission(const Request& r, const Commands& commands, CLI::App* c, std::ost
     return 0;
   }
   const auto [first, last] = StagesOf(r, commands, c, config, out);
-  RunStages(config, first, last, out_path, out);
+  const nlohmann::json summary = RunStages(config, first, last, out_path, out);
   out << c->get_name() << ": outputs in " << r.out_dir << ", summary in " << r.out_dir
       << "/summary.json\n";
-  return 0;
+  return UnsafeFlightExit(summary, out);
 }
 
 int Dispatch(const Request& r, const Commands& commands, std::ostream& out, std::ostream& err) {

@@ -263,6 +263,24 @@ Flown FlyBelmonte(SimulationOptions* override_options = nullptr) {
   return f;
 }
 
+// The seed's 30 Hz attitude law (issue 38): with the torque held between
+// its updates, backstepping left its altitude by 47.3 m, backstepping+FST
+// by 7.5 m and pid_ff by 22.1 m. The rate damping now runs every physics
+// step, as on the AscTec's low-level processor.
+TEST(Flight, EveryControllerHoldsBelmontesAltitudesWithTheAttitudeLawAt30Hz) {
+  SimulationOptions o =
+      pipeline::LoadConfig(testing_util::SourcePath("datasets/belmonte/mission.yaml")).simulation;
+  o.attitude_rate_hz = 30.0;
+  for (const std::string& controller : ControllerNames()) {
+    o.controller = controller;
+    const Flown f = FlyBelmonte(&o);
+    for (const FlightLog& log : f.fleet.vehicles) {
+      EXPECT_LT(log.metrics.altitude_error_max_m, 1.5) << controller << " " << log.vehicle;
+      EXPECT_EQ(log.metrics.photos, log.metrics.photos_planned) << controller << " " << log.vehicle;
+    }
+  }
+}
+
 TEST(Flight, BelmonteMissionTakesEveryPhotoAndLands) {
   const Flown f = FlyBelmonte();
   ASSERT_EQ(f.fleet.vehicles.size(), 3u);
@@ -274,8 +292,19 @@ TEST(Flight, BelmonteMissionTakesEveryPhotoAndLands) {
     EXPECT_FALSE(m.returned_home);
     EXPECT_GT(m.effective_time_s, 0);
     EXPECT_GT(m.hover_time_s, 0);
-    EXPECT_GT(m.coverage_time_s, m.effective_time_s + m.hover_time_s - 1e-6);
-    EXPECT_NEAR(m.mission_time_s, m.coverage_time_s + m.setup_time_s, 1e-6);
+    // The seed's Table VIII: TC = TE + T̄E (141 + 42 = 183), TM = TL + TC;
+    // TL the setup and the time on the ground before the take-off. Before,
+    // TC ran from take-off to touchdown and TM added the start delay to TL.
+    EXPECT_DOUBLE_EQ(m.coverage_time_s, m.effective_time_s + m.hover_time_s);
+    EXPECT_GT(m.airborne_time_s, m.coverage_time_s + 10.0);  // the climb and the descent
+    EXPECT_NEAR(m.grounded_time_s, m.setup_time_s + f.plan.vehicles[i].flight.start_delay_s, 0.01);
+    EXPECT_DOUBLE_EQ(m.mission_time_s, m.grounded_time_s + m.coverage_time_s);
+    EXPECT_NEAR(m.elapsed_time_s, m.grounded_time_s + m.airborne_time_s, 0.01);
+    // HE as Table VII: 20.67 m flown for 20 m is 3.35 %.
+    EXPECT_NEAR(m.altitude_error_pct,
+                100.0 * std::abs(m.mean_altitude_m - f.plan.vehicles[i].flight.waypoints.front().altitude_m) /
+                    f.plan.vehicles[i].flight.waypoints.front().altitude_m, 1e-9);
+    EXPECT_LE(m.altitude_error_pct, m.height_error_abs_mean_pct);
     EXPECT_GT(m.battery_used_pct, 1.0);
     // The plan leaves the reserve in the pack.
     EXPECT_LT(m.battery_used_pct, 100.0 * (1.0 - f.config.negotiation.reserve_fraction));
@@ -402,7 +431,7 @@ TEST(Flight, ReturnsHomeAtTheReserve) {
   const auto neg = planning::Negotiate(c.mission, c.grid, c.negotiation);
   const auto plan = planning::PlanSurvey(c.mission, neg, c.grid, c.coverage, 0.2);
   mission::Vehicle v = c.mission.fleet[1];
-  v.platform.physics.battery_wh = 2.0;  // a nearly empty battery
+  v.platform.physics.battery_wh = 10.0;  // the plan needs about 11.5 Wh
   const FlightLog log = FlyPlan(plan.vehicles[1].flight, v, c.simulation, 0.2, 5);
   EXPECT_TRUE(log.metrics.returned_home);
   EXPECT_LT(log.metrics.photos, log.metrics.photos_planned);
@@ -463,7 +492,7 @@ double ReturnTime(const FlightLog& log, const mission::FlightPlan& plan) {
 // The return at the reserve used to fly straight home, across whatever lay
 // between (issue 16: "flew into the no-fly zone" on the way home).
 TEST(Flight, AReturnAtTheReserveGoesRoundAZoneOnTheWayHome) {
-  ShortPack p = ShortPackOnBelmonte(7.0);  // the plan needs about 11.5 Wh
+  ShortPack p = ShortPackOnBelmonte(10.0);  // the plan needs about 11.5 Wh
   const mission::FlightPlan& plan = p.plan.vehicles[1].flight;
   const FlightLog straight = FlyPlan(plan, p.vehicle, p.config.simulation, 0.2, 5);
   const double t_return = ReturnTime(straight, plan);
@@ -489,30 +518,39 @@ TEST(Flight, AReturnAtTheReserveGoesRoundAZoneOnTheWayHome) {
 }
 
 // The charge stopped at 0 % and the vehicle flew on (La Mancha, 13 m/s:
-// 60-86 s airborne at 0 %, 31.8 Wh from a 30 Wh pack).
-TEST(Flight, AnEmptyBatteryIsAForcedLandingWhereTheVehicleIs) {
-  ShortPack p = ShortPackOnBelmonte(1.2);
+// 60-86 s airborne at 0 %, 31.8 Wh from a 30 Wh pack); then it came down
+// under power from 0 %, ending at 104 % of its pack.
+TEST(Flight, ACriticalBatteryIsAForcedLandingWhereTheVehicleIsWithinItsPack) {
+  ShortPack p = ShortPackOnBelmonte(5.0);
   const mission::FlightPlan& plan = p.plan.vehicles[1].flight;
-  // No reserve: nothing sends it home before the pack is empty.
-  const FlightLog log = FlyPlan(plan, p.vehicle, p.config.simulation, 0.0, 5);
+  // No reserve, and a way home round a zone 400 m longer than the straight
+  // line the return's budget assumes: the critical level comes on the way.
+  const RouteFn detour = [](const mission::Utm& from, const mission::Utm&) {
+    return std::vector<mission::Utm>{from + mission::Utm(200, 0)};
+  };
+  const FlightLog log = FlyPlan(plan, p.vehicle, p.config.simulation, 0.0, 5, detour);
+  EXPECT_TRUE(log.metrics.returned_home);
+  EXPECT_TRUE(log.metrics.critical_battery);
   EXPECT_TRUE(log.metrics.forced_landing);
   ASSERT_EQ(log.errors.size(), 1u);
-  EXPECT_NE(log.errors[0].find(p.vehicle.id + ": battery empty at t = "), std::string::npos)
-      << log.errors[0];
-  EXPECT_NE(log.errors[0].find("forced landing"), std::string::npos);
+  EXPECT_NE(log.errors[0].find(p.vehicle.id + ": battery at its critical level (5 %"),
+            std::string::npos) << log.errors[0];
+  EXPECT_NE(log.errors[0].find("forced landing where it was"), std::string::npos);
   EXPECT_LT(log.metrics.photos, log.metrics.photos_planned);
   EXPECT_LT(log.rows.back().position.z(), 0.1);
-  // It came down where it was, not at home; it drew at most a descent's
-  // worth beyond the pack (a 1 m/s descent from 30 m: 30 s at about 55 W).
   const mission::Utm landed = log.origin + log.rows.back().position.head<2>();
   EXPECT_GT((landed - p.vehicle.landing.utm).norm(), 20.0);
-  EXPECT_LT(log.metrics.energy_wh, 1.2 + 35.0 * 60.0 / 3600.0);
-  size_t empty = 0;
-  while (empty < log.rows.size() && log.rows[empty].battery_pct > 0.0) ++empty;
-  ASSERT_LT(empty, log.rows.size());
-  EXPECT_LT(log.rows.back().t_s - log.rows[empty].t_s, 40.0);
-  const mission::Utm at_empty = log.origin + log.rows[empty].position.head<2>();
-  EXPECT_LT((landed - at_empty).norm(), 5.0);
+  // Down within the pack, at or above the critical level: the descent's
+  // energy was kept for it.
+  EXPECT_LE(log.metrics.energy_wh, 5.0 * 0.96);
+  EXPECT_LE(log.metrics.battery_used_pct, 96.0);
+  for (const LogRow& r : log.rows) ASSERT_GE(r.battery_pct, 4.0) << "at t = " << r.t_s;
+  // It came down where it was when the level was reached.
+  size_t critical = 0;
+  while (critical < log.rows.size() && log.rows[critical].phase != "land") ++critical;
+  ASSERT_LT(critical, log.rows.size());
+  const mission::Utm at_critical = log.origin + log.rows[critical].position.head<2>();
+  EXPECT_LT((landed - at_critical).norm(), 5.0);
 }
 
 TEST(Flight, AnAbortSendsTheVehicleHomeAroundAZone) {
@@ -544,7 +582,7 @@ TEST(Flight, AnAbortSendsTheVehicleHomeAroundAZone) {
 // A reserve return with a spare pack: swap on the ground, then on from
 // where it stopped, until every photo is taken.
 TEST(Flight, AfterAReserveReturnASparePackResumesWhereItStopped) {
-  ShortPack p = ShortPackOnBelmonte(7.0);
+  ShortPack p = ShortPackOnBelmonte(10.0);
   p.vehicle.batteries = 4;
   SimulationOptions o = p.config.simulation;
   o.battery_swap_s = 90.0;
@@ -554,6 +592,13 @@ TEST(Flight, AfterAReserveReturnASparePackResumesWhereItStopped) {
   EXPECT_GE(log.metrics.sorties, 2);
   EXPECT_LE(log.metrics.sorties, 4);
   EXPECT_TRUE(log.errors.empty());
+  // Every pack's energy, not the last one's (issue 38: 22.95 Wh of 54.4).
+  ASSERT_EQ(log.metrics.sortie_energy_wh.size(), static_cast<size_t>(log.metrics.sorties));
+  double sum_wh = 0.0;
+  for (double wh : log.metrics.sortie_energy_wh) sum_wh += wh;
+  EXPECT_DOUBLE_EQ(log.metrics.energy_wh, sum_wh);
+  EXPECT_GT(log.metrics.energy_wh, 10.0);  // more than one pack holds
+  EXPECT_LE(log.metrics.battery_used_pct, 100.0);
   // Each photo once, in the plan's order.
   for (size_t i = 1; i < log.captures.size(); ++i) {
     EXPECT_GT(log.captures[i].waypoint, log.captures[i - 1].waypoint);

@@ -82,5 +82,49 @@ TEST(FrenetSerret, TheSetPointRatesTurnTheDemandedAttitude) {
   }
 }
 
+/// Eq. 13 as the seed writes it: the roll, pitch and yaw of the rotation
+/// matrix of the path's Frenet-Serret frame (T, N, B as the body's x, y,
+/// z): phi = atan2(R32, R33), theta = -asin(R31), psi = atan2(R21, R11).
+Eigen::Vector3d EquationThirteenAngles(const FrenetSerret& f) {
+  Eigen::Matrix3d r;
+  r << f.tangent, f.normal, f.binormal;
+  return EulerOf(Eigen::Quaterniond(r));
+}
+
+// Issue 38: is eq. 13's attitude, the Frenet-Serret frame's, what a
+// multirotor must fly? Two helices of one radius and turn rate, one level
+// (no torsion) and one climbing 3 m a radian: the same acceleration and
+// jerk, so the same thrust direction and its rate. The flatness set point
+// says so, and its rates turn its attitude as the path does on the twisted
+// helix too; eq. 13's frame tilts the vehicle by the helix's pitch, 14
+// degrees, for a climb at constant speed that needs no tilt at all.
+TEST(FrenetSerret, TorsionTurnsTheSetPointOnlyThroughTheJerkAndEquationThirteensFrameDoesNot) {
+  Helix level, climbing;
+  level.b = 0.0;
+  for (double t : {0.0, 2.1, 6.5}) {
+    const FrenetSerret fl = FrenetSerretOf(level.Velocity(t), level.Acceleration(t), level.Jerk(t));
+    const FrenetSerret fc =
+        FrenetSerretOf(climbing.Velocity(t), climbing.Acceleration(t), climbing.Jerk(t));
+    ASSERT_EQ(fl.torsion_per_m, 0.0);
+    ASSERT_GT(fc.torsion_per_m, 0.01);
+    const AttitudeSetPoint sl = SetPointOf(fl, 0.3, 0.0), sc = SetPointOf(fc, 0.3, 0.0);
+    EXPECT_LT((sl.rpy - sc.rpy).norm(), 1e-12) << "t " << t;
+    EXPECT_LT((sl.body_rates - sc.body_rates).norm(), 1e-12) << "t " << t;
+    // The flatness rates are the demanded attitude's, differenced.
+    const double dt = 1e-5;
+    const FrenetSerret next =
+        FrenetSerretOf(climbing.Velocity(t + dt), climbing.Acceleration(t + dt), climbing.Jerk(t + dt));
+    const Eigen::AngleAxisd turn(sc.rotation.transpose() * SetPointOf(next, 0.3, 0.0).rotation);
+    EXPECT_LT((turn.angle() * turn.axis() / dt - sc.body_rates).norm(), 1e-4) << "t " << t;
+    // Eq. 13's frame: level on the level helix, tilted by atan(b / r) on
+    // the climbing one, whose thrust must point where the level one's does.
+    const auto tilt = [](const Eigen::Vector3d& rpy) {
+      return std::acos(std::cos(rpy.x()) * std::cos(rpy.y()));
+    };
+    EXPECT_NEAR(tilt(EquationThirteenAngles(fl)), 0.0, 1e-9);
+    EXPECT_NEAR(tilt(EquationThirteenAngles(fc)), std::atan(climbing.b / climbing.r), 1e-9);
+  }
+}
+
 }  // namespace
 }  // namespace fleetmap::control_sim

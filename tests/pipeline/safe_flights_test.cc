@@ -26,6 +26,36 @@ nlohmann::json Summary(const fs::path& out) {
   return nlohmann::json::parse(ReadFile(out / "summary.json"));
 }
 
+// Issue 38: on La Mancha in 13 m/s wind u4 came down from 0 % under power
+// and ended at 100.9 % of its pack, and the command exited 0. Now no pack
+// is drawn past its critical level, reaching it is an error, and the
+// command says so with exit 5.
+TEST(SafeFlights, ACriticalBatteryIsAnErrorAndNoPackIsDrawnPastIt) {
+  const fs::path dir = FreshDir("lamancha_wind");
+  for (const char* f : {"mission.yaml", "field.kml"}) {
+    fs::copy_file(SourcePath(std::string("datasets/lamancha_large/") + f), dir / f);
+  }
+  {
+    std::ofstream m(dir / "mission.yaml", std::ios::app);
+    m << "simulation:\n  wind: {speed_mps: 13}\n";
+  }
+  const fs::path out = dir / "out";
+  const auto r = RunFleetmap({"simulate", (dir / "mission.yaml").string(), "-o", out.string()});
+  EXPECT_EQ(r.exit_code, 5) << r.out << r.err;
+  EXPECT_NE(r.out.find("safety rule(s) broken in the simulated flights"), std::string::npos) << r.out;
+  const nlohmann::json flight = Summary(out)["flight"];
+  ASSERT_FALSE(flight["errors"].empty());
+  int critical = 0;
+  for (const auto& v : flight["vehicles"]) {
+    EXPECT_LE(v["battery_used_pct"].get<double>(), 100.0 - 5.0) << v["id"];
+    critical += v["critical_battery"].get<bool>();
+    double sum_wh = 0.0;
+    for (const auto& wh : v["sortie_energy_wh"]) sum_wh += wh.get<double>();
+    EXPECT_NEAR(v["energy_wh"].get<double>(), sum_wh, 0.01) << v["id"];
+  }
+  EXPECT_EQ(critical, static_cast<int>(flight["errors"].size()));
+}
+
 TEST(SafeFlights, AZoneBesideHomeAndTwoPacksEachAreFlownCompletelyAndClear) {
   const fs::path out = FreshDir("zone_by_home") / "out";
   const auto r = RunFleetmap({"simulate", SourcePath("tests/data/zone_by_home.yaml"), "-o", out.string()});
