@@ -23,6 +23,7 @@ std::vector<std::pair<std::string, double>> MetricColumns(const control_sim::Veh
           {"position_error_rmse_m", m.position_error_rmse_m},
           {"position_error_max_m", m.position_error_max_m},
           {"altitude_error_pct", m.altitude_error_pct},
+          {"height_error_abs_mean_pct", m.height_error_abs_mean_pct},
           {"altitude_error_rmse_m", m.altitude_error_rmse_m},
           {"altitude_error_max_m", m.altitude_error_max_m},
           {"mean_altitude_m", m.mean_altitude_m},
@@ -32,11 +33,22 @@ std::vector<std::pair<std::string, double>> MetricColumns(const control_sim::Veh
           {"effective_time_s", m.effective_time_s},
           {"hover_time_s", m.hover_time_s},
           {"coverage_time_s", m.coverage_time_s},
+          {"airborne_time_s", m.airborne_time_s},
           {"setup_time_s", m.setup_time_s},
+          {"grounded_time_s", m.grounded_time_s},
           {"mission_time_s", m.mission_time_s},
+          {"elapsed_time_s", m.elapsed_time_s},
           {"path_length_m", m.path_length_m},
           {"battery_used_pct", m.battery_used_pct},
           {"energy_wh", m.energy_wh}};
+}
+
+// What happened, true or false, in the order of the CSV's last columns.
+std::vector<std::pair<const char*, bool>> FlagColumns(const control_sim::VehicleMetrics& m) {
+  return {{"returned_home", m.returned_home},
+          {"aborted", m.aborted},
+          {"critical_battery", m.critical_battery},
+          {"forced_landing", m.forced_landing}};
 }
 
 }  // namespace
@@ -67,16 +79,17 @@ std::string MetricsCsv(const control_sim::FleetFlight& fleet) {
   if (!fleet.vehicles.empty()) {
     for (const auto& [name, value] : MetricColumns(fleet.vehicles[0].metrics)) s << "," << name;
   }
-  s << ",photos,photos_planned,returned_home,sorties,aborted,forced_landing\n";
+  s << ",photos,photos_planned,sorties";
+  for (const auto& [name, value] : FlagColumns({})) s << "," << name;
+  s << "\n";
   for (const control_sim::FlightLog& v : fleet.vehicles) {
     s << CsvField(v.vehicle) << "," << CsvField(v.controller);
     for (const auto& [name, value] : MetricColumns(v.metrics)) {
       s << "," << std::fixed << std::setprecision(3) << value;
     }
-    auto flag = [](bool b) { return b ? "true" : "false"; };
-    s << "," << v.metrics.photos << "," << v.metrics.photos_planned << ","
-      << flag(v.metrics.returned_home) << "," << v.metrics.sorties << ","
-      << flag(v.metrics.aborted) << "," << flag(v.metrics.forced_landing) << "\n";
+    s << "," << v.metrics.photos << "," << v.metrics.photos_planned << "," << v.metrics.sorties;
+    for (const auto& [name, value] : FlagColumns(v.metrics)) s << "," << (value ? "true" : "false");
+    s << "\n";
   }
   return s.str();
 }
@@ -86,12 +99,12 @@ json FlightSummary(const control_sim::FleetFlight& fleet) {
   for (const control_sim::FlightLog& v : fleet.vehicles) {
     json j = {{"id", v.vehicle}, {"controller", v.controller}};
     for (const auto& [name, value] : MetricColumns(v.metrics)) j[name] = Round(value, 3);
+    j["sortie_energy_wh"] = json::array();
+    for (double wh : v.metrics.sortie_energy_wh) j["sortie_energy_wh"].push_back(Round(wh, 3));
     j["photos"] = v.metrics.photos;
     j["photos_planned"] = v.metrics.photos_planned;
-    j["returned_home"] = v.metrics.returned_home;
     j["sorties"] = v.metrics.sorties;
-    j["aborted"] = v.metrics.aborted;
-    j["forced_landing"] = v.metrics.forced_landing;
+    for (const auto& [name, value] : FlagColumns(v.metrics)) j[name] = value;
     vehicles.push_back(j);
   }
   return {{"vehicles", vehicles},
@@ -104,10 +117,10 @@ json FlightSummary(const control_sim::FleetFlight& fleet) {
 
 std::string TableA1Csv(const std::vector<control_sim::TableA1Row>& rows) {
   std::ostringstream csv;
-  csv << "controller,speed_mps,pe_pct\n";
+  csv << "controller,attitude_rate_hz,speed_mps,pe_pct\n";
   for (const control_sim::TableA1Row& r : rows) {
-    csv << r.controller << "," << Fixed(r.speed_mps, 1) << "," << Fixed(Round(r.pe_pct, 3), 3)
-        << "\n";
+    csv << r.controller << "," << Fixed(r.attitude_rate_hz, 0) << "," << Fixed(r.speed_mps, 1)
+        << "," << Fixed(Round(r.pe_pct, 3), 3) << "\n";
   }
   return csv.str();
 }
@@ -117,12 +130,17 @@ json TableA1FromCsv(const std::string& csv) {
   std::istringstream in(csv);
   std::string line;
   std::getline(in, line);  // the header
+  const bool with_rates = line.find("attitude_rate_hz") != std::string::npos;
   while (std::getline(in, line)) {
-    const size_t a = line.find(','), b = line.rfind(',');
-    if (a == std::string::npos || a == b) continue;
-    rows.push_back({{"controller", line.substr(0, a)},
-                    {"speed_mps", std::stod(line.substr(a + 1, b - a - 1))},
-                    {"pe_pct", std::stod(line.substr(b + 1))}});
+    std::vector<std::string> f;
+    std::istringstream fields(line);
+    for (std::string v; std::getline(fields, v, ',');) f.push_back(v);
+    if (f.size() != (with_rates ? 4u : 3u)) continue;
+    const size_t k = with_rates ? 2 : 1;
+    rows.push_back({{"controller", f[0]},
+                    {"attitude_rate_hz", with_rates ? std::stod(f[1]) : 400.0},
+                    {"speed_mps", std::stod(f[k])},
+                    {"pe_pct", std::stod(f[k + 1])}});
   }
   return rows;
 }

@@ -15,11 +15,13 @@ std::string FlightCsv(const control_sim::FlightLog& log, const mission::GeoFrame
 /// VIII with units in the column names.
 std::string MetricsCsv(const control_sim::FleetFlight& fleet);
 
-/// OUT/flight/table_a1.csv: `controller,speed_mps,pe_pct`, PE to three
-/// decimals (seed Table A.1, as fleetmap flies it).
+/// OUT/flight/table_a1.csv: `controller,attitude_rate_hz,speed_mps,pe_pct`,
+/// PE to three decimals (seed Table A.1, as fleetmap flies it).
 std::string TableA1Csv(const std::vector<control_sim::TableA1Row>& rows);
 /// The rows of TableA1Csv's text as the report takes them:
-/// [{controller, speed_mps, pe_pct}]; empty for no text.
+/// [{controller, attitude_rate_hz, speed_mps, pe_pct}]; empty for no text.
+/// A folder's file from before the rates (`controller,speed_mps,pe_pct`)
+/// reads as 400 Hz.
 nlohmann::json TableA1FromCsv(const std::string& csv);
 
 /// summary.json `flight`: `vehicles[]` (id plus every metric) and

@@ -1,5 +1,6 @@
 #include "reports/html_report.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -178,6 +179,31 @@ void Intro(const json& s, std::ostringstream& h) {
   h << "<div id=\"map\"></div>\n";
 }
 
+// Each vehicle's share and plan against its lower bound, and the fleet's.
+void VehiclePlanTable(const json& plan, std::ostringstream& h) {
+  h << "<table><tr><th>vehicle</th><th>area (m²)</th><th>share (%)</th><th>cells</th>"
+       "<th>turns</th><th>path (m)</th><th>flight (s)</th><th>lower bound (s)</th>"
+       "<th>plan / bound</th><th>planner</th></tr>\n";
+  for (const json& v : plan.value("vehicles", json::array())) {
+    h << "<tr><td>" << Escape(v.value("id", "")) << "</td><td>" << Num(v.value("area_m2", json()), 0)
+      << "</td><td>" << Num(v.value("share", json(0.0)).get<double>() * 100, 1) << "</td><td>"
+      << v.value("cells", 0) << "</td><td>" << v.value("turns", 0) << "</td><td>"
+      << Num(v.value("path_length_m", json()), 0) << "</td><td>"
+      << Num(v.value("flight_time_s", json()), 0) << "</td><td>"
+      << Num(v.value("lower_bound_s", json()), 0) << "</td><td>"
+      << Num(v.value("plan_to_bound", json()), 2) << "</td><td>" << Escape(v.value("planner", ""))
+      << "</td></tr>\n";
+  }
+  h << "<tr><td>fleet</td><td></td><td></td><td></td><td></td><td></td><td>"
+    << Num(plan.value("done_time_s", json()), 0) << " (done)</td><td>"
+    << Num(plan.value("lower_bound_s", json()), 0) << "</td><td>"
+    << Num(plan.value("plan_to_bound", json()), 2) << "</td><td></td></tr>\n";
+  h << "</table>\n<p>The lower bound: the climb and descent, the shortest way from the take-off "
+       "site to a photo and back, every photo's stop, and one leg of the grid's smallest spacing "
+       "between photos, by the planner's own flight-time model; the fleet's is its longest "
+       "vehicle's, given the split, against the time the last one is done.</p>\n";
+}
+
 // Table II / VI: partition and planning, beside the paper's field 1 (only
 // for that field) or the boustrophedon on the same grid.
 void PartitionSection(const json& plan, const json& timing, bool paper, std::ostringstream& h) {
@@ -199,16 +225,7 @@ void PartitionSection(const json& plan, const json& timing, bool paper, std::ost
       << plan.value("boustrophedon_turns", 0) << "</td><td>"
       << Num(plan.value("qos", json(0.0)).get<double>() * 100, 1) << "</td></tr></table>\n";
   }
-  h << "<table><tr><th>vehicle</th><th>area (m²)</th><th>share (%)</th><th>cells</th>"
-       "<th>turns</th><th>path (m)</th><th>planner</th></tr>\n";
-  for (const json& v : plan.value("vehicles", json::array())) {
-    h << "<tr><td>" << Escape(v.value("id", "")) << "</td><td>" << Num(v.value("area_m2", json()), 0)
-      << "</td><td>" << Num(v.value("share", json(0.0)).get<double>() * 100, 1) << "</td><td>"
-      << v.value("cells", 0) << "</td><td>" << v.value("turns", 0) << "</td><td>"
-      << Num(v.value("path_length_m", json()), 0) << "</td><td>" << Escape(v.value("planner", ""))
-      << "</td></tr>\n";
-  }
-  h << "</table>\n";
+  VehiclePlanTable(plan, h);
 }
 
 // The paper's row for its UAV k (0-2) under fleetmap's vehicle k.
@@ -261,7 +278,7 @@ void FlightSection(const json& flight, bool paper, std::ostringstream& h) {
     h << "<td>" << Num(v.value("wind_mean_mps", json()), 1) << "</td><td>"
       << Num(v.value("position_error_pct", json()), 2) << "</td><td>"
       << Num(v.value("position_error_estimate_pct", json()), 2) << "</td>";
-    for (const char* key : {"effective_time_s", "hover_time_s", "coverage_time_s", "setup_time_s",
+    for (const char* key : {"effective_time_s", "hover_time_s", "coverage_time_s", "grounded_time_s",
                             "mission_time_s", "path_length_m"}) {
       h << "<td>" << Num(v.value(key, json()), 0) << "</td>";
     }
@@ -306,14 +323,29 @@ constexpr AblationRow kAblation[] = {
     {"backstepping_fst", "with eq. 13's Frenet-Serret set-point rates (from the path's tangent, "
                          "normal, curvature and torsion): against backstepping, the FST"}};
 
-// A controller's PE (%) at a speed, or NaN.
-double AblationPe(const json& table_a1, const std::string& controller, double speed_mps) {
+// The attitude law's rate of the table's first rows, Hz (every physics step).
+constexpr double kPhysicsRateHz = 400.0;
+
+// A controller's PE (%) at a speed with its attitude law at a rate, or NaN.
+double AblationPe(const json& table_a1, const std::string& controller, double speed_mps,
+                  double attitude_rate_hz = kPhysicsRateHz) {
   for (const json& row : table_a1) {
-    if (row.value("controller", "") == controller && row.value("speed_mps", 0.0) == speed_mps) {
+    if (row.value("controller", "") == controller && row.value("speed_mps", 0.0) == speed_mps &&
+        row.value("attitude_rate_hz", kPhysicsRateHz) == attitude_rate_hz) {
       return row.value("pe_pct", NAN);
     }
   }
   return NAN;
+}
+
+// The attitude rates the table holds, in its order.
+std::vector<double> AblationRates(const json& table_a1) {
+  std::vector<double> rates;
+  for (const json& row : table_a1) {
+    const double hz = row.value("attitude_rate_hz", kPhysicsRateHz);
+    if (std::find(rates.begin(), rates.end(), hz) == rates.end()) rates.push_back(hz);
+  }
+  return rates;
 }
 
 // What the ablation says at 10 m/s, in one sentence, from its figures.
@@ -334,17 +366,24 @@ std::string AblationVerdict(const json& t) {
 // rows for its field 1.
 void ControllerSection(const json& table_a1, bool paper, std::ostringstream& h) {
   h << "<h2>Controllers (seed Table A.1): position error on a 25 m circle at 20 m in 10 m/s "
-       "wind</h2>\n<table><tr><th>controller</th><th>2 m/s</th><th>5 m/s</th><th>10 m/s</th>"
-       "<th style=\"text-align:left\">what the row adds</th></tr>\n";
-  for (const AblationRow& r : kAblation) {
-    h << "<tr><td>fleetmap " << r.controller << "</td>";
-    for (double v : {2.0, 5.0, 10.0}) h << "<td>" << Num(AblationPe(table_a1, r.controller, v), 2) << " %</td>";
-    h << "<td style=\"text-align:left\">" << r.shows << "</td></tr>\n";
+       "wind</h2>\n<table><tr><th>controller</th><th>attitude law</th><th>2 m/s</th>"
+       "<th>5 m/s</th><th>10 m/s</th><th style=\"text-align:left\">what the row adds</th></tr>\n";
+  for (double hz : AblationRates(table_a1)) {
+    for (const AblationRow& r : kAblation) {
+      h << "<tr><td>fleetmap " << r.controller << "</td><td>" << Num(hz, 0) << " Hz</td>";
+      for (double v : {2.0, 5.0, 10.0}) {
+        h << "<td>" << Num(AblationPe(table_a1, r.controller, v, hz), 2) << " %</td>";
+      }
+      h << "<td style=\"text-align:left\">"
+        << (hz == kPhysicsRateHz ? r.shows : "the same, the attitude law at the seed's rate")
+        << "</td></tr>\n";
+    }
   }
   if (paper) {
-    h << "<tr class=\"paper\"><td>paper PID</td><td>2.5 %</td><td>8 %</td><td>23 %</td><td></td></tr>\n"
-      << "<tr class=\"paper\"><td>paper backstepping+FST</td><td>1.2 %</td><td>3.8 %</td>"
-         "<td>6.7 %</td><td></td></tr>";
+    h << "<tr class=\"paper\"><td>paper PID</td><td>30 Hz</td><td>2.5 %</td><td>8 %</td>"
+         "<td>23 %</td><td></td></tr>\n"
+      << "<tr class=\"paper\"><td>paper backstepping+FST</td><td>30 Hz</td><td>1.2 %</td>"
+         "<td>3.8 %</td><td>6.7 %</td><td></td></tr>";
   }
   h << "</table>\n<p>" << Escape(AblationVerdict(table_a1)) << "</p>\n";
 }

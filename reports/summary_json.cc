@@ -69,6 +69,13 @@ void AddSurveySummary(const planning::SurveyPlan& plan, json* planning) {
                {"sampled_cells", plan.sampled_cells},
                {"security_cells", plan.security_cells},
                {"no_fly_cells", plan.no_fly_cells}};
+  // The fleet's bound is its longest vehicle's, given the split; its done
+  // time counts the start delays too.
+  double bound_s = 0.0;
+  for (const planning::VehiclePlan& vp : plan.vehicles) bound_s = std::max(bound_s, vp.lower_bound_s);
+  p["done_time_s"] = Round(planning::FleetDoneS(plan), 1);
+  p["lower_bound_s"] = Round(bound_s, 1);
+  p["plan_to_bound"] = bound_s > 0 ? json(Round(planning::FleetDoneS(plan) / bound_s, 3)) : json();
   p["total_turns"] = plan.total_turns;
   p["boustrophedon_turns"] = plan.total_boustrophedon_turns;
   p["min_separation_m"] = RoundOrNull(plan.min_separation_m, 2);
@@ -90,6 +97,8 @@ void AddSurveySummary(const planning::SurveyPlan& plan, json* planning) {
       v["planner_reason"] = reasons;
       v["search_complete"] = vp.search_complete;
       v["flight_time_s"] = Round(vp.flight_time_s, 1);
+      v["lower_bound_s"] = Round(vp.lower_bound_s, 1);
+      v["plan_to_bound"] = vp.lower_bound_s > 0 ? json(Round(vp.flight_time_s / vp.lower_bound_s, 3)) : json();
       v["endurance_s"] = Round(vp.endurance_s, 1);
       v["batteries"] = vp.batteries;
       v["sorties"] = vp.sorties;

@@ -75,12 +75,19 @@ TEST(HtmlReport, PositionErrorIsGivenAgainstTheTruthAndFromTheLogBesideThePapers
 // figures say, here that backstepping+FST does not beat PID given the same
 // feed-forward.
 TEST(HtmlReport, TableA1IsAnAblationThatSaysWhatEachRowAdds) {
-  const std::string page = HtmlReport(Inputs(nullptr));
+  ReportInputs in = Inputs(nullptr);
+  in.table_a1.push_back(
+      {{"controller", "pid_ff"}, {"attitude_rate_hz", 30.0}, {"speed_mps", 10.0}, {"pe_pct", 0.44}});
+  const std::string page = HtmlReport(in);
   for (const char* row : {"fleetmap pid<", "fleetmap pid_ff<", "fleetmap backstepping<",
                           "fleetmap backstepping_fst<"}) {
     EXPECT_TRUE(Has(page, row)) << row;
   }
-  EXPECT_TRUE(Has(page, "<td>fleetmap pid_ff</td><td>- %</td><td>- %</td><td>0.43 %</td>"));
+  // The rows without a rate are 400 Hz (a folder from before the rates);
+  // the 30 Hz rows come after them.
+  EXPECT_TRUE(Has(page, "<td>fleetmap pid_ff</td><td>400 Hz</td><td>- %</td><td>- %</td><td>0.43 %</td>"));
+  EXPECT_TRUE(Has(page, "<td>fleetmap pid_ff</td><td>30 Hz</td><td>- %</td><td>- %</td><td>0.44 %</td>"));
+  EXPECT_LT(page.find("<td>400 Hz</td>"), page.find("<td>30 Hz</td>"));
   EXPECT_TRUE(Has(page, "against pid_ff, the attitude law"));
   EXPECT_TRUE(Has(page, "At 10 m/s the feed-forward takes PID from 1.61 to 0.43 %"));
   EXPECT_TRUE(Has(page, "Backstepping+FST does not beat PID with the same feed-forward here"));
