@@ -1,7 +1,7 @@
 add_executable(bench_negotiation bench_negotiation.cc)
 target_link_libraries(bench_negotiation PRIVATE fleetmap_pipeline fleetmap_testsupport)
 add_executable(bench_coverage bench_coverage.cc)
-target_link_libraries(bench_coverage PRIVATE fleetmap_pipeline)
+target_link_libraries(bench_coverage PRIVATE fleetmap_pipeline fleetmap_testsupport)
 add_executable(bench_flight bench_flight.cc)
 target_link_libraries(bench_flight PRIVATE fleetmap_pipeline)
 add_executable(bench_capture bench_capture.cc)

@@ -11,6 +11,7 @@
 #include "planning/coverage/coverage.h"
 #include "planning/negotiation/negotiation.h"
 #include "planning/survey/survey_plan.h"
+#include "tests/support/generated_fields.h"
 
 using namespace fleetmap;
 using planning::CellState;
@@ -90,6 +91,20 @@ planning::CoverageObjective ObjectiveNamed(const std::string& name) {
                          : planning::CoverageObjective::kFlightTime;
 }
 
+/// The fleet's lower bound: the longest vehicle's, s.
+double FleetBoundS(const planning::SurveyPlan& s) {
+  double bound_s = 0.0;
+  for (const auto& v : s.vehicles) bound_s = std::max(bound_s, v.lower_bound_s);
+  return bound_s;
+}
+
+/// Revisits over the fleet.
+int FleetRevisits(const planning::SurveyPlan& s) {
+  int revisits = 0;
+  for (const auto& v : s.vehicles) revisits += v.revisits;
+  return revisits;
+}
+
 /// A shipped mission planned with `auto` (under `objective`) and with the
 /// sweep alone.
 void CompareSurvey(const std::string& name, const std::string& file,
@@ -110,13 +125,10 @@ void CompareSurvey(const std::string& name, const std::string& file,
     b = planning::PlanSurvey(c.mission, neg, same_grid, sweep_options,
                              c.negotiation.reserve_fraction);
   });
-  int revisits = 0, sweep_revisits = 0;
-  for (const auto& v : a.vehicles) revisits += v.revisits;
-  for (const auto& v : b.vehicles) sweep_revisits += v.revisits;
+  const int revisits = FleetRevisits(a), sweep_revisits = FleetRevisits(b);
   CompareRow(name + (objective == "turns" ? " (plan, turns)" : " (plan)"), a.target_cells, "auto", a.total_turns, revisits, t, b.total_turns,
              sweep_revisits, t_sweep);
-  double bound_s = 0.0;
-  for (const auto& v : a.vehicles) bound_s = std::max(bound_s, v.lower_bound_s);
+  const double bound_s = FleetBoundS(a);
   std::printf("    fleet done %.1f s, lower bound %.1f s (%.3f x)\n", planning::FleetDoneS(a), bound_s,
               planning::FleetDoneS(a) / std::max(1e-9, bound_s));
   for (size_t i = 0; i < a.vehicles.size() && i < b.vehicles.size(); ++i) {
@@ -131,6 +143,55 @@ void CompareSurvey(const std::string& name, const std::string& file,
                 b.vehicles[i].sorties, a.vehicles[i].path_length_m, b.vehicles[i].path_length_m,
                 a.vehicles[i].planner.c_str());
   }
+}
+
+double AngleDeg(const planning::SurveyPlan& s) { return s.grid.angle_rad * 180.0 / std::numbers::pi; }
+
+/// `angle_deg: auto` with the 1-degree search against the field's own
+/// angles alone (angle_step_deg 0, the planner before the search): done
+/// time, bound, ratio, turns, angle and planning time of each; and the
+/// fleet's done time planned at every 5 degrees.
+void CompareAngleSearch(const std::string& name, const mission::Mission& m,
+                        const planning::GridOptions& grid, const planning::CoverageOptions& coverage,
+                        const planning::NegotiationOptions& negotiation, bool curve) {
+  const auto neg = planning::Negotiate(m, grid, negotiation);
+  planning::GridOptions field_only = grid;
+  field_only.angle_step_deg = 0.0;
+  planning::SurveyPlan searched, before;
+  const double t = BestTime(3, [&] {
+    searched = planning::PlanSurvey(m, neg, grid, coverage, negotiation.reserve_fraction);
+  });
+  const double t_before = BestTime(3, [&] {
+    before = planning::PlanSurvey(m, neg, field_only, coverage, negotiation.reserve_fraction);
+  });
+  const double done = planning::FleetDoneS(searched), done_before = planning::FleetDoneS(before);
+  std::printf("%-22s %7.1f %7.1f %5.3f %5d %4d %7.2f %7.4f | %7.1f %7.1f %5.3f %5d %4d %7.2f "
+              "%7.4f  %5.3f\n",
+              name.c_str(), done, FleetBoundS(searched), done / FleetBoundS(searched),
+              searched.total_turns, FleetRevisits(searched), AngleDeg(searched), t, done_before,
+              FleetBoundS(before), done_before / FleetBoundS(before), before.total_turns,
+              FleetRevisits(before), AngleDeg(before), t_before, searched.qos);
+  bench::TableRow("coverage", "angle search (1 degree, then 0.1): " + name,
+                  bench::Format("done %.0f s, %.3f x its bound, at %.1f deg, planned in %.3f s",
+                                done, done / FleetBoundS(searched), AngleDeg(searched), t),
+                  bench::Format("field's angles alone: %.0f s, %.3f x, %.1f deg, %.3f s",
+                                done_before, done_before / FleetBoundS(before), AngleDeg(before),
+                                t_before),
+                  bench::Format("%.3f x the done time, %.1f x the planning time",
+                                done / done_before, t / t_before));
+  if (!curve) return;
+  std::printf("    done_s against the angle:");
+  for (int a = 0; a < 90; a += 5) {
+    planning::GridOptions fixed = grid;
+    fixed.angle_deg = a;
+    try {
+      const auto p = planning::PlanSurvey(m, neg, fixed, coverage, negotiation.reserve_fraction);
+      std::printf(" %d:%.0f", a, planning::FleetDoneS(p));
+    } catch (const std::exception&) {
+      std::printf(" %d:-", a);
+    }
+  }
+  std::printf("\n");
 }
 
 }  // namespace
@@ -162,6 +223,23 @@ int main(int argc, char** argv) {
   for (const std::string objective : {"flight_time", "turns"}) {
     CompareSurvey("Mendoza pivots", source + "/datasets/mendoza_pivots/mission.yaml", objective);
     CompareSurvey("La Mancha", source + "/datasets/lamancha_large/mission.yaml", objective);
+  }
+  std::printf("\ngrid angle search (angle_deg: auto), fleet done time against its lower bound:\n"
+              "%-22s %7s %7s %5s %5s %4s %7s %7s | %7s %7s %5s %5s %4s %7s %7s  %5s\n", "case",
+              "done_s", "bound_s", "ratio", "turns", "rv", "deg", "plan_s", "before", "bound",
+              "ratio", "turns", "rv", "deg", "plan_s", "qos");
+  for (const std::string ds : {"belmonte", "mendoza_pivots", "lamancha_large"}) {
+    const auto c = pipeline::LoadConfig(source + "/datasets/" + ds + "/mission.yaml");
+    CompareAngleSearch(ds, c.mission, c.grid, c.coverage, c.negotiation, true);
+  }
+  const char* kinds[] = {"convex", "non-convex", "holed"};
+  for (int agents = 3; agents <= 7; ++agents) {
+    for (int k = 0; k < 3; ++k) {
+      int kind = 0;
+      const auto m = testing_support::RandomMission(3 * agents + k, &kind, agents);
+      CompareAngleSearch(bench::Format("%s, %d vehicles", kinds[kind], agents), m, {}, {}, {},
+                         false);
+    }
   }
   // Where the exact min-turn search finishes within its node budget: on
   // rectangles and L-shapes (what slabs of a field look like) of growing

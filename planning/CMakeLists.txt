@@ -16,6 +16,7 @@ add_library(fleetmap_planning
   survey/fleet_plan.cc
   survey/flown_coverage.cc
   survey/geofence.cc
+  survey/grid_angle_search.cc
   survey/plan_export.cc
   survey/plan_timing.cc
   survey/sorties.cc

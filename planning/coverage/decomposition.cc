@@ -13,6 +13,13 @@
 namespace fleetmap::planning {
 namespace {
 
+/// A decomposed plan of some cells, without its route: the pieces' snakes
+/// (time_s counts each turn TurnCostS).
+struct DecompositionEstimate {
+  int turns = 0;
+  double time_s = 0.0;
+};
+
 /// Consecutive lines of one block, swept as a snake along `axis`'s lines.
 struct Piece {
   LineAxis axis;
@@ -322,25 +329,6 @@ class DecompositionPlanner : public CoveragePlanner {
 
 std::unique_ptr<CoveragePlanner> MakeDecompositionPlanner() {
   return std::make_unique<DecompositionPlanner>();
-}
-
-DecompositionEstimate EstimateDecomposition(const Grid& grid, const std::vector<int>& cells,
-                                            const CoverageOptions& options, double speed_mps) {
-  if (cells.empty()) return {};
-  DecompositionEstimate best{0, std::numeric_limits<double>::infinity()};
-  for (const bool by_cols : {false, true}) {
-    DecompositionEstimate e;
-    const size_t pieces =
-        Decompose(grid, LineRuns({&grid, by_cols}, cells), by_cols, options, speed_mps, &e).size();
-    // Two turns and a cell's flight from one piece to the next; a photo a cell.
-    const int joins = static_cast<int>(pieces) - 1;
-    e.turns += 2 * joins;
-    e.time_s += joins * (2 * TurnCostS(options) +
-                         std::min(grid.cell_w_m, grid.cell_h_m) / speed_mps) +
-                static_cast<double>(cells.size()) * options.photo_hold_s;
-    if (e.time_s < best.time_s) best = e;
-  }
-  return best;
 }
 
 }  // namespace fleetmap::planning

@@ -18,16 +18,4 @@ namespace fleetmap::planning {
 /// says which and how.
 std::unique_ptr<CoveragePlanner> MakeDecompositionPlanner();
 
-/// The decomposed plan of some cells, estimated without its route: the
-/// pieces' snakes, two turns and a cell's flight a join, a photo a cell
-/// (time_s counts each turn TurnCostS).
-struct DecompositionEstimate {
-  int turns = 0;
-  double time_s = 0.0;
-};
-/// The estimate of the faster axis: how `angle_deg: auto` compares grid
-/// angles.
-DecompositionEstimate EstimateDecomposition(const Grid& grid, const std::vector<int>& cells,
-                                            const CoverageOptions& options, double speed_mps);
-
 }  // namespace fleetmap::planning

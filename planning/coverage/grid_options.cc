@@ -24,6 +24,10 @@ const OptionSchema<GridOptions>& GridOptions::Schema() {
         .Number("side_overlap", &O::side_overlap, Range::Fraction(), "cross-track photo overlap")
         .NumberOrAuto("angle_deg", &O::angle_deg, {-360, 360},
                       "grid rotation from east, degrees; `auto` optimises it")
+        .Number("angle_step_deg", &O::angle_step_deg, {0, 45},
+                "`auto`: the angles tried, this many degrees apart over a quarter turn, then a "
+                "tenth of that round the best two; 0 tries east, the long axis and the long "
+                "edges alone")
         .Choice("separation", &O::separation, SeparationNames(),
                 "security strips between sub-areas (the paper), or altitude layers")
         .Number("min_separation_m", &O::min_separation_m, Range::NonNegative(),

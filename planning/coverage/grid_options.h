@@ -49,6 +49,9 @@ struct GridOptions {
   double side_overlap = 0.4;     ///< cross-track photo overlap, [0, 1)
   /// Grid rotation from east, degrees; nullopt (`auto`): chosen.
   std::optional<double> angle_deg;
+  /// `auto`: the angles tried, this far apart over a quarter turn (then a
+  /// tenth of it round the best), degrees; 0: the field's own angles alone.
+  double angle_step_deg = 1.0;
   Separation separation = Separation::kStrips;
   double min_separation_m = 10.0;  ///< kAltitude: closest allowed approach
   double layer_spacing_m = 5.0;    ///< kAltitude: altitude step between layers

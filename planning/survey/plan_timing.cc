@@ -74,7 +74,7 @@ std::vector<double> WaypointTimesS(const mission::FlightPlan& plan) {
   return times;
 }
 
-double LowerBoundS(const mission::FlightPlan& plan, double spacing_m) {
+double LowerBoundS(const mission::FlightPlan& plan, double spacing_m, double endurance_s) {
   const auto& w = plan.waypoints;
   double stays_s = 0.0, out_s = INFINITY, back_s = INFINITY, altitude_m = 0.0;
   int photos = 0;
@@ -87,8 +87,15 @@ double LowerBoundS(const mission::FlightPlan& plan, double spacing_m) {
     back_s = std::min(back_s, CruiseS(plan, HorizontalM(p, w.back())));
   }
   if (photos == 0) return 0.0;
-  return ClimbS(altitude_m) + out_s + stays_s + (photos - 1) * CruiseS(plan, spacing_m) + back_s +
-         DescentS(altitude_m);
+  const double one_sortie_s = ClimbS(altitude_m) + out_s + stays_s +
+                              (photos - 1) * CruiseS(plan, spacing_m) + back_s +
+                              DescentS(altitude_m);
+  // Each sortie beyond the first flies home from a photo, lands, climbs and
+  // flies back to a photo: n sorties of at most one pack each.
+  const double extra_s = DescentS(altitude_m) + ClimbS(altitude_m) + 2 * back_s;
+  if (endurance_s <= extra_s || one_sortie_s <= endurance_s) return one_sortie_s;
+  const double sorties = std::ceil((one_sortie_s - extra_s) / (endurance_s - extra_s) - 1e-9);
+  return one_sortie_s + (sorties - 1) * extra_s;
 }
 
 double PlannedDurationS(const mission::FlightPlan& plan) {

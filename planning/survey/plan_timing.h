@@ -34,9 +34,11 @@ double PlannedDurationS(const mission::FlightPlan& plan);
 /// same flight-time model, s: the climb, the shortest transit from the
 /// take-off site to a photo and from a photo to the landing site, every
 /// photo's stay, one rest-to-rest leg of `spacing_m` (the grid's smallest
-/// centre spacing) between each two photos, and the descent. 0 without
-/// photos.
-double LowerBoundS(const mission::FlightPlan& plan, double spacing_m);
+/// centre spacing) between each two photos, and the descent; and, when that
+/// is more than one pack of `endurance_s` (0: no limit) holds, each sortie
+/// the packs force: a descent, a climb and the shortest transit from a
+/// photo to the landing site and back. 0 without photos.
+double LowerBoundS(const mission::FlightPlan& plan, double spacing_m, double endurance_s = 0.0);
 
 /// Position of a flight plan at time t after the fleet's start: UTM x, y
 /// and altitude (0 on the ground: before take-off, during a swap, after

@@ -14,57 +14,17 @@
 #include "core/text_format.h"
 #include "planning/coverage/decomposition.h"
 #include "planning/survey/detour.h"
+#include "planning/survey/grid_angle_search.h"
 #include "planning/slab_geometry.h"
 #include "planning/survey/sorties.h"
 
 namespace fleetmap::planning {
-
-std::vector<double> CandidateGridAngles(const mission::Field& field,
-                                        const std::vector<mission::Polygon>& flyable) {
-  std::vector<double> angles{0.0, LongAxisAngle(flyable)};
-  const double perimeter = field.PerimeterM();
-  for (size_t i = 0; i < field.boundary.size(); ++i) {
-    const mission::Utm e = field.boundary[(i + 1) % field.boundary.size()] - field.boundary[i];
-    if (e.norm() > 0.1 * perimeter) angles.push_back(std::atan2(e.y(), e.x()));
-  }
-  // Fold into [0, pi/2): a grid looks the same every quarter turn.
-  for (double& a : angles) {
-    a = std::fmod(a, std::numbers::pi / 2);
-    if (a < 0) a += std::numbers::pi / 2;
-  }
-  std::sort(angles.begin(), angles.end());
-  angles.erase(std::unique(angles.begin(), angles.end(),
-                           [](double a, double b) { return std::abs(a - b) < 1e-3; }),
-               angles.end());
-  return angles;
-}
 
 namespace {
 
 using mission::Utm;
 using mission::Waypoint;
 using mission::WaypointAction;
-
-/// Each vehicle's decomposed plan on grid `g` (EstimateDecomposition on its
-/// target cells), the turns and times summed.
-DecompositionEstimate DecomposedPlans(const Grid& g, const CoverageOptions& coverage,
-                                      const std::vector<double>& speed_mps) {
-  std::vector<std::vector<int>> cells(speed_mps.size());
-  for (int i = 0; i < static_cast<int>(g.state.size()); ++i) {
-    const int owner = g.owner[i];
-    if (g.state[i] == CellState::kTarget && owner >= 0 && owner < static_cast<int>(cells.size())) {
-      cells[owner].push_back(i);
-    }
-  }
-  DecompositionEstimate all;
-  for (size_t k = 0; k < cells.size(); ++k) {
-    const DecompositionEstimate e = EstimateDecomposition(g, cells[k], coverage, speed_mps[k]);
-    all.turns += e.turns;
-    all.time_s += e.time_s;
-  }
-  return all;
-}
-
 
 /// Nearest cell of `cells` to `p`.
 int NearestCell(const Grid& g, const std::vector<int>& cells, const Utm& p) {
@@ -124,6 +84,10 @@ Approach PairSeparation(const std::vector<Eigen::Vector3d>& a, double a_delay_s,
   const double b_step_m = std::max(b_speed_mps, mission::kClimbSpeedMps) * kSampleS;
   Approach best;
   const long shift_a = std::lround(a_delay_s / kSampleS), shift_b = std::lround(b_delay_s / kSampleS);
+  const double across_margin_m = o.SeparationMarginM(), up_margin_m = o.VerticalMarginM();
+  // Compared squared: the closest approach's square root is taken once.
+  double best_sq = std::numeric_limits<double>::infinity();
+  const double enough_sq = enough_m * enough_m;
   for (long i = 0; i < static_cast<long>(a.size()); ++i) {
     const Eigen::Vector3d& pa = a[i];
     if (pa.z() < 0.5) continue;
@@ -139,43 +103,77 @@ Approach PairSeparation(const std::vector<Eigen::Vector3d>& a, double a_delay_s,
       const Eigen::Vector3d& pb = b[j];
       if (pb.z() < 0.5) continue;
       const double apart_m = (pa - pb).head<2>().norm();
-      const double across = std::max(0.0, apart_m - o.SeparationMarginM());
-      const double up = std::max(0.0, std::abs(pa.z() - pb.z()) - o.VerticalMarginM());
-      const double d = std::hypot(across, up);
-      if (d < best.with_margin_m) {
-        best.with_margin_m = d;
+      const double across = std::max(0.0, apart_m - across_margin_m);
+      const double up = std::max(0.0, std::abs(pa.z() - pb.z()) - up_margin_m);
+      const double d_sq = across * across + up * up;
+      if (d_sq < best_sq) {
+        best_sq = d_sq;
+        best.with_margin_m = std::sqrt(d_sq);
         best.at_s = k * kSampleS;
-        if (d < enough_m) return best;
+        if (d_sq < enough_sq) return best;
       }
-      const double spare_m = apart_m - o.SeparationMarginM() - o.min_separation_m;
+      const double spare_m = apart_m - across_margin_m - o.min_separation_m;
       if (spare_m > 2.0 * b_step_m) j += static_cast<long>(spare_m / b_step_m) - 1;
     }
   }
   return best;
 }
 
-/// Delays take-offs, in fleet order and in steps of 5 s, until every pair of
-/// flights keeps min_separation_m apart after the navigation margins and
-/// within the timing slack (vehicles sharing a site take off in turn).
-/// Returns the closest approach that remains.
-Approach Deconflict(std::vector<VehiclePlan>& plans, const GridOptions& o, std::string* where) {
+/// The fleet's done time once take-offs are delayed in `order`, each in
+/// steps of 5 s until it keeps min_separation_m from those before it after
+/// the navigation margins and within the timing slack; sets the delays.
+double DelayInOrder(std::vector<VehiclePlan>& plans,
+                    const std::vector<std::vector<Eigen::Vector3d>>& sampled,
+                    const std::vector<size_t>& order, const GridOptions& o) {
   constexpr double kStepS = 5.0, kMaxDelayS = 1800.0;
-  std::vector<std::vector<Eigen::Vector3d>> sampled;
-  for (const VehiclePlan& p : plans) sampled.push_back(Sampled(p.flight));
-  auto apart = [&](size_t i, size_t j, double enough_m = 0.0) {
-    return PairSeparation(sampled[i], plans[i].flight.start_delay_s, sampled[j],
-                          plans[j].flight.start_delay_s, plans[j].flight.speed_mps, o, enough_m);
-  };
-  for (size_t i = 1; i < plans.size(); ++i) {
+  double done_s = 0.0;
+  for (size_t k = 0; k < order.size(); ++k) {
+    const size_t i = order[k];
     for (double delay = 0.0; delay <= kMaxDelayS; delay += kStepS) {
       plans[i].flight.start_delay_s = delay;
       bool clear = true;
-      for (size_t j = 0; j < i && clear; ++j) {
-        clear = apart(i, j, o.min_separation_m).with_margin_m >= o.min_separation_m;
+      for (size_t e = 0; e < k && clear; ++e) {
+        const size_t j = order[e];
+        clear = PairSeparation(sampled[i], delay, sampled[j], plans[j].flight.start_delay_s,
+                               plans[j].flight.speed_mps, o, o.min_separation_m)
+                    .with_margin_m >= o.min_separation_m;
       }
       if (clear) break;
     }
+    done_s = std::max(done_s, plans[i].flight.start_delay_s + plans[i].flight_time_s);
   }
+  return done_s;
+}
+
+/// Delays take-offs (DelayInOrder) in fleet order and with the longest
+/// flight first, keeping the order that is done sooner: a long flight that
+/// waits for a short one delays the fleet by its wait (La Mancha: 180 s),
+/// and the other order loses where the short flights then wait longer.
+/// Vehicles sharing a site take off in turn. Returns the closest approach
+/// that remains.
+Approach Deconflict(std::vector<VehiclePlan>& plans, const GridOptions& o, std::string* where) {
+  std::vector<std::vector<Eigen::Vector3d>> sampled;
+  for (const VehiclePlan& p : plans) sampled.push_back(Sampled(p.flight));
+  std::vector<size_t> fleet_order(plans.size());
+  std::iota(fleet_order.begin(), fleet_order.end(), size_t{0});
+  std::vector<size_t> longest_first = fleet_order;
+  std::stable_sort(longest_first.begin(), longest_first.end(), [&](size_t a, size_t b) {
+    return plans[a].flight_time_s > plans[b].flight_time_s;
+  });
+  if (longest_first != fleet_order) {
+    const double longest_first_s = DelayInOrder(plans, sampled, longest_first, o);
+    std::vector<double> delays_s;
+    for (const VehiclePlan& p : plans) delays_s.push_back(p.flight.start_delay_s);
+    if (longest_first_s < DelayInOrder(plans, sampled, fleet_order, o)) {
+      for (size_t i = 0; i < plans.size(); ++i) plans[i].flight.start_delay_s = delays_s[i];
+    }
+  } else {
+    DelayInOrder(plans, sampled, fleet_order, o);
+  }
+  auto apart = [&](size_t i, size_t j) {
+    return PairSeparation(sampled[i], plans[i].flight.start_delay_s, sampled[j],
+                          plans[j].flight.start_delay_s, plans[j].flight.speed_mps, o, 0.0);
+  };
   Approach best;
   for (size_t i = 0; i < plans.size(); ++i) {
     for (size_t j = i + 1; j < plans.size(); ++j) {
@@ -233,34 +231,7 @@ GridInputs GridInputsOf(const mission::Mission& mission, const NegotiationResult
   return in;
 }
 
-/// The grids to plan on: the one at the asked angle or, for `angle_deg:
-/// auto`, one at each candidate angle, the one whose decomposed plans are
-/// estimated to fly the shortest (their turns included) first.
-std::vector<Grid> CandidateGrids(const mission::Mission& mission, const GridOptions& options,
-                                 const CoverageOptions& coverage, const std::vector<int>& members,
-                                 GridInputs* in) {
-  if (!options.angle_deg && options.mode == GridMode::kFootprint) {
-    std::vector<double> speed_mps;
-    for (int m : members) speed_mps.push_back(mission.fleet[m].speed_mps);
-    std::vector<std::pair<double, Grid>> grids;
-    for (double a : CandidateGridAngles(mission.field, in->flyable)) {
-      in->angle_rad = a;
-      Grid g = BuildGrid(*in);
-      const double estimate_s = DecomposedPlans(g, coverage, speed_mps).time_s;
-      grids.emplace_back(estimate_s, std::move(g));
-    }
-    std::stable_sort(grids.begin(), grids.end(),
-                     [](const auto& a, const auto& b) { return a.first < b.first; });
-    std::vector<Grid> out;
-    for (auto& [estimate_s, g] : grids) out.push_back(std::move(g));
-    return out;
-  }
-  in->angle_rad = options.angle_deg.value_or(0.0) * std::numbers::pi / 180.0;
-  return {BuildGrid(*in)};
-}
-
 /// How `angle_deg: auto` compares its grids' plans (PickPlan).
-constexpr double kSameQos = 0.01;       ///< QoS this close to the best is as good
 constexpr double kSameDoneShare = 0.02;  ///< finishing this much later is as soon
 
 /// The plan to keep of those on the candidate grids: of the plans that
@@ -304,6 +275,25 @@ size_t PickPlan(const std::vector<SurveyPlan>& plans, const CoverageOptions& cov
     }
   }
   return pick;
+}
+
+/// The searched angles' plans that are not done as soon as the field's own
+/// angles' best (within kSameDoneShare): the search is for a faster plan,
+/// and one that photographs a point more of the field by flying half as
+/// long again would otherwise win on QoS (Mendoza at 49.5 degrees).
+void DropSlowerSearchedPlans(const std::vector<bool>& searched, std::vector<SurveyPlan>* plans) {
+  double soonest_field = std::numeric_limits<double>::infinity();
+  for (size_t k = 0; k < plans->size(); ++k) {
+    if (!searched[k]) soonest_field = std::min(soonest_field, FleetDoneS((*plans)[k]));
+  }
+  if (!std::isfinite(soonest_field)) return;
+  std::vector<SurveyPlan> kept;
+  for (size_t k = 0; k < plans->size(); ++k) {
+    if (!searched[k] || FleetDoneS((*plans)[k]) <= soonest_field * (1 + kSameDoneShare)) {
+      kept.push_back(std::move((*plans)[k]));
+    }
+  }
+  *plans = std::move(kept);
 }
 
 /// The cell counts of eq. 14, and whether photos across a strip overlap.
@@ -529,7 +519,8 @@ VehiclePlan PlanVehicle(const mission::Mission& mission, const Grid& g, int memb
   legs.FlyTo(v.landing.utm, 0.0, WaypointAction::kLand, 0.0,
              "its landing site '" + v.landing.name + "'");
   Summarise(mission, v, options, limits, &plan, warnings);
-  plan.lower_bound_s = LowerBoundS(plan.flight, std::min(g.cell_w_m, g.cell_h_m));
+  plan.lower_bound_s =
+      LowerBoundS(plan.flight, std::min(g.cell_w_m, g.cell_h_m), plan.endurance_s);
   plan.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tv).count();
   return plan;
 }
@@ -609,11 +600,10 @@ double LayerStepM(const GridOptions& options) {
   return std::max(options.layer_spacing_m, options.min_separation_m + options.VerticalMarginM());
 }
 
-/// The survey on one grid: cells, altitudes, each vehicle's plan, QoS and
-/// the start delays that keep the vehicles apart.
-SurveyPlan PlanOnGrid(const mission::Mission& mission, const GridOptions& options,
-                      const CoverageOptions& coverage, const SurveyLimits& limits,
-                      const std::vector<int>& members, Grid grid) {
+/// Every vehicle's plan on `grid`, not yet kept apart (no take-off delays).
+SurveyPlan PlanVehiclesOnGrid(const mission::Mission& mission, const GridOptions& options,
+                              const CoverageOptions& coverage, const SurveyLimits& limits,
+                              const std::vector<int>& members, Grid grid) {
   SurveyPlan out;
   out.grid = std::move(grid);
   CountCells(options, &out);
@@ -624,8 +614,42 @@ SurveyPlan PlanOnGrid(const mission::Mission& mission, const GridOptions& option
                                        &out.warnings));
   }
   PlannedQos(mission, &out);
-  Separate(options, &out);
   return out;
+}
+
+/// The grid angles to plan in full: the asked one or, for `angle_deg: auto`,
+/// those the search keeps, each scored by its vehicles' plans before they
+/// are kept apart (the separation is most of a plan's time: 0.9 of La
+/// Mancha's), rad; the field's own angles first, `*field_angles` of them.
+std::vector<double> AnglesToPlan(const mission::Mission& mission, const GridOptions& options,
+                                 const CoverageOptions& coverage, const SurveyLimits& limits,
+                                 const std::vector<int>& members, const GridInputs& in,
+                                 size_t* field_angles) {
+  if (options.angle_deg || options.mode != GridMode::kFootprint) {
+    *field_angles = 1;
+    return {options.angle_deg.value_or(0.0) * std::numbers::pi / 180.0};
+  }
+  // Scored with the decomposition alone: the wavefront's exact search on
+  // small parts was nine tenths of Mendoza's scoring time.
+  CoverageOptions quick = coverage;
+  if (quick.planner == PlannerChoice::kAuto) quick.planner = PlannerChoice::kDecomposition;
+  const AngleScorer score = [&](double angle_rad) {
+    GridInputs at = in;
+    at.angle_rad = angle_rad;
+    AngleScore e{angle_rad, std::numeric_limits<double>::infinity(), 0.0};
+    try {
+      const SurveyPlan p =
+          PlanVehiclesOnGrid(mission, options, quick, limits, members, BuildGrid(at));
+      e.done_s = FleetDoneS(p);
+      e.qos = p.qos;
+    } catch (const Error&) {
+    }
+    return e;
+  };
+  const AngleSearch search = SearchGridAngles(CandidateGridAngles(mission.field, in.flyable),
+                                              options.angle_step_deg, score);
+  *field_angles = search.field_angles;
+  return search.to_plan_rad;
 }
 
 SurveyPlan PlanSurvey(const mission::Mission& mission, const NegotiationResult& negotiation,
@@ -636,20 +660,28 @@ SurveyPlan PlanSurvey(const mission::Mission& mission, const NegotiationResult& 
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<int> members;
   GridInputs in = GridInputsOf(mission, negotiation, options, &members);
-  // Every candidate grid is planned and the best plan kept (`angle_deg:
-  // auto`, PickPlan): the estimate orders them, but only the plans know the
-  // sorties and the start delays. A grid whose plan fails is passed over; when all
-  // fail, the error is the one of the grid estimated best.
+  // Every angle kept is planned and the best plan kept (`angle_deg: auto`,
+  // PickPlan): only the whole plans know the take-off delays. A grid whose
+  // plan fails is passed over; when all fail, the error is the first one.
   std::vector<SurveyPlan> plans;
+  std::vector<bool> searched;
   std::exception_ptr first_error;
-  for (Grid& g : CandidateGrids(mission, options, coverage, members, &in)) {
+  size_t field_angles = 0;
+  const std::vector<double> angles =
+      AnglesToPlan(mission, options, coverage, limits, members, in, &field_angles);
+  for (size_t k = 0; k < angles.size(); ++k) {
     try {
-      plans.push_back(PlanOnGrid(mission, options, coverage, limits, members, std::move(g)));
+      in.angle_rad = angles[k];
+      SurveyPlan p = PlanVehiclesOnGrid(mission, options, coverage, limits, members, BuildGrid(in));
+      Separate(options, &p);
+      plans.push_back(std::move(p));
+      searched.push_back(k >= field_angles);
     } catch (const Error&) {
       if (!first_error) first_error = std::current_exception();
     }
   }
   if (plans.empty()) std::rethrow_exception(first_error);
+  DropSlowerSearchedPlans(searched, &plans);
   SurveyPlan best = std::move(plans[PickPlan(plans, coverage)]);
   best.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return best;

@@ -87,12 +87,6 @@ std::vector<double> LayerAltitudesM(const std::vector<double>& asked_m, double s
 /// separation plus the vertical margin when that is more, m.
 double LayerStepM(const GridOptions& options);
 
-/// The grid angles `angle_deg: auto` tries: east, the flyable field's long
-/// axis and the field's edges longer than a tenth of its perimeter, folded
-/// into [0, pi/2), rad.
-std::vector<double> CandidateGridAngles(const mission::Field& field,
-                                        const std::vector<mission::Polygon>& flyable);
-
 /// Each vehicle's flight is cut into sorties that keep the reserve
 /// (SplitIntoSorties); a plan that needs more packs than a vehicle has
 /// keeps what they allow and records the rest (photos_dropped).

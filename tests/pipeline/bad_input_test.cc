@@ -238,8 +238,8 @@ std::vector<BadInput> Catalogue() {
        {":20: allow_partial: expected true or false, got 'maybe'"}},
       // One pack for a field that takes three: by how much, in ha and min.
       {"fleet_short_of_batteries", edit("    batteries: 3\n", "    batteries: 1\n"), 2,
-       {"the fleet cannot cover the field with the batteries it has: 5.20 ha and 34.6 min of "
-        "flight short", "(a lacks 34.6 min for 391 of its 600 cells with 1 pack(s))",
+       {"the fleet cannot cover the field with the batteries it has: 4.68 ha and 31.4 min of "
+        "flight short", "(a lacks 31.4 min for 352 of its 557 cells with 1 pack(s))",
         "allow_partial: true"}},
       {"search_budget_past_its_maximum",
        edit("grid:\n", "coverage:\n  node_budget: 1000000000000\ngrid:\n"), 2,

@@ -113,11 +113,9 @@ TEST(Sorties, EverySortieKeepsTheReserveAndThePhotosStayInOrder) {
   EXPECT_NEAR(PlannedDurationS(v.flight), v.flight_time_s + swaps_s, 1e-6);
 }
 
-// Issue 39's lower bound: a row of photos flown from a take-off at its
-// first to a landing at its last is as short as any plan of them, so it
-// meets the bound; the planned fleet flies within its bound's reach and
-// never below it.
-TEST(LowerBound, ARowOfPhotosMeetsItAndNoPlanFliesBelowIt) {
+/// Six photos 20 m apart eastwards from a take-off at the first, at 30 m,
+/// and a landing at `landing`.
+mission::FlightPlan RowOfPhotos(const Utm& landing) {
   const mission::GeoFrame frame = mission::GeoFrame::ForZone(30, true);
   mission::FlightPlan row;
   row.speed_mps = 5.0;
@@ -126,8 +124,16 @@ TEST(LowerBound, ARowOfPhotosMeetsItAndNoPlanFliesBelowIt) {
     row.waypoints.push_back(mission::MakeWaypoint(frame, kCentre + Utm(20.0 * k, 0), 30.0,
                                                   WaypointAction::kPhoto, 1.0));
   }
-  row.waypoints.push_back(
-      mission::MakeWaypoint(frame, kCentre + Utm(100.0, 0), 30.0, WaypointAction::kLand, 0.0));
+  row.waypoints.push_back(mission::MakeWaypoint(frame, landing, 30.0, WaypointAction::kLand, 0.0));
+  return row;
+}
+
+// Issue 39's lower bound: a row of photos flown from a take-off at its
+// first to a landing at its last is as short as any plan of them, so it
+// meets the bound; the planned fleet flies within its bound's reach and
+// never below it.
+TEST(LowerBound, ARowOfPhotosMeetsItAndNoPlanFliesBelowIt) {
+  const mission::FlightPlan row = RowOfPhotos(kCentre + Utm(100.0, 0));
   EXPECT_NEAR(LowerBoundS(row, 20.0), PlannedDurationS(row), 1e-9);
   EXPECT_LT(LowerBoundS(row, 10.0), PlannedDurationS(row) - 1.0);  // a finer grid bounds lower
 
@@ -138,6 +144,32 @@ TEST(LowerBound, ARowOfPhotosMeetsItAndNoPlanFliesBelowIt) {
     EXPECT_GT(v.lower_bound_s, 0.5 * v.flight_time_s) << v.id;
     EXPECT_LE(v.lower_bound_s, v.flight_time_s + 1e-9) << v.id;
   }
+}
+
+// A flight the packs cut into sorties flies home and back for each: the
+// bound counts the sorties no plan can avoid, and the plan still does not
+// fly below it.
+TEST(LowerBound, CountsTheSortiesThePacksForce) {
+  const mission::FlightPlan row = RowOfPhotos(kCentre);
+  const double one_s = LowerBoundS(row, 20.0);
+  EXPECT_DOUBLE_EQ(LowerBoundS(row, 20.0, one_s), one_s);  // one pack holds it
+  const double two_s = LowerBoundS(row, 20.0, 0.8 * one_s);
+  EXPECT_GT(two_s, one_s + 20.0);  // a descent and a climb of 30 m at least
+  EXPECT_GT(LowerBoundS(row, 20.0, 0.6 * one_s), two_s);  // more sorties
+  // A pack that holds less than a descent and a climb bounds no sorties.
+  EXPECT_DOUBLE_EQ(LowerBoundS(row, 20.0, 0.3 * one_s), one_s);
+
+  mission::Mission m = MakeMission(Rect(340, 200));
+  m.fleet.push_back(MakeVehicle("a", "hummingbird", kCentre + Utm(-200, 0), m.frame));
+  m.fleet[0].batteries = 3;
+  const FleetPlan fp = PlanFleet(m, GridOptions{}, CoverageOptions{}, NegotiationOptions{},
+                                 SurveyLimits{});
+  ASSERT_EQ(fp.survey.vehicles.size(), 1u) << fp.negotiation.message;
+  const VehiclePlan& v = fp.survey.vehicles[0];
+  ASSERT_GE(v.sorties, 2);
+  const double spacing_m = std::min(fp.survey.grid.cell_w_m, fp.survey.grid.cell_h_m);
+  EXPECT_GT(v.lower_bound_s, LowerBoundS(v.flight, spacing_m) + 20.0);
+  EXPECT_LE(v.lower_bound_s, v.flight_time_s + 1e-9);
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "pipeline/config/config.h"
 #include "planning/survey/detour.h"
 #include "planning/survey/geofence.h"
+#include "planning/survey/grid_angle_search.h"
 #include "planning/survey/plan_export.h"
 #include "mission/plane_geometry.h"
 #include "planning/slab_geometry.h"
@@ -108,17 +109,17 @@ SurveyPlan ExpectAutoAngleIsTheBestCandidate(const std::string& dataset) {
 
 TEST(SurveyPlan, AutoAngleKeepsTheBestPlanOfItsCandidateGrids) {
   // Mendoza: the grid estimated to fly shortest puts 3 points more of the
-  // field under the security strips (QoS 88.6 % against 91.6 %); of the
-  // grids that photograph as much and finish as soon, the one kept takes
-  // 87 turns, the others 111 and 120.
+  // field under the security strips (QoS 88.6 % against 91.6 %). The longest
+  // flight taking off first brings the fleet's done time from 1 500 s (fleet
+  // order) to 1 325 s.
   const SurveyPlan mendoza = ExpectAutoAngleIsTheBestCandidate("datasets/mendoza_pivots/mission.yaml");
   EXPECT_GT(mendoza.qos, 0.91);
-  EXPECT_LT(mendoza.total_turns, 95);
-  // La Mancha: the grid with the fewest row runs (what auto chose before) is
-  // done in 2 230 s and takes 145 turns.
+  EXPECT_LT(FleetDoneS(mendoza), 1400.0);
+  // La Mancha: the grid with the fewest row runs (what auto chose before
+  // 2026-12) is done in 2 230 s; in fleet order the best grid waits 276 s
+  // for u4's take-off and is done in 1 814 s, with the longest first 1 632 s.
   const SurveyPlan lamancha = ExpectAutoAngleIsTheBestCandidate("datasets/lamancha_large/mission.yaml");
-  EXPECT_LT(FleetDoneS(lamancha), 2100.0);
-  EXPECT_LT(lamancha.total_turns, 100);
+  EXPECT_LT(FleetDoneS(lamancha), 1700.0);
 }
 
 TEST(SurveyPlan, TurnsObjectivePlansFewerTurnsThanTheSweepOnItsGrid) {
