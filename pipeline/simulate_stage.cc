@@ -13,6 +13,18 @@
 #include "pipeline/staged_dir.h"
 
 namespace fleetmap::pipeline {
+namespace {
+
+/// Table A.1 for this build: the controllers of the ablation on the paper's
+/// circle. It depends on nothing a mission sets, so it is flown once a
+/// process (a test process simulates many missions).
+const std::string& TableA1CsvOfThisBuild() {
+  static const std::string csv = reports::TableA1Csv(
+      control_sim::TableA1(mission::BuiltinPlatforms().at("hummingbird").physics));
+  return csv;
+}
+
+}  // namespace
 
 FlightOutcome RunSimulateStage(const Config& config, const PlanOutcome& plan,
                                const std::filesystem::path& out, std::ostream& log, bool write) {
@@ -74,10 +86,7 @@ FlightOutcome RunSimulateStage(const Config& config, const PlanOutcome& plan,
                     reports::FlightCsv(v, config.mission.frame));
   }
   WriteFileAtomic(flight.path() / "metrics.csv", reports::MetricsCsv(result.fleet));
-  // Table A.1 for this build: the controllers of the ablation on the paper's circle.
-  WriteFileAtomic(flight.path() / "table_a1.csv",
-                  reports::TableA1Csv(control_sim::TableA1(
-                      mission::BuiltinPlatforms().at("hummingbird").physics)));
+  WriteFileAtomic(flight.path() / "table_a1.csv", TableA1CsvOfThisBuild());
   WriteFileAtomic(flight.path() / "missed_cells.geojson",
                   planning::MissedCellsGeoJson(plan.survey.grid, flown.missed, config.mission.frame));
   flight.Commit();
