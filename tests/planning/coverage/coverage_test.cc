@@ -79,8 +79,9 @@ void Exhaust(const Grid& g, const std::vector<int>& cells, const std::vector<int
 TEST(Coverage, MinTurnSearchEqualsExhaustiveSearch) {
   std::mt19937 rng(7);
   int with_path = 0, trial = 0;
-  // Random blobs often have no revisit-free path; draw until 50 have one.
-  for (; with_path < 50 && trial < 2000; ++trial) {
+  // Random blobs often have no revisit-free path; draw until 100 have one
+  // (issue 38: every start cell, 100 areas of up to 30 cells).
+  for (; with_path < 100 && trial < 4000; ++trial) {
     const int n = 6 + static_cast<int>(rng() % 25);  // up to 30 cells
     const std::vector<int> cells = RandomBlob(rng, n);
     const Grid g = MakeGrid(8, 8, cells);
@@ -108,7 +109,7 @@ TEST(Coverage, MinTurnSearchEqualsExhaustiveSearch) {
     const int end = pot[std::lower_bound(cells.begin(), cells.end(), got.cells.back()) - cells.begin()];
     EXPECT_EQ(end, best.end);
   }
-  EXPECT_GE(with_path, 50) << "after " << trial << " trials";
+  EXPECT_GE(with_path, 100) << "after " << trial << " trials";
 }
 
 TEST(Coverage, RectangleIsCoveredByABoustrophedon) {
