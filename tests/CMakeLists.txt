@@ -31,6 +31,7 @@ add_executable(fleetmap_tests
   planning/survey/flown_coverage_test.cc
   planning/survey/fleet_plan_test.cc
   planning/survey/survey_plan_test.cc
+  planning/survey/grid_angle_search_test.cc
   control_sim/flight_test.cc
   control_sim/frenet_serret_test.cc
   reports/html_report_test.cc
