@@ -200,7 +200,8 @@ void VehiclePlanTable(const json& plan, std::ostringstream& h) {
     << Num(plan.value("plan_to_bound", json()), 2) << "</td><td></td></tr>\n";
   h << "</table>\n<p>The lower bound: the climb and descent, the shortest way from the take-off "
        "site to a photo and back, every photo's stop, and one leg of the grid's smallest spacing "
-       "between photos, by the planner's own flight-time model; the fleet's is its longest "
+       "between photos, and the way home and back for each sortie the packs force, by the "
+       "planner's own flight-time model; the fleet's is its longest "
        "vehicle's, given the split, against the time the last one is done.</p>\n";
 }
 
