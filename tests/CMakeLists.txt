@@ -36,6 +36,7 @@ add_executable(fleetmap_tests
   control_sim/frenet_serret_test.cc
   reports/html_report_test.cc
   reports/report_tables_test.cc
+  reports/flight_csv_test.cc
   imaging/capture/capture_test.cc
   imaging/mosaic/compose/block_order_test.cc
   imaging/mosaic/bundle/initial_poses_test.cc
