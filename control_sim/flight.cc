@@ -110,6 +110,8 @@ class PlanFlight {
   void Touchdown(double t);
   // The operator's rules.
   void GoHome(double t, bool resume);
+  double HomeM() const;
+  double CriticalWh() const;
   double BudgetPowerW(double t) const;
   double DescentBudgetWh(double t) const;
   double HomeBudgetWh(double t) const;
@@ -363,6 +365,16 @@ void PlanFlight::GoHome(double t, bool resume) {
   FlyTo(land, t);
 }
 
+/// How far the vehicle is from its landing site, horizontally.
+double PlanFlight::HomeM() const {
+  return (Utm(loop_.state().position) - plan_.waypoints.back().utm).norm();
+}
+
+/// The pack's critical level, Wh.
+double PlanFlight::CriticalWh() const {
+  return o_.critical_battery_pct / 100.0 * v_.platform.physics.battery_wh;
+}
+
 double PlanFlight::BudgetPowerW(double t) const {
   const double airborne_s = t - sortie_since_;
   const double mean_w = airborne_s > kMeanPowerAfterS
@@ -380,17 +392,15 @@ double PlanFlight::DescentBudgetWh(double t) const {
 /// At the critical level, with the descent's energy above it, the vehicle
 /// lands where it is (already landing: it goes on): an error either way.
 void PlanFlight::CheckCritical(double t) {
-  const double critical_wh = o_.critical_battery_pct / 100.0 * v_.platform.physics.battery_wh;
-  if (critical_reported_ || loop_.battery().RemainingWh() > critical_wh + DescentBudgetWh(t)) return;
+  if (critical_reported_ || loop_.battery().RemainingWh() > CriticalWh() + DescentBudgetWh(t)) return;
   critical_reported_ = true;
   VehicleMetrics& m = log_.metrics;
   m.critical_battery = true;
-  const double home_m = (Utm(loop_.state().position) - plan_.waypoints.back().utm).norm();
   const bool landing = phase_ == Phase::kLand;
   log_.errors.push_back(v_.id + ": battery at its critical level (" +
                         Fixed(o_.critical_battery_pct, 0) + " %, simulation.critical_battery_pct, " +
                         "with the descent's energy kept above it) " + At(t) + " in the air, " +
-                        Fixed(home_m, 0) + " m from its landing site, after " +
+                        Fixed(HomeM(), 0) + " m from its landing site, after " +
                         std::to_string(m.photos) + " of " + std::to_string(m.photos_planned) +
                         " photos; " + (landing ? "it was already coming down" :
                                                  "forced landing where it was") +
@@ -408,9 +418,7 @@ void PlanFlight::CheckCritical(double t) {
 /// critical level.
 double PlanFlight::HomeBudgetWh(double t) const {
   const double speed_mps = std::min(plan_.speed_mps, v_.platform.max_speed_mps);
-  const double home_m = (Utm(loop_.state().position) - plan_.waypoints.back().utm).norm();
-  return BudgetPowerW(t) * home_m / speed_mps / 3600.0 + DescentBudgetWh(t) +
-         o_.critical_battery_pct / 100.0 * v_.platform.physics.battery_wh;
+  return BudgetPowerW(t) * HomeM() / speed_mps / 3600.0 + DescentBudgetWh(t) + CriticalWh();
 }
 
 /// Home at the reserve, or sooner when the pack holds no more than the way

@@ -138,7 +138,9 @@ json TableA1FromCsv(const std::string& csv) {
     if (f.size() != (with_rates ? 4u : 3u)) continue;
     const size_t k = with_rates ? 2 : 1;
     rows.push_back({{"controller", f[0]},
-                    {"attitude_rate_hz", with_rates ? std::stod(f[1]) : 400.0},
+                    // A file from before the rates: the physics rate's rows.
+                    {"attitude_rate_hz",
+                     with_rates ? std::stod(f[1]) : control_sim::TableA1AttitudeRatesHz().front()},
                     {"speed_mps", std::stod(f[k])},
                     {"pe_pct", std::stod(f[k + 1])}});
   }

@@ -142,7 +142,7 @@ std::vector<int> SpreadOrder(const std::vector<cv::KeyPoint>& kps, cv::Size imag
 
 // The features matched in every pair, spread over a fine grid: the
 // strongest responses cluster on texture that does not repeat between
-// views (docs/features.md has the figures).
+// views (docs/imaging.md has the figures).
 constexpr int kGuidedCols = 32, kGuidedRows = 24;
 // The anchors, for the coarse stage, over a coarser one.
 constexpr int kAnchorCols = 8, kAnchorRows = 6;
