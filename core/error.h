@@ -12,6 +12,7 @@ enum class ExitCode {
   kIo = 3,           ///< a file that cannot be read or written
   kStageFailed = 4,  ///< a stage could not do its work (a controller diverged, ...)
   kUnsafeFlight = 5, ///< the outputs are whole, but a simulated flight broke a safety rule
+  kCheckFailed = 6,  ///< `check`: the outputs are whole, but the photos miss cells or are flagged
 };
 
 /// Where an error comes from, the first word of its message: what was read
@@ -27,9 +28,10 @@ enum class ErrorSource {
   kCapture,
   kMosaic,
   kReport,
+  kCheck,
 };
 /// "config", "output", "io", "geodesy", "plan", "simulate", "capture",
-/// "mosaic", "report".
+/// "mosaic", "report", "check".
 const char* ToString(ErrorSource source);
 
 /// The one exception fleetmap throws for bad input or failed I/O. The message
@@ -57,7 +59,7 @@ class Error : public std::runtime_error {
 
 inline const char* ToString(ErrorSource source) {
   static constexpr const char* kNames[] = {"config",   "output",  "io",     "geodesy", "plan",
-                                           "simulate", "capture", "mosaic", "report"};
+                                           "simulate", "capture", "mosaic", "report", "check"};
   return kNames[static_cast<int>(source)];
 }
 

@@ -11,6 +11,11 @@ add_library(fleetmap_imaging
   opencv_threads.cc
   photo_intrinsics.cc
   capture/capture.cc
+  check/photo_check.cc
+  check/photo_footprint.cc
+  check/photo_quality.cc
+  check/preview_map.cc
+  check/strip_overlap.cc
   capture/capture_files.cc
   capture/ground_truth.cc
   capture/photo_effects.cc

@@ -122,6 +122,30 @@ void ReadDjiXmp(const Exiv2::XmpData& xmp, PhotoTags* t) {
   const double flight = XmpNumber(xmp, "Xmp.drone-dji.FlightYawDegree");
   t->has_flight_yaw = std::isfinite(flight);
   if (t->has_flight_yaw) t->flight_yaw_deg = flight;
+  const double vx = XmpNumber(xmp, "Xmp.drone-dji.FlightXSpeed");
+  const double vy = XmpNumber(xmp, "Xmp.drone-dji.FlightYSpeed");
+  const double vz = XmpNumber(xmp, "Xmp.drone-dji.FlightZSpeed");
+  t->has_speed = std::isfinite(vx) && std::isfinite(vy) && std::isfinite(vz);
+  if (t->has_speed) t->speed_mps = std::sqrt(vx * vx + vy * vy + vz * vz);
+}
+
+// senseFly's eBee writes its height above take-off and its ground speed.
+void ReadSenseflyXmp(const Exiv2::XmpData& xmp, PhotoTags* t) {
+  static const bool once = [] {
+    Exiv2::XmpProperties::registerNs(kSenseflyXmpNamespace, "sensefly");
+    return true;
+  }();
+  (void)once;
+  const double height = XmpNumber(xmp, "Xmp.sensefly.Height");
+  if (!t->has_relative_altitude && std::isfinite(height)) {
+    t->has_relative_altitude = true;
+    t->relative_altitude_m = height;
+  }
+  const double speed = XmpNumber(xmp, "Xmp.sensefly.GroundSpeed");
+  if (!t->has_speed && std::isfinite(speed) && speed >= 0) {
+    t->has_speed = true;
+    t->speed_mps = speed;
+  }
 }
 
 // Millimetres per unit of FocalPlaneResolutionUnit: 2 inch (also the
@@ -280,6 +304,11 @@ std::optional<PhotoTags> ReadPhotoTags(const std::filesystem::path& path, std::s
       if (!std::isfinite(t.alt_m)) t.alt_m = 0.0;
     }
     ReadDjiXmp(image->xmpData(), &t);
+    ReadSenseflyXmp(image->xmpData(), &t);
+    if (auto* d = find("Exif.Photo.ExposureTime")) {
+      const double s = ToDouble(d->value());
+      if (std::isfinite(s) && s > 0 && s < 60) t.exposure_time_s = s;
+    }
     if (auto* d = find("Exif.GPSInfo.GPSImgDirection")) {
       t.heading_deg = ToDouble(d->value());
       t.has_heading = std::isfinite(t.heading_deg);

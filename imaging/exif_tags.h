@@ -44,7 +44,15 @@ struct PhotoTags {
   double gimbal_roll_deg = 0.0;
   bool has_flight_yaw = false;
   double flight_yaw_deg = 0.0;       ///< the aircraft's heading, clockwise from north
+  double exposure_time_s = 0.0;      ///< EXIF ExposureTime, 0 = unknown
+  /// The aircraft's ground speed as the photo was taken (DJI XMP
+  /// FlightX/Y/ZSpeed, senseFly XMP GroundSpeed), m/s.
+  bool has_speed = false;
+  double speed_mps = 0.0;
 };
+
+/// senseFly's XMP namespace (eBee): its Height is above the take-off point.
+inline constexpr const char* kSenseflyXmpNamespace = "http://ns.sensefly.com/sensefly/1.0/";
 
 /// DJI's XMP namespace, as DJI drones write it.
 inline constexpr const char* kDjiXmpNamespace = "http://www.dji.com/drone-dji/1.0/";

@@ -8,6 +8,8 @@ add_library(fleetmap_pipeline
   config/field_file.cc
   config/yaml_reader.cc
   capture_stage.cc
+  check_command.cc
+  check_outputs.cc
   cli.cc
   mission_summary.cc
   interrupt.cc

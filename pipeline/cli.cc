@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "core/text_format.h"
 #include "core/version.h"
+#include "pipeline/check_command.h"
 #include "pipeline/config/config.h"
 #include "pipeline/interrupt.h"
 #include "pipeline/mission_summary.h"
@@ -33,6 +34,7 @@ struct Request {
   std::string images_dir;
   imaging::MosaicOptions images_options;  // mosaic --images: no mission file to hold them
   std::string from_stage, only_stage;
+  CheckRequest check;
 };
 
 // The subcommands, once defined.
@@ -41,6 +43,7 @@ struct Commands {
   CLI::App* mosaic = nullptr;
   CLI::App* run = nullptr;
   CLI::App* report = nullptr;
+  CLI::App* check = nullptr;
   std::vector<CLI::App*> missions;  ///< the stages' subcommands and run
 };
 
@@ -113,6 +116,24 @@ CLI::App* AddMissionCommand(CLI::App& app, const std::string& name, const std::s
   return c;
 }
 
+// `check [MISSION.yaml] --images DIR... -o OUT`.
+CLI::App* AddCheckCommand(CLI::App& app, CheckRequest* r) {
+  CLI::App* c = app.add_subcommand(
+      "check", "Check a flight's photos (and, given the mission, its plan's coverage) in seconds");
+  c->add_option("mission", r->mission_path, "mission.yaml whose plan the photos were flown to");
+  c->add_option("--images", r->images, "a folder of the flight's photos (repeat for several)")
+      ->required()
+      ->expected(1, -1);
+  c->add_option("-o,--out", r->out_dir, "output directory")->capture_default_str();
+  c->add_option("--height-m", r->height_m,
+                "the flight's height above the ground, when the photos and no mission say it")
+      ->check(CLI::Range(1.0, 500.0));
+  c->add_option("--vehicles", r->vehicles, "re-fly plans for these vehicles only")->expected(1, -1);
+  c->footer("Exit 0 when the photos cover the plan (without a mission: none is flagged), " +
+            std::to_string(static_cast<int>(ExitCode::kCheckFailed)) + " when they do not.");
+  return c;
+}
+
 Commands DefineCommands(CLI::App& app, Request* r) {
   Commands c;
   c.validate = app.add_subcommand("validate", "Check a mission file and print its summary");
@@ -123,6 +144,7 @@ Commands DefineCommands(CLI::App& app, Request* r) {
     if (s.stage == Stage::kReport) c.report = c.missions.back();
   }
   c.run = AddMissionCommand(app, "run", "All stages, field to map", r);
+  c.check = AddCheckCommand(app, &r->check);
   c.missions.push_back(c.run);
   const std::vector<std::string> names = StageNames();
   CLI::Option* from = c.run->add_option(
@@ -223,6 +245,7 @@ int RunMission(const Request& r, const Commands& commands, CLI::App* c, std::ost
 
 int Dispatch(const Request& r, const Commands& commands, std::ostream& out, std::ostream& err) {
   if (commands.validate->parsed()) return Validate(r, out);
+  if (commands.check->parsed()) return RunCheck(r.check, out);
   if (commands.mosaic->parsed() && !r.images_dir.empty()) {
     if (!r.mission_path.empty()) {
       err << "fleetmap mosaic: give MISSION.yaml or --images, not both\n";

@@ -35,8 +35,8 @@ void CheckAbortTimes(const Config& config, const planning::SurveyPlan& survey) {
   }
 }
 
-/// One QGroundControl .plan per sortie: <id>.plan, or <id>_sortie1.plan,
-/// <id>_sortie2.plan, ... when the packs need several.
+}  // namespace
+
 void WriteQgcPlans(const Config& config, const planning::VehiclePlan& v,
                    const std::filesystem::path& dir) {
   const mission::Mission& m = config.mission;
@@ -53,15 +53,13 @@ void WriteQgcPlans(const Config& config, const planning::VehiclePlan& v,
   }
 }
 
+namespace {
+
 /// The negotiation and the plans, made to agree with the packs; one clear
 /// error, naming the mission file, when there are none or they fall short.
 planning::FleetPlan PlanOrExplain(const Config& config, std::ostream& log) {
   const mission::Mission& m = config.mission;
-  planning::SurveyLimits limits;
-  limits.reserve_fraction = config.negotiation.reserve_fraction;
-  limits.battery_swap_s = config.simulation.battery_swap_s;
-  limits.accel_mps2 = config.simulation.max_accel_mps2;
-  limits.allow_partial = config.allow_partial;
+  const planning::SurveyLimits limits = SurveyLimitsOf(config);
   planning::FleetPlan fleet;
   try {
     fleet = planning::PlanFleet(m, config.grid, config.coverage, config.negotiation, limits);
@@ -91,6 +89,15 @@ planning::FleetPlan PlanOrExplain(const Config& config, std::ostream& log) {
 }
 
 }  // namespace
+
+planning::SurveyLimits SurveyLimitsOf(const Config& config) {
+  planning::SurveyLimits limits;
+  limits.reserve_fraction = config.negotiation.reserve_fraction;
+  limits.battery_swap_s = config.simulation.battery_swap_s;
+  limits.accel_mps2 = config.simulation.max_accel_mps2;
+  limits.allow_partial = config.allow_partial;
+  return limits;
+}
 
 PlanOutcome RunPlanStage(const Config& config, const std::filesystem::path& out,
                          std::ostream& log, bool write) {

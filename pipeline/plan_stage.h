@@ -28,4 +28,12 @@ struct PlanOutcome {
 PlanOutcome RunPlanStage(const Config& config, const std::filesystem::path& out,
                          std::ostream& log, bool write = true);
 
+/// What the packs and the simulated flight allow the plans of `config`.
+planning::SurveyLimits SurveyLimitsOf(const Config& config);
+
+/// One QGroundControl .plan per sortie of `v` into `dir`: <id>.plan, or
+/// <id>_sortie1.plan, <id>_sortie2.plan, ... when the packs need several.
+void WriteQgcPlans(const Config& config, const planning::VehiclePlan& v,
+                   const std::filesystem::path& dir);
+
 }  // namespace fleetmap::pipeline

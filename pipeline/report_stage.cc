@@ -53,6 +53,8 @@ json ReadJson(const fs::path& p) {
   }
 }
 
+}  // namespace
+
 std::string Base64(const std::vector<unsigned char>& bytes) {
   static const char* kAlphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   std::string out;
@@ -67,6 +69,8 @@ std::string Base64(const std::vector<unsigned char>& bytes) {
   }
   return out;
 }
+
+namespace {
 
 std::vector<std::string> SplitCsv(const std::string& line) {
   std::vector<std::string> f;
@@ -213,10 +217,18 @@ reports::Overlay ReadOverlay(const fs::path& tif, int bands, GDALDataType type, 
   return overlay;
 }
 
+}  // namespace
+
+reports::Overlay ReadMapOverlay(const fs::path& tif) {
+  return ReadOverlay(tif, 4, GDT_Byte, [](const cv::Mat& m) { return m; });
+}
+
+namespace {
+
 // The map and its vegetation index, coloured from its 2nd to 98th
 // percentile, as overlays.
 void Overlays(const fs::path& map_dir, const json& summary, reports::ReportInputs* in) {
-  in->mosaic = ReadOverlay(map_dir / "mosaic.tif", 4, GDT_Byte, [](const cv::Mat& m) { return m; });
+  in->mosaic = ReadMapOverlay(map_dir / "mosaic.tif");
   const json v = summary.value("/mosaic/vegetation_index"_json_pointer, json::object());
   const double low = v.value("p2", 0.0), high = v.value("p98", 1.0);
   in->vegetation = ReadOverlay(map_dir / "vegetation.tif", 1, GDT_Float32, [&](const cv::Mat& m) {
@@ -254,7 +266,9 @@ json Geofences(const fs::path& plan_dir, const json& paths) {
 
 // Leaflet (its icons too, as data: URIs) and Chart.js from Debian's
 // packages, inlined so that the page works offline.
-void Libraries(reports::ReportInputs* in) {
+}  // namespace
+
+void LoadReportLibraries(reports::ReportInputs* in) {
   const fs::path js = "/usr/share/javascript";
   in->leaflet_js = ReadText(js / "leaflet" / "leaflet.js", true);
   in->leaflet_css = ReadText(js / "leaflet" / "leaflet.css", true);
@@ -271,6 +285,8 @@ void Libraries(reports::ReportInputs* in) {
   }
   in->chart_js = ReadText(js / "chart.js" / "chart.min.js", true);
 }
+
+namespace {
 
 // OUT/summary.json and OUT/timing.json, the first required.
 void ReadSummary(const fs::path& out, reports::ReportInputs* in) {
@@ -317,7 +333,7 @@ void RunReportStage(const Config& config, const fs::path& out, std::ostream& log
   in.series = ReadSeries(config, out / "flight");
   Overlays(out / "map", in.summary, &in);
   in.table_a1 = reports::TableA1FromCsv(ReadText(out / "flight" / "table_a1.csv", false));
-  Libraries(&in);
+  LoadReportLibraries(&in);
   StagedDir report(out, "report", config.digest);
   WritePage(in, report.path());
   WriteFileAtomic(report.path() / "partition.csv", reports::PartitionCsv(in.summary));
@@ -335,7 +351,7 @@ void RunMapReport(const fs::path& out, const std::string& digest, const std::str
   in.stages = StageNames();
   ReadSummary(out, &in);
   Overlays(out / "map", in.summary, &in);
-  Libraries(&in);
+  LoadReportLibraries(&in);
   StagedDir report(out, "report", digest);
   WritePage(in, report.path());
   report.Commit();

@@ -3,6 +3,7 @@
 #include <ostream>
 
 #include "pipeline/config/config.h"
+#include "reports/html_report.h"
 
 namespace fleetmap::pipeline {
 
@@ -19,5 +20,16 @@ void RunReportStage(const Config& config, const std::filesystem::path& out, std:
 /// OUT/summary.json; `digest` is the map's.
 void RunMapReport(const std::filesystem::path& out, const std::string& digest,
                   const std::string& name, std::ostream& log);
+
+/// Standard base64 (RFC 4648), for data: URIs.
+std::string Base64(const std::vector<unsigned char>& bytes);
+
+/// Leaflet (its icons as data: URIs) and Chart.js from Debian's packages,
+/// into the page's inputs; fleetmap::Error when they are not installed.
+void LoadReportLibraries(reports::ReportInputs* in);
+
+/// An RGBA GeoTIFF (a map, a preview) reduced for the page's map; none
+/// when it cannot be read.
+reports::Overlay ReadMapOverlay(const std::filesystem::path& tif);
 
 }  // namespace fleetmap::pipeline

@@ -15,6 +15,8 @@ add_library(fleetmap_planning
   survey/detour.cc
   survey/fleet_plan.cc
   survey/flown_coverage.cc
+  survey/photo_coverage.cc
+  survey/check_export.cc
   survey/geofence.cc
   survey/grid_angle_search.cc
   survey/plan_export.cc

@@ -1,6 +1,7 @@
 add_library(fleetmap_reports
   colour_ramp.cc
   flight_tables.cc
+  check_report.cc
   html_report.cc
   mosaic_summary.cc
   report_tables.cc

@@ -1,5 +1,7 @@
 #include "reports/html_report.h"
 
+#include "reports/check_report.h"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -112,6 +114,14 @@ constexpr const char* kScript = R"JS(<script>
     });
   });
   layers['waypoints'] = waypoints;
+  if ((FLEETMAP.cells.features || []).length) {
+    const shade = {covered: '#2ca02c', weak: '#ff8c00', missed: '#e00000'};
+    const cells = L.geoJSON(FLEETMAP.cells, {style: (f) => ({color: shade[f.properties.status],
+      weight: 0.5, fillColor: shade[f.properties.status],
+      fillOpacity: f.properties.status === 'covered' ? 0.15 : 0.55})}).addTo(map);
+    layers['cells checked'] = cells;
+    bounds = bounds || cells.getBounds();
+  }
   if ((FLEETMAP.missed.features || []).length) {
     layers['cells never photographed'] = L.geoJSON(FLEETMAP.missed,
       {style: () => ({color: '#ff00ff', weight: 1, fillColor: '#ff00ff', fillOpacity: 0.5})}).addTo(map);
@@ -171,6 +181,11 @@ void Intro(const json& s, std::ostringstream& h) {
       << m.value("vehicles", 0) << (m.value("vehicles", 0) == 1 ? " vehicle" : " vehicles")
       << ", fleetmap "
       << Escape(m.value("fleetmap_version", "")) << ".</p>\n";
+  } else if (s.contains("check")) {
+    const json& c = s["check"];
+    h << "<p>" << c.value("photos", 0) << " photos checked, " << c["flagged_photos"].size()
+      << " flagged; heights from " << Escape(c.value("height_source", "")) << "; EPSG:"
+      << c.value("epsg", 0) << ". The map under the cells is the quick preview (check/preview.tif).</p>\n";
   } else {
     const json& mo = s.value("mosaic", json::object());
     h << "<p>" << mo.value("photos_in_map", 0) << " of " << mo.value("photos_input", 0)
@@ -526,6 +541,7 @@ void Scripts(const ReportInputs& in, std::ostringstream& h) {
   const json data = {{"partition", or_empty(in.partition)}, {"paths", or_empty(in.paths)},
                      {"footprints", or_empty(in.footprints)}, {"series", series},
                      {"fences", or_empty(in.fences)}, {"missed", or_empty(in.missed_cells)},
+                     {"cells", or_empty(in.checked_cells)},
                      {"mosaic", OverlayJson(in.mosaic)},
                      {"vegetation", OverlayJson(in.vegetation)}};
   h << "<script>" << in.leaflet_js << "</script>\n<script>" << in.chart_js << "</script>\n"
@@ -553,6 +569,7 @@ std::string HtmlReport(const ReportInputs& in) {
   if (!mosaic.value("photos_not_in_map", json::array()).empty()) {
     NotInMapSection(mosaic["photos_not_in_map"], h);
   }
+  if (s.contains("check")) CheckSections(s["check"], in.thumbnails_png_base64, h);
   if (!in.timing.empty()) TimingSection(in.timing, in.stages, h);
   if (!in.series.empty()) ChartsSection(in.series, h);
   Scripts(in, h);

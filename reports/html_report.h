@@ -1,5 +1,6 @@
 #pragma once
 #include <nlohmann/json.hpp>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,9 @@ struct ReportInputs {
   /// (the no-fly zones, once, with inclusion false).
   nlohmann::json fences;
   nlohmann::json missed_cells;  ///< OUT/flight/missed_cells.geojson
+  nlohmann::json checked_cells;  ///< `check`: the plan's cells with their `status`
+  /// `check`: the flagged photos' previews (PNG, base64), by photo name.
+  std::map<std::string, std::string> thumbnails_png_base64;
   std::vector<VehicleSeries> series;
   Overlay mosaic;             ///< the map, reduced
   Overlay vegetation;         ///< the vegetation index in colour (ColourIndex)

@@ -12,6 +12,7 @@ add_executable(fleetmap_tests
   mission/field_test.cc
   mission/camera_test.cc
   pipeline/config_test.cc
+  pipeline/check_test.cc
   pipeline/cli_test.cc
   pipeline/bad_input_test.cc
   pipeline/output_folder_test.cc

@@ -7,6 +7,8 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <numeric>
+#include <tuple>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -81,6 +83,15 @@ void Skip(const std::filesystem::path& file, const std::string& why, PhotoSet* s
 
 }  // namespace
 
+int ReducedColorFlag(int reduction) {
+  switch (reduction) {
+    case 8: return cv::IMREAD_REDUCED_COLOR_8;
+    case 4: return cv::IMREAD_REDUCED_COLOR_4;
+    case 2: return cv::IMREAD_REDUCED_COLOR_2;
+    default: return cv::IMREAD_COLOR;
+  }
+}
+
 cv::Mat DecodeImage(const std::filesystem::path& path, int flags) {
   try {
     return cv::imread(path.string(), flags);
@@ -93,9 +104,9 @@ namespace {
 
 // Why a photo's bytes cannot be used ("" when they can): its format, its
 // tags, an image size no decoder should allocate, a truncated JPEG, data
-// that does not decode. `probe` is the data decoded at 1/8.
-std::string BytesProblem(const std::filesystem::path& path, std::optional<PhotoTags>* tags,
-                         cv::Mat* probe) {
+// that does not decode. `probe` is the data decoded at 1/`reduction`.
+std::string BytesProblem(const std::filesystem::path& path, const ProbeHook* hook,
+                         std::optional<PhotoTags>* tags, int* reduction, cv::Mat* probe) {
   if (const std::optional<std::string> why = InputFileProblem(path, kMaxPhotoFileBytes)) return *why;
   const PhotoFormat format = FormatOf(path);
   if (format == PhotoFormat::kNone) return "not a JPEG, PNG or TIFF file (by its first bytes)";
@@ -115,23 +126,24 @@ std::string BytesProblem(const std::filesystem::path& path, std::optional<PhotoT
   if (format == PhotoFormat::kJpeg && !JpegIsComplete(path)) {
     return "the JPEG is truncated (no end-of-image marker)";
   }
-  *probe = DecodeImage(path, cv::IMREAD_REDUCED_COLOR_8);
+  *reduction = hook && hook->reduction ? hook->reduction(t.data_width_px) : 8;
+  *probe = DecodeImage(path, ReducedColorFlag(*reduction));
   if (probe->empty()) return "the image data cannot be decoded";
   return "";
 }
 
 // The photo's size as the decoders give it: the data's, turned by the
 // Orientation tag (5 to 8 swap the sides; EXIF's pixel dimensions are the
-// camera's and often outlive a resize), checked against the 1/8 decode;
+// camera's and often outlive a resize), checked against the 1/`r` decode;
 // its preview.
-std::string SizeProblem(const PhotoTags& tags, const cv::Mat& probe, Photo* p) {
+std::string SizeProblem(const PhotoTags& tags, const cv::Mat& probe, int r, Photo* p) {
   const bool turned = tags.orientation >= 5;
   p->width_px = turned ? tags.data_height_px : tags.data_width_px;
   p->height_px = turned ? tags.data_width_px : tags.data_height_px;
   if (p->width_px < 16 || p->height_px < 16 || p->width_px > 100000 || p->height_px > 100000 ||
-      std::abs(probe.cols * 8 - p->width_px) > 8 || std::abs(probe.rows * 8 - p->height_px) > 8) {
+      std::abs(probe.cols * r - p->width_px) > r || std::abs(probe.rows * r - p->height_px) > r) {
     return "its image data (" + std::to_string(probe.cols) + " x " + std::to_string(probe.rows) +
-           " px at 1/8) disagrees with its header (" + std::to_string(p->width_px) + " x " +
+           " px at 1/" + std::to_string(r) + ") disagrees with its header (" + std::to_string(p->width_px) + " x " +
            std::to_string(p->height_px) + " px) or is out of range";
   }
   if (probe.cols > kPreviewWidthPx) {
@@ -188,6 +200,9 @@ void TakeAttitude(const PhotoTags& tags, const Geotag& tag, Photo* p) {
   p->has_relative_altitude = tags.has_relative_altitude;
   p->relative_altitude_m = tags.relative_altitude_m;
   p->capture_time = tags.date_time;
+  p->exposure_time_s = tags.exposure_time_s;
+  p->has_speed = tags.has_speed;
+  p->speed_mps = tags.speed_mps;
 }
 
 // Intrinsics for the stored pixels, then turned with them; a focal length
@@ -235,24 +250,27 @@ bool FileStamp(const std::filesystem::path& path, std::uintmax_t* bytes, std::in
 std::optional<Photo> ReadPhoto(const std::filesystem::path& path,
                                const std::optional<Geotag>& sidecar,
                                const std::optional<mission::Camera>& fallback_camera,
-                               double sensor_width_mm, Geotag* geotag, std::string* why) {
+                               double sensor_width_mm, Geotag* geotag, std::string* why,
+                               const ProbeHook* hook) {
   std::optional<PhotoTags> tags;
   cv::Mat probe;
+  int reduction = 8;
   Photo p;
   p.path = path;
   p.name = path.filename().string();
   // Stamped before it is read: a change while it is read shows later.
   const bool stamped = FileStamp(path, &p.file_bytes, &p.file_time_ns);
   Geotag tag;
-  *why = BytesProblem(path, &tags, &probe);
+  *why = BytesProblem(path, hook, &tags, &reduction, &probe);
   if (why->empty() && !stamped) *why = "its size and time cannot be read";
-  if (why->empty()) *why = SizeProblem(*tags, probe, &p);
+  if (why->empty()) *why = SizeProblem(*tags, probe, reduction, &p);
   if (why->empty()) *why = GeotagProblem(*tags, sidecar, &tag);
   if (!why->empty()) return std::nullopt;
   TakeAttitude(*tags, tag, &p);
   *why = IntrinsicsProblem(*tags, fallback_camera, sensor_width_mm, &p);
   if (!why->empty()) return std::nullopt;
   if (geotag) *geotag = tag;
+  if (hook && hook->seen) hook->seen(path, probe, reduction);
   return p;
 }
 
@@ -307,7 +325,7 @@ struct Geo {
 std::vector<Geo> ReadPhotos(const std::vector<std::filesystem::path>& files,
                             const std::map<std::string, Geotag>& sidecar,
                             const std::optional<mission::Camera>& fallback_camera,
-                            double sensor_width_mm, PhotoSet* set) {
+                            double sensor_width_mm, const ProbeHook* hook, PhotoSet* set) {
   struct Read {
     std::optional<Photo> photo;
     Geotag tag;
@@ -319,7 +337,7 @@ std::vector<Geo> ReadPhotos(const std::vector<std::filesystem::path>& files,
       const auto side = sidecar.find(files[k].filename().string());
       read[k].photo = ReadPhoto(
           files[k], side == sidecar.end() ? std::nullopt : std::optional<Geotag>(side->second),
-          fallback_camera, sensor_width_mm, &read[k].tag, &read[k].why);
+          fallback_camera, sensor_width_mm, &read[k].tag, &read[k].why, hook);
     }
   });
   std::vector<Geo> found;
@@ -505,16 +523,16 @@ void ReadGcps(const std::filesystem::path& gcp_file, PhotoSet* set) {
 PhotoSet LoadPhotoSet(const std::filesystem::path& dir,
                       const std::optional<mission::Camera>& fallback_camera,
                       double sensor_width_mm, const std::filesystem::path& gcp_file,
-                      const std::filesystem::path& geo_file) {
+                      const std::filesystem::path& geo_file, const ProbeHook* hook) {
   PhotoSet set;
   const std::vector<std::filesystem::path> files = ImageFiles(dir, &set);
   set.image_files = files;
   const std::map<std::string, Geotag> sidecar = ReadGeoFile(geo_file, &set.warnings);
-  std::vector<Geo> found = ReadPhotos(files, sidecar, fallback_camera, sensor_width_mm, &set);
+  std::vector<Geo> found = ReadPhotos(files, sidecar, fallback_camera, sensor_width_mm, hook, &set);
   if (found.size() < 2) {
     std::string msg = dir.string() + ": " + std::to_string(found.size()) +
                       " usable photo(s) of " + std::to_string(files.size()) +
-                      " image file(s); a mosaic needs at least 2";
+                      " image file(s); fleetmap needs at least 2 to place them";
     for (const std::string& w : set.warnings) msg += "\n  " + w;
     throw Error(ErrorSource::kMosaic, msg);
   }
@@ -552,6 +570,16 @@ void RequireUnchangedSince(const PhotoSet& set, const std::filesystem::path& dir
   throw Error(ErrorSource::kMosaic, Printable(dir.string(), 400) + ": " + what +
                                         " while the photos were mapped: are they still being "
                                         "copied? Map them once the copy is complete");
+}
+
+std::vector<int> CaptureOrder(const PhotoSet& set) {
+  std::vector<int> order(set.photos.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return std::tie(set.photos[a].capture_time, set.photos[a].name) <
+           std::tie(set.photos[b].capture_time, set.photos[b].name);
+  });
+  return order;
 }
 
 }  // namespace fleetmap::imaging

@@ -2,6 +2,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <opencv2/core.hpp>
 #include <optional>
 #include <string>
@@ -34,6 +35,9 @@ struct Photo {
   bool has_relative_altitude = false;
   double relative_altitude_m = 0.0;  ///< above the take-off point (DJI XMP)
   std::string capture_time;    ///< EXIF DateTimeOriginal, "" when none
+  double exposure_time_s = 0.0;  ///< EXIF ExposureTime, 0 = unknown
+  bool has_speed = false;      ///< the drone's ground speed is known (XMP)
+  double speed_mps = 0.0;
   /// The file as it was read: a photo that changes later (still being
   /// copied) would map other pixels than it was matched by.
   std::uintmax_t file_bytes = 0;
@@ -65,6 +69,18 @@ struct Geotag {
   std::string reference_problem;
 };
 
+/// What a caller wants of the one decode that proves each photo whole:
+/// its reduction (1, 2, 4 or 8) by the photo's width, px (8 when not
+/// given), and to see the decode (called from the reading threads, for
+/// usable photos only).
+struct ProbeHook {
+  std::function<int(int width_px)> reduction;
+  std::function<void(const std::filesystem::path& path, const cv::Mat& bgr, int reduction)> seen;
+};
+
+/// The cv::imread flag of a colour decode reduced 1, 2, 4 or 8 times.
+int ReducedColorFlag(int reduction);
+
 /// One image file as a mosaic input: EXIF (exiv2), a reduced decode to prove
 /// the data is whole, the geotag (`sidecar` when given, else EXIF GPS) and
 /// the intrinsics (EXIF, else `fallback_camera`). nullopt, with `why` saying
@@ -79,7 +95,8 @@ struct Geotag {
 std::optional<Photo> ReadPhoto(const std::filesystem::path& path,
                                const std::optional<Geotag>& sidecar,
                                const std::optional<mission::Camera>& fallback_camera,
-                               double sensor_width_mm, Geotag* geotag, std::string* why);
+                               double sensor_width_mm, Geotag* geotag, std::string* why,
+                               const ProbeHook* hook = nullptr);
 
 /// cv::imread(path, flags), with an empty Mat where OpenCV would throw
 /// (a reduced decode of a PNG or TIFF smaller than the reduction does).
@@ -114,7 +131,8 @@ struct PhotoSet {
 PhotoSet LoadPhotoSet(const std::filesystem::path& dir,
                       const std::optional<mission::Camera>& fallback_camera,
                       double sensor_width_mm, const std::filesystem::path& gcp_file,
-                      const std::filesystem::path& geo_file = {});
+                      const std::filesystem::path& geo_file = {},
+                      const ProbeHook* hook = nullptr);
 
 /// Throws fleetmap::Error (exit 2) when a photo of `set` is not as it was
 /// read (its size or time changed, or it is gone), or the folder `dir`
@@ -122,5 +140,8 @@ PhotoSet LoadPhotoSet(const std::filesystem::path& dir,
 /// copied gave a map with a grey third and "79 of 79 registered". The
 /// message names the photos.
 void RequireUnchangedSince(const PhotoSet& set, const std::filesystem::path& dir);
+
+/// The photos of `set` in the order they were taken: EXIF time, then name.
+std::vector<int> CaptureOrder(const PhotoSet& set);
 
 }  // namespace fleetmap::imaging

@@ -73,6 +73,13 @@ Utm Grid::Center(int index) const {
   return origin + (Col(index) + 0.5) * cell_w_m * u + (Row(index) + 0.5) * cell_h_m * v;
 }
 
+mission::Ring Grid::Corners(int index, double grow_u_m, double grow_v_m) const {
+  const Utm u(std::cos(angle_rad), std::sin(angle_rad)), v(-u.y(), u.x());
+  const Utm du = (0.5 * cell_w_m + grow_u_m) * u, dv = (0.5 * cell_h_m + grow_v_m) * v;
+  const Utm c = Center(index);
+  return {c - du - dv, c + du - dv, c + du + dv, c - du + dv};
+}
+
 Utm Grid::ToGrid(const Utm& p) const {
   const Utm u(std::cos(angle_rad), std::sin(angle_rad)), v(-u.y(), u.x());
   const Utm d = p - origin;

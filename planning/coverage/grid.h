@@ -35,6 +35,9 @@ struct Grid {
     return row >= 0 && row < rows && col >= 0 && col < cols;
   }
   mission::Utm Center(int index) const;
+  /// The cell's corners, counter-clockwise, the cell grown by `grow_u_m`
+  /// and `grow_v_m` on each side.
+  mission::Ring Corners(int index, double grow_u_m = 0.0, double grow_v_m = 0.0) const;
   /// Continuous (col, row) coordinates of a point: cell (r, c) spans
   /// [c, c+1) x [r, r+1).
   mission::Utm ToGrid(const mission::Utm& p) const;

@@ -43,12 +43,9 @@ FlownCoverage MeasureFlownCoverage(const SurveyPlan& plan, const std::vector<Tak
 
 std::string MissedCellsGeoJson(const Grid& g, const std::vector<int>& missed,
                                const mission::GeoFrame& frame) {
-  const mission::Utm u(std::cos(g.angle_rad), std::sin(g.angle_rad)), v(-u.y(), u.x());
-  const mission::Utm du = 0.5 * g.cell_w_m * u, dv = 0.5 * g.cell_h_m * v;
   json features = json::array();
   for (int i : missed) {
-    const mission::Utm c = g.Center(i);
-    const json ring = GeoJsonRing({c - du - dv, c + du - dv, c + du + dv, c - du + dv}, frame);
+    const json ring = GeoJsonRing(g.Corners(i), frame);
     features.push_back({{"type", "Feature"},
                         {"properties", {{"cell", g.CellName(i)}}},
                         {"geometry", {{"type", "Polygon"}, {"coordinates", {ring}}}}});

@@ -31,6 +31,18 @@ json GeoJsonRing(const mission::Ring& ring, const mission::GeoFrame& frame,
   return coords;
 }
 
+std::string KmlCoordinates(const mission::Ring& unwound, const mission::GeoFrame& frame,
+                           mission::Winding winding) {
+  const mission::Ring ring = mission::Wound(unwound, winding);
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(7);
+  for (size_t i = 0; i <= ring.size(); ++i) {
+    const mission::LatLon ll = frame.ToLatLon(ring[i % ring.size()]);
+    s << ll.lon_deg << "," << ll.lat_deg << ",0 ";
+  }
+  return s.str();
+}
+
 namespace {
 
 json QgcItem(int id, int command, int frame, const json& params,
@@ -45,18 +57,6 @@ json QgcItem(int id, int command, int frame, const json& params,
   return item;
 }
 
-// A KML ring, closed, wound as asked.
-std::string KmlCoordinates(const mission::Ring& unwound, const mission::GeoFrame& frame,
-                           mission::Winding winding) {
-  const mission::Ring ring = mission::Wound(unwound, winding);
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(7);
-  for (size_t i = 0; i <= ring.size(); ++i) {
-    const mission::LatLon ll = frame.ToLatLon(ring[i % ring.size()]);
-    s << ll.lon_deg << "," << ll.lat_deg << ",0 ";
-  }
-  return s.str();
-}
 
 json QgcFencePolygon(const std::vector<mission::LatLon>& ring, bool inclusion) {
   json points = json::array();

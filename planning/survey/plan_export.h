@@ -15,6 +15,9 @@ namespace fleetmap::planning {
 nlohmann::json GeoJsonRing(const mission::Ring& ring, const mission::GeoFrame& frame,
                            mission::Winding winding = mission::kOuterWinding);
 
+/// A ring as KML coordinates ("lon,lat,0 ..."), closed, wound as asked.
+std::string KmlCoordinates(const mission::Ring& ring, const mission::GeoFrame& frame,
+                           mission::Winding winding);
 /// The partition as RFC 7946 GeoJSON (WGS84, 7 decimals ~ 1 cm): one feature
 /// per vehicle with `vehicle`, `area_m2`, `share` and, when it is out,
 /// `note`.

@@ -652,6 +652,35 @@ std::vector<double> AnglesToPlan(const mission::Mission& mission, const GridOpti
   return search.to_plan_rad;
 }
 
+SurveyPlan PlanReflight(const mission::Mission& mission, const SurveyPlan& flown,
+                        const std::vector<int>& cells, const GridOptions& options,
+                        const CoverageOptions& coverage, const SurveyLimits& limits) {
+  std::vector<int> members;
+  for (const VehiclePlan& v : flown.vehicles) {
+    for (size_t i = 0; i < mission.fleet.size(); ++i) {
+      if (mission.fleet[i].id == v.id) members.push_back(static_cast<int>(i));
+    }
+  }
+  Grid grid = flown.grid;
+  std::vector<char> wanted(grid.state.size(), 0);
+  for (int c : cells) wanted[c] = 1;
+  for (size_t c = 0; c < grid.state.size(); ++c) {
+    if (!wanted[c] && grid.state[c] == CellState::kTarget) grid.state[c] = CellState::kOutside;
+  }
+  SurveyPlan all = PlanVehiclesOnGrid(mission, options, coverage, limits, members, std::move(grid));
+  SurveyPlan out = all;
+  out.vehicles.clear();
+  out.warnings.clear();
+  for (VehiclePlan& v : all.vehicles) {
+    if (v.cells > 0) out.vehicles.push_back(std::move(v));
+  }
+  for (const std::string& w : all.warnings) {
+    if (w.find("has no cell to photograph") == std::string::npos) out.warnings.push_back(w);
+  }
+  Separate(options, &out);
+  return out;
+}
+
 SurveyPlan PlanSurvey(const mission::Mission& mission, const NegotiationResult& negotiation,
                       const GridOptions& options, const CoverageOptions& coverage,
                       const SurveyLimits& limits) {

@@ -104,6 +104,15 @@ SurveyPlan PlanSurvey(const mission::Mission& mission,
                       const GridOptions& grid, const CoverageOptions& coverage,
                       double reserve_fraction);
 
+/// The plan that photographs `cells` (target cells of `flown.grid`) again:
+/// each by the vehicle whose share holds it, at its altitude, along the
+/// coverage planner's path, cut into sorties by its packs, take-offs
+/// delayed to keep the vehicles apart. Vehicles with nothing to fly are
+/// left out.
+SurveyPlan PlanReflight(const mission::Mission& mission, const SurveyPlan& flown,
+                        const std::vector<int>& cells, const GridOptions& options,
+                        const CoverageOptions& coverage, const SurveyLimits& limits);
+
 /// When the fleet is done: the last landing, start delays included, s.
 double FleetDoneS(const SurveyPlan& survey);
 

@@ -95,17 +95,6 @@ std::vector<double> InitialYaws(const PhotoSet& set, const std::vector<PhotoPair
   return yaw;
 }
 
-// The photos in capture order: EXIF time, then name.
-std::vector<int> CaptureOrder(const PhotoSet& set) {
-  std::vector<int> order(set.photos.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-    return std::tie(set.photos[a].capture_time, set.photos[a].name) <
-           std::tie(set.photos[b].capture_time, set.photos[b].name);
-  });
-  return order;
-}
-
 }  // namespace
 
 // Step 1: one set of intrinsics per camera key, every camera at its geotag.

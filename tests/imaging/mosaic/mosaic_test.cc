@@ -657,7 +657,7 @@ TEST(Mosaic, FewerThanTwoUsablePhotosIsAClearError) {
   const fs::path out = testing_util::FreshDir("one_photo_out");
   auto r = RunFleetmap({"mosaic", "--images", dir.string(), "-o", out.string()});
   EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_NE(r.err.find("0 usable photo(s) of 1 image file(s); a mosaic needs at least 2"),
+  EXPECT_NE(r.err.find("0 usable photo(s) of 1 image file(s); fleetmap needs at least 2 to place them"),
             std::string::npos)
       << r.err;
   EXPECT_NE(r.err.find("broken.jpg"), std::string::npos) << r.err;
