@@ -15,6 +15,7 @@ add_library(fleetmap_imaging
   check/photo_footprint.cc
   check/photo_quality.cc
   check/preview_map.cc
+  check/registration.cc
   check/strip_overlap.cc
   capture/capture_files.cc
   capture/ground_truth.cc

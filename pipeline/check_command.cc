@@ -211,6 +211,8 @@ int RunCheck(const CheckRequest& r, std::ostream& log) {
   });
   const imaging::PhotoSet& set = res.loaded.set;
   for (const std::string& w : set.warnings) log << "warning: " << w << "\n";
+  res.registration = imaging::RegisterPhotos(set, res.loaded.features);
+  res.timing["match_s"] = res.registration.time_s;
   if (in.config) {
     res.timing["plan_s"] = TimedS([&] {
       std::ostringstream quiet;  // the plan stage's own lines are for `fleetmap plan`
@@ -218,7 +220,7 @@ int RunCheck(const CheckRequest& r, std::ostream& log) {
     });
   }
   res.heights = Heights(set, res.plan ? &*res.plan : nullptr, r);
-  res.photos = imaging::CheckPhotos(res.loaded, res.heights, imaging::QualityLimits());
+  res.photos = imaging::CheckPhotos(res.loaded, res.registration, res.heights, imaging::QualityLimits());
   res.timing["footprints_s"] = res.photos.footprints_s;
   res.timing["preview_s"] = res.photos.preview_s;
   if (in.config) {

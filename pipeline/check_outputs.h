@@ -37,6 +37,7 @@ struct PlanComparison {
 struct CheckResult {
   imaging::CheckPhotoSet loaded;
   std::optional<planning::SurveyPlan> plan;
+  imaging::Registration registration;
   imaging::HeightSource heights;
   imaging::PhotoCheck photos;
   std::optional<PlanComparison> comparison;

@@ -38,7 +38,10 @@ mission::Box FootprintBox(const std::vector<std::optional<GroundFootprint>>& fp,
 
 }  // namespace
 
-// The look of each photo as it is decoded, and its view for the preview.
+constexpr int kMatchWidthPx = 1024;
+
+// The look of each photo as it is decoded, its view for the preview and
+// its features for the quick match.
 class Probes {
  public:
   ProbeHook Hook() {
@@ -51,15 +54,24 @@ class Probes {
     const auto it = seen_.find(p.path);
     out->looks.push_back(it == seen_.end() ? PhotoLook() : it->second.look);
     out->views.push_back(it == seen_.end() ? cv::Mat() : it->second.view);
+    out->features.push_back(it == seen_.end() ? PhotoFeatures() : it->second.features);
   }
 
  private:
   struct Probe {
     PhotoLook look;
     cv::Mat view;
+    PhotoFeatures features;
   };
   void Seen(const std::filesystem::path& path, const cv::Mat& bgr, int reduction) {
-    Probe p{MeasureLook(bgr), bgr};
+    Probe p{MeasureLook(bgr), bgr, {}};
+    cv::Mat gray;
+    cv::cvtColor(bgr, gray, cv::COLOR_BGR2GRAY);
+    // The headings need a few good matches a photo, not the mosaic's
+    // precision: features at most kMatchWidthPx wide.
+    while (gray.cols > kMatchWidthPx) cv::pyrDown(gray, gray);
+    p.features = DetectFeaturesIn(gray, cv::Size2d(bgr.cols * reduction, bgr.rows * reduction),
+                                  QuickMatchOptions());
     const double scale = reduction / kPreviewGsdFactor;
     if (scale < 1.0) cv::resize(bgr, p.view, cv::Size(), scale, scale, cv::INTER_AREA);
     std::lock_guard<std::mutex> lock(mutex_);
@@ -105,12 +117,18 @@ CheckPhotoSet LoadCheckPhotos(const std::vector<PhotoFolder>& folders,
   return out;
 }
 
-PhotoCheck CheckPhotos(const CheckPhotoSet& photos, const HeightSource& heights,
-                       const QualityLimits& limits) {
+PhotoCheck CheckPhotos(const CheckPhotoSet& photos, const Registration& registration,
+                       const HeightSource& heights, const QualityLimits& limits) {
   const PhotoSet& set = photos.set;
   PhotoCheck check;
   auto t0 = std::chrono::steady_clock::now();
-  const std::vector<double> heading = PhotoHeadingsDeg(set);
+  std::vector<double> heading = PhotoHeadingsDeg(set);
+  for (size_t i = 0; i < set.photos.size(); ++i) {
+    if (!set.photos[i].has_heading && i < registration.heading_deg.size() &&
+        std::isfinite(registration.heading_deg[i])) {
+      heading[i] = registration.heading_deg[i];
+    }
+  }
   const size_t n = set.photos.size();
   check.footprints.resize(n);
   std::vector<double> gsds;

@@ -8,6 +8,7 @@
 #include "imaging/check/photo_footprint.h"
 #include "imaging/check/photo_quality.h"
 #include "imaging/check/preview_map.h"
+#include "imaging/check/registration.h"
 #include "imaging/check/strip_overlap.h"
 #include "imaging/mosaic/photo_set.h"
 
@@ -28,6 +29,7 @@ struct CheckPhotoSet {
   PhotoSet set;
   std::vector<PhotoLook> looks;  ///< per photo
   std::vector<cv::Mat> views;    ///< per photo, 1/kPreviewGsdFactor of its size, for the preview
+  std::vector<PhotoFeatures> features;  ///< per photo, for the quick match
   int reduction = 1;             ///< of the first photo's decode
 };
 CheckPhotoSet LoadCheckPhotos(const std::vector<PhotoFolder>& folders,
@@ -53,9 +55,10 @@ struct PhotoCheck {
 /// The preview map's pixel, in GSDs of the photos.
 inline constexpr double kPreviewGsdFactor = 8.0;
 
-/// Footprints at `heights`, the photos judged by their looks, and the
-/// preview painted from their views.
-PhotoCheck CheckPhotos(const CheckPhotoSet& photos, const HeightSource& heights,
-                       const QualityLimits& limits);
+/// Footprints at `heights`, looking along each photo's own heading, else
+/// the one `registration` found, else its course; the photos judged by
+/// their looks, and the preview painted from their views.
+PhotoCheck CheckPhotos(const CheckPhotoSet& photos, const Registration& registration,
+                       const HeightSource& heights, const QualityLimits& limits);
 
 }  // namespace fleetmap::imaging

@@ -9,6 +9,8 @@ namespace fleetmap::imaging {
 namespace {
 
 constexpr double kRadPerDeg = std::numbers::pi / 180.0;
+// Photos of one altitude layer: ground resolutions within this factor.
+constexpr double kSameLayerGsdFactor = 1.1;
 
 // The unit ground vector of a compass heading (east, north).
 Eigen::Vector2d Forward(double heading_deg) {
@@ -35,30 +37,52 @@ double CourseDeg(const Photo& a, const Photo& b) {
   return std::fmod(std::atan2(d.x(), d.y()) / kRadPerDeg + 360.0, 360.0);
 }
 
-// Capture-order runs of photos with a footprint, cut where the course
-// turns or the step is a gap.
+// The usual step along a strip, m: the median distance from each photo to
+// the nearest of the few taken after it (several vehicles' photos are
+// interleaved in time, each its own next among them).
+constexpr int kLookAhead = 4;
+double UsualStepM(const PhotoSet& set, const std::vector<int>& order) {
+  std::vector<double> steps;
+  for (size_t k = 0; k + 1 < order.size(); ++k) {
+    double best = INFINITY;
+    for (size_t j = k + 1; j < order.size() && j <= k + kLookAhead; ++j) {
+      const double d = (set.photos[order[j]].gps - set.photos[order[k]].gps).head<2>().norm();
+      if (d > 0.0) best = std::min(best, d);
+    }
+    if (std::isfinite(best)) steps.push_back(best);
+  }
+  return steps.empty() ? 0.0 : Median(steps);
+}
+
+// Each photo, in capture order, goes on with the strip whose last photo is
+// nearest, within kStripGapFactor usual steps and on its course; else it
+// starts a strip. Vehicles flying at once, their photos interleaved in
+// time, each keep their own strips.
 std::vector<Strip> Runs(const PhotoSet& set, const std::vector<std::optional<GroundFootprint>>& fp) {
   std::vector<int> order;
   for (int i : CaptureOrder(set)) {
     if (fp[i]) order.push_back(i);
   }
-  std::vector<double> steps;
-  for (size_t k = 1; k < order.size(); ++k) {
-    steps.push_back((set.photos[order[k]].gps - set.photos[order[k - 1]].gps).head<2>().norm());
-  }
-  const double usual = steps.empty() ? 0.0 : Median(steps);
+  const double reach = kStripGapFactor * UsualStepM(set, order);
   std::vector<Strip> strips;
-  for (size_t k = 0; k < order.size(); ++k) {
-    const bool gap = k > 0 && steps[k - 1] > kStripGapFactor * usual;
-    const double course = k > 0 ? CourseDeg(set.photos[order[k - 1]], set.photos[order[k]]) : 0.0;
-    Strip* s = strips.empty() ? nullptr : &strips.back();
-    const bool turn = s && s->photos.size() > 1 && TurnDeg(course, s->heading_deg) > kStripTurnDeg;
-    if (!s || gap || turn) {
-      strips.push_back({{order[k]}, fp[order[k]]->heading_deg});
+  for (int i : order) {
+    Strip* best = nullptr;
+    double best_d = reach;
+    for (Strip& s : strips) {
+      const Photo& last = set.photos[s.photos.back()];
+      const double d = (set.photos[i].gps - last.gps).head<2>().norm();
+      if (d > best_d || d <= 0.0) continue;
+      if (s.photos.size() > 1 && TurnDeg(CourseDeg(last, set.photos[i]), s.heading_deg) > kStripTurnDeg) continue;
+      best = &s;
+      best_d = d;
+    }
+    if (!best) {
+      strips.push_back({{i}, fp[i]->heading_deg});
       continue;
     }
-    if (s->photos.size() == 1) s->heading_deg = course;  // the strip's course, from its first step
-    s->photos.push_back(order[k]);
+    // The strip's course, from its first step.
+    if (best->photos.size() == 1) best->heading_deg = CourseDeg(set.photos[best->photos[0]], set.photos[i]);
+    best->photos.push_back(i);
   }
   return strips;
 }
@@ -78,13 +102,21 @@ void MeasureFront(const PhotoSet& set, const std::vector<std::optional<GroundFoo
 }
 
 void MeasureSide(const PhotoSet& set, const std::vector<std::optional<GroundFootprint>>& fp,
-                 const std::vector<int>& strip_of, int self, Strip* s) {
+                 const std::vector<int>& strip_of, int self, std::vector<Strip>* strips) {
+  Strip* s = &(*strips)[self];
   std::vector<double> overlap;
   const Eigen::Vector2d ahead = Forward(s->heading_deg);
   for (int a : s->photos) {
     double nearest = INFINITY;
     for (size_t b = 0; b < set.photos.size(); ++b) {
-      if (!fp[b] || strip_of[b] == self) continue;
+      if (!fp[b] || strip_of[b] < 0 || strip_of[b] == self) continue;
+      // Beside it: a parallel strip (either way) of the same layer.
+      const double course = (*strips)[strip_of[b]].heading_deg;
+      if (std::min(TurnDeg(course, s->heading_deg), TurnDeg(course + 180.0, s->heading_deg)) >
+              kStripTurnDeg ||
+          std::max(fp[b]->gsd_m, fp[a]->gsd_m) > kSameLayerGsdFactor * std::min(fp[b]->gsd_m, fp[a]->gsd_m)) {
+        continue;
+      }
       const Eigen::Vector2d d = (set.photos[b].gps - set.photos[a].gps).head<2>();
       if (std::fabs(d.dot(ahead)) > ExtentAlong(*fp[a], ahead) / 2) continue;
       nearest = std::min(nearest, std::fabs(d.x() * ahead.y() - d.y() * ahead.x()));
@@ -106,7 +138,7 @@ std::vector<Strip> FindStrips(const PhotoSet& set,
   }
   for (size_t s = 0; s < strips.size(); ++s) {
     MeasureFront(set, footprints, &strips[s]);
-    MeasureSide(set, footprints, strip_of, static_cast<int>(s), &strips[s]);
+    MeasureSide(set, footprints, strip_of, static_cast<int>(s), &strips);
   }
   return strips;
 }

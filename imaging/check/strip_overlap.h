@@ -22,8 +22,10 @@ struct Strip {
 };
 
 /// The strips of `set`, from the photos' capture order and positions: a
-/// new strip starts where the course turns by more than kStripTurnDeg or
-/// the step is more than kStripGapFactor times the usual one.
+/// photo goes on with the strip it continues (within kStripGapFactor times
+/// the usual step of its last photo, its course turned by no more than
+/// kStripTurnDeg), else starts one; several vehicles' photos, interleaved
+/// in time, keep their own strips.
 inline constexpr double kStripTurnDeg = 25.0;
 inline constexpr double kStripGapFactor = 2.5;
 std::vector<Strip> FindStrips(const PhotoSet& set,

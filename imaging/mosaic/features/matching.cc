@@ -339,6 +339,35 @@ int ReducedGrayFlag(int width, int max_width) {
   return cv::IMREAD_REDUCED_GRAYSCALE_8;
 }
 
+namespace {
+
+// Features of a photo from its reduced decode `gray`, in full-resolution
+// pixels (out->size).
+void DetectIn(const cv::Mat& gray, const cv::Ptr<cv::Feature2D>& detector,
+              const MosaicOptions& options, PhotoFeatures* out) {
+  if (gray.empty()) return;
+  const double sx = out->size.width / gray.cols;
+  const double sy = out->size.height / gray.rows;
+  std::vector<cv::KeyPoint> kps;
+  cv::Mat descriptors;
+  detector->detectAndCompute(gray, cv::noArray(), kps, descriptors);
+  if (options.features == FeatureDetector::kOrb &&
+      static_cast<int>(kps.size()) < options.guided_features * 4 / 5) {
+    MakeDetector(options, kLowContrastFastThreshold)->detectAndCompute(gray, cv::noArray(), kps, descriptors);
+  }
+  Describe(std::move(kps), std::move(descriptors), gray.size(), options, sx, sy, out);
+}
+
+}  // namespace
+
+PhotoFeatures DetectFeaturesIn(const cv::Mat& gray, cv::Size2d full_size,
+                               const MosaicOptions& options) {
+  PhotoFeatures f;
+  f.size = full_size;
+  DetectIn(gray, MakeDetector(options), options, &f);
+  return f;
+}
+
 std::vector<PhotoFeatures> DetectFeatures(const PhotoSet& set, const MosaicOptions& options) {
   std::vector<PhotoFeatures> out(set.photos.size());
   cv::parallel_for_(
@@ -353,18 +382,7 @@ std::vector<PhotoFeatures> DetectFeatures(const PhotoSet& set, const MosaicOptio
           const cv::Mat gray = DecodeImage(p.path, flag);
           out[i].decode_time_s =
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-          if (gray.empty()) continue;
-          const double sx = static_cast<double>(p.width_px) / gray.cols;
-          const double sy = static_cast<double>(p.height_px) / gray.rows;
-          std::vector<cv::KeyPoint> kps;
-          cv::Mat descriptors;
-          detector->detectAndCompute(gray, cv::noArray(), kps, descriptors);
-          if (options.features == FeatureDetector::kOrb &&
-              static_cast<int>(kps.size()) < options.guided_features * 4 / 5) {
-            MakeDetector(options, kLowContrastFastThreshold)
-                ->detectAndCompute(gray, cv::noArray(), kps, descriptors);
-          }
-          Describe(std::move(kps), std::move(descriptors), gray.size(), options, sx, sy, &out[i]);
+          DetectIn(gray, detector, options, &out[i]);
         }
       },
       static_cast<double>(set.photos.size()));

@@ -47,6 +47,11 @@ int ReducedGrayFlag(int width, int max_width);
 /// `options.feature_width_px`), in parallel.
 std::vector<PhotoFeatures> DetectFeatures(const PhotoSet& set, const MosaicOptions& options);
 
+/// The features of one photo from a reduced decode `gray` of it, in the
+/// pixels of its `full_size`.
+PhotoFeatures DetectFeaturesIn(const cv::Mat& gray, cv::Size2d full_size,
+                               const MosaicOptions& options);
+
 /// Pairs to match, never all N^2: each photo with its `options.neighbours`
 /// nearest geotags and with the nearest one in each of eight directions
 /// within four times the median photo spacing (so that flight lines are
