@@ -39,6 +39,7 @@ add_executable(fleetmap_tests
   reports/report_tables_test.cc
   reports/flight_csv_test.cc
   imaging/capture/capture_test.cc
+  imaging/check/photo_check_test.cc
   imaging/mosaic/compose/block_order_test.cc
   imaging/mosaic/bundle/initial_poses_test.cc
   imaging/mosaic/features/matching_test.cc
