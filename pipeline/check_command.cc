@@ -35,6 +35,26 @@ void RequireFolder(const std::string& dir) {
   }
 }
 
+// --vehicles names vehicles of the mission.
+void RequireVehicles(const CheckRequest& r, const std::optional<Config>& config) {
+  if (r.vehicles.empty()) return;
+  if (!config) {
+    throw Error(ErrorSource::kCheck, "--vehicles: the re-fly plans need the mission file",
+                ExitCode::kUsage);
+  }
+  std::string ids;
+  for (const mission::Vehicle& v : config->mission.fleet) ids += (ids.empty() ? "" : ", ") + v.id;
+  for (const std::string& id : r.vehicles) {
+    bool found = false;
+    for (const mission::Vehicle& v : config->mission.fleet) found = found || v.id == id;
+    if (!found) {
+      throw Error(ErrorSource::kCheck, "--vehicles: no vehicle '" + Printable(id) + "' in " +
+                                           config->mission.source.string() + " (its vehicles: " +
+                                           ids + ")");
+    }
+  }
+}
+
 // The mission (when given), the photo folders and what the check is made from.
 CheckInputs ReadInputs(const CheckRequest& r) {
   CheckInputs in;
@@ -47,6 +67,7 @@ CheckInputs ReadInputs(const CheckRequest& r) {
     in.inputs = in.config->inputs;
     key += '\0' + in.config->digest;
   }
+  RequireVehicles(r, in.config);
   for (const std::string& dir : r.images) {
     RequireFolder(dir);
     const imaging::MosaicInputs m = ImagesMosaicInputs(dir);

@@ -243,6 +243,15 @@ TEST(Check, PhotosWithoutGeotagsAreRefused) {
   EXPECT_FALSE(fs::exists(out / "check"));
 }
 
+TEST(Check, AVehicleTheMissionDoesNotHaveIsRefused) {
+  const fs::path out = testing_util::FreshDir("out");
+  const auto r = RunFleetmap({"check", testing_util::SourcePath("tests/data/belmonte_small.yaml"),
+                              "--images", out.string(), "--vehicles", "av9", "-o", out.string()});
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("no vehicle 'av9' in"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("(its vehicles: av1, av2, av3)"), std::string::npos) << r.err;
+}
+
 TEST(Check, AFolderThatIsNotOneIsRefused) {
   const fs::path out = testing_util::FreshDir("out");
   const auto r = RunFleetmap({"check", "--images", (out / "nowhere").string(), "-o", out.string()});
