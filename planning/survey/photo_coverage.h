@@ -20,10 +20,11 @@ struct PhotoView {
 
 enum class CellCover { kNotTarget, kCovered, kWeak, kMissed };
 
-/// A photo held wholly by a footprint is weak when the footprint reaches
+/// A cell held wholly by a footprint is weak when the footprint reaches
 /// less than this fraction of the margin the plan's overlaps leave around
-/// the cell beyond it (footprint grids; a fixed grid has no margin).
-inline constexpr double kWeakMarginFraction = 0.25;
+/// the cell beyond it (footprint grids; a fixed grid has no margin). The
+/// geotags place the footprints, so the rest is left to their error.
+inline constexpr double kWeakMarginFraction = 0.5;
 
 /// The plan's target cells against the photos.
 struct CellCheck {
