@@ -15,6 +15,7 @@
 #include "pipeline/mosaic_stage.h"
 #include "pipeline/output_root.h"
 #include "pipeline/plan_stage.h"
+#include "pipeline/simulate_stage.h"
 #include "planning/survey/photo_coverage.h"
 
 namespace fleetmap::pipeline {
@@ -184,7 +185,8 @@ void RequireOnField(const Config& config, const std::vector<planning::PhotoView>
 }
 
 // The plan's cells against the photos, and the flight that fills the gaps.
-PlanComparison ComparePlan(const Config& config, const planning::SurveyPlan& plan,
+PlanComparison ComparePlan(const Config& config, const planning::NegotiationResult& negotiation,
+                           const planning::SurveyPlan& plan,
                            const std::vector<planning::PhotoView>& views,
                            const std::vector<std::string>& only, std::ostream& log) {
   PlanComparison c;
@@ -205,6 +207,10 @@ PlanComparison ComparePlan(const Config& config, const planning::SurveyPlan& pla
   try {
     c.refly = planning::PlanReflight(config.mission, plan, again, config.grid, config.coverage,
                                      SurveyLimitsOf(config));
+    // Flown as `simulate` flies a plan: its photos must fill the gaps.
+    std::ostringstream quiet;
+    c.refly_flight =
+        RunSimulateStage(config, PlanOutcome{negotiation, *c.refly, {}, {}}, {}, quiet, false).summary;
   } catch (const Error& e) {
     c.refly_problem = e.message();
     log << "warning: check: no re-fly plan: " << e.message() << "\n";
@@ -237,7 +243,9 @@ int RunCheck(const CheckRequest& r, std::ostream& log) {
   if (in.config) {
     res.timing["plan_s"] = TimedS([&] {
       std::ostringstream quiet;  // the plan stage's own lines are for `fleetmap plan`
-      res.plan = RunPlanStage(*in.config, r.out_dir, quiet, false).survey;
+      PlanOutcome planned = RunPlanStage(*in.config, r.out_dir, quiet, false);
+      res.negotiation = std::move(planned.negotiation);
+      res.plan = std::move(planned.survey);
     });
   }
   res.heights = Heights(set, res.plan ? &*res.plan : nullptr, r);
@@ -247,7 +255,9 @@ int RunCheck(const CheckRequest& r, std::ostream& log) {
   if (in.config) {
     const std::vector<planning::PhotoView> views = Views(set, res.photos);
     RequireOnField(*in.config, views, r.images.front());
-    res.comparison = ComparePlan(*in.config, *res.plan, views, r.vehicles, log);
+    res.timing["compare_s"] = TimedS([&] {
+      res.comparison = ComparePlan(*in.config, res.negotiation, *res.plan, views, r.vehicles, log);
+    });
   }
   res.timing["write_s"] = TimedS([&] { WriteCheckOutputs(in, res, r.out_dir); });
   res.timing["total_s"] = SecondsSince(t0);

@@ -154,6 +154,11 @@ json RefJson(const PlanComparison& c) {
                         {"start_delay_s", Round(v.flight.start_delay_s, 1)}});
   }
   r["vehicles"] = vehicles;
+  const json& f = c.refly_flight;
+  r["simulated"] = {{"qos_flown", f.value("qos_flown", json())},
+                    {"target_cells", f.value("target_cells", json())},
+                    {"photographed_cells", f.value("photographed_cells", json())},
+                    {"errors", f.value("errors", json::array())}};
   return r;
 }
 
@@ -313,6 +318,10 @@ int ReportCheck(const CheckInputs& in, const CheckResult& res, const fs::path& o
             << Fixed(v["flight_time_s"].get<double>() / 60, 1) << " min, in "
             << (out / kCheckFolder / "refly").string() << "\n";
       }
+      const json& sim = p["refly"]["simulated"];
+      log << "  re-fly flown in simulation: " << sim["photographed_cells"] << " of "
+          << sim["target_cells"] << " gap cells photographed, " << sim["errors"].size()
+          << " safety error(s)\n";
     }
   }
   log << "check: outputs in " << (out / kCheckFolder).string() << ", report "

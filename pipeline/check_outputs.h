@@ -9,6 +9,7 @@
 
 #include "imaging/check/photo_check.h"
 #include "pipeline/config/config.h"
+#include "planning/negotiation/negotiation.h"
 #include "planning/survey/photo_coverage.h"
 
 namespace fleetmap::pipeline {
@@ -29,6 +30,7 @@ struct PlanComparison {
   planning::CellCheck cells;
   std::vector<planning::CapturePoint> points;
   std::optional<planning::SurveyPlan> refly;    ///< none when nothing is to be flown again
+  nlohmann::json refly_flight;                  ///< the re-fly plan flown in simulation (`flight` of summary.json)
   int refly_cells = 0;
   std::string refly_problem;                    ///< why there is no re-fly plan, "" when there is
 };
@@ -36,6 +38,7 @@ struct PlanComparison {
 /// Everything a check found.
 struct CheckResult {
   imaging::CheckPhotoSet loaded;
+  planning::NegotiationResult negotiation;
   std::optional<planning::SurveyPlan> plan;
   imaging::Registration registration;
   imaging::HeightSource heights;

@@ -32,6 +32,12 @@ void PlanSection(const json& p, std::ostringstream& h) {
       << v.value("cells", 0) << " cells, " << Fixed(v.value("flight_time_s", 0.0) / 60, 1)
       << " min, " << v.value("sorties", 1) << " sortie(s)</td></tr>\n";
   }
+  if (r.contains("simulated")) {
+    const json& s = r["simulated"];
+    h << "<tr><td>re-fly flown in simulation</td><td>" << s.value("photographed_cells", json(0))
+      << " of " << s.value("target_cells", json(0)) << " gap cells photographed, "
+      << s.value("errors", json::array()).size() << " safety error(s)</td></tr>\n";
+  }
   if (r.contains("problem")) {
     h << "<tr><td>re-fly</td><td style=\"text-align:left\" class=\"bad\">"
       << Esc(r.value("problem", "")) << "</td></tr>\n";

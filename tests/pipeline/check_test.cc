@@ -183,6 +183,10 @@ TEST_F(CheckRun, FindsExactlyTheDeletedBlurredAndDarkenedPhotos) {
         config.mission.frame.ToUtm({it["params"][4].get<double>(), it["params"][5].get<double>()}), fence));
   }
   EXPECT_EQ(triggers, refly["vehicles"][0]["cells"].get<int>());
+  // Flown as `simulate` flies it, its photos fill every gap.
+  EXPECT_EQ(refly["simulated"]["qos_flown"], 1.0) << refly["simulated"];
+  EXPECT_EQ(refly["simulated"]["target_cells"], want_gaps.size());
+  EXPECT_EQ(refly["simulated"]["errors"].size(), 0u);
   std::ifstream gaps_in(out / "check" / "gaps.geojson");
   const json gaps_file = json::parse(gaps_in);
   EXPECT_EQ(gaps_file["features"].size(), want_gaps.size());
