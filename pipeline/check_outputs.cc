@@ -11,6 +11,7 @@
 #include "core/stopwatch.h"
 #include "core/text_format.h"
 #include "mission/geoid.h"
+#include "pipeline/mosaic_stage.h"
 #include "pipeline/plan_stage.h"
 #include "pipeline/report_stage.h"
 #include "pipeline/staged_dir.h"
@@ -241,8 +242,7 @@ std::map<std::string, std::string> Thumbnails(const CheckResult& res) {
 void WritePage(const CheckInputs& in, const CheckResult& res, const json& summary,
                const fs::path& dir) {
   reports::ReportInputs page;
-  page.title = "fleetmap check: " + (in.config ? in.config->mission.name
-                                               : Printable(in.folders.front().images.filename().string(), 80));
+  page.title = "fleetmap check: " + (in.config ? in.config->mission.name : FolderName(in.folders.front().images));
   page.summary = summary;
   page.timing = json::object();
   page.footprints = FootprintsGeoJson(res);

@@ -58,17 +58,6 @@ std::string ImagesDigest(const fs::path& images, const imaging::MosaicOptions& o
                    imaging::NameOf(o.band_order, imaging::BandOrderNames()) + '\0' + kVersion);
 }
 
-// The photo folder's own name ("images" for ODM's layout gives its
-// parent's: the project).
-std::string FolderName(const fs::path& images) {
-  std::error_code ec;
-  fs::path abs = fs::weakly_canonical(images, ec);
-  if (ec) abs = images;
-  if (abs.filename().empty()) abs = abs.parent_path();
-  if (abs.filename() == "images" && abs.has_parent_path()) abs = abs.parent_path();
-  return Printable(abs.filename().string(), 80);
-}
-
 // The stages `mosaic --images` runs.
 constexpr Stage kImagesFirst = Stage::kMosaic, kImagesLast = Stage::kReport;
 

@@ -29,6 +29,16 @@ std::filesystem::path ProjectFile(const std::filesystem::path& images, const std
 
 }  // namespace
 
+std::string FolderName(const std::filesystem::path& images) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path abs = fs::weakly_canonical(images, ec);
+  if (ec) abs = images;
+  if (abs.filename().empty()) abs = abs.parent_path();
+  if (abs.filename() == "images" && abs.has_parent_path()) abs = abs.parent_path();
+  return Printable(abs.filename().string(), 80);
+}
+
 imaging::MosaicInputs ImagesMosaicInputs(const std::filesystem::path& images) {
   imaging::MosaicInputs in;
   in.images = images;

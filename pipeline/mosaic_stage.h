@@ -26,6 +26,10 @@ MosaicOutcome RunMosaicStage(const imaging::MosaicInputs& inputs,
                              const std::filesystem::path& out, const std::string& digest,
                              std::ostream& log);
 
+/// The photo folder's own name ("images" for OpenDroneMap's layout gives
+/// its parent's: the project), for titles.
+std::string FolderName(const std::filesystem::path& images);
+
 /// The inputs of `mosaic --images DIR`: the photos in DIR, and OpenDroneMap's
 /// gcp_list.txt and geo.txt (and fleetmap's truth/markers.csv) in DIR or,
 /// when DIR is a project's images/, beside it.

@@ -40,7 +40,7 @@ std::optional<GroundFootprint> FootprintOf(const Photo& photo, double heading_de
   f.tilt_deg = std::acos(std::clamp(-axis.z(), -1.0, 1.0)) * kDegPerRad;
   f.height_m = height_m;
   f.gsd_m = height_m / -axis.z() / fx;
-  f.heading_deg = heading_deg;
+  f.heading_deg = std::fmod(std::fmod(heading_deg, 360.0) + 360.0, 360.0);
   return f;
 }
 
