@@ -259,9 +259,9 @@ int RunCheck(const CheckRequest& r, std::ostream& log) {
       res.comparison = ComparePlan(*in.config, res.negotiation, *res.plan, views, r.vehicles, log);
     });
   }
-  res.timing["write_s"] = TimedS([&] { WriteCheckOutputs(in, res, r.out_dir); });
   res.timing["total_s"] = SecondsSince(t0);
-  return ReportCheck(in, res, r.out_dir, log);
+  const nlohmann::json summary = WriteCheckOutputs(in, res, r.out_dir);
+  return ReportCheck(res, summary, r.out_dir, log);
 }
 
 }  // namespace fleetmap::pipeline

@@ -55,11 +55,10 @@ std::string FlagKinds(const imaging::PhotoQuality& q, const char* sep) {
   return s;
 }
 
-std::string PhotosCsv(const CheckResult& res) {
+std::string PhotosCsv(const CheckResult& res, const std::vector<PlanPoint>& near) {
   std::ostringstream s;
   s << "photo,lat_deg,lon_deg,altitude_m,height_m,heading_deg,gsd_cm,sharpness_ratio,level_ratio,"
        "motion_blur_px,tilt_deg,capture_point,capture_point_distance_m,cell,flags\n";
-  const std::vector<PlanPoint> near = NearestPoints(res);
   for (size_t i = 0; i < res.loaded.set.photos.size(); ++i) {
     const imaging::Photo& p = res.loaded.set.photos[i];
     const auto& f = res.photos.footprints[i];
@@ -163,7 +162,7 @@ json RefJson(const PlanComparison& c) {
   return r;
 }
 
-json PlanJson(const CheckResult& res) {
+json PlanJson(const CheckResult& res, const std::vector<PlanPoint>& near) {
   const PlanComparison& c = *res.comparison;
   const planning::CellCheck& cells = c.cells;
   const double radius = CaptureRadius(res);
@@ -176,7 +175,6 @@ json PlanJson(const CheckResult& res) {
                        {"lat_deg", Round(ll.lat_deg, 8)},
                        {"lon_deg", Round(ll.lon_deg, 8)}});
   }
-  const std::vector<PlanPoint> near = NearestPoints(res);
   for (size_t i = 0; i < near.size(); ++i) {
     if (near[i].distance_m > radius) off.push_back(Printable(res.loaded.set.photos[i].name, 200));
   }
@@ -206,7 +204,7 @@ bool Failed(const CheckResult& res) {
   return false;
 }
 
-json SummaryJson(const CheckInputs& in, const CheckResult& res) {
+json SummaryJson(const CheckInputs& in, const CheckResult& res, const std::vector<PlanPoint>& near) {
   json check = PhotosJson(res);
   check["mission"] = in.config ? json(in.config->mission.name) : json();
   check["epsg"] = res.loaded.set.frame.epsg();
@@ -215,7 +213,7 @@ json SummaryJson(const CheckInputs& in, const CheckResult& res) {
                         {"width_px", res.photos.preview->image().cols},
                         {"height_px", res.photos.preview->image().rows}};
   }
-  if (res.comparison) check["plan"] = PlanJson(res);
+  if (res.comparison) check["plan"] = PlanJson(res, near);
   check["result"] = Failed(res) ? (res.comparison ? "gaps" : "flagged") : "covered";
   return {{"check", check}};
 }
@@ -268,11 +266,12 @@ double TimedS(const std::function<void()>& body) {
   return SecondsSince(t0);
 }
 
-void WriteCheckOutputs(const CheckInputs& in, const CheckResult& res, const fs::path& out) {
+json WriteCheckOutputs(const CheckInputs& in, const CheckResult& res, const fs::path& out) {
   StagedDir staged(out, kCheckFolder, in.digest);
   const fs::path& dir = staged.path();
-  const json summary = SummaryJson(in, res);
-  WriteFileAtomic(dir / "photos.csv", PhotosCsv(res));
+  const std::vector<PlanPoint> near = NearestPoints(res);
+  const json summary = SummaryJson(in, res, near);
+  WriteFileAtomic(dir / "photos.csv", PhotosCsv(res, near));
   WriteFileAtomic(dir / "footprints.geojson", JsonText(FootprintsGeoJson(res), 1) + "\n");
   if (res.photos.preview) res.photos.preview->WriteCog(dir / "preview.tif", res.loaded.set.frame.Wkt());
   if (res.comparison) {
@@ -290,11 +289,12 @@ void WriteCheckOutputs(const CheckInputs& in, const CheckResult& res, const fs::
   // summary.json last: it marks the folder complete.
   WriteFileAtomic(dir / "summary.json", JsonText(summary, 2) + "\n");
   staged.Commit();
+  return summary;
 }
 
-int ReportCheck(const CheckInputs& in, const CheckResult& res, const fs::path& out,
+int ReportCheck(const CheckResult& res, const json& written, const fs::path& out,
                 std::ostream& log) {
-  const json summary = SummaryJson(in, res)["check"];
+  const json& summary = written["check"];
   log << "check: " << res.loaded.set.photos.size() << " photos, " << summary["flagged_photos"].size()
       << " flagged";
   for (const auto& [kind, n] : summary["flag_counts"].items()) log << ", " << n << " " << kind;

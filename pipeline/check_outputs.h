@@ -53,12 +53,13 @@ double TimedS(const std::function<void()>& body);
 /// OUT/check/: summary.json, timing.json, photos.csv, footprints.geojson,
 /// preview.tif, index.html and, with a mission, cells.geojson,
 /// gaps.geojson, gaps.kml and refly/<vehicle>.plan; staged and committed
-/// whole.
-void WriteCheckOutputs(const CheckInputs& in, const CheckResult& res,
-                       const std::filesystem::path& out);
+/// whole. Returns what summary.json holds.
+nlohmann::json WriteCheckOutputs(const CheckInputs& in, const CheckResult& res,
+                                 const std::filesystem::path& out);
 
-/// The check's lines on the log, and its exit code.
-int ReportCheck(const CheckInputs& in, const CheckResult& res, const std::filesystem::path& out,
-                std::ostream& log);
+/// The check's lines on the log from its `summary` (WriteCheckOutputs's),
+/// and its exit code.
+int ReportCheck(const CheckResult& res, const nlohmann::json& summary,
+                const std::filesystem::path& out, std::ostream& log);
 
 }  // namespace fleetmap::pipeline

@@ -3,6 +3,7 @@ add_library(fleetmap_reports
   flight_tables.cc
   check_report.cc
   html_report.cc
+  photo_reasons.cc
   mosaic_summary.cc
   report_tables.cc
   summary_json.cc

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/text_format.h"
+#include "reports/photo_reasons.h"
 
 namespace fleetmap::reports {
 namespace {
@@ -92,15 +93,7 @@ void CheckSections(const json& check, const std::map<std::string, std::string>& 
   FlaggedSection(check.value("flagged_photos", json::array()), thumbs, h);
   StripSection(check.value("strips", json::array()), h);
   const json& skipped = check.value("photos_skipped", json::array());
-  if (!skipped.empty()) {
-    h << "<h2>Files that are not usable photos (" << skipped.size() << ")</h2>\n<table>"
-      << "<tr><th>file</th><th style=\"text-align:left\">why</th></tr>\n";
-    for (const json& s : skipped) {
-      h << "<tr><td>" << Esc(s.value("photo", "")) << "</td><td style=\"text-align:left\">"
-        << Esc(s.value("reason", "")) << "</td></tr>\n";
-    }
-    h << "</table>\n";
-  }
+  if (!skipped.empty()) PhotoReasonsSection("Files that are not usable photos", skipped, h);
 }
 
 }  // namespace fleetmap::reports

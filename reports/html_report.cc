@@ -1,6 +1,7 @@
 #include "reports/html_report.h"
 
 #include "reports/check_report.h"
+#include "reports/photo_reasons.h"
 
 #include <algorithm>
 #include <cmath>
@@ -482,17 +483,6 @@ void VegetationSection(const json& v, std::ostringstream& h) {
     << ")</span></div>\n";
 }
 
-// Every photo of the folder that is not in the map, and why.
-void NotInMapSection(const json& photos, std::ostringstream& h) {
-  h << "<h2>Photos not in the map (" << photos.size() << ")</h2>\n"
-    << "<table><tr><th>photo</th><th style=\"text-align:left\">why</th></tr>\n";
-  for (const json& p : photos) {
-    h << "<tr><td>" << Escape(p.value("photo", "")) << "</td><td style=\"text-align:left\">"
-      << Escape(p.value("reason", "")) << "</td></tr>\n";
-  }
-  h << "</table>\n";
-}
-
 void TimingSection(const json& t, const std::vector<std::string>& stages, std::ostringstream& h) {
   h << "<h2>Timing</h2>\n<table><tr><th>stage</th><th>time (s)</th><th>peak memory (MB)</th></tr>\n";
   for (const std::string& st : stages) {
@@ -567,7 +557,7 @@ std::string HtmlReport(const ReportInputs& in) {
     VegetationSection(mosaic["vegetation_index"], h);
   }
   if (!mosaic.value("photos_not_in_map", json::array()).empty()) {
-    NotInMapSection(mosaic["photos_not_in_map"], h);
+    PhotoReasonsSection("Photos not in the map", mosaic["photos_not_in_map"], h);
   }
   if (s.contains("check")) CheckSections(s["check"], in.thumbnails_png_base64, h);
   if (!in.timing.empty()) TimingSection(in.timing, in.stages, h);

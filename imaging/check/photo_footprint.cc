@@ -10,12 +10,11 @@ namespace {
 
 constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
-// Clockwise from north, degrees, of the ground direction `d` (east, north).
+}  // namespace
+
 double CompassDeg(const Eigen::Vector2d& d) {
   return std::fmod(std::atan2(d.x(), d.y()) * kDegPerRad + 360.0, 360.0);
 }
-
-}  // namespace
 
 std::optional<GroundFootprint> FootprintOf(const Photo& photo, double heading_deg, double height_m) {
   // The gimbal's pitch (-90 straight down) as the aircraft's nose-up tilt

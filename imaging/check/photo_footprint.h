@@ -24,6 +24,10 @@ struct GroundFootprint {
 /// that sees the horizon).
 std::optional<GroundFootprint> FootprintOf(const Photo& photo, double heading_deg, double height_m);
 
+/// Clockwise from north, degrees in [0, 360), of the ground direction `d`
+/// (east, north).
+double CompassDeg(const Eigen::Vector2d& d);
+
 /// Each photo's heading: its own where it has one, else the direction of
 /// travel to the next photo in capture order (the previous for the last),
 /// degrees clockwise from north.

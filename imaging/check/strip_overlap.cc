@@ -32,10 +32,7 @@ double ExtentAlong(const GroundFootprint& f, const Eigen::Vector2d& d) {
 }
 
 // Clockwise from north, degrees, of the step from a to b.
-double CourseDeg(const Photo& a, const Photo& b) {
-  const Eigen::Vector2d d = (b.gps - a.gps).head<2>();
-  return std::fmod(std::atan2(d.x(), d.y()) / kRadPerDeg + 360.0, 360.0);
-}
+double CourseDeg(const Photo& a, const Photo& b) { return CompassDeg((b.gps - a.gps).head<2>()); }
 
 // The usual step along a strip, m: the median distance from each photo to
 // the nearest of the few taken after it (several vehicles' photos are

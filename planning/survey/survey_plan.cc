@@ -667,6 +667,8 @@ SurveyPlan PlanReflight(const mission::Mission& mission, const SurveyPlan& flown
   for (size_t c = 0; c < grid.state.size(); ++c) {
     if (!wanted[c] && grid.state[c] == CellState::kTarget) grid.state[c] = CellState::kOutside;
   }
+  // Every vehicle is planned, those without a gap too: the altitude layers
+  // are the fleet's, and a vehicle left out would move the ones above it.
   SurveyPlan all = PlanVehiclesOnGrid(mission, options, coverage, limits, members, std::move(grid));
   SurveyPlan out = all;
   out.vehicles.clear();
